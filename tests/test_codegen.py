@@ -1,0 +1,11 @@
+"""The committed numeric evaluator is exactly what the derivation generates today."""
+
+from __future__ import annotations
+
+from models import codegen
+
+
+def test_generated_evaluator_equals_a_fresh_generation():
+    fresh = codegen.generate_source()
+    committed = codegen.GENERATED.read_text(encoding="utf-8")
+    assert committed == fresh, "run `python -m models.codegen` and commit the result"
