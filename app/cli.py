@@ -1,9 +1,60 @@
-"""The ``scara-lab`` command."""
+"""The ``scara-lab`` command: the app (default), ``panels``, ``summary`` and ``bench``.
+
+* ``scara-lab [--host 127.0.0.1] [--port 8080]`` starts the browser app and the
+  JSON API on one address;
+* ``scara-lab panels`` reads one request object, or a JSON array of them, on
+  standard input and prints the panel values as JSON (the fields of ``POST /api/panels``);
+* ``scara-lab summary`` lists every printed answer of the exercise and whether the
+  derivation confirms it;
+* ``scara-lab bench`` runs the model benchmark (needs the test extras for pinocchio).
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from typing import Any
+
+from pydantic import TypeAdapter, ValidationError
+
+DEFAULT_HOST = "127.0.0.1"
+DEFAULT_PORT = 8080
+
+
+def _fail(message: str) -> int:
+    print(f"scara-lab: {message}", file=sys.stderr)
+    return 2
+
+
+def _first_error(exc: ValidationError) -> str:
+    e = exc.errors()[0]
+    loc = ".".join(str(x) for x in e.get("loc", ())) or "body"
+    return f"{loc}: {e.get('msg', 'invalid')}"
+
+
+def run_panels(stdin: str) -> tuple[int, str]:
+    """The ``panels`` command on a given input text: (exit code, standard output)."""
+    from app.api.schemas import MAX_BATCH, PanelRequest
+    from app.panels import numbers
+
+    try:
+        data: Any = json.loads(stdin)
+    except (json.JSONDecodeError, RecursionError) as exc:
+        return _fail(f"standard input is not JSON: {exc}"), ""
+    try:
+        if isinstance(data, list):
+            if not data or len(data) > MAX_BATCH:
+                return _fail(f"expected 1 to {MAX_BATCH} requests, got {len(data)}"), ""
+            requests = TypeAdapter(list[PanelRequest]).validate_python(data)
+            out: Any = [numbers(r.to_state()) for r in requests]
+        else:
+            out = numbers(PanelRequest.model_validate(data).to_state())
+    except ValidationError as exc:
+        return _fail(_first_error(exc)), ""
+    except ValueError as exc:
+        return _fail(str(exc).splitlines()[0]), ""
+    return 0, json.dumps(out)
 
 
 def _summary() -> int:
@@ -15,14 +66,45 @@ def _summary() -> int:
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="scara-lab", description=__doc__)
-    sub = parser.add_subparsers(dest="command")
-    sub.add_parser("summary", help="compare every printed answer with the derivation")
-    args = parser.parse_args(argv)
-    if args.command in (None, "summary"):
-        return _summary()
+def _bench() -> int:
+    import runpy
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parent.parent / "tests" / "benchmarks" / "bench_models.py"
+    if not script.exists():
+        return _fail(f"benchmark script not found: {script}")
+    runpy.run_path(str(script), run_name="__main__")
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="scara-lab", description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--host",
+        default=DEFAULT_HOST,
+        help=f"address to listen on (default {DEFAULT_HOST}, this machine only)",
+    )
+    parser.add_argument(
+        "--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT})"
+    )
+    sub = parser.add_subparsers(dest="command")
+    sub.add_parser("serve", help="start the browser app and the API (the default)")
+    sub.add_parser("panels", help="panel values for JSON requests on standard input")
+    sub.add_parser("summary", help="compare every printed answer with the derivation")
+    sub.add_parser("bench", help="benchmark the model against pinocchio")
+    args = parser.parse_args(argv)
+    if args.command == "panels":
+        code, out = run_panels(sys.stdin.read())
+        if out:
+            print(out)
+        return code
+    if args.command == "summary":
+        return _summary()
+    if args.command == "bench":
+        return _bench()
+    from app.server import serve
+
+    return serve(host=args.host, port=args.port)
 
 
 if __name__ == "__main__":

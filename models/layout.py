@@ -12,7 +12,7 @@ from math import prod
 import sympy as sp
 
 from models import symbols as s
-from models.derivation import Derivation
+from models.derivation import Derivation, derive
 
 
 @dataclass(frozen=True)
@@ -35,8 +35,14 @@ def _flat(m: sp.Matrix | list[sp.Matrix]) -> tuple[sp.Expr, ...]:
     return tuple(m)
 
 
-def fields(d: Derivation) -> tuple[Field, ...]:
-    """All numeric outputs of the evaluator, in the order they are laid out."""
+def fields(d: Derivation, d_half_pi: Derivation | None = None) -> tuple[Field, ...]:
+    """All numeric outputs of the evaluator, in the order they are laid out.
+
+    ``d`` is the derivation with θ3 = 0 (as printed); ``d_half_pi`` the one with
+    θ3 = π/2, whose elementary transforms are the field ``A_theta3_half_pi``
+    (⁰A₄ and everything else are the same, as the exercise's NB says).
+    """
+    alternative = d_half_pi if d_half_pi is not None else derive(sp.pi / 2)
     inertial = d.H * s.qdd
     centrifugal = d.B * d.qd_squared
     coriolis = d.C * d.qd_products
@@ -44,6 +50,7 @@ def fields(d: Derivation) -> tuple[Field, ...]:
     return (
         Field("A04", (4, 4), "m (last column), 1", _flat(d.A04)),
         Field("A", (4, 4, 4), "m (last column), 1", _flat(list(d.A))),
+        Field("A_theta3_half_pi", (4, 4, 4), "m (last column), 1", _flat(list(alternative.A))),
         Field("J_R0", (6, 4), "m (rows v), 1 (rows ω)", _flat(d.J_R0)),
         Field("J_R2", (6, 4), "m (rows v), 1 (rows ω)", _flat(d.J_R2)),
         Field("det_J_R0", (), "m²", (d.det_J_R0,)),

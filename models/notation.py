@@ -297,3 +297,27 @@ def _describe(node: ast.AST) -> str:
     if isinstance(node, ast.Constant):
         return "that constant"
     return type(node).__name__
+
+
+def course_shorthand(expr: Any) -> Any:
+    """Write cos/sin of θ1, θ2, θ4 and of their sums as the course's c_{ij}, s_{ij} symbols.
+
+    For display only: the result is a sympy object whose symbols print as
+    ``c_{12}``, ``s_{2}``…
+
+    >>> course_shorthand(sp.cos(s.theta1 + s.theta2) * s.a2)
+    a_2*c_{12}
+    """
+    return expr.xreplace(_SHORTHAND) if hasattr(expr, "xreplace") else expr
+
+
+def _shorthand_table() -> dict[sp.Expr, sp.Symbol]:
+    table: dict[sp.Expr, sp.Symbol] = {}
+    for digits in ("1", "2", "4", "12", "14", "24", "124"):
+        angle = sum((_THETA[int(k)] for k in digits), sp.S.Zero)
+        table[sp.cos(angle)] = sp.Symbol(f"c_{{{digits}}}", real=True)
+        table[sp.sin(angle)] = sp.Symbol(f"s_{{{digits}}}", real=True)
+    return table
+
+
+_SHORTHAND = _shorthand_table()

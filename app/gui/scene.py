@@ -1,0 +1,249 @@
+"""The 3D scene of one browser tab: the Cobra i600 drawn on its DH frames R0…R4.
+
+Frames nest by name (``/R0/R1/R2/R3/R4``), each placed by its elementary
+transform ``A_i``, so every link, label and frame below it follows. Drawing
+only: poses and vectors come from the panel values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import viser
+import viser.transforms as vtf
+
+from models.manipulability import ellipse_points
+from models.robot import DEFAULT_PARAMS
+
+FLOOR_Z = -0.35  # m, below R0 (the plane of the links)
+FRAME_NAMES = ("/R0", "/R0/R1", "/R0/R1/R2", "/R0/R1/R2/R3", "/R0/R1/R2/R3/R4")
+LINK_GREY = (205, 210, 218)
+ACCENT = (38, 110, 190)
+WARN = (214, 40, 40)
+VELOCITY_SCALE = 0.25  # s: an arrow of length 0.25 m stands for 1 m/s
+OMEGA_SCALE = 0.02  # m per rad/s
+ELLIPSE_SCALE = 0.35  # m per (m/rad)
+
+
+@dataclass
+class ArmScene:
+    """Handles of the scene nodes that move; built by :func:`build_scene`."""
+
+    frames: list[viser.FrameHandle]
+    frame_labels: list[list[viser.LabelHandle]]
+    link2: viser.BoxHandle
+    d3_label: viser.LabelHandle
+    velocity: viser.ArrowsHandle
+    omega: viser.ArrowsHandle
+    ellipse: viser.LineSegmentsHandle
+    singular_label: viser.LabelHandle
+
+
+def _cyl_z(
+    scene: viser.SceneApi,
+    name: str,
+    radius: float,
+    height: float,
+    centre: tuple[float, float, float],
+    color: tuple[int, int, int],
+) -> None:
+    """A cylinder along the local z axis."""
+    scene.add_cylinder(name, radius=radius, height=height, color=color, position=centre)
+
+
+def build_scene(scene: viser.SceneApi) -> ArmScene:
+    """Draw the arm at q = 0 and return the handles that move."""
+    a1, a2, d4 = DEFAULT_PARAMS["a1"], DEFAULT_PARAMS["a2"], DEFAULT_PARAMS["d4"]
+    scene.set_up_direction("+z")
+    scene.add_grid(
+        "/floor",
+        width=1.6,
+        height=1.6,
+        position=(0.25, 0.0, FLOOR_Z),
+        cell_size=0.1,
+        section_size=0.5,
+    )
+    # Base column under O0, and the joint-1 housing.
+    _cyl_z(
+        scene,
+        "/base/column",
+        0.085,
+        -FLOOR_Z - 0.035,
+        (0, 0, (FLOOR_Z - 0.035) / 2),
+        (120, 126, 136),
+    )
+    frames: list[viser.FrameHandle] = []
+    labels: list[list[viser.LabelHandle]] = []
+    for i, name in enumerate(FRAME_NAMES):
+        frame = scene.add_frame(name, axes_length=0.09, axes_radius=0.0035, origin_radius=0.007)
+        frames.append(frame)
+        # Origin labels alternate sides so that coincident origins (O2, O3 at d3 = 0) stay
+        # readable.
+        labels.append(
+            [
+                scene.add_label(
+                    f"{name}/origin_label",
+                    f"R{i} · O{i}",
+                    position=(0.012, 0.014 * (1 if i % 2 else -1), 0.0),
+                    font_screen_scale=0.8,
+                    anchor="bottom-left",
+                ),
+                scene.add_label(
+                    f"{name}/x_label",
+                    f"x{i}",
+                    position=(0.1, 0, 0),
+                    font_screen_scale=0.7,
+                    anchor="center-left",
+                ),
+                scene.add_label(
+                    f"{name}/z_label",
+                    f"z{i}",
+                    position=(0, 0, 0.1),
+                    font_screen_scale=0.7,
+                    anchor="bottom-center",
+                ),
+            ]
+        )
+    # Link 1 lies along x1 from O0 (at -a1) to O1, just above the plane of the links.
+    scene.add_box(
+        "/R0/R1/link1", color=LINK_GREY, dimensions=(a1, 0.08, 0.05), position=(-a1 / 2, 0, 0.03)
+    )
+    _cyl_z(scene, "/R0/R1/joint1", 0.06, 0.06, (-a1, 0, 0.03), (150, 156, 166))
+    _cyl_z(scene, "/R0/R1/joint2", 0.05, 0.07, (0, 0, 0.0), (150, 156, 166))
+    scene.add_label(
+        "/R0/R1/a1_label",
+        f"a1 = {a1 * 1000:.0f} mm",
+        position=(-a1 / 2, 0, 0.07),
+        font_screen_scale=0.75,
+        anchor="bottom-center",
+    )
+    # Link 2 along x2 from O1 to O2; R2's z points down (α2 = π), so +z2 is below.
+    link2 = scene.add_box(
+        "/R0/R1/R2/link2",
+        color=LINK_GREY,
+        dimensions=(a2, 0.07, 0.045),
+        position=(-a2 / 2, 0, 0.03),
+    )
+    scene.add_label(
+        "/R0/R1/R2/a2_label",
+        f"a2 = {a2 * 1000:.0f} mm  ·  α2 = π",
+        position=(-a2 / 2, 0, 0.08),
+        font_screen_scale=0.75,
+        anchor="top-center",
+    )
+    _cyl_z(scene, "/R0/R1/R2/quill_guide", 0.03, 0.08, (0, 0, 0.02), (150, 156, 166))
+    # The quill moves with R3 (z3 up): from O3 up past the top of its 210 mm stroke.
+    _cyl_z(scene, "/R0/R1/R2/R3/quill", 0.011, 0.29, (0, 0, 0.145), (90, 96, 108))
+    d3_label = scene.add_label(
+        "/R0/R1/R2/R3/d3_label",
+        "d3 = 0 mm  ·  α3 = π",
+        position=(0.02, 0, 0.05),
+        font_screen_scale=0.75,
+        anchor="center-left",
+    )
+    # The gripper on R4 (z4 down): a palm from O3 to O4, two fingers below E.
+    scene.add_box(
+        "/R0/R1/R2/R3/R4/palm", color=ACCENT, dimensions=(0.05, 0.025, -d4), position=(0, 0, d4 / 2)
+    )
+    for side in (-1, 1):
+        scene.add_box(
+            f"/R0/R1/R2/R3/R4/finger{side}",
+            color=ACCENT,
+            dimensions=(0.006, 0.018, 0.03),
+            position=(side * 0.018, 0, 0.015),
+        )
+    scene.add_label(
+        "/R0/R1/R2/R3/R4/d4_label",
+        f"d4 = {d4 * 1000:.0f} mm  ·  α4 = π  ·  E = O4",
+        position=(0.03, 0, 0.0),
+        font_screen_scale=0.75,
+        anchor="center-left",
+    )
+    velocity = scene.add_arrows(
+        "/velocity",
+        points=np.zeros((1, 2, 3), np.float32),
+        colors=(230, 120, 20),
+        shaft_radius=0.004,
+        head_radius=0.01,
+        head_length=0.02,
+        visible=False,
+    )
+    omega = scene.add_arrows(
+        "/omega",
+        points=np.zeros((1, 2, 3), np.float32),
+        colors=(140, 60, 200),
+        shaft_radius=0.004,
+        head_radius=0.01,
+        head_length=0.02,
+        visible=False,
+    )
+    ellipse = scene.add_line_segments(
+        "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=(30, 160, 90), thickness=0.003
+    )
+    singular_label = scene.add_label(
+        "/singular_label",
+        "",
+        position=(0, 0, 0.12),
+        font_screen_scale=1.0,
+        anchor="bottom-center",
+        visible=False,
+    )
+    return ArmScene(frames, labels, link2, d3_label, velocity, omega, ellipse, singular_label)
+
+
+def _blend(a: tuple[int, int, int], b: tuple[int, int, int], t: float) -> tuple[int, int, int]:
+    t = min(1.0, max(0.0, t))
+    return (
+        round(a[0] + (b[0] - a[0]) * t),
+        round(a[1] + (b[1] - a[1]) * t),
+        round(a[2] + (b[2] - a[2]) * t),
+    )
+
+
+def update_scene(
+    arm: ArmScene,
+    numbers: dict[str, Any],
+    status: dict[str, Any],
+    theta3: str,
+    q: tuple[float, ...],
+    near_index: float,
+) -> None:
+    """Move the frames to the state's pose and redraw V_E, ω and the ellipse."""
+    elementary = numbers["A"] if theta3 == "0" else numbers["A_theta3_half_pi"]
+    for frame, a in zip(arm.frames[1:], elementary, strict=True):
+        pose = vtf.SE3.from_matrix(np.asarray(a, dtype=float))
+        frame.wxyz = pose.rotation().wxyz
+        frame.position = pose.translation()
+    a04 = np.asarray(numbers["A04"], dtype=float)
+    e = a04[:3, 3]
+    v = np.asarray(numbers["v_E"], dtype=float)
+    w = np.asarray(numbers["omega_4"], dtype=float)
+    speed = float(np.linalg.norm(v))
+    arm.velocity.visible = speed > 1e-6
+    if speed > 1e-6:
+        arm.velocity.points = np.array([[e, e + VELOCITY_SCALE * v]], np.float32)
+    arm.omega.visible = abs(w[2]) > 1e-6
+    if abs(w[2]) > 1e-6:
+        arm.omega.points = np.array([[e, e + OMEGA_SCALE * w]], np.float32)
+    ring = ellipse_points(e, numbers["J_R0"], scale=ELLIPSE_SCALE)
+    arm.ellipse.points = np.stack([ring, np.roll(ring, -1, axis=0)], axis=1).astype(np.float32)
+    index = float(status["singularity_index"])
+    danger = 1.0 - index / near_index if index < near_index else 0.0
+    arm.link2.color = _blend(LINK_GREY, WARN, danger)
+    arm.ellipse.colors = np.array(_blend((30, 160, 90), WARN, danger), np.uint8)
+    arm.singular_label.visible = status["singularity_level"] != "ok"
+    if arm.singular_label.visible:
+        word = "singular: det J = 0" if status["singular"] else f"|sin θ2| = {index:.3f}"
+        arm.singular_label.text = word
+        arm.singular_label.position = e + np.array([0.0, 0.0, 0.1])
+    arm.d3_label.text = f"d3 = {q[2] * 1000:.0f} mm  ·  α3 = π  ·  θ3 = {theta3}"
+
+
+def show_frames(arm: ArmScene, visible: list[bool]) -> None:
+    """Show or hide each frame's axes and labels."""
+    for frame, labels, on in zip(arm.frames, arm.frame_labels, visible, strict=True):
+        frame.show_axes = on
+        for label in labels:
+            label.visible = on

@@ -1,0 +1,364 @@
+"""One browser tab's SCARA Lab: its state, its controls, its panels and its scene.
+
+Each tab gets a :class:`Session` built in ``on_client_connect`` with the tab's own
+``client.gui`` and ``client.scene``, so no tab changes another's view. Callbacks
+read their handles, update the state, call :func:`app.panels.panel_values` and
+write the handles: nothing more.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass, field
+from typing import Any
+
+import viser
+
+from app.gui import render
+from app.gui.scene import ArmScene, build_scene, show_frames, update_scene
+from app.gui.texts import question_texts
+from app.i18n import t
+from app.panels import NEAR_SINGULAR_INDEX, panel_values
+from app.state import StudentState
+from models.evaluate import resolve_params
+from models.robot import JOINTS, PARAMETERS
+
+#: Named poses (SI): the exercise's check, the reachable singularity, a typical pick.
+PRESETS: dict[str, tuple[float, float, float, float]] = {
+    "q = 0": (0.0, 0.0, 0.0, 0.0),
+    "θ2 = 0 (singular)": (math.radians(30), 0.0, 0.100, 0.0),
+    "pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
+}
+
+_QUESTION_TABS = {"1": "1 · MGD", "2": "2 · MCD", "3": "3 · Dynamique"}
+_QUESTION_TABS_EN = {"1": "1 · Geometry", "2": "2 · Kinematics", "3": "3 · Dynamics"}
+
+
+def _to_display(joint_index: int, value_si: float) -> float:
+    """SI (rad, m) to what a person reads (degrees, millimetres)."""
+    return value_si * 1000 if JOINTS[joint_index].kind == "prismatic" else math.degrees(value_si)
+
+
+def _to_si(joint_index: int, value: float) -> float:
+    return value / 1000 if JOINTS[joint_index].kind == "prismatic" else math.radians(value)
+
+
+_JOINT_LABELS = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
+_SPEED_LABELS = ("θ̇1 (°/s)", "θ̇2 (°/s)", "ḋ3 (mm/s)", "θ̇4 (°/s)")
+_ACC_LABELS = ("θ̈1 (°/s²)", "θ̈2 (°/s²)", "d̈3 (mm/s²)", "θ̈4 (°/s²)")
+_ACC_RANGE = (3000.0, 3000.0, 10000.0, 6000.0)  # in the display units above
+# Parameters as people type them: lengths in mm, the rest SI.
+_PARAM_DISPLAY: dict[str, tuple[str, float]] = {
+    "m1": ("m1 (kg)", 1.0),
+    "m2": ("m2 (kg)", 1.0),
+    "m3": ("m3 (kg)", 1.0),
+    "lG1": ("lG1 (mm)", 1000.0),
+    "lG2": ("lG2 (mm)", 1000.0),
+    "I4": ("I4 (kg·m²)", 1.0),
+    "g": ("g (m/s²)", 1.0),
+}
+
+
+@dataclass
+class Handles:
+    """The GUI handles of one tab."""
+
+    status: Any = None
+    q: list[Any] = field(default_factory=list)
+    qd: list[Any] = field(default_factory=list)
+    qdd: list[Any] = field(default_factory=list)
+    params: dict[str, Any] = field(default_factory=dict)
+    frames: list[Any] = field(default_factory=list)
+    live: dict[str, Any] = field(default_factory=dict)
+    answer: dict[str, Any] = field(default_factory=dict)
+    reveal: dict[str, Any] = field(default_factory=dict)
+    student_mode: Any = None
+    panel: Any = None
+
+
+class Session:
+    """The SCARA Lab of one browser tab."""
+
+    def __init__(self, client: viser.ClientHandle) -> None:
+        self.client = client
+        self.state = StudentState()
+        self.student_mode = False
+        self.frames_visible = [True] * 5
+        self.lock = threading.RLock()
+        self._quiet = False
+        self.handles = Handles()
+        self.arm: ArmScene = build_scene(client.scene)
+        client.camera.position = (0.95, -0.95, 0.55)
+        client.camera.look_at = (0.25, 0.0, -0.08)
+        client.camera.up_direction = (0.0, 0.0, 1.0)
+        self.build_gui()
+        self.refresh(static=True)
+
+    # ---- building -------------------------------------------------------------------------
+    def build_gui(self) -> None:
+        gui = self.client.gui
+        lang = self.state.lang
+        h = Handles()
+        gui.configure_theme(
+            show_share_button=False, control_width="medium", brand_color=(38, 110, 190)
+        )
+        gui.main_panel.dock_left()
+        gui.main_panel.set_width(330)
+        gui.add_markdown("**SCARA Lab** — Adept Cobra i600")
+        language = gui.add_dropdown(
+            "Langue / Language",
+            ("Français", "English"),
+            initial_value="Français" if lang == "fr" else "English",
+        )
+        language.on_update(
+            lambda _: self.set_language("fr" if language.value == "Français" else "en")
+        )
+        h.status = gui.add_html("")
+        with gui.add_folder("q  (θ1, θ2, d3, θ4)"):
+            for i, (joint, label) in enumerate(zip(JOINTS, _JOINT_LABELS, strict=True)):
+                lo, hi = _to_display(i, joint.lower), _to_display(i, joint.upper)
+                step = 1.0 if joint.kind == "prismatic" else 0.5
+                s = gui.add_slider(
+                    label, min=lo, max=hi, step=step, initial_value=_to_display(i, self.state.q[i])
+                )
+                s.on_update(self._joint_callback("q", i))
+                h.q.append(s)
+        with gui.add_folder("q̇", expand_by_default=True):
+            for i, (joint, label) in enumerate(zip(JOINTS, _SPEED_LABELS, strict=True)):
+                top = _to_display(i, joint.max_speed)
+                s = gui.add_slider(
+                    label,
+                    min=-top,
+                    max=top,
+                    step=top / 200,
+                    initial_value=_to_display(i, self.state.qd[i]),
+                )
+                s.on_update(self._joint_callback("qd", i))
+                h.qd.append(s)
+        with gui.add_folder("q̈", expand_by_default=False):
+            for i, label in enumerate(_ACC_LABELS):
+                top = _ACC_RANGE[i]
+                s = gui.add_slider(
+                    label,
+                    min=-top,
+                    max=top,
+                    step=top / 200,
+                    initial_value=_to_display(i, self.state.qdd[i]),
+                )
+                s.on_update(self._joint_callback("qdd", i))
+                h.qdd.append(s)
+        presets = gui.add_button_group("Poses", tuple(PRESETS))
+        presets.on_click(lambda event: self.set_pose(PRESETS[event.target.value]))
+        reset = gui.add_button("Reset" if lang == "en" else "Réinitialiser")
+        reset.on_click(lambda _: self.reset())
+        with gui.add_folder("Options", expand_by_default=False):
+            theta3 = gui.add_dropdown(
+                "θ3 (NB 1a)", ("0", "π/2"), initial_value="0" if self.state.theta3 == "0" else "π/2"
+            )
+            theta3.on_update(lambda _: self.set_theta3("0" if theta3.value == "0" else "pi/2"))
+            h.student_mode = gui.add_checkbox(
+                "Student mode" if lang == "en" else "Mode étudiant",
+                self.student_mode,
+                hint="Hide the answers until you ask for them"
+                if lang == "en"
+                else "Cacher les réponses jusqu'à ce que vous les demandiez",
+            )
+            h.student_mode.on_update(lambda _: self.set_student_mode(h.student_mode.value))
+            for i in range(5):
+                cb = gui.add_checkbox(f"R{i}", self.frames_visible[i])
+                cb.on_update(self._frame_callback(i, cb))
+                h.frames.append(cb)
+        with gui.add_folder(
+            t("illustrative", lang)[:40] + "…"
+            if False
+            else ("Masses (illustratives)" if lang == "fr" else "Masses (illustrative)"),
+            expand_by_default=False,
+        ):
+            gui.add_markdown(t("illustrative", lang))
+            resolved = resolve_params(dict(self.state.params) or None)
+            for name, (label, factor) in _PARAM_DISPLAY.items():
+                spec = PARAMETERS[name]
+                num = gui.add_number(
+                    label,
+                    initial_value=round(resolved[name] * factor, 6),
+                    min=0.0 if name == "g" else 1e-6,
+                    step=0.001,
+                    hint=spec.description,
+                )
+                num.on_update(self._param_callback(name, factor, num))
+                h.params[name] = num
+        # The exercise, question by question, in a wide panel on the right.
+        h.panel = gui.add_panel()
+        texts = question_texts(lang)
+        tabs = _QUESTION_TABS if lang == "fr" else _QUESTION_TABS_EN
+        for part, questions in render.PARTS.items():
+            with h.panel.add_tab(tabs[part]):
+                for qid in questions:
+                    gui.add_html(texts.get(qid, render.heading(qid)))
+                    h.live[qid] = gui.add_html("")
+                    h.reveal[qid] = gui.add_button(
+                        ("Afficher la réponse " if lang == "fr" else "Show the answer ") + qid,
+                        visible=False,
+                    )
+                    h.reveal[qid].on_click(self._reveal_callback(qid))
+                    h.answer[qid] = gui.add_html("")
+        h.panel.dock_right()
+        h.panel.set_width(640)
+        self.handles = h
+
+    # ---- callbacks: read handles, update state, refresh -----------------------------------
+    def _joint_callback(self, which: str, i: int) -> Any:
+        def callback(_: Any) -> None:
+            if self._quiet:
+                return
+            with self.lock:
+                handles = getattr(self.handles, which)
+                values = tuple(_to_si(k, float(handles[k].value)) for k in range(4))
+                self.state = self.state.with_(**{which: values})
+                self.refresh()
+
+        return callback
+
+    def _param_callback(self, name: str, factor: float, handle: Any) -> Any:
+        def callback(_: Any) -> None:
+            if self._quiet:
+                return
+            with self.lock:
+                params = dict(self.state.params)
+                params[name] = float(handle.value) / factor
+                try:
+                    resolve_params(params)
+                except ValueError as exc:
+                    self.client.add_notification(
+                        "Valeur refusée" if self.state.lang == "fr" else "Value refused",
+                        str(exc),
+                        color="red",
+                        auto_close_seconds=6.0,
+                    )
+                    previous = resolve_params(dict(self.state.params) or None)[name]
+                    self._quiet = True
+                    handle.value = round(previous * factor, 6)
+                    self._quiet = False
+                    return
+                self.state = self.state.with_(params=params)
+                self.refresh()
+
+        return callback
+
+    def _frame_callback(self, i: int, handle: Any) -> Any:
+        def callback(_: Any) -> None:
+            self.frames_visible[i] = bool(handle.value)
+            show_frames(self.arm, self.frames_visible)
+
+        return callback
+
+    def _reveal_callback(self, qid: str) -> Any:
+        def callback(_: Any) -> None:
+            with self.lock:
+                self.state = self.state.with_(revealed=self.state.revealed | {qid})
+                self.refresh(static=True)
+
+        return callback
+
+    # ---- actions ----------------------------------------------------------------------------
+    def set_pose(
+        self, q: tuple[float, float, float, float], qd: tuple[float, ...] | None = None
+    ) -> None:
+        with self.lock:
+            self._quiet = True
+            try:
+                for i, handle in enumerate(self.handles.q):
+                    handle.value = round(_to_display(i, q[i]), 6)
+                if qd is not None:
+                    for i, handle in enumerate(self.handles.qd):
+                        handle.value = round(_to_display(i, qd[i]), 6)
+            finally:
+                self._quiet = False
+            self.state = self.state.with_(q=tuple(q), **({"qd": tuple(qd)} if qd else {}))
+            self.refresh()
+
+    def reset(self) -> None:
+        with self.lock:
+            lang = self.state.lang
+            self.state = StudentState(lang=lang)
+            self.student_mode = False
+            self.rebuild()
+
+    def set_language(self, lang: str) -> None:
+        with self.lock:
+            if lang == self.state.lang:
+                return
+            self.state = self.state.with_(lang=lang)
+            self.rebuild()
+
+    def set_theta3(self, theta3: str) -> None:
+        with self.lock:
+            self.state = self.state.with_(theta3=theta3)
+            self.refresh(static=True)
+
+    def set_student_mode(self, on: bool) -> None:
+        with self.lock:
+            self.student_mode = on
+            self.state = self.state.with_(revealed=frozenset())
+            self.refresh(static=True)
+
+    def rebuild(self) -> None:
+        """Build the whole GUI again (after a change of language or a reset)."""
+        self.client.gui.reset()
+        self.build_gui()
+        show_frames(self.arm, self.frames_visible)
+        self.refresh(static=True)
+
+    # ---- the one place the panels are written -------------------------------------------
+    def refresh(self, static: bool = False) -> None:
+        values = panel_values(self.state)
+        h = self.handles
+        with self.client.atomic():
+            h.status.content = render.status_html(values)
+            for qid, handle in h.live.items():
+                handle.content = render.live_html(qid, values)
+            if static:
+                self._write_answers(values)
+            update_scene(
+                self.arm,
+                values["numbers"],
+                values["status"],
+                self.state.theta3,
+                self.state.q,
+                NEAR_SINGULAR_INDEX,
+            )
+
+    def _write_answers(self, values: dict[str, Any]) -> None:
+        from app.gui.texts import erratum_explanation
+
+        lang = self.state.lang
+        for qid, handle in self.handles.answer.items():
+            hidden = self.student_mode and qid not in self.state.revealed
+            self.handles.reveal[qid].visible = hidden
+            if hidden:
+                handle.content = ""
+                continue
+            parts = [render.derived_html(qid, values)]
+            for entry in values["exercise"]:
+                if entry["question"] == qid:
+                    parts.append(
+                        render.comparison_html(entry, lang, erratum_explanation(entry["id"], lang))
+                    )
+            handle.content = "".join(parts)
+
+
+def install(server: viser.ViserServer) -> dict[int, Session]:
+    """Give every browser tab that connects its own :class:`Session`."""
+    sessions: dict[int, Session] = {}
+    server.gui.configure_theme(show_share_button=False)
+
+    @server.on_client_connect
+    def _(client: viser.ClientHandle) -> None:
+        sessions[client.client_id] = Session(client)
+
+    @server.on_client_disconnect
+    def _(client: viser.ClientHandle) -> None:
+        sessions.pop(client.client_id, None)
+
+    return sessions

@@ -1,0 +1,23 @@
+"""Interface strings in French and English, read from ``content/ui.toml``."""
+
+from __future__ import annotations
+
+import tomllib
+from functools import lru_cache
+from importlib import resources
+
+LANGUAGES: tuple[str, ...] = ("fr", "en")
+
+
+@lru_cache(maxsize=1)
+def strings() -> dict[str, dict[str, str]]:
+    """Every interface string, by key then language."""
+    text = resources.files("content").joinpath("ui.toml").read_text("utf-8")
+    return tomllib.loads(text)
+
+
+def t(key: str, lang: str, **values: object) -> str:
+    """The string ``key`` in ``lang``, with ``{placeholders}`` filled in."""
+    if lang not in LANGUAGES:
+        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r}")
+    return strings()[key][lang].format(**values)

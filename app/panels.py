@@ -1,0 +1,245 @@
+"""Panel values: one pure function from a student's state to everything a panel shows.
+
+The GUI, the JSON API and the CLI all call :func:`panel_values` (or
+:func:`numbers`, its numeric part); nothing else computes a panel value. No
+algebra here: numbers come from :func:`models.evaluate`, formulas from
+:func:`models.derive`, the printed-vs-derived verdicts from
+:mod:`models.printed_answers`; this module only selects, formats and typesets.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from app import typeset
+from app.i18n import t
+from app.state import THETA3_CHOICES, StudentState
+from models import derive, evaluate
+from models.derivation import Derivation
+from models.evaluate import Evaluation
+from models.layout import fields
+from models.printed_answers import compare_all
+from models.robot import JOINTS, PARAMETERS
+from models.symbols import C_PAIRS
+
+#: |sin θ2| below which the GUI warns that the arm is close to its singularity.
+NEAR_SINGULAR_INDEX = 0.10
+
+#: Units of every numeric field (SI).
+UNITS: dict[str, str] = {
+    **{f.name: f.unit for f in fields(derive())},
+    "tau_terms": "N·m (revolute joints), N (d3)",
+    "singular": "bool",
+    "outside_limits": "joint names",
+    "over_speed_limits": "joint names",
+}
+
+_LHS_A = (r"{}^{0}A_{1}", r"{}^{1}A_{2}", r"{}^{2}A_{3}", r"{}^{3}A_{4}")
+_LHS_A0 = (r"{}^{0}A_{1}", r"{}^{0}A_{2}", r"{}^{0}A_{3}", r"{}^{0}A_{4}")
+
+
+def _theta3_value(choice: str) -> sp.Expr:
+    if choice not in THETA3_CHOICES:
+        raise ValueError(f"theta3: expected one of {', '.join(THETA3_CHOICES)}, got {choice!r}")
+    return sp.S.Zero if choice == "0" else sp.pi / 2
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    return value
+
+
+def numbers_of(result: Evaluation) -> dict[str, Any]:
+    """The fields of :func:`models.evaluate`, unchanged, as JSON-ready lists, plus units."""
+    out = {name: _jsonable(result[name]) for name in result}
+    out["units"] = UNITS
+    out["C_pairs"] = [list(p) for p in C_PAIRS]
+    return out
+
+
+def numbers(state: StudentState) -> dict[str, Any]:
+    """The numeric panel values (what ``POST /api/panels`` returns)."""
+    return numbers_of(evaluate(state.q, state.qd, state.qdd, dict(state.params) or None))
+
+
+@lru_cache(maxsize=2)
+def symbolic_formulas(theta3: str = "0") -> dict[str, Any]:
+    """Every derived formula, typeset (LaTeX and MathML), for one θ3 choice."""
+    d: Derivation = derive(_theta3_value(theta3))
+    f = typeset.formula
+    return {
+        "A": [f(a, lhs) for a, lhs in zip(d.A, _LHS_A, strict=True)],
+        "A0": [f(a, lhs) for a, lhs in zip(d.A0, _LHS_A0, strict=True)],
+        "A04": f(d.A04, _LHS_A0[3]),
+        "omega_4": f(d.omega_4, r"\vec{\omega}_{4/0}\big|_{\mathcal{R}_0}"),
+        "v_E": f(d.v_E, r"\vec{V}_{E/\mathcal{R}_0}\big|_{\mathcal{R}_0}"),
+        "J_R0": f(d.J_R0, r"{}^{0}J"),
+        "J_R2": f(d.J_R2, r"{}^{2}J"),
+        "det_J_R0": f(d.det_J_R0, r"\det({}^{0}J)"),
+        "det_J_R2": f(d.det_J_R2, r"\det({}^{2}J)"),
+        "singular_theta2": f(d.singular_theta2, r"\theta_2", relation=r"\in"),
+        "twice_T_bodies": [f(e, f"2T_{{{i + 1}}}") for i, e in enumerate(d.twice_T_bodies)],
+        "twice_T": f(d.twice_T, "2T"),
+        "H": f(d.H, "H"),
+        "V": f(d.V, "V"),
+        "G": f(d.G, "G"),
+        "B": f(d.B, "B"),
+        "C": f(d.C, "C"),
+        "tau": [f(e, rf"\tau_{{{i + 1}}}") for i, e in enumerate(d.tau)],
+        "tau_course_form": {
+            "latex": r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G",
+            "mathml": typeset.mathml(
+                r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G"
+            ),
+        },
+    }
+
+
+@lru_cache(maxsize=1)
+def exercise_comparisons() -> list[dict[str, Any]]:
+    """Each printed answer next to the derived result, with the verdict (θ3 = 0)."""
+    out = []
+    for c in compare_all():
+        a = c.answer
+        derived = c.derived
+        derived_tex = (
+            r"\left(" + ", ".join(str(x) for x in derived) + r"\right)"
+            if isinstance(derived, tuple)
+            else typeset.latex(derived)
+        )
+        entry: dict[str, Any] = {
+            "id": a.id,
+            "question": a.question,
+            "quantity": a.quantity,
+            "label": a.label,
+            "kind": a.kind,
+            "printed": {"latex": a.latex, "mathml": typeset.mathml(a.latex)},
+            "derived": {"latex": derived_tex, "mathml": typeset.mathml(derived_tex)},
+            "matches": c.matches,
+            "difference": None,
+            "mismatched_entries": [list(e) for e in c.mismatched_entries],
+        }
+        if not c.matches and c.difference is not None:
+            tex = typeset.latex(c.difference)
+            entry["difference"] = {"latex": tex, "mathml": typeset.mathml(tex)}
+        out.append(entry)
+    return out
+
+
+def _status(result: Evaluation, lang: str) -> dict[str, Any]:
+    index = float(result["singularity_index"])
+    if result["singular"]:
+        level = "singular"
+    elif index < NEAR_SINGULAR_INDEX:
+        level = "near"
+    else:
+        level = "ok"
+    messages = []
+    if level == "singular":
+        messages.append({"level": "error", "text": t("singular", lang)})
+    elif level == "near":
+        messages.append(
+            {"level": "warning", "text": t("near_singular", lang, index=f"{index:.3f}")}
+        )
+    if result["outside_limits"]:
+        joints = ", ".join(result["outside_limits"])
+        messages.append({"level": "warning", "text": t("outside_limits", lang, joints=joints)})
+    if result["over_speed_limits"]:
+        joints = ", ".join(result["over_speed_limits"])
+        messages.append({"level": "warning", "text": t("over_speed", lang, joints=joints)})
+    return {
+        "singular": bool(result["singular"]),
+        "singularity_index": index,
+        "singularity_level": level,
+        "outside_limits": list(result["outside_limits"]),
+        "over_speed_limits": list(result["over_speed_limits"]),
+        "messages": messages,
+    }
+
+
+def _readout(result: Evaluation, q: tuple[float, ...]) -> dict[str, str]:
+    """Values a person reads: degrees and millimetres, labelled."""
+    a04 = result["A04"]
+    out = {}
+    for joint, value in zip(JOINTS, q, strict=True):
+        if joint.kind == "revolute":
+            out[joint.name] = f"{math.degrees(value):.1f}°"
+        else:
+            out[joint.name] = f"{value * 1000:.1f} mm"
+    out["E"] = (
+        f"x = {a04[0, 3] * 1000:.1f} mm, y = {a04[1, 3] * 1000:.1f} mm, "
+        f"z = {a04[2, 3] * 1000:.1f} mm"
+    )
+    out["phi"] = f"{math.degrees(math.atan2(a04[1, 0], a04[0, 0])):.1f}°"
+    return out
+
+
+def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
+    """The live numbers of each panel, typeset."""
+    num = typeset.numeric
+    elementary = result["A"] if theta3 == "0" else result["A_theta3_half_pi"]
+    terms = result["tau_terms"]
+    return {
+        "A04": num(result["A04"], _LHS_A0[3]),
+        "A": [num(a, lhs) for a, lhs in zip(elementary, _LHS_A, strict=True)],
+        "J_R0": num(result["J_R0"], r"{}^{0}J"),
+        "J_R2": num(result["J_R2"], r"{}^{2}J"),
+        "det_J_R0": num(result["det_J_R0"], r"\det({}^{0}J)", digits=5, unit="m^2"),
+        "det_J_R2": num(result["det_J_R2"], r"\det({}^{2}J)", digits=5, unit="m^2"),
+        "v_E": num(result["v_E"], r"\vec{V}_E", unit="m/s"),
+        "omega_4": num(result["omega_4"], r"\vec{\omega}_{4/0}", unit="rad/s"),
+        "T_bodies": [
+            num(2 * x, f"2T_{{{i + 1}}}", digits=4, unit="J")
+            for i, x in enumerate(result["T_bodies"])
+        ],
+        "T": num(2 * result["T"], "2T", digits=4, unit="J"),
+        "H": num(result["H"], "H"),
+        "V": num(result["V"], "V", unit="J"),
+        "G": num(result["G"], "G"),
+        "B": num(result["B"], "B"),
+        "C": num(result["C"], "C"),
+        "tau": num(result["tau"], r"\tau"),
+        "tau_terms": {name: num(v, name) for name, v in terms.items()},
+    }
+
+
+def panel_values(state: StudentState) -> dict[str, Any]:
+    """Everything the panels show for one student's state, as plain data.
+
+    Keys: ``numbers`` (the JSON API's fields), ``status`` (singularity, limits,
+    localized messages), ``readout`` (degrees and millimetres), ``live`` (the
+    numbers typeset as MathML), ``formulas`` (the derivation typeset, for the
+    state's θ3), ``exercise`` (printed vs derived, with verdicts), ``lang``,
+    ``theta3``, ``illustrative`` (the notice and the parameter names it covers).
+
+    Raises ValueError (naming the field) for a bad state.
+    """
+    t("match", state.lang)  # validates the language
+    _theta3_value(state.theta3)
+    result = evaluate(state.q, state.qd, state.qdd, dict(state.params) or None)
+    return {
+        "numbers": numbers_of(result),
+        "status": _status(result, state.lang),
+        "readout": _readout(result, state.q),
+        "live": _live_mathml(result, state.theta3),
+        "formulas": symbolic_formulas(state.theta3),
+        "exercise": exercise_comparisons(),
+        "lang": state.lang,
+        "theta3": state.theta3,
+        "illustrative": {
+            "notice": t("illustrative", state.lang),
+            "parameters": [p.name for p in PARAMETERS.values() if p.illustrative],
+        },
+    }

@@ -1,0 +1,38 @@
+"""The manipulability ellipse of E's planar motion (numbers, from the Jacobian).
+
+Joint speeds of unit norm ``‖(θ̇1, θ̇2)‖ = 1`` move E, in the horizontal plane,
+on an ellipse whose semi-axes are the singular values of the planar block
+``J_p`` (rows vx, vy; columns θ1, θ2) of ⁰J, along its left singular vectors.
+At the stretched-arm singularity the smaller axis is zero: E cannot move
+radially.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+
+def planar_ellipse(
+    j_r0: npt.ArrayLike,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Semi-axes (m/rad, largest first) and their unit directions (columns) in R0's xy.
+
+    >>> axes, directions = planar_ellipse([[0, 0, 0, 0], [0.6, 0.275, 0, 0]] + [[0] * 4] * 4)
+    >>> bool(axes[1] < 1e-12)
+    True
+    """
+    jp = np.asarray(j_r0, dtype=float)[:2, :2]
+    u, sigma, _ = np.linalg.svd(jp)
+    return sigma, u
+
+
+def ellipse_points(
+    centre: npt.ArrayLike, j_r0: npt.ArrayLike, scale: float = 1.0, n: int = 64
+) -> npt.NDArray[np.float64]:
+    """``n`` points of the ellipse around ``centre`` (3,), in a horizontal plane, shape (n, 3)."""
+    axes, directions = planar_ellipse(j_r0)
+    t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    xy = directions @ (axes[:, None] * np.vstack([np.cos(t), np.sin(t)])) * scale
+    c = np.asarray(centre, dtype=float)
+    return np.column_stack([c[0] + xy[0], c[1] + xy[1], np.full(n, c[2])])
