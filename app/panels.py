@@ -17,12 +17,12 @@ import numpy as np
 import sympy as sp
 
 from app import typeset
+from app.cache import cached
 from app.i18n import t
 from app.state import THETA3_CHOICES, StudentState
 from models import derive, evaluate
 from models.derivation import Derivation
-from models.evaluate import Evaluation
-from models.layout import fields
+from models.evaluate import UNITS_OF_FIELDS, Evaluation
 from models.printed_answers import compare_all
 from models.robot import JOINTS, PARAMETERS
 from models.symbols import C_PAIRS
@@ -30,9 +30,17 @@ from models.symbols import C_PAIRS
 #: |sin θ2| below which the GUI warns that the arm is close to its singularity.
 NEAR_SINGULAR_INDEX = 0.10
 
+#: How the course writes each part of τ = H q̈ + B [q̇_j²] + C [q̇_i q̇_j] + G.
+TERM_SYMBOLS: dict[str, str] = {
+    "inertial": r"H\,\ddot{q}",
+    "centrifugal": r"B\,[\dot{q}_j^2]",
+    "coriolis": r"C\,[\dot{q}_i\dot{q}_j]",
+    "gravity": "G",
+}
+
 #: Units of every numeric field (SI).
 UNITS: dict[str, str] = {
-    **{f.name: f.unit for f in fields(derive())},
+    **UNITS_OF_FIELDS,
     "tau_terms": "N·m (revolute joints), N (d3)",
     "singular": "bool",
     "outside_limits": "joint names",
@@ -76,7 +84,15 @@ def numbers(state: StudentState) -> dict[str, Any]:
 
 @lru_cache(maxsize=2)
 def symbolic_formulas(theta3: str = "0") -> dict[str, Any]:
-    """Every derived formula, typeset (LaTeX and MathML), for one θ3 choice."""
+    """Every derived formula, typeset (LaTeX and MathML), for one θ3 choice (disk-cached)."""
+    value = _theta3_value(theta3)
+    return cached(
+        f"formulas-theta3-{'0' if value == 0 else 'half-pi'}", lambda: typeset_formulas(theta3)
+    )
+
+
+def typeset_formulas(theta3: str = "0") -> dict[str, Any]:
+    """Every derived formula, typeset afresh (LaTeX and MathML), for one θ3 choice."""
     d: Derivation = derive(_theta3_value(theta3))
     f = typeset.formula
     return {
@@ -109,7 +125,12 @@ def symbolic_formulas(theta3: str = "0") -> dict[str, Any]:
 
 @lru_cache(maxsize=1)
 def exercise_comparisons() -> list[dict[str, Any]]:
-    """Each printed answer next to the derived result, with the verdict (θ3 = 0)."""
+    """Each printed answer next to the derived result, with the verdict (disk-cached)."""
+    return cached("exercise", typeset_comparisons)
+
+
+def typeset_comparisons() -> list[dict[str, Any]]:
+    """Each printed answer next to the derived result, with the verdict, typeset afresh."""
     out = []
     for c in compare_all():
         a = c.answer
@@ -211,7 +232,7 @@ def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
         "B": num(result["B"], "B"),
         "C": num(result["C"], "C"),
         "tau": num(result["tau"], r"\tau"),
-        "tau_terms": {name: num(v, name) for name, v in terms.items()},
+        "tau_terms": {name: num(v, TERM_SYMBOLS[name]) for name, v in terms.items()},
     }
 
 

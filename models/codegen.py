@@ -42,6 +42,7 @@ import numpy
 
 LAYOUT = {layout_literal}
 SIZE = {size}
+UNITS = {units}
 #: The value of every output that does not depend on the arguments (others: 0.0).
 CONSTANTS = {constants}
 #: The positions, in the full layout, of the outputs ``scalar`` returns.
@@ -74,6 +75,7 @@ def generate_source() -> str:
             layout_literal=repr(tuple(layout)),
             size=offset,
             constants=repr(constants),
+            units=repr({f.name: f.unit for f in outputs}),
             variable=repr(variable),
         ),
         "",

@@ -28,6 +28,9 @@ from models.robot import DEFAULT_PARAMS, JOINTS, PARAMETERS
 #: |sin θ2| (the reduced Jacobian's |det| / (a1 a2)) at or below which a pose is singular.
 SINGULAR_TOLERANCE = 1e-9
 
+#: The unit of each numeric field (SI), as the layout of the derivation states it.
+UNITS_OF_FIELDS: dict[str, str] = dict(getattr(gen, "UNITS", {}))  # {} only while regenerating
+
 #: The four parts of τ, as the course names them.
 TAU_TERMS: tuple[str, ...] = ("inertial", "centrifugal", "coriolis", "gravity")
 

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import sympy as sp
-
-from models import symbols as s
+if TYPE_CHECKING:  # sympy is imported only by the symbolic parts (dh_table, .symbol)
+    import sympy as sp
 
 
 @dataclass(frozen=True)
@@ -37,15 +37,21 @@ class Joint:
     """A joint of the i600: its variable, kind, range and top speed (SI)."""
 
     name: str
-    symbol: sp.Symbol
     kind: str  # "revolute" or "prismatic"
     lower: float
     upper: float
     max_speed: float
     unit: str  # unit of the joint variable: "rad" or "m"
 
+    @property
+    def symbol(self) -> sp.Symbol:
+        """The joint's sympy symbol (θ1, θ2, d3 or θ4)."""
+        from models import symbols
 
-def dh_table(theta3: sp.Expr = sp.S.Zero) -> tuple[DHRow, ...]:
+        return symbols.q[[j.name for j in JOINTS].index(self.name)]
+
+
+def dh_table(theta3: sp.Expr | int = 0) -> tuple[DHRow, ...]:
     """The exercise's DH table (question 1(a)).
 
     ``theta3`` is the constant angle of the prismatic joint: 0 as printed, or
@@ -58,6 +64,10 @@ def dh_table(theta3: sp.Expr = sp.S.Zero) -> tuple[DHRow, ...]:
     >>> [row.alpha for row in dh_table()]
     [0, pi, pi, pi]
     """
+    import sympy as sp
+
+    from models import symbols as s
+
     theta3 = sp.sympify(theta3)
     return (
         DHRow(alpha=sp.S.Zero, a=s.a1, theta=s.theta1, d=sp.S.Zero),
@@ -71,7 +81,6 @@ def dh_table(theta3: sp.Expr = sp.S.Zero) -> tuple[DHRow, ...]:
 JOINTS: tuple[Joint, ...] = (
     Joint(
         "theta1",
-        s.theta1,
         "revolute",
         math.radians(-105),
         math.radians(105),
@@ -80,17 +89,15 @@ JOINTS: tuple[Joint, ...] = (
     ),
     Joint(
         "theta2",
-        s.theta2,
         "revolute",
         math.radians(-150),
         math.radians(150),
         math.radians(720),
         "rad",
     ),
-    Joint("d3", s.d3, "prismatic", 0.0, 0.210, 1.100, "m"),
+    Joint("d3", "prismatic", 0.0, 0.210, 1.100, "m"),
     Joint(
         "theta4",
-        s.theta4,
         "revolute",
         math.radians(-360),
         math.radians(360),
@@ -105,24 +112,29 @@ class Parameter:
     """A parameter of the model, its default value (SI) and whether it is illustrative."""
 
     name: str
-    symbol: sp.Symbol
     default: float
     unit: str
     illustrative: bool
     description: str
     must_be_positive: bool
 
+    @property
+    def symbol(self) -> sp.Symbol:
+        """The parameter's sympy symbol."""
+        from models import symbols
+
+        return symbols.PARAMETERS[self.name]
+
 
 #: Every parameter, by name. Masses and inertia are the app's illustrative choice.
 PARAMETERS: dict[str, Parameter] = {
     p.name: p
     for p in (
-        Parameter("a1", s.a1, 0.325, "m", False, "length of link 1 (O0 to O1)", True),
-        Parameter("a2", s.a2, 0.275, "m", False, "length of link 2 (O1 to O2)", True),
-        Parameter("d4", s.d4, -0.020, "m", False, "gripper offset along z3 (O3 to E = O4)", False),
+        Parameter("a1", 0.325, "m", False, "length of link 1 (O0 to O1)", True),
+        Parameter("a2", 0.275, "m", False, "length of link 2 (O1 to O2)", True),
+        Parameter("d4", -0.020, "m", False, "gripper offset along z3 (O3 to E = O4)", False),
         Parameter(
             "m1",
-            s.m1,
             16.28,
             "kg",
             True,
@@ -131,7 +143,6 @@ PARAMETERS: dict[str, Parameter] = {
         ),
         Parameter(
             "m2",
-            s.m2,
             8.42,
             "kg",
             True,
@@ -140,7 +151,6 @@ PARAMETERS: dict[str, Parameter] = {
         ),
         Parameter(
             "m3",
-            s.m3,
             2.19,
             "kg",
             True,
@@ -149,7 +159,6 @@ PARAMETERS: dict[str, Parameter] = {
         ),
         Parameter(
             "lG1",
-            s.lG1,
             0.1625,
             "m",
             True,
@@ -158,15 +167,14 @@ PARAMETERS: dict[str, Parameter] = {
         ),
         Parameter(
             "lG2",
-            s.lG2,
             0.1375,
             "m",
             True,
             "distance of G2 from the axis (O1, z1): half of a2",
             True,
         ),
-        Parameter("I4", s.I4, 0.005, "kg·m²", True, "moment of inertia of C4 about (O4, z4)", True),
-        Parameter("g", s.g, 9.81, "m/s²", False, "gravitational acceleration, along -z0", False),
+        Parameter("I4", 0.005, "kg·m²", True, "moment of inertia of C4 about (O4, z4)", True),
+        Parameter("g", 9.81, "m/s²", False, "gravitational acceleration, along -z0", False),
     )
 }
 

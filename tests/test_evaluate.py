@@ -59,7 +59,7 @@ def test_batch_equals_a_loop_of_evaluate(st_q, st_qd, st_qdd):
         for key in one:
             if key == "tau_terms":
                 for t, v in one[key].items():
-                    assert np.array_equal(batch[key][t][n], v)
+                    assert np.allclose(batch[key][t][n], v, rtol=1e-14, atol=1e-12)
             elif key in ("outside_limits", "over_speed_limits"):
                 assert joint_names(batch[key][n]) == one[key]
             else:

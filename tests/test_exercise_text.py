@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import re
 import tomllib
 from collections import Counter
@@ -346,7 +347,10 @@ def _unwrap(tex: str) -> str:
     return tex
 
 
-@pytest.mark.skipif(not SEED.exists(), reason="the seed is not next to the repository")
+@pytest.mark.skipif(
+    not SEED.exists() and os.environ.get("CI") != "true",
+    reason="the seed is not next to the repository (never skipped under CI=true)",
+)
 def test_french_text_is_the_seeds_word_for_word() -> None:
     """Every French phrase and formula of the exercise occurs in the seed (after layout)."""
     seed = _seed_prose(SEED.read_text("utf-8"))

@@ -77,9 +77,11 @@ def bars_html(values: dict[str, Any]) -> str:
             width = 50 * abs(value) / scale
             left = 50 if value >= 0 else 50 - width
             colour = "#222" if n == "tau" else colours[n]
+            label = f"τ{i + 1}" if n == "tau" else t(f"term_{n}", values["lang"])
+            value = 0.0 if abs(value) < 5e-4 else value
             cells.append(
                 f'<div style="display:flex;align-items:center;height:13px;font-size:0.75em">'
-                f'<span style="width:78px">{esc(n if n != "tau" else "τ" + str(i + 1))}</span>'
+                f'<span style="width:78px">{esc(label)}</span>'
                 f'<span style="position:relative;flex:1;height:9px;background:#eef1f5">'
                 f'<span style="position:absolute;left:50%;top:-2px;height:13px;width:1px;'
                 f'background:#999"></span>'
@@ -97,7 +99,13 @@ def live_html(question: str, values: dict[str, Any]) -> str:
     """The live numbers of one question, typeset."""
     live = values["live"]
     blocks: list[str] = []
-    if question == "1b":
+    if question == "1a":
+        blocks += [
+            math_block(live["A"][2], "live-1a-A3"),
+            math_block(live["A"][3], "live-1a-A4"),
+            math_block(live["A04"], "live-1a-A04"),
+        ]
+    elif question == "1b":
         blocks.append(math_block(live["A04"], "live-A04"))
         blocks += [math_block(m, f"live-A{i + 1}") for i, m in enumerate(live["A"])]
     elif question == "2a":
@@ -109,8 +117,13 @@ def live_html(question: str, values: dict[str, Any]) -> str:
         blocks.append(math_block(live["det_J_R2"], "live-det_J_R2"))
         blocks.append(math_block(live["det_J_R0"], "live-det_J_R0"))
     elif question == "3a":
-        blocks += [math_block(m, f"live-2T{i + 1}") for i, m in enumerate(live["T_bodies"])]
-        blocks += [math_block(live["T"], "live-2T"), math_block(live["H"], "live-H")]
+        row = [math_block(m, f"live-2T{i + 1}") for i, m in enumerate(live["T_bodies"])]
+        row.append(math_block(live["T"], "live-2T"))
+        blocks.append(
+            '<div style="display:flex;flex-wrap:wrap;gap:4px 14px;'
+            'justify-content:center">' + "".join(row) + "</div>"
+        )
+        blocks.append(math_block(live["H"], "live-H"))
     elif question == "3b":
         blocks += [math_block(live["V"], "live-V"), math_block(live["G"], "live-G")]
     elif question == "3c":
@@ -119,7 +132,11 @@ def live_html(question: str, values: dict[str, Any]) -> str:
             math_block(live["C"], "live-C"),
             math_block(live["tau"], "live-tau"),
         ]
-        blocks += [math_block(m, f"live-tau-{k}") for k, m in live["tau_terms"].items()]
+        row = [math_block(m, f"live-tau-{k}") for k, m in live["tau_terms"].items()]
+        blocks.append(
+            '<div style="display:flex;flex-wrap:wrap;gap:4px 14px;'
+            'justify-content:center">' + "".join(row) + "</div>"
+        )
         blocks.append(bars_html(values))
     if not blocks:
         return ""

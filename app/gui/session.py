@@ -17,7 +17,7 @@ import viser
 
 from app.gui import render
 from app.gui.scene import ArmScene, build_scene, show_frames, update_scene
-from app.gui.texts import question_texts
+from app.gui.texts import answer_html, question_texts, words
 from app.i18n import t
 from app.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.state import StudentState
@@ -89,8 +89,8 @@ class Session:
         self._quiet = False
         self.handles = Handles()
         self.arm: ArmScene = build_scene(client.scene)
-        client.camera.position = (0.95, -0.95, 0.55)
-        client.camera.look_at = (0.25, 0.0, -0.08)
+        client.camera.position = (0.55, -1.05, 0.45)
+        client.camera.look_at = (0.3, 0.0, -0.12)
         client.camera.up_direction = (0.0, 0.0, 1.0)
         self.build_gui()
         self.refresh(static=True)
@@ -197,6 +197,13 @@ class Session:
                 for qid in questions:
                     gui.add_html(texts.get(qid, render.heading(qid)))
                     h.live[qid] = gui.add_html("")
+                    if qid == "1a":
+                        theta3 = gui.add_dropdown(
+                            "θ3 (NB)",
+                            ("0", "π/2"),
+                            initial_value="0" if self.state.theta3 == "0" else "π/2",
+                        )
+                        theta3.on_update(self._theta3_callback(theta3))
                     h.reveal[qid] = gui.add_button(
                         ("Afficher la réponse " if lang == "fr" else "Show the answer ") + qid,
                         visible=False,
@@ -250,6 +257,12 @@ class Session:
         def callback(_: Any) -> None:
             self.frames_visible[i] = bool(handle.value)
             show_frames(self.arm, self.frames_visible)
+
+        return callback
+
+    def _theta3_callback(self, handle: Any) -> Any:
+        def callback(_: Any) -> None:
+            self.set_theta3("0" if handle.value == "0" else "pi/2")
 
         return callback
 
@@ -316,8 +329,10 @@ class Session:
         h = self.handles
         with self.client.atomic():
             h.status.content = render.status_html(values)
+            live_title = words(self.state.lang)["live"]
             for qid, handle in h.live.items():
-                handle.content = render.live_html(qid, values)
+                block = render.live_html(qid, values)
+                handle.content = render.heading(live_title) + block if block else ""
             if static:
                 self._write_answers(values)
             update_scene(
@@ -330,8 +345,6 @@ class Session:
             )
 
     def _write_answers(self, values: dict[str, Any]) -> None:
-        from app.gui.texts import erratum_explanation
-
         lang = self.state.lang
         for qid, handle in self.handles.answer.items():
             hidden = self.student_mode and qid not in self.state.revealed
@@ -339,13 +352,7 @@ class Session:
             if hidden:
                 handle.content = ""
                 continue
-            parts = [render.derived_html(qid, values)]
-            for entry in values["exercise"]:
-                if entry["question"] == qid:
-                    parts.append(
-                        render.comparison_html(entry, lang, erratum_explanation(entry["id"], lang))
-                    )
-            handle.content = "".join(parts)
+            handle.content = answer_html(qid, lang, values)
 
 
 def install(server: viser.ViserServer) -> dict[int, Session]:
