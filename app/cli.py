@@ -33,15 +33,19 @@ def _first_error(exc: ValidationError) -> str:
     return f"{loc}: {e.get('msg', 'invalid')}"
 
 
-def run_panels(stdin: str) -> tuple[int, str]:
-    """The ``panels`` command on a given input text: (exit code, standard output)."""
+def run_panels(stdin: str | bytes) -> tuple[int, str]:
+    """The ``panels`` command on a given input text (or its bytes): (exit code, standard output)."""
     from app.api.schemas import MAX_BATCH, PanelRequest
     from app.panels import numbers
 
     try:
         data: Any = json.loads(stdin)
-    except (json.JSONDecodeError, RecursionError) as exc:
-        return _fail(f"standard input is not JSON: {exc}"), ""
+    except RecursionError:
+        return _fail("standard input is not JSON: nested too deeply"), ""
+    except ValueError as exc:
+        # JSONDecodeError, UnicodeDecodeError (bytes not UTF-8) and the int of > 4,300 digits.
+        reason = (str(exc).splitlines() or ["unreadable"])[0].split("; use sys.")[0]
+        return _fail(f"standard input is not JSON: {reason}"), ""
     try:
         if isinstance(data, list):
             if not data or len(data) > MAX_BATCH:
@@ -87,6 +91,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT})"
     )
+    parser.add_argument(
+        "--classroom",
+        action="store_true",
+        help="classroom mode: an instructor (with a key) can lead every student's view",
+    )
+    parser.add_argument(
+        "--instructor-key",
+        default=None,
+        help="the instructor key in classroom mode (default: $SCARA_LAB_INSTRUCTOR_KEY, "
+        "or a new random key printed at start)",
+    )
     sub = parser.add_subparsers(dest="command")
     sub.add_parser("serve", help="start the browser app and the API (the default)")
     sub.add_parser("panels", help="panel values for JSON requests on standard input")
@@ -94,7 +109,9 @@ def main(argv: list[str] | None = None) -> int:
     sub.add_parser("bench", help="benchmark the model against pinocchio")
     args = parser.parse_args(argv)
     if args.command == "panels":
-        code, out = run_panels(sys.stdin.read())
+        # The bytes, so that input that is not UTF-8 is an error message, not a traceback.
+        stream = getattr(sys.stdin, "buffer", sys.stdin)
+        code, out = run_panels(stream.read())
         if out:
             print(out)
         return code
@@ -104,7 +121,11 @@ def main(argv: list[str] | None = None) -> int:
         return _bench()
     from app.server import serve
 
-    return serve(host=args.host, port=args.port)
+    if args.instructor_key is not None and not args.classroom:
+        return _fail("--instructor-key needs --classroom")
+    return serve(
+        host=args.host, port=args.port, classroom=args.classroom, instructor_key=args.instructor_key
+    )
 
 
 if __name__ == "__main__":

@@ -237,6 +237,20 @@ def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
 
 
 def panel_values(state: StudentState) -> dict[str, Any]:
+    """Everything the panels show for one student's state (see :func:`compute_panel_values`).
+
+    Equal states share one cached result (an instructor's pose broadcast to a class
+    is computed once); the result must not be modified.
+    """
+    return _cached_panel_values(state)
+
+
+@lru_cache(maxsize=256)
+def _cached_panel_values(state: StudentState) -> dict[str, Any]:
+    return compute_panel_values(state)
+
+
+def compute_panel_values(state: StudentState) -> dict[str, Any]:
     """Everything the panels show for one student's state, as plain data.
 
     Keys: ``numbers`` (the JSON API's fields), ``status`` (singularity, limits,

@@ -12,13 +12,13 @@ import asyncio
 import contextlib
 import errno
 import io
+import os
 import signal
 import socket
 import sys
 from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
-from typing import Any
 
 import uvicorn
 import viser
@@ -27,6 +27,7 @@ from fastapi import FastAPI, WebSocket, WebSocketDisconnect
 from fastapi.responses import HTMLResponse
 
 from app.api.main import create_app
+from app.gui.classroom import Classroom, new_key
 
 
 def viser_client_html() -> str:
@@ -106,18 +107,44 @@ def port_is_free(host: str, port: int) -> bool:
     return True
 
 
-def build(**gui_options: Any) -> tuple[FastAPI, viser.ViserServer]:
+def build(classroom: Classroom | None = None) -> tuple[FastAPI, viser.ViserServer]:
     """The API with the viser page attached, and the running viser server with the GUI."""
     from app.gui.session import install
 
     server = start_viser()
-    install(server, **gui_options)
+    install(server, classroom)
     api = create_app()
     attach_viser(api, server.get_port())
     return api, server
 
 
-def serve(host: str = "127.0.0.1", port: int = 8080, **gui_options: Any) -> int:
+def classroom_key(given: str | None) -> str:
+    """The instructor key: given, from $SCARA_LAB_INSTRUCTOR_KEY, or a new random one."""
+    key = given if given is not None else os.environ.get("SCARA_LAB_INSTRUCTOR_KEY")
+    if key is None or not key.strip():
+        return new_key()
+    return key.strip()
+
+
+def student_urls(host: str, port: int) -> list[str]:
+    """The addresses students can open (every local address when listening on all)."""
+    if host not in ("0.0.0.0", "::", ""):
+        shown = f"[{host}]" if ":" in host else host
+        return [f"http://{shown}:{port}/"]
+    addresses: set[str] = set()
+    with contextlib.suppress(OSError):
+        for info in socket.getaddrinfo(socket.gethostname(), None, socket.AF_INET):
+            addresses.add(str(info[4][0]))
+    addresses.discard("127.0.0.1")
+    return [f"http://{a}:{port}/" for a in sorted(addresses)] or [f"http://<this machine>:{port}/"]
+
+
+def serve(
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    classroom: bool = False,
+    instructor_key: str | None = None,
+) -> int:
     """Run SCARA Lab until Ctrl-C or SIGTERM; exit code 0 on a clean stop."""
     if not 0 < port < 65536:
         print(f"scara-lab: --port must be between 1 and 65535, got {port}", file=sys.stderr)
@@ -134,8 +161,13 @@ def serve(host: str = "127.0.0.1", port: int = 8080, **gui_options: Any) -> int:
         )
         return 1
     print("SCARA Lab: preparing the derivation…", flush=True)
-    api, viser_server = build(**gui_options)
+    room = Classroom(classroom_key(instructor_key)) if classroom else None
+    api, viser_server = build(room)
     shown = f"[{host}]" if ":" in host else host
+    if room is not None:
+        urls = "  ".join(student_urls(host, port))
+        print(f"SCARA Lab classroom. Students open: {urls}", flush=True)
+        print(f"Instructor key: {room.key}  (enter it in the app's Classroom folder)", flush=True)
     print(
         f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop.",
         flush=True,
@@ -152,6 +184,8 @@ def serve(host: str = "127.0.0.1", port: int = 8080, **gui_options: Any) -> int:
     try:
         server.run()
     finally:
+        if room is not None:
+            room.stop()
         with contextlib.redirect_stdout(io.StringIO()):
             viser_server.stop()
     print("SCARA Lab stopped.", flush=True)

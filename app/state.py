@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
-from types import MappingProxyType
+from dataclasses import dataclass, replace
 
 ZERO4: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
@@ -20,10 +19,17 @@ class StudentState:
     q: tuple[float, float, float, float] = ZERO4
     qd: tuple[float, float, float, float] = ZERO4
     qdd: tuple[float, float, float, float] = ZERO4
-    params: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
+    params: Mapping[str, float] | tuple[tuple[str, float], ...] = ()
     lang: str = "fr"
     theta3: str = "0"
     revealed: frozenset[str] = frozenset()
+
+    def __post_init__(self) -> None:
+        # Hashable and canonical, so that equal states share cached panel values.
+        items = self.params.items() if isinstance(self.params, Mapping) else self.params
+        object.__setattr__(self, "params", tuple(sorted((str(k), v) for k, v in items)))
+        for name in ("q", "qd", "qdd"):
+            object.__setattr__(self, name, tuple(getattr(self, name)))
 
     def with_(self, **changes: object) -> StudentState:
         """A copy with some fields changed."""

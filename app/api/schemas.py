@@ -17,6 +17,9 @@ Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e3, l
 Speed = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e4, le=1e4)]
 Acceleration = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e6, le=1e6)]
 Length = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=10)]
+# a1 and a2 at least a micrometre: the singularity index |det J| / (a1 a2) divides by their
+# product, which underflows to 0 (ZeroDivisionError, a 500) for positive a1 = a2 = 1e-200.
+LinkLength = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1e-6, le=10)]
 Mass = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=1e4)]
 Inertia = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=1e3)]
 
@@ -26,8 +29,8 @@ class Params(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    a1: Length | None = Field(None, description="link 1 length, m (default 0.325)")
-    a2: Length | None = Field(None, description="link 2 length, m (default 0.275)")
+    a1: LinkLength | None = Field(None, description="link 1 length, m (default 0.325)")
+    a2: LinkLength | None = Field(None, description="link 2 length, m (default 0.275)")
     d4: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-10, le=10)] | None = Field(
         None, description="gripper offset along z3, m (default -0.020)"
     )
@@ -116,4 +119,5 @@ def theta3_choices() -> tuple[str, ...]:
 
 def error_body(field: str, message: str) -> dict[str, Any]:
     """The shape of every error the API returns: FastAPI's ``detail`` list."""
-    return {"detail": [{"loc": ["body", *field.split(".")], "msg": message, "type": "value_error"}]}
+    loc = ["body", *field.split(".")] if field and field != "body" else ["body"]
+    return {"detail": [{"loc": loc, "msg": message, "type": "value_error"}]}

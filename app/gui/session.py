@@ -16,6 +16,8 @@ from typing import Any
 import viser
 
 from app.gui import render
+from app.gui.classroom import Classroom
+from app.gui.classroom_panel import ClassroomControls
 from app.gui.scene import ArmScene, build_scene, show_frames, update_scene
 from app.gui.texts import answer_html, question_texts, words
 from app.i18n import t
@@ -80,8 +82,12 @@ class Handles:
 class Session:
     """The SCARA Lab of one browser tab."""
 
-    def __init__(self, client: viser.ClientHandle) -> None:
+    def __init__(self, client: viser.ClientHandle, classroom: Classroom | None = None) -> None:
         self.client = client
+        self.client_id = client.client_id
+        self.classroom = classroom
+        self.classroom_controls = ClassroomControls(self, classroom) if classroom else None
+        self.following = True
         self.state = StudentState()
         self.student_mode = False
         self.frames_visible = [True] * 5
@@ -106,6 +112,8 @@ class Session:
         gui.main_panel.dock_left()
         gui.main_panel.set_width(330)
         gui.add_markdown("**SCARA Lab** — Adept Cobra i600")
+        if self.classroom_controls is not None:
+            self.classroom_controls.build()
         language = gui.add_dropdown(
             "Langue / Language",
             ("Français", "English"),
@@ -224,6 +232,7 @@ class Session:
                 values = tuple(_to_si(k, float(handles[k].value)) for k in range(4))
                 self.state = self.state.with_(**{which: values})
                 self.refresh()
+                self._moved_by_user()
 
         return callback
 
@@ -290,6 +299,47 @@ class Session:
                 self._quiet = False
             self.state = self.state.with_(q=tuple(q), **({"qd": tuple(qd)} if qd else {}))
             self.refresh()
+            self._moved_by_user()
+
+    # ---- classroom --------------------------------------------------------------------------
+    def _moved_by_user(self) -> None:
+        """The user moved: the instructor broadcasts; a following student leaves."""
+        if self.classroom is None:
+            return
+        if self.classroom.is_instructor(self):
+            s = self.state
+            self.classroom.instructor_moved(self, s.q, s.qd, s.qdd)
+        elif self.classroom.follow and self.following:
+            self.classroom.set_following(self, False)
+
+    def receive_pose(
+        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
+    ) -> None:
+        """The instructor's pose, for a following student."""
+        with self.lock:
+            self._quiet = True
+            try:
+                for handles, values in (
+                    (self.handles.q, q),
+                    (self.handles.qd, qd),
+                    (self.handles.qdd, qdd),
+                ):
+                    for i, handle in enumerate(handles):
+                        handle.value = round(_to_display(i, values[i]), 6)
+            finally:
+                self._quiet = False
+            self.state = self.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
+            self.refresh()
+
+    def reveal(self, question: str) -> None:
+        with self.lock:
+            self.state = self.state.with_(revealed=self.state.revealed | {question})
+            self.refresh(static=True)
+
+    def classroom_changed(self) -> None:
+        with self.lock:
+            if self.classroom_controls is not None:
+                self.classroom_controls.update()
 
     def reset(self) -> None:
         with self.lock:
@@ -355,17 +405,22 @@ class Session:
             handle.content = answer_html(qid, lang, values)
 
 
-def install(server: viser.ViserServer) -> dict[int, Session]:
-    """Give every browser tab that connects its own :class:`Session`."""
+def install(server: viser.ViserServer, classroom: Classroom | None = None) -> dict[int, Session]:
+    """Give every browser tab that connects its own :class:`Session` (in ``classroom``)."""
     sessions: dict[int, Session] = {}
     server.gui.configure_theme(show_share_button=False)
 
     @server.on_client_connect
     def _(client: viser.ClientHandle) -> None:
-        sessions[client.client_id] = Session(client)
+        session = Session(client, classroom)
+        sessions[client.client_id] = session
+        if classroom is not None:
+            classroom.join(session)
 
     @server.on_client_disconnect
     def _(client: viser.ClientHandle) -> None:
         sessions.pop(client.client_id, None)
+        if classroom is not None:
+            classroom.leave(client.client_id)
 
     return sessions

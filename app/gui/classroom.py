@@ -1,0 +1,232 @@
+"""Classroom mode: one server for a whole class, led by an instructor who holds a key.
+
+The instructor enters the key in the app; the server compares it in constant
+time and slows down repeated wrong keys (per tab and for the whole server).
+Instructor actions — follow me, reveal an answer for everyone, reset everyone —
+are methods of :class:`Classroom` that check, on the server, that the calling
+session is an instructor; hiding the buttons in students' pages is only
+cosmetic. "Follow me" sends the instructor's pose to every following student
+from one background thread, at most :data:`BROADCAST_HZ` times a second, the
+latest pose always winning; a student can leave and rejoin.
+"""
+
+from __future__ import annotations
+
+import hmac
+import secrets
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Protocol
+
+BROADCAST_HZ = 30.0
+#: After the n-th consecutive wrong key, a tab waits min(2**(n-1), 60) s before trying again.
+MAX_LOCKOUT_S = 60.0
+#: Wrong keys from all tabs together, in a sliding minute, before every login waits.
+GLOBAL_FAILURES_PER_MINUTE = 20
+
+
+class Member(Protocol):
+    """What the classroom needs of a session (a browser tab)."""
+
+    client_id: int
+    following: bool
+
+    def receive_pose(
+        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
+    ) -> None: ...
+
+    def reveal(self, question: str) -> None: ...
+
+    def reset(self) -> None: ...
+
+    def classroom_changed(self) -> None: ...
+
+
+class NotInstructor(PermissionError):
+    """An instructor action asked by a session that is not an instructor."""
+
+
+def new_key() -> str:
+    """A fresh instructor key: 8 characters, easy to read aloud (no 0/O, 1/l)."""
+    alphabet = "abcdefghjkmnpqrstuvwxyz23456789"
+    return "".join(secrets.choice(alphabet) for _ in range(8))
+
+
+@dataclass
+class _Attempts:
+    failures: int = 0
+    locked_until: float = 0.0
+
+
+@dataclass
+class Classroom:
+    """The shared state of a class: members, instructors, the key, follow-me."""
+
+    key: str
+    clock: Callable[[], float] = time.monotonic
+    members: dict[int, Member] = field(default_factory=dict)
+    instructors: set[int] = field(default_factory=set)
+    follow: bool = False
+    _attempts: dict[int, _Attempts] = field(default_factory=dict)
+    _recent_failures: list[float] = field(default_factory=list)
+    _lock: threading.RLock = field(default_factory=threading.RLock)
+    _pending: tuple[int, tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
+    _wake: threading.Condition = field(default_factory=threading.Condition)
+    _thread: threading.Thread | None = None
+    _stopped: bool = False
+    broadcasts: int = 0
+
+    # ---- membership ------------------------------------------------------------------------
+    def join(self, member: Member) -> None:
+        with self._lock:
+            self.members[member.client_id] = member
+        self._notify_all()
+
+    def leave(self, client_id: int) -> None:
+        with self._lock:
+            self.members.pop(client_id, None)
+            self.instructors.discard(client_id)
+            self._attempts.pop(client_id, None)
+        self._notify_all()
+
+    def student_count(self) -> int:
+        with self._lock:
+            return sum(1 for cid in self.members if cid not in self.instructors)
+
+    def is_instructor(self, member: Member) -> bool:
+        with self._lock:
+            return member.client_id in self.instructors
+
+    # ---- the key -----------------------------------------------------------------------------
+    def login(self, member: Member, key: str) -> tuple[bool, str]:
+        """Try ``key``; returns (accepted, message). Wrong keys lock the tab out for a while."""
+        now = self.clock()
+        with self._lock:
+            attempts = self._attempts.setdefault(member.client_id, _Attempts())
+            if now < attempts.locked_until:
+                return False, f"wait {attempts.locked_until - now:.0f} s before trying again"
+            self._recent_failures = [t for t in self._recent_failures if now - t < 60.0]
+            if len(self._recent_failures) >= GLOBAL_FAILURES_PER_MINUTE:
+                return False, "too many wrong keys on this server: wait a minute"
+            ok = hmac.compare_digest(key.strip().encode("utf-8"), self.key.encode("utf-8"))
+            if ok:
+                attempts.failures = 0
+                self.instructors.add(member.client_id)
+            else:
+                attempts.failures += 1
+                attempts.locked_until = now + min(2.0 ** (attempts.failures - 1), MAX_LOCKOUT_S)
+                self._recent_failures.append(now)
+        self._notify_all()
+        if ok:
+            return True, "instructor"
+        return False, "wrong key"
+
+    def logout(self, member: Member) -> None:
+        with self._lock:
+            self.instructors.discard(member.client_id)
+            if not self.instructors:
+                self.follow = False
+        self._notify_all()
+
+    def _require(self, member: Member) -> None:
+        if not self.is_instructor(member):
+            raise NotInstructor("only the instructor can do that")
+
+    # ---- instructor actions -----------------------------------------------------------------
+    def set_follow(self, member: Member, on: bool) -> None:
+        self._require(member)
+        with self._lock:
+            self.follow = on
+            if on:
+                for cid, m in self.members.items():
+                    if cid not in self.instructors:
+                        m.following = True
+        self._notify_all()
+
+    def instructor_moved(
+        self, member: Member, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
+    ) -> None:
+        """The instructor's pose changed: queue it for the followers (latest wins)."""
+        if not self.follow or not self.is_instructor(member):
+            return
+        with self._wake:
+            self._pending = (member.client_id, q, qd, qdd)
+            self._wake.notify()
+        self._ensure_thread()
+
+    def reveal_all(self, member: Member, question: str) -> int:
+        self._require(member)
+        targets = self._others(member)
+        for m in targets:
+            m.reveal(question)
+        return len(targets)
+
+    def reset_all(self, member: Member) -> int:
+        self._require(member)
+        targets = self._others(member)
+        for m in targets:
+            m.reset()
+        return len(targets)
+
+    # ---- student actions ---------------------------------------------------------------------
+    def set_following(self, member: Member, on: bool) -> None:
+        """A student leaves ("explore on my own") or rejoins the instructor."""
+        member.following = on
+        member.classroom_changed()
+
+    # ---- internals ---------------------------------------------------------------------------
+    def _others(self, member: Member) -> list[Member]:
+        with self._lock:
+            return [m for cid, m in self.members.items() if cid != member.client_id]
+
+    def _followers(self, source: int) -> list[Member]:
+        with self._lock:
+            return [
+                m
+                for cid, m in self.members.items()
+                if cid != source and cid not in self.instructors and m.following
+            ]
+
+    def _notify_all(self) -> None:
+        with self._lock:
+            members = list(self.members.values())
+        for m in members:
+            try:
+                m.classroom_changed()
+            except Exception:  # a tab that vanished mid-update must not stop the others
+                continue
+
+    def _ensure_thread(self) -> None:
+        with self._lock:
+            if self._thread is None or not self._thread.is_alive():
+                self._thread = threading.Thread(
+                    target=self._broadcast_loop, daemon=True, name="scara-lab-follow-me"
+                )
+                self._thread.start()
+
+    def _broadcast_loop(self) -> None:
+        period = 1.0 / BROADCAST_HZ
+        while not self._stopped:
+            with self._wake:
+                while self._pending is None and not self._stopped:
+                    self._wake.wait(timeout=1.0)
+                if self._stopped:
+                    return
+                assert self._pending is not None
+                source, q, qd, qdd = self._pending
+                self._pending = None
+            started = time.monotonic()
+            for m in self._followers(source):
+                try:
+                    m.receive_pose(q, qd, qdd)
+                except Exception:  # a vanished tab: skip it, keep serving the class
+                    continue
+            self.broadcasts += 1
+            time.sleep(max(0.0, period - (time.monotonic() - started)))
+
+    def stop(self) -> None:
+        with self._wake:
+            self._stopped = True
+            self._wake.notify_all()

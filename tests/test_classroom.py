@@ -1,0 +1,187 @@
+"""Classroom mode: roles checked on the server, wrong keys slowed down, follow-me, isolation."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import pytest
+
+from app.gui.classroom import (
+    GLOBAL_FAILURES_PER_MINUTE,
+    Classroom,
+    NotInstructor,
+    new_key,
+)
+
+
+@dataclass
+class FakeTab:
+    client_id: int
+    following: bool = True
+    poses: list[tuple[float, ...]] = field(default_factory=list)
+    revealed: list[str] = field(default_factory=list)
+    resets: int = 0
+    changes: int = 0
+    vanished: bool = False
+
+    def receive_pose(self, q, qd, qdd):
+        if self.vanished:
+            raise ConnectionError("the browser went away mid-update")
+        self.poses.append(tuple(q))
+
+    def reveal(self, question):
+        self.revealed.append(question)
+
+    def reset(self):
+        self.resets += 1
+
+    def classroom_changed(self):
+        if self.vanished:
+            raise ConnectionError("gone")
+        self.changes += 1
+
+
+class Clock:
+    def __init__(self):
+        self.now = 1000.0
+
+    def __call__(self):
+        return self.now
+
+
+def room_with(n_students: int, key: str = "k3y-for-test"):
+    clock = Clock()
+    room = Classroom(key, clock=clock)
+    teacher = FakeTab(0)
+    students = [FakeTab(i + 1) for i in range(n_students)]
+    for tab in (teacher, *students):
+        room.join(tab)
+    return room, clock, teacher, students
+
+
+def wait_for(predicate, timeout=3.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(0.01)
+    return False
+
+
+def test_a_student_cannot_do_instructor_actions():
+    room, _, _, students = room_with(3)
+    for action in (lambda: room.set_follow(students[0], True),
+                   lambda: room.reveal_all(students[0], "3c"),
+                   lambda: room.reset_all(students[0])):
+        with pytest.raises(NotInstructor):
+            action()
+    assert all(s.resets == 0 and s.revealed == [] for s in students)
+    assert room.follow is False
+
+
+def test_the_right_key_makes_an_instructor_who_can_lead():
+    room, _, teacher, students = room_with(3)
+    assert room.login(teacher, "k3y-for-test") == (True, "instructor")
+    assert room.student_count() == 3
+    assert room.reveal_all(teacher, "3c") == 3
+    assert all(s.revealed == ["3c"] for s in students)
+    assert room.reset_all(teacher) == 3
+    assert all(s.resets == 1 for s in students)
+
+
+def test_wrong_keys_are_slowed_down_per_tab():
+    room, clock, _, students = room_with(1)
+    s = students[0]
+    assert room.login(s, "wrong") == (False, "wrong key")
+    ok, message = room.login(s, "k3y-for-test")  # even the right key must wait now
+    assert not ok and message.startswith("wait")
+    clock.now += 1.01
+    assert room.login(s, "wrong")[0] is False
+    clock.now += 1.01  # the second failure locks for 2 s
+    assert room.login(s, "k3y-for-test")[1].startswith("wait")
+    clock.now += 1.0
+    assert room.login(s, "k3y-for-test") == (True, "instructor")
+
+
+def test_many_wrong_keys_from_many_tabs_lock_the_server_for_a_minute():
+    room, clock, _, _ = room_with(0)
+    tabs = [FakeTab(100 + i) for i in range(GLOBAL_FAILURES_PER_MINUTE + 1)]
+    for tab in tabs:
+        room.join(tab)
+        room.login(tab, "guess")
+    fresh = FakeTab(999)
+    room.join(fresh)
+    ok, message = room.login(fresh, "k3y-for-test")
+    assert not ok and "wait a minute" in message
+    clock.now += 61
+    assert room.login(fresh, "k3y-for-test")[0] is True
+
+
+def test_keys_are_compared_in_constant_time(monkeypatch):
+    import hmac
+
+    calls = []
+    real = hmac.compare_digest
+    monkeypatch.setattr(hmac, "compare_digest", lambda a, b: calls.append((a, b)) or real(a, b))
+    room, _, teacher, _ = room_with(0)
+    room.login(teacher, "k3y-for-test")
+    assert calls == [(b"k3y-for-test", b"k3y-for-test")]
+
+
+def test_follow_me_sends_the_latest_pose_to_following_students_only():
+    room, _, teacher, students = room_with(3)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    room.set_following(students[2], False)  # this one explores on their own
+    for k in range(5):
+        room.instructor_moved(teacher, (0.1 * k, 0.2, 0.0, 0.0), (0.0,) * 4, (0.0,) * 4)
+    assert wait_for(lambda: students[0].poses and students[0].poses[-1][0] == pytest.approx(0.4))
+    assert students[1].poses[-1][0] == pytest.approx(0.4)
+    assert students[2].poses == []
+    assert teacher.poses == []
+    room.set_following(students[2], True)
+    room.instructor_moved(teacher, (0.9, 0.2, 0.0, 0.0), (0.0,) * 4, (0.0,) * 4)
+    assert wait_for(lambda: students[2].poses and students[2].poses[-1][0] == pytest.approx(0.9))
+    room.stop()
+
+
+def test_a_student_moving_never_reaches_the_others():
+    room, _, teacher, students = room_with(2)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    room.instructor_moved(students[0], (1.0, 0, 0, 0), (0,) * 4, (0,) * 4)
+    time.sleep(0.1)
+    assert students[1].poses == [] and teacher.poses == []
+    room.stop()
+
+
+def test_a_tab_that_vanishes_mid_update_does_not_stop_the_class():
+    room, _, teacher, students = room_with(3)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    students[0].vanished = True
+    room.instructor_moved(teacher, (0.5, 0, 0, 0), (0,) * 4, (0,) * 4)
+    assert wait_for(lambda: students[1].poses and students[2].poses)
+    room.leave(students[0].client_id)
+    assert room.student_count() == 2
+    room.stop()
+
+
+def test_connect_disconnect_cycles_leave_nothing_behind():
+    room, _, teacher, _ = room_with(0)
+    room.login(teacher, "k3y-for-test")
+    for i in range(200):
+        tab = FakeTab(10_000 + i)
+        room.join(tab)
+        room.login(tab, "wrong")
+        room.leave(tab.client_id)
+    assert set(room.members) == {0}
+    assert room.instructors == {0}
+    assert set(room._attempts) <= {0}
+
+
+def test_generated_keys_are_readable_and_random():
+    keys = {new_key() for _ in range(50)}
+    assert len(keys) == 50
+    assert all(len(k) == 8 and not set(k) & set("0O1lI") for k in keys)
