@@ -18,6 +18,7 @@ import viser
 from app.gui import render
 from app.gui.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
+from app.gui.motion_panel import MotionControls
 from app.gui.scene import ArmScene, build_scene, show_frames, update_scene
 from app.gui.texts import answer_html, question_texts, words
 from app.i18n import t
@@ -95,6 +96,8 @@ class Session:
         self._quiet = False
         self.handles = Handles()
         self.arm: ArmScene = build_scene(client.scene)
+        self.motion = MotionControls(self)
+        self._values: dict[str, Any] | None = None
         client.camera.position = (0.55, -1.05, 0.45)
         client.camera.look_at = (0.3, 0.0, -0.12)
         client.camera.up_direction = (0.0, 0.0, 1.0)
@@ -156,6 +159,7 @@ class Session:
                 )
                 s.on_update(self._joint_callback("qdd", i))
                 h.qdd.append(s)
+        self.motion.build_controls(gui)
         presets = gui.add_button_group("Poses", tuple(PRESETS))
         presets.on_click(lambda event: self.set_pose(PRESETS[event.target.value]))
         reset = gui.add_button("Reset" if lang == "en" else "Réinitialiser")
@@ -218,6 +222,7 @@ class Session:
                     )
                     h.reveal[qid].on_click(self._reveal_callback(qid))
                     h.answer[qid] = gui.add_html("")
+        self.motion.build_plots(h.panel)
         h.panel.dock_right()
         h.panel.set_width(640)
         self.handles = h
@@ -285,21 +290,36 @@ class Session:
 
     # ---- actions ----------------------------------------------------------------------------
     def set_pose(
-        self, q: tuple[float, float, float, float], qd: tuple[float, ...] | None = None
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...] | None = None,
+        qdd: tuple[float, ...] | None = None,
     ) -> None:
+        """Move to a pose chosen in this tab (a preset, the gizmo, the cycle)."""
+        self._apply_pose(q, qd, qdd)
+        self._moved_by_user()
+
+    def _apply_pose(
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...] | None = None,
+        qdd: tuple[float, ...] | None = None,
+    ) -> None:
+        """Write the sliders (without their callbacks), the state, and refresh once."""
         with self.lock:
+            changes: dict[str, tuple[float, ...]] = {}
             self._quiet = True
             try:
-                for i, handle in enumerate(self.handles.q):
-                    handle.value = round(_to_display(i, q[i]), 6)
-                if qd is not None:
-                    for i, handle in enumerate(self.handles.qd):
-                        handle.value = round(_to_display(i, qd[i]), 6)
+                for name, values in (("q", q), ("qd", qd), ("qdd", qdd)):
+                    if values is None:
+                        continue
+                    for i, handle in enumerate(getattr(self.handles, name)):
+                        handle.value = round(_to_display(i, values[i]), 6)
+                    changes[name] = tuple(values)
             finally:
                 self._quiet = False
-            self.state = self.state.with_(q=tuple(q), **({"qd": tuple(qd)} if qd else {}))
+            self.state = self.state.with_(**changes)
             self.refresh()
-            self._moved_by_user()
 
     # ---- classroom --------------------------------------------------------------------------
     def _moved_by_user(self) -> None:
@@ -316,20 +336,7 @@ class Session:
         self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
     ) -> None:
         """The instructor's pose, for a following student."""
-        with self.lock:
-            self._quiet = True
-            try:
-                for handles, values in (
-                    (self.handles.q, q),
-                    (self.handles.qd, qd),
-                    (self.handles.qdd, qdd),
-                ):
-                    for i, handle in enumerate(handles):
-                        handle.value = round(_to_display(i, values[i]), 6)
-            finally:
-                self._quiet = False
-            self.state = self.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
-            self.refresh()
+        self._apply_pose(q, qd, qdd)
 
     def reveal(self, question: str) -> None:
         with self.lock:
@@ -374,6 +381,10 @@ class Session:
         self.refresh(static=True)
 
     # ---- the one place the panels are written -------------------------------------------
+    def values(self) -> dict[str, Any]:
+        """The panel values of the current state."""
+        return panel_values(self.state)
+
     def refresh(self, static: bool = False) -> None:
         values = panel_values(self.state)
         h = self.handles
@@ -385,6 +396,8 @@ class Session:
                 handle.content = render.heading(live_title) + block if block else ""
             if static:
                 self._write_answers(values)
+            self.motion.snap_gizmo()
+            self.motion.update_workspace()
             update_scene(
                 self.arm,
                 values["numbers"],

@@ -1,0 +1,286 @@
+"""Motion in one tab: a gizmo at E solved by the inverse model, the workspace at E's
+height coloured by |det J|, and the pick-and-place cycle played, paused and scrubbed,
+with its plots. Values come from :mod:`app.motion`; this module only draws them."""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import viser
+import viser.transforms as vtf
+
+from app.motion import cycle_state, cycle_values, gizmo_target, workspace_values
+
+if TYPE_CHECKING:
+    from app.gui.session import Session
+
+_WORDS = {
+    "fr": {
+        "folder": "Mouvement",
+        "gizmo": "Poignée en E (MGI)",
+        "elbow": "Coude",
+        "workspace": "Espace de travail (hauteur de E)",
+        "play": "Lecture",
+        "pause": "Pause",
+        "speed": "Vitesse",
+        "time": "t (s)",
+        "cycle": "Cycle prise-dépose (25 mm ↑, 305 mm →, 25 mm ↓, retour)",
+        "cycle_time": "Durée du cycle : {t:.3f} s",
+        "unreachable": "Cible inatteignable",
+        "tab": "Cycle",
+        "joint": "Articulation",
+    },
+    "en": {
+        "folder": "Motion",
+        "gizmo": "Handle at E (inverse model)",
+        "elbow": "Elbow",
+        "workspace": "Workspace (at E's height)",
+        "play": "Play",
+        "pause": "Pause",
+        "speed": "Speed",
+        "time": "t (s)",
+        "cycle": "Pick-and-place cycle (25 mm ↑, 305 mm →, 25 mm ↓, back)",
+        "cycle_time": "Cycle time: {t:.3f} s",
+        "unreachable": "Target out of reach",
+        "tab": "Cycle",
+        "joint": "Joint",
+    },
+}
+
+
+def _series(label: str, colour: str) -> viser.uplot.Series:
+    return viser.uplot.Series(label=label, stroke=colour)
+
+
+_SPEEDS = {"×0.1": 0.1, "×0.25": 0.25, "×1": 1.0}
+_FPS = 30.0
+
+
+class MotionControls:
+    """The motion controls, scene nodes and plots of one tab."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+        self.h: dict[str, Any] = {}
+        self.playing = False
+        self.t = 0.0
+        self._player: threading.Thread | None = None
+        self._dragging = False
+        self._quiet_time = False
+        self._last_notice = 0.0
+        scene = session.client.scene
+        self.gizmo = scene.add_transform_controls(
+            "/gizmo", scale=0.12, disable_sliders=True, depth_test=False, visible=False
+        )
+        self.gizmo.on_update(self._gizmo_moved)
+        self.cloud = scene.add_point_cloud(
+            "/workspace",
+            points=np.zeros((1, 3), np.float32),
+            colors=(0, 0, 0),
+            point_size=0.008,
+            point_shape="circle",
+            visible=False,
+        )
+        self.outline = scene.add_line_segments(
+            "/workspace_outline",
+            points=np.zeros((1, 2, 3), np.float32),
+            colors=(40, 40, 40),
+            thickness=0.002,
+            visible=False,
+        )
+        self._workspace_key: tuple[Any, ...] | None = None
+
+    def words(self) -> dict[str, str]:
+        return _WORDS[self.session.state.lang]
+
+    # ---- building ---------------------------------------------------------------------------
+    def build_controls(self, gui: viser.GuiApi) -> None:
+        w = self.words()
+        h: dict[str, Any] = {}
+        with gui.add_folder(w["folder"], expand_by_default=False):
+            h["gizmo"] = gui.add_checkbox(w["gizmo"], self.gizmo.visible)
+            h["gizmo"].on_update(lambda _: self._show_gizmo(bool(h["gizmo"].value)))
+            h["elbow"] = gui.add_dropdown(w["elbow"], ("right", "left"), initial_value="right")
+            h["workspace"] = gui.add_checkbox(w["workspace"], self.cloud.visible)
+            h["workspace"].on_update(lambda _: self._show_workspace(bool(h["workspace"].value)))
+            gui.add_markdown(w["cycle"])
+            h["play"] = gui.add_button_group("", (w["play"], w["pause"]))
+            h["play"].on_click(
+                lambda e: self.play() if e.target.value == w["play"] else self.pause()
+            )
+            h["speed"] = gui.add_dropdown(w["speed"], tuple(_SPEEDS), initial_value="×0.25")
+            cycle = cycle_values(dict(self.session.state.params) or None)
+            h["time"] = gui.add_slider(
+                w["time"], 0.0, round(cycle["cycle_time"], 3), 0.001, round(self.t, 3)
+            )
+            h["time"].on_update(
+                lambda _: None if self._quiet_time else self.scrub(float(h["time"].value))
+            )
+            h["cycle_time"] = gui.add_html(
+                f'<div data-testid="cycle-time" style="font-size:0.85em">'
+                f"{w['cycle_time'].format(t=cycle['cycle_time'])}</div>"
+            )
+        self._quiet_time = False
+        self.h = h
+
+    def build_plots(self, panel: Any) -> None:
+        """The cycle's plots, in a tab of the exercise panel."""
+        w = self.words()
+        gui = self.session.client.gui
+        data = cycle_values(dict(self.session.state.params) or None)
+        t = np.asarray(data["t"], dtype=float)
+        colours = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad", "#222222")
+
+        def plot(title: str, curves: list[tuple[str, str, np.ndarray]], aspect: float) -> None:
+            series = (_series("t (s)", "#000"), *(_series(n, c) for n, c, _ in curves))
+            gui.add_uplot(
+                (t, *(np.asarray(y, dtype=float) for _, _, y in curves)),
+                series,
+                title=title,
+                scales={"x": {"time": False}},
+                aspect=aspect,
+            )
+
+        with panel.add_tab(w["tab"]):
+            text = w["cycle_time"].format(t=data["cycle_time"])
+            gui.add_html(f'<div style="font-size:0.85em">{text}</div>')
+            names = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
+            for title, values in (("q(t)", data["q_display"]), ("q̇(t)", data["qd_display"])):
+                plot(
+                    title,
+                    [
+                        (n, c, values[:, j])
+                        for j, (n, c) in enumerate(zip(names, colours, strict=False))
+                    ],
+                    2.2,
+                )
+            terms = data["tau_terms"]
+            for j, unit in enumerate(("N·m", "N·m", "N", "N·m")):
+                curves = [(f"τ{j + 1} ({unit})", "#222222", data["tau"][:, j])]
+                curves += [
+                    (label, colours[k], terms[name][:, j])
+                    for k, (label, name) in enumerate(
+                        (
+                            ("H q̈", "inertial"),
+                            ("B [q̇²]", "centrifugal"),
+                            ("C [q̇q̇]", "coriolis"),
+                            ("G", "gravity"),
+                        )
+                    )
+                ]
+                plot(f"τ{j + 1}(t)", curves, 2.2)
+            plot("det J(t)", [("det ²J (m²)", "#c62828", data["det_J_R2"])], 2.6)
+            plot("T(t)", [("T (J)", "#3b6fb6", data["T"])], 2.6)
+            plot(
+                "τ_i q̇_i (t)",
+                [(f"P{j + 1} (W)", colours[j], data["power"][:, j]) for j in range(4)],
+                2.2,
+            )
+
+    # ---- gizmo ------------------------------------------------------------------------------
+    def _show_gizmo(self, on: bool) -> None:
+        self.gizmo.visible = on
+        if on:
+            self.snap_gizmo()
+
+    def snap_gizmo(self) -> None:
+        """Put the gizmo on E, oriented by the gripper angle φ."""
+        if not self.gizmo.visible or self._dragging:
+            return
+        a04 = np.asarray(self.session.values()["numbers"]["A04"], dtype=float)
+        phi = math.atan2(a04[1, 0], a04[0, 0])
+        self.gizmo.position = a04[:3, 3]
+        self.gizmo.wxyz = vtf.SO3.from_z_radians(phi).wxyz
+
+    def _gizmo_moved(self, event: Any) -> None:
+        phase = getattr(event, "phase", "update")
+        self._dragging = phase != "end"
+        x, y, z = (float(v) for v in self.gizmo.position)
+        rotation = vtf.SO3(np.asarray(self.gizmo.wxyz, dtype=float))
+        x_axis = rotation.as_matrix()[:, 0]
+        phi = math.atan2(float(x_axis[1]), float(x_axis[0]))
+        elbow = str(self.h["elbow"].value) if self.h else "right"
+        result = gizmo_target(x, y, z, phi, elbow, dict(self.session.state.params) or None)
+        if result["ok"]:
+            self.session.set_pose(tuple(result["q"]))
+        else:
+            now = time.monotonic()
+            if now - self._last_notice > 2.0:
+                self._last_notice = now
+                self.session.client.add_notification(
+                    self.words()["unreachable"],
+                    result["reason"],
+                    color="yellow",
+                    auto_close_seconds=4.0,
+                )
+        if phase == "end":
+            self.snap_gizmo()
+
+    # ---- workspace --------------------------------------------------------------------------
+    def _show_workspace(self, on: bool) -> None:
+        self.cloud.visible = on
+        self.outline.visible = on
+        self._workspace_key = None
+        if on:
+            self.update_workspace()
+
+    def update_workspace(self) -> None:
+        if not self.cloud.visible:
+            return
+        state = self.session.state
+        a04 = np.asarray(self.session.values()["numbers"]["A04"], dtype=float)
+        z = round(float(a04[2, 3]), 3)  # redraw per millimetre of height
+        key = (z, state.params)
+        if key == self._workspace_key:
+            return
+        self._workspace_key = key
+        ws = workspace_values(z, dict(state.params) or None)
+        if len(ws["points"]):
+            self.cloud.points = ws["points"].astype(np.float32)
+            self.cloud.colors = ws["colours"]
+        outline = ws["outline"]
+        if outline is not None and len(outline) > 1:
+            self.outline.points = np.stack([outline[:-1], outline[1:]], axis=1).astype(np.float32)
+
+    # ---- the cycle --------------------------------------------------------------------------
+    def play(self) -> None:
+        if self.playing:
+            return
+        self.playing = True
+        self._player = threading.Thread(target=self._run, daemon=True, name="scara-lab-cycle")
+        self._player.start()
+
+    def pause(self) -> None:
+        self.playing = False
+
+    def scrub(self, t: float) -> None:
+        self.t = t
+        self._go_to(t)
+
+    def _go_to(self, t: float) -> None:
+        q, qd, qdd = cycle_state(dict(self.session.state.params) or None, t)
+        self.session.set_pose(tuple(q), tuple(qd), tuple(qdd))
+
+    def _run(self) -> None:
+        period = 1.0 / _FPS
+        last = time.monotonic()
+        while self.playing:
+            now = time.monotonic()
+            speed = _SPEEDS.get(str(self.h["speed"].value), 0.25) if self.h else 0.25
+            cycle = cycle_values(dict(self.session.state.params) or None)["cycle_time"]
+            self.t = (self.t + (now - last) * speed) % cycle
+            last = now
+            try:
+                self._go_to(self.t)
+                if self.h:
+                    self._quiet_time = True
+                    self.h["time"].value = round(self.t, 3)
+                    self._quiet_time = False
+            except Exception:  # the tab closed while playing
+                self.playing = False
+                return
+            time.sleep(max(0.0, period - (time.monotonic() - now)))
