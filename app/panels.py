@@ -23,7 +23,7 @@ from app.state import THETA3_CHOICES, StudentState
 from models import derive, evaluate
 from models.derivation import Derivation
 from models.evaluate import UNITS_OF_FIELDS, Evaluation
-from models.printed_answers import compare_all
+from models.printed_answers import compare_all, display_form
 from models.robot import JOINTS, PARAMETERS
 from models.symbols import C_PAIRS
 
@@ -45,6 +45,40 @@ UNITS: dict[str, str] = {
     "singular": "bool",
     "outside_limits": "joint names",
     "over_speed_limits": "joint names",
+}
+
+#: The left-hand side written before each derived result shown beside a printed one.
+DERIVED_LHS: dict[str, str] = {
+    "A1": r"{}^{0}A_{1}",
+    "A2": r"{}^{1}A_{2}",
+    "A3": r"{}^{2}A_{3}",
+    "A4": r"{}^{3}A_{4}",
+    "A02": r"{}^{0}A_{2}",
+    "A03": r"{}^{0}A_{3}",
+    "A04": r"{}^{0}A_{4}",
+    "A04_at_q0": r"{}^{0}A_{4}\big|_{q=0}",
+    "omega_4": r"\vec{\omega}_{4/0}\big|_{\mathcal{R}_0}",
+    "v_E": r"\vec{V}_{E/\mathcal{R}_0}\big|_{\mathcal{R}_0}",
+    "J_vector": r"{}^{0}J",
+    "J_vector_shape": r"\dim \vec{J}",
+    "J_R2": r"{}^{2}J",
+    "det_J_R2": r"\det({}^{2}J)",
+    "singular_theta2": r"\theta_2",
+    "2T1": "2T_1",
+    "2T2": "2T_2",
+    "2T3": "2T_3",
+    "2T4": "2T_4",
+    "2T": "2T",
+    "H": "H",
+    "V": "V",
+    "G": "G",
+    "tau1": r"\tau_1",
+    "tau2": r"\tau_2",
+    "tau3": r"\tau_3",
+    "tau4": r"\tau_4",
+    "B12": "B_{12}",
+    "B21": "B_{21}",
+    "C1_12": "C_{1,12}",
 }
 
 _LHS_A = (r"{}^{0}A_{1}", r"{}^{1}A_{2}", r"{}^{2}A_{3}", r"{}^{3}A_{4}")
@@ -132,14 +166,19 @@ def exercise_comparisons() -> list[dict[str, Any]]:
 def typeset_comparisons() -> list[dict[str, Any]]:
     """Each printed answer next to the derived result, with the verdict, typeset afresh."""
     out = []
+    d = derive()
     for c in compare_all():
         a = c.answer
-        derived = c.derived
+        derived = display_form(d, a.quantity)
         derived_tex = (
             r"\left(" + ", ".join(str(x) for x in derived) + r"\right)"
             if isinstance(derived, tuple)
             else typeset.latex(derived)
         )
+        lhs = DERIVED_LHS.get(a.quantity)
+        if lhs:
+            relation = r"\in" if a.kind == "zeros" else "="
+            derived_tex = f"{lhs} {relation} {derived_tex}"
         entry: dict[str, Any] = {
             "id": a.id,
             "question": a.question,

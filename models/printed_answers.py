@@ -121,6 +121,16 @@ def derived_quantity(d: Derivation, quantity: str) -> Any:
     return table[quantity]
 
 
+def display_form(d: Derivation, quantity: str) -> Any:
+    """The derived result as the course would write it, for display next to the print:
+    τ_i keep the names H_ij (see :func:`models.q3_dynamic_model.course_form`)."""
+    if quantity.startswith("tau"):
+        from models.q3_dynamic_model import course_form
+
+        return course_form(d.H, d.B, d.C, d.G)[int(quantity[3:]) - 1]
+    return derived_quantity(d, quantity)
+
+
 def _is_zero(e: sp.Expr) -> bool:
     e = sp.expand(sp.expand_trig(e))
     return e == 0 or sp.simplify(e) == 0

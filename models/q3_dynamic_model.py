@@ -124,3 +124,24 @@ def velocity_coefficients(
         for k, (a, bb) in enumerate(s.C_PAIRS):
             c[i, k] = sp.factor(_simplify(poly.coeff_monomial(s.qd[a - 1] * s.qd[bb - 1])))
     return b, c
+
+
+def h_symbols() -> sp.Matrix:
+    """The entries of H as the symbols ``H_{ij}`` the course writes in τ, shape (4, 4)."""
+    return sp.Matrix(4, 4, lambda i, j: sp.Symbol(f"H_{{{i + 1}{j + 1}}}", real=True))
+
+
+def course_form(h: sp.Matrix, b: sp.Matrix, c: sp.Matrix, g_terms: sp.Matrix) -> sp.Matrix:
+    """τ written as the course writes it: ``Σ_j H_ij q̈_j + B [q̇_j²] + C [q̇_i q̇_j] + G``,
+    with the non-zero entries of H kept as the symbols ``H_ij``, shape (4, 1).
+
+    Substituting :func:`h_symbols` by H gives back Lagrange's τ.
+    """
+    names = h_symbols()
+    squares = s.qd.applyfunc(lambda x: x**2)
+    products = sp.Matrix([s.qd[i - 1] * s.qd[j - 1] for i, j in s.C_PAIRS])
+    out = []
+    for i in range(4):
+        inertial = sum((names[i, j] * s.qdd[j] for j in range(4) if h[i, j] != 0), sp.S.Zero)
+        out.append(inertial + (b[i, :] * squares)[0, 0] + (c[i, :] * products)[0, 0] + g_terms[i])
+    return sp.Matrix(out)

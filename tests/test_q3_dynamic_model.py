@@ -145,3 +145,17 @@ def test_T_is_the_sum_of_the_bodies_and_the_power_is_tau_times_qd(q, qd):
     assert np.allclose(r["power"], r["tau"] * np.array(qd))
     terms = r["tau_terms"]
     assert np.allclose(sum(terms.values()), r["tau"], atol=1e-9)
+
+
+def test_course_form_names_H_and_gives_back_lagrange_tau(derivation):
+    from models.q3_dynamic_model import course_form, h_symbols
+
+    d = derivation
+    form = course_form(d.H, d.B, d.C, d.G)
+    names = h_symbols()
+    assert form[2] == names[2, 2] * s.d3_dd - s.m3 * s.g
+    assert (
+        form[3] == names[3, 0] * s.theta1_dd + names[3, 1] * s.theta2_dd + names[3, 3] * s.theta4_dd
+    )
+    back = form.subs({names[i, j]: d.H[i, j] for i in range(4) for j in range(4)})
+    assert sp.simplify(back - d.tau) == sp.zeros(4, 1)
