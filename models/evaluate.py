@@ -76,6 +76,16 @@ def _vector(value: Any, name: str) -> tuple[float, float, float, float]:
     return out[0], out[1], out[2], out[3]
 
 
+#: Magnitudes a parameter may take, by unit: tiny or huge values would overflow or divide
+#: by zero (the singularity index divides by a1·a2) without teaching anything.
+_RANGES: dict[str, tuple[float, float]] = {
+    "m": (1e-6, 100.0),
+    "kg": (0.0, 1e6),
+    "kg·m²": (0.0, 1e6),
+    "m/s²": (0.0, 1000.0),
+}
+
+
 def _check_param(name: str, value: Any) -> float:
     spec = PARAMETERS.get(name)
     if spec is None:
@@ -89,6 +99,11 @@ def _check_param(name: str, value: Any) -> float:
         raise ValueError(f"params.{name}: must be positive, got {f} {spec.unit}")
     if name == "g" and f < 0:
         raise ValueError(f"params.g: must be zero or positive (gravity along -z0), got {f}")
+    low, high = _RANGES[spec.unit]
+    if spec.must_be_positive and f < low:
+        raise ValueError(f"params.{name}: at least {low:g} {spec.unit}, got {f:g}")
+    if abs(f) > high:
+        raise ValueError(f"params.{name}: at most {high:g} {spec.unit} in size, got {f:g}")
     return f
 
 

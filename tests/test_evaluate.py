@@ -142,3 +142,18 @@ def test_negative_d4_is_allowed_and_gravity_can_be_switched_off():
     r = evaluate([0, 0.5, 0.1, 0], params={"d4": -0.05, "g": 0.0})
     assert math.isclose(r["A04"][2, 3], -0.15)
     assert np.allclose(r["G"], 0)
+
+
+@pytest.mark.parametrize(
+    ("params", "message"),
+    [
+        ({"a1": 1e-200, "a2": 1e-200}, "params.a1: at least"),
+        ({"lG2": 1e-9}, "params.lG2: at least"),
+        ({"m2": 1e300}, "params.m2: at most"),
+        ({"d4": -1e9}, "params.d4: at most"),
+        ({"g": 1e5}, "params.g: at most"),
+    ],
+)
+def test_extreme_parameters_are_refused_not_divided_by(params, message):
+    with pytest.raises(ValueError, match=f"^{message.replace('.', '[.]')}"):
+        evaluate([0.0, 0.0, 0.0, 0.0], params=params)
