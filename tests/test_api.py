@@ -266,8 +266,8 @@ BAD_BODIES: list[tuple[str, Any, list[Any], str]] = [
         ["body", "params", "a1"],
         "greater than or equal to 0.000001",
     ),
-    ("lG1_zero", with_params(lG1=0), ["body", "params", "lG1"], "greater than 0"),
-    ("lG2_negative", with_params(lG2=-1), ["body", "params", "lG2"], "greater than 0"),
+    ("lG1_zero", with_params(lG1=0), ["body", "params", "lG1"], "greater than or equal to 0.000001"),
+    ("lG2_negative", with_params(lG2=-1), ["body", "params", "lG2"], "greater than or equal to 0.000001"),
     ("g_negative", with_params(g=-9.81), ["body", "params", "g"], "greater than or equal to 0"),
     ("mass_string", with_params(m1="16"), ["body", "params", "m1"], "valid number"),
     ("body_array", [0, 0, 0, 0], ["body"], "valid dictionary"),
@@ -533,3 +533,26 @@ def test_the_server_stays_up_after_bad_requests() -> None:
         r = http.post("/api/panels", json=GOOD)
         assert r.status_code == 200
         assert_same_as_evaluate(r.json(), evaluate(GOOD["q"], GOOD["qd"], GOOD["qdd"]))
+
+
+def test_a_body_over_the_size_limit_is_refused_with_413_and_the_server_stays_up():
+    from fastapi.testclient import TestClient
+
+    from app.api.limits import MAX_BODY_BYTES
+    from app.api.main import create_app
+
+    client = TestClient(create_app())
+    big = b'{"q": [0, 0, 0, 0], "pad": "' + b"x" * (MAX_BODY_BYTES + 10) + b'"}'
+    r = client.post("/api/panels", content=big, headers={"content-type": "application/json"})
+    assert r.status_code == 413
+    assert r.json()["detail"][0]["loc"] == ["body"] and "MiB" in r.json()["detail"][0]["msg"]
+
+    def chunks():  # no Content-Length: counted while it streams
+        yield b'{"q": [0, 0, 0, 0], "pad": "'
+        for _ in range(MAX_BODY_BYTES // 65536 + 2):
+            yield b"x" * 65536
+        yield b'"}'
+
+    r = client.post("/api/panels", content=chunks(), headers={"content-type": "application/json"})
+    assert r.status_code == 413
+    assert client.post("/api/panels", json={"q": [0, 0, 0, 0]}).status_code == 200

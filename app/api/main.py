@@ -9,11 +9,14 @@ from __future__ import annotations
 from typing import Any
 
 from fastapi import FastAPI, Request
+from fastapi.exception_handlers import http_exception_handler
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import JSONResponse
+from fastapi.responses import JSONResponse, Response
 from fastapi_offline import FastAPIOffline
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from app.api.routers import exercise, health, panels, robot
+from app.api.limits import BodySizeLimit
+from app.api.routers import check, exercise, health, panels, robot
 from app.api.schemas import error_body
 
 
@@ -38,6 +41,25 @@ def _validation_error(_: Request, exc: Exception) -> JSONResponse:
     return JSONResponse({"detail": errors}, status_code=422)
 
 
+#: The detail of the 400 FastAPI raises when reading the body fails other than by a
+#: ``JSONDecodeError``: nesting too deep (``RecursionError``), an integer of more than
+#: 4,300 digits (``ValueError``)…
+_BODY_PARSE_ERROR = "There was an error parsing the body"
+
+
+async def _http_error(request: Request, exc: Exception) -> Response:
+    """A body that is not readable JSON is a 422 naming the body, like any other bad JSON."""
+    assert isinstance(exc, StarletteHTTPException)
+    if exc.status_code == 400 and exc.detail == _BODY_PARSE_ERROR:
+        cause = exc.__cause__
+        if isinstance(cause, RecursionError):
+            reason = "nested too deeply"
+        else:
+            reason = (str(cause).splitlines() or ["unreadable"])[0].split("; use sys.")[0]
+        return JSONResponse(error_body("body", f"body: not valid JSON ({reason})"), status_code=422)
+    return await http_exception_handler(request, exc)
+
+
 def _unexpected(_: Request, exc: Exception) -> JSONResponse:
     return JSONResponse(
         {
@@ -57,9 +79,11 @@ def create_app() -> FastAPI:
         description="Every value the SCARA Lab panels show, in SI units. "
         "Masses and inertia defaults are illustrative.",
     )
-    for r in (panels.router, robot.router, exercise.router, health.router):
+    for r in (panels.router, robot.router, exercise.router, health.router, check.router):
         api.include_router(r)
     api.add_exception_handler(ValueError, _value_error)
     api.add_exception_handler(RequestValidationError, _validation_error)
+    api.add_exception_handler(StarletteHTTPException, _http_error)
     api.add_exception_handler(Exception, _unexpected)
+    api.add_middleware(BodySizeLimit)
     return api

@@ -16,10 +16,10 @@ MAX_BATCH = 10_000
 Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e3, le=1e3)]
 Speed = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e4, le=1e4)]
 Acceleration = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e6, le=1e6)]
-Length = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=10)]
-# a1 and a2 at least a micrometre: the singularity index |det J| / (a1 a2) divides by their
-# product, which underflows to 0 (ZeroDivisionError, a 500) for positive a1 = a2 = 1e-200.
-LinkLength = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1e-6, le=10)]
+# Lengths at least a micrometre, as models.evaluate requires: the singularity index
+# |det J| / (a1 a2) divides by a product that underflows to 0 for a1 = a2 = 1e-200.
+Length = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1e-6, le=10)]
+LinkLength = Length
 Mass = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=1e4)]
 Inertia = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=1e3)]
 
