@@ -177,7 +177,7 @@ def serve(
         host=host,
         port=port,
         log_level="warning",
-        lifespan="off",
+        lifespan="on",
         ws="websockets-sansio" if _has_sansio() else "auto",
     )
     server = _QuietServer(config)

@@ -16,6 +16,7 @@ from typing import Any
 import viser
 
 from app.gui import render
+from app.gui.check_panel import CheckControls
 from app.gui.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
 from app.gui.motion_panel import MotionControls
@@ -221,6 +222,7 @@ class Session:
                         visible=False,
                     )
                     h.reveal[qid].on_click(self._reveal_callback(qid))
+                    CheckControls(self).build(gui, qid)
                     h.answer[qid] = gui.add_html("")
         self.motion.build_plots(h.panel)
         h.panel.dock_right()

@@ -1,0 +1,89 @@
+""" "Check my answer" in a question's section: the student picks a result, types a
+formula, and sees the verdict, the hint and what the app understood (typeset).
+
+The checker is :func:`app.check.check_answer` (safe parsing, 1 s limit in a worker
+process), the same one behind ``POST /api/check``. Everything echoed is escaped
+there; this module only lays out its answer.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from app.check import check_answer, quantities
+from app.gui.render import BOX, esc
+
+if TYPE_CHECKING:
+    import viser
+
+    from app.gui.session import Session
+
+_WORDS = {
+    "fr": {
+        "title": "Vérifier ma réponse",
+        "result": "Résultat",
+        "answer": "Ma formule",
+        "check": "Vérifier",
+        "understood": "Compris comme :",
+        "right": "Juste",
+        "wrong": "Pas encore",
+    },
+    "en": {
+        "title": "Check my answer",
+        "result": "Result",
+        "answer": "My formula",
+        "check": "Check",
+        "understood": "Understood as:",
+        "right": "Right",
+        "wrong": "Not yet",
+    },
+}
+
+
+def result_html(result: dict[str, Any], lang: str) -> str:
+    """The checker's answer as HTML (its texts are escaped, its maths generated)."""
+    w = _WORDS[lang]
+    verdict = result.get("verdict")
+    colour = {"right": "#1e7a46", "wrong": "#c62828"}.get(str(verdict), "#b36b00")
+    head = esc(w.get(str(verdict), "")) if verdict else ""
+    parts = [
+        f'<div data-testid="check-verdict" data-verdict="{esc(verdict or result["status"])}" '
+        f'style="color:{colour};font-weight:600">{head} {esc(result.get("message", ""))}'
+        "</div>"
+    ]
+    for hint in result.get("hints") or []:
+        parts.append(f'<div data-testid="check-hint" style="font-size:0.9em">{hint["html"]}</div>')
+    echo = result.get("echo") or {}
+    if echo.get("mathml"):
+        parts.append(
+            f'<div style="font-size:0.85em;color:#555">{esc(w["understood"])}</div>'
+            f'<div data-testid="check-echo">{echo["mathml"]}</div>'
+        )
+    return f'<div style="{BOX}">' + "".join(parts) + "</div>"
+
+
+class CheckControls:
+    """The "check my answer" widgets of each question that has checkable results."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+
+    def build(self, gui: viser.GuiApi, question: str) -> None:
+        lang = self.session.state.lang
+        catalogue = {q["id"]: q["quantities"] for q in quantities(lang)["questions"]}
+        items = catalogue.get(question)
+        if not items:
+            return
+        w = _WORDS[lang]
+        labels = {f"{it['label']['text']}": it["id"] for it in items}
+        with gui.add_folder(f"{w['title']} — {question}", expand_by_default=False):
+            choice = gui.add_dropdown(w["result"], tuple(labels))
+            answer = gui.add_text(w["answer"], "")
+            button = gui.add_button(w["check"])
+            out = gui.add_html("")
+
+        def run(_: Any) -> None:
+            result = check_answer(question, labels[str(choice.value)], str(answer.value), lang)
+            out.content = result_html(result, lang)
+
+        button.on_click(run)
