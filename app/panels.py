@@ -256,8 +256,8 @@ def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
         "A": [num(a, lhs) for a, lhs in zip(elementary, _LHS_A, strict=True)],
         "J_R0": num(result["J_R0"], r"{}^{0}J"),
         "J_R2": num(result["J_R2"], r"{}^{2}J"),
-        "det_J_R0": num(result["det_J_R0"], r"\det({}^{0}J)", digits=5, unit="m^2"),
-        "det_J_R2": num(result["det_J_R2"], r"\det({}^{2}J)", digits=5, unit="m^2"),
+        "det_J_R0": num(result["det_J_R0"], r"\det({}^{0}J)", digits=5, unit="m²"),
+        "det_J_R2": num(result["det_J_R2"], r"\det({}^{2}J)", digits=5, unit="m²"),
         "v_E": num(result["v_E"], r"\vec{V}_E", unit="m/s"),
         "omega_4": num(result["omega_4"], r"\vec{\omega}_{4/0}", unit="rad/s"),
         "T_bodies": [

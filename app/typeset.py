@@ -55,14 +55,45 @@ def numeric_matrix_latex(values: Sequence[Any] | np.ndarray, digits: int = 4) ->
     return r"\begin{bmatrix}" + r" \\ ".join(rows) + r"\end{bmatrix}"
 
 
+def _inner(tex: str) -> str:
+    """The MathML of trusted LaTeX without its ``<math>`` wrapper (cached)."""
+    full = mathml(tex, display=False)
+    return full[full.index(">") + 1 : full.rindex("</math>")]
+
+
+_MINUS = "\u2212"
+
+
+def _mn(x: float, digits: int) -> str:
+    return "<mn>" + number(x, digits).replace("-", _MINUS) + "</mn>"
+
+
 def numeric(values: Any, lhs: str | None = None, digits: int = 4, unit: str = "") -> str:
-    """MathML of live numbers, e.g. ``{}^0A_4 = [ … ]``."""
-    tex = numeric_matrix_latex(values, digits)
+    """MathML of live numbers, e.g. ``{}^0A_4 = [ … ]``, written directly (no LaTeX
+    round trip: the panels redraw these on every slider move)."""
+    arr = np.asarray(values, dtype=float)
+    if arr.ndim == 0:
+        body = _mn(float(arr), digits)
+    else:
+        if arr.ndim == 1:
+            arr = arr[:, None]
+        rows = "".join(
+            "<mtr>" + "".join(f"<mtd>{_mn(float(x), digits)}</mtd>" for x in row) + "</mtr>"
+            for row in arr
+        )
+        bracket = '<mo stretchy="true">{}</mo>'
+        body = f"<mrow>{bracket.format('[')}<mtable>{rows}</mtable>{bracket.format(']')}</mrow>"
+    parts = []
     if lhs:
-        tex = f"{lhs} = {tex}"
+        parts.append(f"{_inner(lhs)}<mo>=</mo>")
+    parts.append(body)
     if unit:
-        tex = rf"{tex} \ \mathrm{{{unit}}}"
-    return convert(tex, display="block")
+        parts.append(f'<mspace width="0.4em"/><mtext>{html.escape(unit)}</mtext>')
+    return (
+        '<math xmlns="http://www.w3.org/1998/Math/MathML" display="block"><mrow>'
+        + "".join(parts)
+        + "</mrow></math>"
+    )
 
 
 def text(value: str) -> str:

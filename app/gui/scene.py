@@ -8,7 +8,7 @@ only: poses and vectors come from the panel values.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import viser
@@ -25,6 +25,18 @@ WARN = (214, 40, 40)
 VELOCITY_SCALE = 0.25  # s: an arrow of length 0.25 m stands for 1 m/s
 OMEGA_SCALE = 0.02  # m per rad/s
 ELLIPSE_SCALE = 0.35  # m per (m/rad)
+
+
+_D4_MM = DEFAULT_PARAMS["d4"] * 1000
+#: Text, position in its own frame and anchor of each frame's origin label.
+_Anchor = Literal["bottom-left", "bottom-center", "center-right", "top-center"]
+_ORIGIN_LABELS: tuple[tuple[str, tuple[float, float, float], _Anchor], ...] = (
+    ("R0 · O0", (0.012, -0.014, 0.0), "bottom-left"),
+    ("R1 · O1", (0.012, 0.014, 0.0), "bottom-left"),
+    ("R2 · O2", (0.0, 0.0, -0.07), "bottom-center"),  # z2 points down: above the link
+    ("R3 · O3  (α3 = π)", (-0.015, 0.0, 0.0), "center-right"),
+    (f"R4 · O4 = E  (d4 = {_D4_MM:.0f} mm, α4 = π)", (0.0, 0.0, 0.05), "top-center"),
+)
 
 
 @dataclass
@@ -50,7 +62,15 @@ def _cyl_z(
     color: tuple[int, int, int],
 ) -> None:
     """A cylinder along the local z axis."""
-    scene.add_cylinder(name, radius=radius, height=height, color=color, position=centre)
+    scene.add_cylinder(
+        name,
+        radius=radius,
+        height=height,
+        color=color,
+        position=centre,
+        cast_shadow=False,
+        receive_shadow=False,
+    )
 
 
 def build_scene(scene: viser.SceneApi) -> ArmScene:
@@ -64,6 +84,7 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
         position=(0.25, 0.0, FLOOR_Z),
         cell_size=0.1,
         section_size=0.5,
+        shadow_opacity=0.0,
     )
     # Base column under O0, and the joint-1 housing.
     _cyl_z(
@@ -79,16 +100,17 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
     for i, name in enumerate(FRAME_NAMES):
         frame = scene.add_frame(name, axes_length=0.09, axes_radius=0.0035, origin_radius=0.007)
         frames.append(frame)
-        # Origin labels alternate sides so that coincident origins (O2, O3 at d3 = 0) stay
-        # readable.
+        # O2, O3 and O4 stand on one vertical line (and O2 = O3 at d3 = 0): their labels
+        # are spread out along it, R2's above the link, R3's to the left, R4's below E.
+        text, position, anchor = _ORIGIN_LABELS[i]
         labels.append(
             [
                 scene.add_label(
                     f"{name}/origin_label",
-                    f"R{i} · O{i}",
-                    position=(0.012, 0.014 * (1 if i % 2 else -1), 0.0),
+                    text,
+                    position=position,
                     font_screen_scale=0.8,
-                    anchor="bottom-left",
+                    anchor=anchor,
                 ),
                 scene.add_label(
                     f"{name}/x_label",
@@ -108,7 +130,12 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
         )
     # Link 1 lies along x1 from O0 (at -a1) to O1, just above the plane of the links.
     scene.add_box(
-        "/R0/R1/link1", color=LINK_GREY, dimensions=(a1, 0.08, 0.05), position=(-a1 / 2, 0, 0.03)
+        "/R0/R1/link1",
+        color=LINK_GREY,
+        dimensions=(a1, 0.08, 0.05),
+        position=(-a1 / 2, 0, 0.03),
+        cast_shadow=False,
+        receive_shadow=False,
     )
     _cyl_z(scene, "/R0/R1/joint1", 0.06, 0.06, (-a1, 0, 0.03), (150, 156, 166))
     _cyl_z(scene, "/R0/R1/joint2", 0.05, 0.07, (0, 0, 0.0), (150, 156, 166))
@@ -125,6 +152,8 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
         color=LINK_GREY,
         dimensions=(a2, 0.07, 0.045),
         position=(-a2 / 2, 0, 0.03),
+        cast_shadow=False,
+        receive_shadow=False,
     )
     scene.add_label(
         "/R0/R1/R2/a2_label",
@@ -138,14 +167,19 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
     _cyl_z(scene, "/R0/R1/R2/R3/quill", 0.011, 0.29, (0, 0, 0.145), (90, 96, 108))
     d3_label = scene.add_label(
         "/R0/R1/R2/R3/d3_label",
-        "d3 = 0 mm  ·  α3 = π",
-        position=(0.02, 0, 0.05),
+        "d3 = 0 mm",
+        position=(0.02, 0, 0.0),
         font_screen_scale=0.75,
         anchor="center-left",
     )
     # The gripper on R4 (z4 down): a palm from O3 to O4, two fingers below E.
     scene.add_box(
-        "/R0/R1/R2/R3/R4/palm", color=ACCENT, dimensions=(0.05, 0.025, -d4), position=(0, 0, d4 / 2)
+        "/R0/R1/R2/R3/R4/palm",
+        color=ACCENT,
+        dimensions=(0.05, 0.025, -d4),
+        position=(0, 0, d4 / 2),
+        cast_shadow=False,
+        receive_shadow=False,
     )
     for side in (-1, 1):
         scene.add_box(
@@ -153,14 +187,9 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
             color=ACCENT,
             dimensions=(0.006, 0.018, 0.03),
             position=(side * 0.018, 0, 0.015),
+            cast_shadow=False,
+            receive_shadow=False,
         )
-    scene.add_label(
-        "/R0/R1/R2/R3/R4/d4_label",
-        f"d4 = {d4 * 1000:.0f} mm  ·  α4 = π  ·  E = O4",
-        position=(0.03, 0, 0.0),
-        font_screen_scale=0.75,
-        anchor="center-left",
-    )
     velocity = scene.add_arrows(
         "/velocity",
         points=np.zeros((1, 2, 3), np.float32),
@@ -238,7 +267,10 @@ def update_scene(
         word = "singular: det J = 0" if status["singular"] else f"|sin θ2| = {index:.3f}"
         arm.singular_label.text = word
         arm.singular_label.position = e + np.array([0.0, 0.0, 0.1])
-    arm.d3_label.text = f"d3 = {q[2] * 1000:.0f} mm  ·  α3 = π  ·  θ3 = {theta3}"
+    # Halfway between O2 and O3, on the quill (R3's z is up, so O2 is at +d3).
+    arm.d3_label.text = f"d3 = {q[2] * 1000:.0f} mm"
+    arm.d3_label.position = (0.02, 0.0, q[2] / 2)
+    arm.frame_labels[3][0].text = f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})"
 
 
 def show_frames(arm: ArmScene, visible: list[bool]) -> None:

@@ -166,10 +166,6 @@ class Session:
         reset = gui.add_button("Reset" if lang == "en" else "Réinitialiser")
         reset.on_click(lambda _: self.reset())
         with gui.add_folder("Options", expand_by_default=False):
-            theta3 = gui.add_dropdown(
-                "θ3 (NB 1a)", ("0", "π/2"), initial_value="0" if self.state.theta3 == "0" else "π/2"
-            )
-            theta3.on_update(lambda _: self.set_theta3("0" if theta3.value == "0" else "pi/2"))
             h.student_mode = gui.add_checkbox(
                 "Student mode" if lang == "en" else "Mode étudiant",
                 self.student_mode,

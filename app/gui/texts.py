@@ -72,7 +72,7 @@ def question_texts(lang: str) -> dict[str, str]:
             f'color:#666">({q.points} {unit})</span></div>'
         )
         html += "".join(_p(x) for x in q.statement_paragraphs)
-        out[q.id] = html
+        out[q.id] = f'<div style="padding-right:14px">{html}</div>'
     return out
 
 
@@ -157,7 +157,7 @@ def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
                 f'<div style="{BOX};border-left:4px solid #b36b00;font-size:0.9em">'
                 f"<b>{esc(w['remark'])}.</b> {rich_text(remark.text(lang))}</div>"
             )
-    return "".join(blocks)
+    return '<div style="padding-right:14px">' + "".join(blocks) + "</div>"
 
 
 def inline(tex: str) -> str:

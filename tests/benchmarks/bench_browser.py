@@ -1,0 +1,480 @@
+"""Benchmark in real Chromium: from a slider move to the changed panel text.
+
+``python tests/benchmarks/bench_browser.py [--moves 120] [--rounds 2]``
+
+Measures, for (a) SCARA Lab through its one address (``scara-lab --port N``, FastAPI relaying
+viser's websocket) and (b) a trivial viser page (a ``viser.ViserServer`` on 127.0.0.1 with one
+slider and one ``add_html`` whose content is set in the slider's ``on_update``), the time from
+an ArrowRight on the slider's thumb to the change of the text it drives
+(``readout-q`` in both), then the distributions (median, p95, max, n) and their ratio.
+
+How a move is timed (inside the page, the more accurate of the two ways):
+
+* before the key, the page arms a one-shot ``keydown`` listener (capture phase) and a
+  ``MutationObserver`` on the text's container;
+* Playwright presses ArrowRight on the thumb ``[role=slider]`` (real input events, through the
+  browser's input pipeline: React and Mantine see a trusted key press);
+* the latency is ``performance.now()`` in the observer's callback (the DOM holds the new text)
+  minus the keydown event's ``timeStamp`` (when the browser created the event, so a busy main
+  thread that delays its handling counts too). Both clocks are the page's monotonic clock,
+  about 0.1 ms resolution.
+
+Timing from Python instead (around ``press`` and a ``wait_for_function``) adds the CDP round
+trips of both calls and the polling granularity of ``wait_for_function`` (one animation
+frame, which here is often 100-300 ms: SwiftShader draws the 3-D scene in software). That
+Python-side time is printed too, for reference only. The "next frame" time (a
+``requestAnimationFrame`` after the mutation: the text is painted in that frame) is printed as
+well.
+
+The two targets run one after the other in the same browser, alternating in rounds, so that a
+change of load on the machine (two cores shared with other workers) hits both alike. Targets
+from the issue: SCARA Lab median ≤ 50 ms and p95 ≤ 100 ms, and no worse than the trivial
+page. Prints readable lines, then one JSON line. Not collected by pytest.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import os
+import platform
+import queue
+import re
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[2]
+CHROMIUM = os.environ.get("SCARA_LAB_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+VIEWPORT = {"width": 1440, "height": 900}  # --viewport changes it
+TARGET_MEDIAN_MS = 50.0
+TARGET_P95_MS = 100.0
+WARMUP_MOVES = 10
+GAP_MS = 40  # between a change and the next key: a person does not press faster than this
+
+# The page side: arm() before a key press, then await window.__move.
+ARM = """(testid) => {
+  const el = document.querySelector(`[data-testid="${testid}"]`);
+  if (!el) throw new Error(`no ${testid}`);
+  const before = el.textContent;
+  let container = el;
+  for (let k = 0; k < 4 && container.parentElement; k++) container = container.parentElement;
+  window.__move = new Promise((resolve) => {
+    let start = null;
+    const onKey = (e) => { if (start === null) start = e.timeStamp; };
+    document.addEventListener('keydown', onKey, {capture: true, once: true});
+    const done = (result) => { obs.disconnect(); clearTimeout(timer); resolve(result); };
+    const obs = new MutationObserver(() => {
+      const dom = performance.now();
+      const now = document.querySelector(`[data-testid="${testid}"]`);
+      if (!now || now.textContent === before) return;
+      obs.disconnect();
+      requestAnimationFrame(() => done({start, dom, frame: performance.now(),
+                                        text: now.textContent}));
+    });
+    obs.observe(container, {subtree: true, childList: true, characterData: true});
+    const timer = setTimeout(() => done(null), 10000);
+  });
+}"""
+
+
+# ---- machine --------------------------------------------------------------------------------
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def usable_cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def load_average() -> list[float]:
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except OSError:
+        return []
+
+
+def version(module: str) -> str:
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as v
+
+    try:
+        return v(module)
+    except PackageNotFoundError:
+        return "not installed"
+
+
+# ---- servers --------------------------------------------------------------------------------
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def serve_trivial() -> None:
+    """The trivial viser page (run in its own process, like SCARA Lab): print the port."""
+    import viser
+
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    slider = server.gui.add_slider("x", min=-105.0, max=105.0, step=0.5, initial_value=0.0)
+    html = server.gui.add_html('<span data-testid="readout-q">x = 0.0</span>')
+
+    @slider.on_update
+    def _(_: Any) -> None:
+        html.content = f'<span data-testid="readout-q">x = {slider.value:.1f}</span>'
+
+    print(f"TRIVIAL http://127.0.0.1:{server.get_port()}/", flush=True)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
+    while True:
+        time.sleep(3600)
+
+
+def start(command: list[str], ready: re.Pattern[str], timeout: float = 90.0) -> Any:
+    """A server process and the URL it prints when ready (its output is drained meanwhile)."""
+    proc = subprocess.Popen(
+        command,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        text=True,
+        cwd=ROOT,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    lines: queue.Queue[str | None] = queue.Queue()
+
+    def drain() -> None:
+        assert proc.stdout is not None
+        for text in proc.stdout:
+            lines.put(text)
+        lines.put(None)
+
+    threading.Thread(target=drain, daemon=True).start()
+    deadline = time.monotonic() + timeout
+    seen: list[str] = []
+    while (left := deadline - time.monotonic()) > 0:
+        try:
+            text = lines.get(timeout=left)
+        except queue.Empty:
+            break
+        if text is None:
+            break
+        seen.append(text)
+        match = ready.search(text)
+        if match:
+            return proc, match.group(1)
+    proc.kill()
+    raise SystemExit(f"{command[0]} did not start:\n{''.join(seen)}")
+
+
+def stop(proc: Any) -> int:
+    proc.send_signal(signal.SIGTERM)
+    try:
+        return int(proc.wait(timeout=20))
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        return int(proc.wait())
+
+
+# ---- measuring ------------------------------------------------------------------------------
+class Target:
+    def __init__(
+        self, name: str, url: str, slider_label: str, ready_testid: str, other_label: str = ""
+    ) -> None:
+        self.name = name
+        self.other_label = other_label
+        self.url = url
+        self.slider_label = slider_label
+        self.ready_testid = ready_testid
+        self.dom_ms: list[float] = []
+        self.frame_ms: list[float] = []
+        self.python_ms: list[float] = []
+        self.lost = 0
+        self.load_s: list[float] = []
+
+
+def open_page(browser: Any, target: Target) -> tuple[Any, Any]:
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    page.set_default_timeout(60_000)
+    t0 = time.perf_counter()
+    page.goto(target.url)
+    page.get_by_test_id("readout-q").wait_for()
+    page.get_by_test_id(target.ready_testid).wait_for()
+    thumb = page.locator(f"[id='{label_for(page, target.slider_label)}'] [role=slider]")
+    # Until the first frame of the 3-D scene is drawn, the page's main thread is blocked
+    # (SwiftShader compiling shaders, waited for in a readPixels): a first click waits for it.
+    thumb.click(trial=True)
+    page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+    target.load_s.append(time.perf_counter() - t0)
+    thumb.focus()
+    return context, thumb
+
+
+def label_for(page: Any, text: str) -> str:
+    return str(
+        page.evaluate(
+            """(text) => [...document.querySelectorAll('label')]
+                    .find(e => e.textContent.trim() === text).htmlFor""",
+            text,
+        )
+    )
+
+
+def set_box(page: Any, label: str, value: float) -> None:
+    """Type a value in a slider's number box and wait until the readout shows it."""
+    box = page.locator(f"[id='{label_for(page, label)}'] + div input")
+    box.fill(f"{value:g}")
+    box.press("Enter")
+    page.get_by_test_id("readout-q").filter(has_text=f"= {value:.1f}°").wait_for()
+
+
+def move(page: Any, thumb: Any, key: str) -> tuple[dict[str, float] | None, float]:
+    page.evaluate(ARM, "readout-q")
+    t0 = time.perf_counter()
+    thumb.press(key)
+    result = page.evaluate("() => window.__move")
+    return result, (time.perf_counter() - t0) * 1000
+
+
+def measure(browser: Any, target: Target, moves: int, round_index: int) -> None:
+    """One page, ``moves`` steps of ArrowRight (after the warm-up), never the same pose twice.
+
+    SCARA Lab caches ``panel_values`` per state (an LRU of 256): a pose seen before would be
+    cheaper than a new one. So the thumb only moves one way within a round, and each round
+    first sets its own θ2, so that no pose of one round is met again in another.
+    """
+    context, thumb = open_page(browser, target)
+    page = thumb.page
+    if target.other_label:
+        set_box(page, target.other_label, 20.0 + 7.5 * round_index)
+        thumb.focus()
+    for i in range(WARMUP_MOVES + moves):
+        result, python_ms = move(page, thumb, "ArrowRight")
+        if i >= WARMUP_MOVES:
+            if result is None or result["start"] is None:
+                target.lost += 1
+            else:
+                target.dom_ms.append(result["dom"] - result["start"])
+                target.frame_ms.append(result["frame"] - result["start"])
+                target.python_ms.append(python_ms)
+        page.wait_for_timeout(GAP_MS)
+    context.close()
+
+
+def server_side_compute(moves: int) -> dict[str, float]:
+    """What one θ1 step costs SCARA Lab's Python side (what ``Session.refresh`` computes)."""
+    import math
+
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    from app.gui import render
+    from app.panels import panel_values
+    from app.state import StudentState
+
+    state = StudentState()
+    panel_values(state)  # the formulas and verdicts are computed once, then cached
+    times = []
+    for i in range(moves):
+        pose = (math.radians(0.5 * (i + 1)), 0.0, 0.0, 0.0)
+        t0 = time.perf_counter()
+        values = panel_values(state.with_(q=pose))
+        render.status_html(values)
+        for questions in render.PARTS.values():
+            for qid in questions:
+                render.live_html(qid, values)
+        times.append((time.perf_counter() - t0) * 1000)
+    return summary(times)
+
+
+def percentile(values: list[float], p: float) -> float:
+    """Nearest-rank percentile (p in 0..100)."""
+    ordered = sorted(values)
+    k = max(0, min(len(ordered) - 1, int(-(-p * len(ordered) // 100)) - 1))
+    return ordered[k]
+
+
+def summary(values: list[float]) -> dict[str, float]:
+    if not values:
+        return {"n": 0}
+    return {
+        "median_ms": round(statistics.median(values), 2),
+        "p95_ms": round(percentile(values, 95), 2),
+        "max_ms": round(max(values), 2),
+        "min_ms": round(min(values), 2),
+        "mean_ms": round(statistics.fmean(values), 2),
+        "n": len(values),
+    }
+
+
+def line(name: str, s: dict[str, float]) -> str:
+    if not s.get("n"):
+        return f"  {name:<22} no samples"
+    return (
+        f"  {name:<22} median {s['median_ms']:7.1f} ms   p95 {s['p95_ms']:7.1f} ms   "
+        f"max {s['max_ms']:7.1f} ms   min {s['min_ms']:6.1f} ms   n {s['n']}"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--moves", type=int, default=120, help="moves per target (≥ 100)")
+    parser.add_argument("--rounds", type=int, default=2, help="alternating rounds per target")
+    parser.add_argument(
+        "--viewport",
+        default="1440x900",
+        help="browser viewport WxH (the 3-D canvas is drawn in software: its size matters)",
+    )
+    parser.add_argument("--serve-trivial", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.serve_trivial:
+        serve_trivial()
+        return
+
+    width, height = (int(x) for x in args.viewport.lower().split("x"))
+    VIEWPORT.update(width=width, height=height)
+    server_compute = server_side_compute(moves=60)
+
+    from playwright.sync_api import sync_playwright
+
+    lab_cmd = str(Path(sys.executable).with_name("scara-lab"))
+    lab_proc, lab_url = start(
+        [lab_cmd, "--port", str(free_port())], re.compile(r"SCARA Lab is running\. Open (\S+)")
+    )
+    trivial_proc, trivial_url = start(
+        [sys.executable, __file__, "--serve-trivial"], re.compile(r"TRIVIAL (\S+)")
+    )
+    targets = [
+        Target("trivial viser page", trivial_url, "x", "readout-q"),
+        Target("SCARA Lab", lab_url, "θ1 (°)", "question-1a", other_label="θ2 (°)"),
+    ]
+    per_round = -(-args.moves // args.rounds)
+    if WARMUP_MOVES + per_round > 200:  # θ1 goes from 0 to at most 100° (its limit is 105°)
+        parser.error("at most 190 moves per round: use more rounds")
+    load_before = load_average()
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+            machine = {
+                "cpu": cpu_model(),
+                "cores_logical": os.cpu_count(),
+                "cores_usable": usable_cores(),
+                "load_average_at_start": load_before,
+                "python": platform.python_version(),
+                "platform": platform.platform(),
+                "chromium": browser.version,
+                "playwright": version("playwright"),
+                "viser": version("viser"),
+                "fastapi": version("fastapi"),
+                "uvicorn": version("uvicorn"),
+                "viewport": f"{VIEWPORT['width']}x{VIEWPORT['height']}",
+                "webgl": "SwiftShader (software)",
+            }
+            print("== machine")
+            for key, value in machine.items():
+                print(f"{key:>22}: {value}")
+            print(
+                f"\n== {args.moves} moves per target ({args.rounds} rounds of {per_round}, "
+                f"after {WARMUP_MOVES} warm-up moves per page; {GAP_MS} ms between moves)"
+            )
+            for r in range(args.rounds):
+                for target in targets if r % 2 == 0 else targets[::-1]:
+                    t0 = time.perf_counter()
+                    measure(browser, target, per_round, r)
+                    print(
+                        f"  round {r + 1}: {target.name:<20} {per_round} moves in "
+                        f"{time.perf_counter() - t0:5.1f} s (page ready in "
+                        f"{target.load_s[-1]:.1f} s)",
+                        flush=True,
+                    )
+            browser.close()
+    finally:
+        lab_code = stop(lab_proc)
+        stop(trivial_proc)
+    machine["load_average_at_end"] = load_average()
+    print(f"  load average at end: {machine['load_average_at_end']}")
+
+    results: dict[str, Any] = {"machine": machine, "targets": {}}
+    results["scara_lab_server_compute"] = server_compute
+    print("\n== key press → changed text in the DOM (in the page: keydown timeStamp → observer)")
+    for t in targets:
+        print(line(t.name, summary(t.dom_ms)))
+    print("\n== key press → next frame (requestAnimationFrame after the change)")
+    for t in targets:
+        print(line(t.name, summary(t.frame_ms)))
+    print("\n== for reference: from Python (press() + awaiting the page's promise, CDP included)")
+    for t in targets:
+        print(line(t.name, summary(t.python_ms)))
+    print(
+        "\n== for reference: SCARA Lab's Python work per move, in this process "
+        "(panel_values + the panels' HTML; no viser, no network)"
+    )
+    print(line("panel_values + HTML", server_compute))
+    for t in targets:
+        results["targets"][t.name] = {
+            "url": t.url,
+            "dom": summary(t.dom_ms),
+            "next_frame": summary(t.frame_ms),
+            "python_side": summary(t.python_ms),
+            "lost_moves": t.lost,
+            "page_ready_s": [round(x, 2) for x in t.load_s],
+        }
+
+    trivial, lab = (summary(t.dom_ms) for t in targets)
+    ratio = {
+        "median": round(lab["median_ms"] / trivial["median_ms"], 2),
+        "p95": round(lab["p95_ms"] / trivial["p95_ms"], 2),
+    }
+    verdict = {
+        "median_le_50ms": lab["median_ms"] <= TARGET_MEDIAN_MS,
+        "p95_le_100ms": lab["p95_ms"] <= TARGET_P95_MS,
+        "no_worse_than_trivial": lab["median_ms"] <= trivial["median_ms"]
+        and lab["p95_ms"] <= trivial["p95_ms"],
+    }
+    results["ratio_scara_lab_to_trivial"] = ratio
+    results["targets_met"] = verdict
+    results["scara_lab_exit_code_on_sigterm"] = lab_code
+    print(
+        f"\n== ratio SCARA Lab / trivial page: median {ratio['median']:.2f}x, "
+        f"p95 {ratio['p95']:.2f}x"
+    )
+    lost = {t.name: t.lost for t in targets}
+    print(f"   lost moves (no change within 10 s): {lost}")
+    print(
+        f"   targets: median ≤ {TARGET_MEDIAN_MS:.0f} ms: "
+        f"{'yes' if verdict['median_le_50ms'] else 'NO'} · p95 ≤ {TARGET_P95_MS:.0f} ms: "
+        f"{'yes' if verdict['p95_le_100ms'] else 'NO'} · no worse than the trivial page: "
+        f"{'yes' if verdict['no_worse_than_trivial'] else 'NO'}"
+    )
+    print(json.dumps(results))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,30 @@
+"""Typesetting: the live numbers' MathML is well-formed and shows the values, rounded."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from app.typeset import numeric, rich_text
+
+NS = "{http://www.w3.org/1998/Math/MathML}"
+
+
+@given(arrays(float, st.sampled_from([(4, 4), (6, 4), (4,), ()]),
+              elements=st.floats(-1e4, 1e4, allow_nan=False)))
+def test_numeric_mathml_is_well_formed_and_shows_each_value(values):
+    tree = ET.fromstring(numeric(values, r"{}^{0}A_{4}", unit="N·m"))
+    cells = tree.findall(f".//{NS}mtd/{NS}mn") or tree.findall(f".//{NS}mn")[-1:]
+    shown = [float(c.text.replace("\u2212", "-")) for c in cells]
+    assert np.allclose(shown, np.ravel(values), atol=0.5e-4 + 1e-12)
+    assert tree.findall(f".//{NS}mtext")[-1].text == "N·m"
+
+
+def test_rich_text_escapes_html_and_typesets_maths():
+    out = rich_text("<b>x</b> and $a_1 c_1$")
+    assert "<b>" not in out and "&lt;b&gt;" in out
+    assert "<math" in out and "<msub>" in out
