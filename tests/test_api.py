@@ -429,7 +429,15 @@ def test_exercise() -> None:
     for a in answers:
         assert a["printed"]["mathml"].startswith("<math") and a["printed"]["latex"]
         assert a["matches"] is (a["difference"] is None)
-    assert body["questions"][0]["id"] == "1b"
+    assert [q["id"] for q in body["questions"]] == ["1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c"]
+    assert body["questions"][0]["dh_table"]["rows"][0]["a"] == "$a_1 = 325$"
+    assert {a["id"] for a in answers if a["explanation"]} == set(body["errata"])
+    english = CLIENT.get("/api/exercise", params={"lang": "en"}).json()
+    assert english["questions"][1]["statement"] != body["questions"][1]["statement"]
+    assert [a["id"] for q in english["questions"] for a in q["answers"]] == [
+        a["id"] for a in answers
+    ]
+    assert CLIENT.get("/api/exercise", params={"lang": "de"}).status_code == 422
 
 
 def test_health() -> None:

@@ -1,24 +1,50 @@
-"""``GET /api/exercise``: each printed answer, the derived result and the verdict."""
+"""``GET /api/exercise``: the exercise question by question, each printed answer with the
+derived result and the verdict, the errata explained."""
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import asdict
+from typing import Any, Literal
 
 from fastapi import APIRouter
 
+from app.exercise_text import load_errata, load_exercise, load_remarks
 from app.panels import exercise_comparisons
 
 router = APIRouter(prefix="/api", tags=["exercise"])
 
 
 @router.get("/exercise")
-def exercise() -> dict[str, Any]:
-    """Printed answers (LaTeX as printed, MathML), derived results and comparisons."""
+def exercise(lang: Literal["fr", "en"] = "fr") -> dict[str, Any]:
+    """Each question (text as printed, in French, or in English), its printed answers
+    (LaTeX as printed, MathML), the derived results (sympy) and the comparisons; for each
+    erratum, the explanation; and the remarks."""
+    text = load_exercise(lang)
     answers = exercise_comparisons()
-    questions: dict[str, list[dict[str, Any]]] = {}
+    by_question: dict[str, list[dict[str, Any]]] = {}
     for a in answers:
-        questions.setdefault(a["question"], []).append(a)
+        by_question.setdefault(a["question"], []).append(a)
+    explanations = {e.id: e.text(lang) for e in load_errata()}
+    questions = []
+    for q in text.questions:
+        items = [dict(a, explanation=explanations.get(a["id"])) for a in by_question.get(q.id, [])]
+        questions.append(
+            {
+                "id": q.id,
+                "part": q.part,
+                "points": q.points,
+                "statement": q.statement,
+                "answer_text": q.answer_text,
+                "dh_table": asdict(q.dh_table) if q.dh_table else None,
+                "answers": items,
+            }
+        )
     return {
-        "questions": [{"id": q, "answers": items} for q, items in questions.items()],
+        "lang": lang,
+        "title": text.title,
+        "questions": questions,
         "errata": [a["id"] for a in answers if not a["matches"]],
+        "remarks": [
+            {"id": r.id, "question": r.question, "text": r.text(lang)} for r in load_remarks()
+        ],
     }
