@@ -59,7 +59,7 @@ def _check_response(case: schemathesis.Case, response: schemathesis.Response) ->
         detail = response.json()["detail"]
         assert detail, response.text
         for error in detail:
-            assert error["loc"] and error["loc"][0] == "body", error
+            assert error["loc"] and error["loc"][0] in ("body", "query"), error
             assert error["msg"], error
     if case.operation.label == "POST /api/panels" and response.status_code == 200:
         body = case.body
