@@ -71,9 +71,11 @@ def wait_for(predicate, timeout=3.0):
 
 def test_a_student_cannot_do_instructor_actions():
     room, _, _, students = room_with(3)
-    for action in (lambda: room.set_follow(students[0], True),
-                   lambda: room.reveal_all(students[0], "3c"),
-                   lambda: room.reset_all(students[0])):
+    for action in (
+        lambda: room.set_follow(students[0], True),
+        lambda: room.reveal_all(students[0], "3c"),
+        lambda: room.reset_all(students[0]),
+    ):
         with pytest.raises(NotInstructor):
             action()
     assert all(s.resets == 0 and s.revealed == [] for s in students)

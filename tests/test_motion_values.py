@@ -75,3 +75,4 @@ def test_scrubbing_returns_the_exact_state_of_the_cycle():
     traj = data["trajectory"]
     q, qd, qdd = cycle_state(None, float(traj.t[17]))
     assert np.allclose(q, traj.q[17], atol=1e-12) and np.allclose(qd, traj.qd[17], atol=1e-9)
+    assert np.allclose(qdd, traj.qdd[17], atol=1e-6)

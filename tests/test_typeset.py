@@ -14,8 +14,13 @@ from app.typeset import numeric, rich_text
 NS = "{http://www.w3.org/1998/Math/MathML}"
 
 
-@given(arrays(float, st.sampled_from([(4, 4), (6, 4), (4,), ()]),
-              elements=st.floats(-1e4, 1e4, allow_nan=False)))
+@given(
+    arrays(
+        float,
+        st.sampled_from([(4, 4), (6, 4), (4,), ()]),
+        elements=st.floats(-1e4, 1e4, allow_nan=False),
+    )
+)
 def test_numeric_mathml_is_well_formed_and_shows_each_value(values):
     tree = ET.fromstring(numeric(values, r"{}^{0}A_{4}", unit="N·m"))
     cells = tree.findall(f".//{NS}mtd/{NS}mn") or tree.findall(f".//{NS}mn")[-1:]
