@@ -38,6 +38,7 @@ _LAYOUT: dict[str, tuple[int, tuple[int, ...]]] = {n: (o, sh) for n, o, sh in ge
 _PARAM_NAMES: tuple[str, ...] = tuple(PARAMETERS)
 _DEFAULT_PARAM_VALUES: tuple[float, ...] = tuple(DEFAULT_PARAMS[n] for n in _PARAM_NAMES)
 _ZEROS = (0.0, 0.0, 0.0, 0.0)
+_CHUNK = 8192  # configurations per call of the generated batch code
 _FAST_SEQUENCES = (list, tuple)
 _NAMES: tuple[str, ...] = (
     *(n for n in _LAYOUT if not n.startswith("tau_")),
@@ -295,13 +296,11 @@ def evaluate_batch(
     # writes is contiguous and each block is an allocation of its own.
     blocks = {name: np.zeros((math.prod(shape), n)) for name, (_, shape) in _LAYOUT.items()}
     rows = [row for block in blocks.values() for row in block]
-    gen.batch(
-        *np.ascontiguousarray(q_arr.T),
-        *np.ascontiguousarray(qd_arr.T),
-        *np.ascontiguousarray(qdd_arr.T),
-        *p,
-        rows,
-    )
+    inputs = np.ascontiguousarray(np.concatenate([q_arr, qd_arr, qdd_arr], axis=1).T)
+    # In chunks, so that the generated code's temporaries stay in the processor's cache.
+    for start in range(0, n, _CHUNK):
+        stop = min(n, start + _CHUNK)
+        gen.batch(*inputs[:, start:stop], *p, [row[start:stop] for row in rows])
     result: dict[str, Any] = {}
     for name, (_, shape) in _LAYOUT.items():
         block = blocks[name]
