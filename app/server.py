@@ -170,10 +170,7 @@ def serve(
         urls = "  ".join(student_urls(host, port))
         print(f"SCARA Lab classroom. Students open: {urls}", flush=True)
         print(f"Instructor key: {room.key}  (enter it in the app's Classroom folder)", flush=True)
-    print(
-        f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop.",
-        flush=True,
-    )
+    ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
     config = uvicorn.Config(
         api,
         host=host,
@@ -182,7 +179,7 @@ def serve(
         lifespan="on",
         ws="websockets-sansio" if _has_sansio() else "auto",
     )
-    server = _QuietServer(config)
+    server = _QuietServer(config, ready_message=ready)
     try:
         server.run()
     finally:
@@ -195,7 +192,17 @@ def serve(
 
 
 class _QuietServer(uvicorn.Server):
-    """uvicorn's server, stopping cleanly on SIGINT/SIGTERM without re-raising them."""
+    """uvicorn's server, stopping cleanly on SIGINT/SIGTERM without re-raising them, and
+    saying it is ready only once it listens."""
+
+    def __init__(self, config: uvicorn.Config, ready_message: str) -> None:
+        super().__init__(config)
+        self.ready_message = ready_message
+
+    async def startup(self, sockets: list[socket.socket] | None = None) -> None:
+        await super().startup(sockets)
+        if self.started:
+            print(self.ready_message, flush=True)
 
     @contextlib.contextmanager
     def capture_signals(self) -> Iterator[None]:

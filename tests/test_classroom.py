@@ -23,6 +23,7 @@ class FakeTab:
     revealed: list[str] = field(default_factory=list)
     resets: int = 0
     changes: int = 0
+    flushes: int = 0
     vanished: bool = False
 
     def receive_pose(self, q, qd, qdd):
@@ -32,6 +33,9 @@ class FakeTab:
 
     def reveal(self, question):
         self.revealed.append(question)
+
+    def flush(self):
+        self.flushes += 1
 
     def reset(self):
         self.resets += 1
@@ -187,3 +191,24 @@ def test_generated_keys_are_readable_and_random():
     keys = {new_key() for _ in range(50)}
     assert len(keys) == 50
     assert all(len(k) == 8 and not set(k) & set("0O1lI") for k in keys)
+
+
+def test_follow_me_ends_when_the_last_instructor_leaves():
+    room, _, teacher, students = room_with(2)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    room.leave(teacher.client_id)
+    assert room.follow is False and room.instructors == set()
+    room.instructor_moved(teacher, (1.0, 0, 0, 0), (0,) * 4, (0,) * 4)
+    time.sleep(0.1)
+    assert all(s.poses == [] for s in students)
+
+
+def test_followers_panels_are_flushed_when_the_instructor_pauses():
+    room, _, teacher, students = room_with(2)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    room.instructor_moved(teacher, (0.3, 0, 0, 0), (0,) * 4, (0,) * 4)
+    assert wait_for(lambda: all(s.flushes >= 1 for s in students), timeout=3.0)
+    assert all(s.poses[-1][0] == pytest.approx(0.3) for s in students)
+    room.stop()

@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 BROADCAST_HZ = 30.0
+#: After this long without a new pose, followers' throttled panels are brought up to date.
+FLUSH_AFTER_S = 0.3
 #: After the n-th consecutive wrong key, a tab waits min(2**(n-1), 60) s before trying again.
 MAX_LOCKOUT_S = 60.0
 #: Wrong keys from all tabs together, in a sliding minute, before every login waits.
@@ -38,6 +40,8 @@ class Member(Protocol):
     ) -> None: ...
 
     def reveal(self, question: str) -> None: ...
+
+    def flush(self) -> None: ...
 
     def reset(self) -> None: ...
 
@@ -87,8 +91,11 @@ class Classroom:
     def leave(self, client_id: int) -> None:
         with self._lock:
             self.members.pop(client_id, None)
+            was_instructor = client_id in self.instructors
             self.instructors.discard(client_id)
             self._attempts.pop(client_id, None)
+            if was_instructor and not self.instructors:
+                self.follow = False  # nobody left to follow
         self._notify_all()
 
     def student_count(self) -> int:
@@ -208,15 +215,26 @@ class Classroom:
 
     def _broadcast_loop(self) -> None:
         period = 1.0 / BROADCAST_HZ
+        last_source: int | None = None
         while not self._stopped:
             with self._wake:
-                while self._pending is None and not self._stopped:
-                    self._wake.wait(timeout=1.0)
+                if self._pending is None:
+                    self._wake.wait(timeout=FLUSH_AFTER_S)
                 if self._stopped:
                     return
-                assert self._pending is not None
-                source, q, qd, qdd = self._pending
-                self._pending = None
+                pending, self._pending = self._pending, None
+            if pending is None:
+                # The instructor paused: bring every follower's panels up to date.
+                if last_source is not None:
+                    for m in self._followers(last_source):
+                        try:
+                            m.flush()
+                        except Exception:  # a vanished tab
+                            continue
+                    last_source = None
+                continue
+            source, q, qd, qdd = pending
+            last_source = source
             started = time.monotonic()
             for m in self._followers(source):
                 try:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -27,6 +28,9 @@ from app.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.state import StudentState
 from models.evaluate import resolve_params
 from models.robot import JOINTS, PARAMETERS
+
+#: Shortest interval (s) between two writes of a follower's live matrices during follow-me.
+FOLLOWER_PANEL_PERIOD = 0.25
 
 #: Named poses (SI): the exercise's check, the reachable singularity, a typical pick.
 PRESETS: dict[str, tuple[float, float, float, float]] = {
@@ -95,6 +99,8 @@ class Session:
         self.frames_visible = [True] * 5
         self.lock = threading.RLock()
         self._quiet = False
+        self._last_live = 0.0
+        self._live_stale = False
         self.handles = Handles()
         self.arm: ArmScene = build_scene(client.scene)
         self.motion = MotionControls(self)
@@ -302,6 +308,7 @@ class Session:
         q: tuple[float, ...],
         qd: tuple[float, ...] | None = None,
         qdd: tuple[float, ...] | None = None,
+        throttle: float = 0.0,
     ) -> None:
         """Write the sliders (without their callbacks), the state, and refresh once."""
         with self.lock:
@@ -317,7 +324,7 @@ class Session:
             finally:
                 self._quiet = False
             self.state = self.state.with_(**changes)
-            self.refresh()
+            self.refresh(throttle=throttle)
 
     # ---- classroom --------------------------------------------------------------------------
     def _moved_by_user(self) -> None:
@@ -333,8 +340,16 @@ class Session:
     def receive_pose(
         self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
     ) -> None:
-        """The instructor's pose, for a following student."""
-        self._apply_pose(q, qd, qdd)
+        """The instructor's pose, for a following student: the scene, sliders and readout
+        at once, the live matrices at most every :data:`FOLLOWER_PANEL_PERIOD` s (the
+        classroom flushes the last pose when the instructor pauses)."""
+        self._apply_pose(q, qd, qdd, throttle=FOLLOWER_PANEL_PERIOD)
+
+    def flush(self) -> None:
+        """Write the live panels if a throttled refresh left them behind."""
+        with self.lock:
+            if self._live_stale:
+                self.refresh()
 
     def reveal(self, question: str) -> None:
         with self.lock:
@@ -383,15 +398,26 @@ class Session:
         """The panel values of the current state."""
         return panel_values(self.state)
 
-    def refresh(self, static: bool = False) -> None:
+    def refresh(self, static: bool = False, throttle: float = 0.0) -> None:
+        """Write every panel and the scene from the panel values of the state.
+
+        With ``throttle`` > 0 the live matrices are written only if that long has passed
+        since they last were (``flush`` writes them later)."""
         values = panel_values(self.state)
         h = self.handles
+        now = time.monotonic()
+        write_live = static or throttle <= 0 or now - self._last_live >= throttle
         with self.client.atomic():
             h.status.content = render.status_html(values)
-            live_title = words(self.state.lang)["live"]
-            for qid, handle in h.live.items():
-                block = render.live_html(qid, values)
-                handle.content = render.heading(live_title) + block if block else ""
+            if write_live:
+                self._last_live = now
+                self._live_stale = False
+                live_title = words(self.state.lang)["live"]
+                for qid, handle in h.live.items():
+                    block = render.live_html(qid, values)
+                    handle.content = render.heading(live_title) + block if block else ""
+            else:
+                self._live_stale = True
             if static:
                 self._write_answers(values)
             self.motion.snap_gizmo()
@@ -417,21 +443,33 @@ class Session:
 
 
 def install(server: viser.ViserServer, classroom: Classroom | None = None) -> dict[int, Session]:
-    """Give every browser tab that connects its own :class:`Session` (in ``classroom``)."""
+    """Give every browser tab that connects its own :class:`Session` (in ``classroom``).
+
+    viser runs the connect and disconnect callbacks as separate jobs, so a tab that
+    closes while its session is being built may be "disconnected" before it has joined:
+    it is remembered as gone and never joins."""
     sessions: dict[int, Session] = {}
+    gone: set[int] = set()
+    lock = threading.Lock()
     server.gui.configure_theme(show_share_button=False)
 
     @server.on_client_connect
     def _(client: viser.ClientHandle) -> None:
         session = Session(client, classroom)
-        sessions[client.client_id] = session
-        if classroom is not None:
-            classroom.join(session)
+        with lock:
+            if client.client_id in gone:
+                gone.discard(client.client_id)
+                return
+            sessions[client.client_id] = session
+            if classroom is not None:
+                classroom.join(session)
 
     @server.on_client_disconnect
     def _(client: viser.ClientHandle) -> None:
-        sessions.pop(client.client_id, None)
-        if classroom is not None:
-            classroom.leave(client.client_id)
+        with lock:
+            if sessions.pop(client.client_id, None) is None:
+                gone.add(client.client_id)
+            if classroom is not None:
+                classroom.leave(client.client_id)
 
     return sessions
