@@ -9,6 +9,8 @@ radially.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import numpy.typing as npt
 
@@ -27,12 +29,19 @@ def planar_ellipse(
     return sigma, u
 
 
+@lru_cache(maxsize=8)
+def _unit_circle(n: int) -> npt.NDArray[np.float64]:
+    t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    circle = np.vstack([np.cos(t), np.sin(t)])
+    circle.setflags(write=False)
+    return circle
+
+
 def ellipse_points(
     centre: npt.ArrayLike, j_r0: npt.ArrayLike, scale: float = 1.0, n: int = 64
 ) -> npt.NDArray[np.float64]:
     """``n`` points of the ellipse around ``centre`` (3,), in a horizontal plane, shape (n, 3)."""
     axes, directions = planar_ellipse(j_r0)
-    t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
-    xy = directions @ (axes[:, None] * np.vstack([np.cos(t), np.sin(t)])) * scale
+    xy = directions @ (axes[:, None] * _unit_circle(n)) * scale
     c = np.asarray(centre, dtype=float)
     return np.column_stack([c[0] + xy[0], c[1] + xy[1], np.full(n, c[2])])

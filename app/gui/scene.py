@@ -231,46 +231,84 @@ def _blend(a: tuple[int, int, int], b: tuple[int, int, int], t: float) -> tuple[
     )
 
 
-def update_scene(
-    arm: ArmScene,
+@dataclass(frozen=True)
+class SceneGeometry:
+    """Everything that moves in the scene for one state (drawing data, computed once)."""
+
+    frames: tuple[tuple[np.ndarray, np.ndarray], ...]  # (wxyz, position) of R1…R4
+    velocity: np.ndarray | None  # (1, 2, 3) or None when E is at rest
+    omega: np.ndarray | None
+    ellipse: np.ndarray  # (64, 2, 3) segments
+    link2_colour: tuple[int, int, int]
+    ellipse_colour: np.ndarray
+    singular_text: str | None
+    singular_position: np.ndarray
+    d3_text: str
+    d3_position: tuple[float, float, float]
+    r3_text: str
+
+
+def scene_geometry(
     numbers: dict[str, Any],
     status: dict[str, Any],
     theta3: str,
     q: tuple[float, ...],
     near_index: float,
-) -> None:
-    """Move the frames to the state's pose and redraw V_E, ω and the ellipse."""
+) -> SceneGeometry:
+    """The poses of R1…R4 (from the elementary A_i), V_E and ω at E, the ellipse, the cue."""
     elementary = numbers["A"] if theta3 == "0" else numbers["A_theta3_half_pi"]
-    for frame, a in zip(arm.frames[1:], elementary, strict=True):
+    frames = []
+    for a in elementary:
         pose = vtf.SE3.from_matrix(np.asarray(a, dtype=float))
-        frame.wxyz = pose.rotation().wxyz
-        frame.position = pose.translation()
-    a04 = np.asarray(numbers["A04"], dtype=float)
-    e = a04[:3, 3]
+        frames.append((pose.rotation().wxyz, pose.translation()))
+    e = np.asarray(numbers["A04"], dtype=float)[:3, 3]
     v = np.asarray(numbers["v_E"], dtype=float)
     w = np.asarray(numbers["omega_4"], dtype=float)
-    speed = float(np.linalg.norm(v))
-    arm.velocity.visible = speed > 1e-6
-    if speed > 1e-6:
-        arm.velocity.points = np.array([[e, e + VELOCITY_SCALE * v]], np.float32)
-    arm.omega.visible = abs(w[2]) > 1e-6
-    if abs(w[2]) > 1e-6:
-        arm.omega.points = np.array([[e, e + OMEGA_SCALE * w]], np.float32)
+    moving = float(v @ v) > 1e-12
+    turning = abs(w[2]) > 1e-6
     ring = ellipse_points(e, numbers["J_R0"], scale=ELLIPSE_SCALE)
-    arm.ellipse.points = np.stack([ring, np.roll(ring, -1, axis=0)], axis=1).astype(np.float32)
     index = float(status["singularity_index"])
     danger = 1.0 - index / near_index if index < near_index else 0.0
-    arm.link2.color = _blend(LINK_GREY, WARN, danger)
-    arm.ellipse.colors = np.array(_blend((30, 160, 90), WARN, danger), np.uint8)
-    arm.singular_label.visible = status["singularity_level"] != "ok"
-    if arm.singular_label.visible:
-        word = "singular: det J = 0" if status["singular"] else f"|sin θ2| = {index:.3f}"
-        arm.singular_label.text = word
-        arm.singular_label.position = e + np.array([0.0, 0.0, 0.1])
-    # Halfway between O2 and O3, on the quill (R3's z is up, so O2 is at +d3).
-    arm.d3_label.text = f"d3 = {q[2] * 1000:.0f} mm"
-    arm.d3_label.position = (0.02, 0.0, q[2] / 2)
-    arm.frame_labels[3][0].text = f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})"
+    singular_text = None
+    if status["singularity_level"] != "ok":
+        singular_text = "singular: det J = 0" if status["singular"] else f"|sin θ2| = {index:.3f}"
+    return SceneGeometry(
+        frames=tuple(frames),
+        velocity=np.array([[e, e + VELOCITY_SCALE * v]], np.float32) if moving else None,
+        omega=np.array([[e, e + OMEGA_SCALE * w]], np.float32) if turning else None,
+        ellipse=np.stack([ring, np.roll(ring, -1, axis=0)], axis=1).astype(np.float32),
+        link2_colour=_blend(LINK_GREY, WARN, danger),
+        ellipse_colour=np.array(_blend((30, 160, 90), WARN, danger), np.uint8),
+        singular_text=singular_text,
+        singular_position=e + np.array([0.0, 0.0, 0.1]),
+        # Halfway between O2 and O3, on the quill (R3's z is up, so O2 is at +d3).
+        d3_text=f"d3 = {q[2] * 1000:.0f} mm",
+        d3_position=(0.02, 0.0, q[2] / 2),
+        r3_text=f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})",
+    )
+
+
+def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
+    """Write one state's geometry into a tab's scene."""
+    for frame, (wxyz, position) in zip(arm.frames[1:], g.frames, strict=True):
+        frame.wxyz = wxyz
+        frame.position = position
+    arm.velocity.visible = g.velocity is not None
+    if g.velocity is not None:
+        arm.velocity.points = g.velocity
+    arm.omega.visible = g.omega is not None
+    if g.omega is not None:
+        arm.omega.points = g.omega
+    arm.ellipse.points = g.ellipse
+    arm.link2.color = g.link2_colour
+    arm.ellipse.colors = g.ellipse_colour
+    arm.singular_label.visible = g.singular_text is not None
+    if g.singular_text is not None:
+        arm.singular_label.text = g.singular_text
+        arm.singular_label.position = g.singular_position
+    arm.d3_label.text = g.d3_text
+    arm.d3_label.position = g.d3_position
+    arm.frame_labels[3][0].text = g.r3_text
 
 
 def show_frames(arm: ArmScene, visible: list[bool]) -> None:

@@ -12,6 +12,7 @@ import math
 import threading
 import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import viser
@@ -21,7 +22,14 @@ from app.gui.check_panel import CheckControls
 from app.gui.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
 from app.gui.motion_panel import MotionControls
-from app.gui.scene import ArmScene, build_scene, show_frames, update_scene
+from app.gui.scene import (
+    ArmScene,
+    SceneGeometry,
+    apply_scene,
+    build_scene,
+    scene_geometry,
+    show_frames,
+)
 from app.gui.texts import answer_html, question_texts, words
 from app.i18n import t
 from app.panels import NEAR_SINGULAR_INDEX, panel_values
@@ -41,6 +49,15 @@ PRESETS: dict[str, tuple[float, float, float, float]] = {
 
 _QUESTION_TABS = {"1": "1 · MGD", "2": "2 · MCD", "3": "3 · Dynamique"}
 _QUESTION_TABS_EN = {"1": "1 · Geometry", "2": "2 · Kinematics", "3": "3 · Dynamics"}
+
+
+@lru_cache(maxsize=256)
+def _geometry(state: StudentState) -> SceneGeometry:
+    """The scene of a state, computed once for every tab that shows it (follow-me)."""
+    values = panel_values(state)
+    return scene_geometry(
+        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX
+    )
 
 
 def _to_display(joint_index: int, value_si: float) -> float:
@@ -319,7 +336,9 @@ class Session:
                     if values is None:
                         continue
                     for i, handle in enumerate(getattr(self.handles, name)):
-                        handle.value = round(_to_display(i, values[i]), 6)
+                        shown = round(_to_display(i, values[i]), 6)
+                        if handle.value != shown:
+                            handle.value = shown
                     changes[name] = tuple(values)
             finally:
                 self._quiet = False
@@ -422,14 +441,7 @@ class Session:
                 self._write_answers(values)
             self.motion.snap_gizmo()
             self.motion.update_workspace()
-            update_scene(
-                self.arm,
-                values["numbers"],
-                values["status"],
-                self.state.theta3,
-                self.state.q,
-                NEAR_SINGULAR_INDEX,
-            )
+            apply_scene(self.arm, _geometry(self.state))
 
     def _write_answers(self, values: dict[str, Any]) -> None:
         lang = self.state.lang
