@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import threading
 import time
 from collections.abc import Awaitable, Callable, Iterator
 from typing import Any
@@ -64,7 +65,22 @@ def lab() -> Iterator[LabServer]:
 
 
 def run(lab: LabServer, scenario: Callable[[LabServer], Awaitable[None]]) -> None:
-    asyncio.run(asyncio.wait_for(scenario(lab), 50.0))
+    """Run the scenario in a thread of its own: another test's Playwright (sync API) may
+    hold a running event loop on the main thread, where asyncio.run() would refuse."""
+    errors: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            asyncio.run(asyncio.wait_for(scenario(lab), 50.0))  # type: ignore[arg-type]
+        except BaseException as exc:
+            errors.append(exc)
+
+    thread = threading.Thread(target=target, name="classroom-scenario")
+    thread.start()
+    thread.join(60.0)
+    assert not thread.is_alive(), "the scenario did not finish within 60 s"
+    if errors:
+        raise errors[0]
 
 
 async def students(lab: LabServer, n: int, prefix: str = "student") -> list[GuiClient]:
