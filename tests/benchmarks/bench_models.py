@@ -36,29 +36,13 @@ import sympy  # noqa: E402
 
 import models  # noqa: E402
 from models.robot import JOINTS  # noqa: E402
+from tests.benchmarks.machine import cpu_model, usable_cores  # noqa: E402
 from tests.pinocchio_model import build_model  # noqa: E402
 
 TARGET_EVALUATE_VS_PIN = 3.0
 TARGET_BATCH_VS_PIN = 0.25
 BATCH_N = 100_000
 REPEAT = 7
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
-def usable_cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:
-        return os.cpu_count() or 1
 
 
 def per_call(func, repeat: int = REPEAT) -> dict[str, float]:
