@@ -7,6 +7,7 @@ with the course's shorthand (``c_{12}``…) from :func:`models.notation.course_s
 from __future__ import annotations
 
 import html
+import re
 from collections.abc import Sequence
 from functools import lru_cache
 from typing import Any
@@ -112,5 +113,6 @@ def rich_text(value: str) -> str:
             except Exception:  # a formula latex2mathml cannot read: show it as text
                 out.append(f"<code>{text(part)}</code>")
         else:
-            out.append(text(part).replace("\n\n", "<br><br>"))
+            prose = text(part).replace("\n\n", "<br><br>")
+            out.append(re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", prose))  # the text's **bold**
     return "".join(out)

@@ -33,3 +33,8 @@ def test_rich_text_escapes_html_and_typesets_maths():
     out = rich_text("<b>x</b> and $a_1 c_1$")
     assert "<b>" not in out and "&lt;b&gt;" in out
     assert "<math" in out and "<msub>" in out
+
+
+def test_rich_text_shows_the_texts_bold_as_bold():
+    out = rich_text("sous leur **forme vectorielle la plus simple**, $a_1$")
+    assert "<b>forme vectorielle la plus simple</b>" in out and "**" not in out

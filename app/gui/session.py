@@ -411,6 +411,12 @@ class Session:
         self.build_gui()
         show_frames(self.arm, self.frames_visible)
         self.refresh(static=True)
+        # The browser docks the new panel in the removed one's place and keeps that
+        # column's width: size it again once the browser has docked it.
+        panel = self.handles.panel
+        timer = threading.Timer(0.5, lambda: panel.set_width(640))
+        timer.daemon = True
+        timer.start()
 
     # ---- the one place the panels are written -------------------------------------------
     def values(self) -> dict[str, Any]:
