@@ -212,3 +212,16 @@ def test_followers_panels_are_flushed_when_the_instructor_pauses():
     assert wait_for(lambda: all(s.flushes >= 1 for s in students), timeout=3.0)
     assert all(s.poses[-1][0] == pytest.approx(0.3) for s in students)
     room.stop()
+
+
+def test_a_student_who_rejoins_is_put_where_the_instructor_is_at_once():
+    room, _, teacher, students = room_with(1)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    room.set_following(students[0], False)
+    room.instructor_moved(teacher, (0.7, 0.1, 0.0, 0.0), (0.0,) * 4, (0.0,) * 4)
+    time.sleep(0.1)
+    assert students[0].poses == []
+    room.set_following(students[0], True)
+    assert students[0].poses[-1][0] == pytest.approx(0.7)
+    room.stop()

@@ -77,6 +77,7 @@ class Classroom:
     _recent_failures: list[float] = field(default_factory=list)
     _lock: threading.RLock = field(default_factory=threading.RLock)
     _pending: tuple[int, tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
+    _last_pose: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
     _wake: threading.Condition = field(default_factory=threading.Condition)
     _thread: threading.Thread | None = None
     _stopped: bool = False
@@ -160,6 +161,7 @@ class Classroom:
             return
         with self._wake:
             self._pending = (member.client_id, q, qd, qdd)
+            self._last_pose = (q, qd, qdd)
             self._wake.notify()
         self._ensure_thread()
 
@@ -179,9 +181,13 @@ class Classroom:
 
     # ---- student actions ---------------------------------------------------------------------
     def set_following(self, member: Member, on: bool) -> None:
-        """A student leaves ("explore on my own") or rejoins the instructor."""
+        """A student leaves ("explore on my own") or rejoins the instructor, who is then
+        where the instructor last was at once."""
         member.following = on
         member.classroom_changed()
+        last = self._last_pose
+        if on and self.follow and last is not None and not self.is_instructor(member):
+            member.receive_pose(*last)
 
     # ---- internals ---------------------------------------------------------------------------
     def _others(self, member: Member) -> list[Member]:
