@@ -73,6 +73,19 @@ def _cyl_z(
     )
 
 
+def _arrow(scene: viser.SceneApi, name: str, colour: tuple[int, int, int]) -> viser.ArrowsHandle:
+    """A hidden arrow at the origin, moved by :func:`apply_scene`."""
+    return scene.add_arrows(
+        name,
+        points=np.zeros((1, 2, 3), np.float32),
+        colors=colour,
+        shaft_radius=0.004,
+        head_radius=0.01,
+        head_length=0.02,
+        visible=False,
+    )
+
+
 def build_scene(scene: viser.SceneApi) -> ArmScene:
     """Draw the arm at q = 0 and return the handles that move."""
     a1, a2, d4 = DEFAULT_PARAMS["a1"], DEFAULT_PARAMS["a2"], DEFAULT_PARAMS["d4"]
@@ -190,24 +203,8 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
             cast_shadow=False,
             receive_shadow=False,
         )
-    velocity = scene.add_arrows(
-        "/velocity",
-        points=np.zeros((1, 2, 3), np.float32),
-        colors=(230, 120, 20),
-        shaft_radius=0.004,
-        head_radius=0.01,
-        head_length=0.02,
-        visible=False,
-    )
-    omega = scene.add_arrows(
-        "/omega",
-        points=np.zeros((1, 2, 3), np.float32),
-        colors=(140, 60, 200),
-        shaft_radius=0.004,
-        head_radius=0.01,
-        head_length=0.02,
-        visible=False,
-    )
+    velocity = _arrow(scene, "/velocity", (230, 120, 20))
+    omega = _arrow(scene, "/omega", (140, 60, 200))
     ellipse = scene.add_line_segments(
         "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=(30, 160, 90), thickness=0.003
     )

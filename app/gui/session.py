@@ -159,30 +159,9 @@ class Session:
                 )
                 s.on_update(self._joint_callback("q", i))
                 h.q.append(s)
-        with gui.add_folder("q̇", expand_by_default=True):
-            for i, (joint, label) in enumerate(zip(JOINTS, _SPEED_LABELS, strict=True)):
-                top = _to_display(i, joint.max_speed)
-                s = gui.add_slider(
-                    label,
-                    min=-top,
-                    max=top,
-                    step=top / 200,
-                    initial_value=_to_display(i, self.state.qd[i]),
-                )
-                s.on_update(self._joint_callback("qd", i))
-                h.qd.append(s)
-        with gui.add_folder("q̈", expand_by_default=False):
-            for i, label in enumerate(_ACC_LABELS):
-                top = _ACC_RANGE[i]
-                s = gui.add_slider(
-                    label,
-                    min=-top,
-                    max=top,
-                    step=top / 200,
-                    initial_value=_to_display(i, self.state.qdd[i]),
-                )
-                s.on_update(self._joint_callback("qdd", i))
-                h.qdd.append(s)
+        speeds = tuple(_to_display(i, j.max_speed) for i, j in enumerate(JOINTS))
+        h.qd = self._rate_sliders(gui, "q̇", "qd", _SPEED_LABELS, speeds, expand=True)
+        h.qdd = self._rate_sliders(gui, "q̈", "qdd", _ACC_LABELS, _ACC_RANGE, expand=False)
         self.motion.build_controls(gui)
         presets = gui.add_button_group("Poses", tuple(PRESETS))
         presets.on_click(lambda event: self.set_pose(PRESETS[event.target.value]))
@@ -247,6 +226,30 @@ class Session:
         h.panel.dock_right()
         h.panel.set_width(640)
         self.handles = h
+
+    def _rate_sliders(
+        self,
+        gui: viser.GuiApi,
+        title: str,
+        which: str,
+        labels: tuple[str, ...],
+        tops: tuple[float, ...],
+        expand: bool,
+    ) -> list[Any]:
+        """A folder of four symmetric sliders (±top, display units) for q̇ or q̈."""
+        handles = []
+        with gui.add_folder(title, expand_by_default=expand):
+            for i, (label, top) in enumerate(zip(labels, tops, strict=True)):
+                s = gui.add_slider(
+                    label,
+                    min=-top,
+                    max=top,
+                    step=top / 200,
+                    initial_value=_to_display(i, getattr(self.state, which)[i]),
+                )
+                s.on_update(self._joint_callback(which, i))
+                handles.append(s)
+        return handles
 
     # ---- callbacks: read handles, update state, refresh -----------------------------------
     def _joint_callback(self, which: str, i: int) -> Any:
