@@ -99,8 +99,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--instructor-key",
         default=None,
-        help="the instructor key in classroom mode (default: $SCARA_LAB_INSTRUCTOR_KEY, "
-        "or a new random key printed at start)",
+        help="the instructor key in classroom mode. WARNING: a command-line argument is "
+        "visible to every user of this machine (ps); prefer --instructor-key-file or "
+        "$SCARA_LAB_INSTRUCTOR_KEY (default: that variable, or a new random key printed at "
+        "start). The private instructor link printed at start needs no key.",
+    )
+    parser.add_argument(
+        "--instructor-key-file",
+        default=None,
+        metavar="PATH",
+        help="read the instructor key from this file (classroom mode)",
+    )
+    parser.add_argument(
+        "--allow-origin",
+        action="append",
+        default=[],
+        metavar="ORIGIN",
+        help="also accept browser pages from this origin (e.g. https://lab.example.org when "
+        "a reverse proxy serves the app); repeatable. By default only the app's own "
+        "addresses are accepted",
     )
     sub = parser.add_subparsers(dest="command")
     sub.add_parser("serve", help="start the browser app and the API (the default)")
@@ -121,10 +138,18 @@ def main(argv: list[str] | None = None) -> int:
         return _bench()
     from app.server import serve
 
-    if args.instructor_key is not None and not args.classroom:
-        return _fail("--instructor-key needs --classroom")
+    if (args.instructor_key is not None or args.instructor_key_file) and not args.classroom:
+        return _fail("--instructor-key and --instructor-key-file need --classroom")
+    for origin in args.allow_origin:
+        if not origin.startswith(("http://", "https://")) or "/" in origin.split("://", 1)[1]:
+            return _fail(f"--allow-origin: expected scheme://host[:port], got {origin!r:.80}")
     return serve(
-        host=args.host, port=args.port, classroom=args.classroom, instructor_key=args.instructor_key
+        host=args.host,
+        port=args.port,
+        classroom=args.classroom,
+        instructor_key=args.instructor_key,
+        instructor_key_file=args.instructor_key_file,
+        allow_origins=tuple(args.allow_origin),
     )
 
 

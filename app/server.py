@@ -8,7 +8,6 @@ websocket to viser (subprotocols passed on), and serves the API under ``/api``.
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import errno
 import io
@@ -22,12 +21,18 @@ from pathlib import Path
 
 import uvicorn
 import viser
-import websockets
-from fastapi import FastAPI, WebSocket, WebSocketDisconnect
-from fastapi.responses import HTMLResponse
+from fastapi import FastAPI, Response
+from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
 
 from app.api.main import create_app
-from app.gui.classroom import Classroom, new_key
+from app.classroom import Classroom, new_key
+from app.relay import (
+    INSTRUCTOR_COOKIE,
+    RelayPolicy,
+    attach_relay,
+    disable_share_tunnel,
+    origins_for,
+)
 
 
 def viser_client_html() -> str:
@@ -43,7 +48,7 @@ def start_viser() -> viser.ViserServer:
     return server
 
 
-def attach_viser(api: FastAPI, viser_port: int) -> None:
+def attach_viser(api: FastAPI, viser_port: int, policy: RelayPolicy) -> None:
     """Serve viser's page at ``/`` and relay its websocket to ``viser_port``."""
     page = viser_client_html()
 
@@ -51,49 +56,23 @@ def attach_viser(api: FastAPI, viser_port: int) -> None:
     def index() -> HTMLResponse:
         return HTMLResponse(page)
 
-    @api.websocket("/")
-    async def relay(ws: WebSocket) -> None:
-        protocols = [p.strip() for p in ws.headers.get("sec-websocket-protocol", "").split(",")]
-        protocols = [p for p in protocols if p]
-        try:
-            upstream = await websockets.connect(
-                f"ws://127.0.0.1:{viser_port}",
-                subprotocols=protocols or None,  # type: ignore[arg-type]
-                max_size=None,
-                compression=None,
-            )
-        except OSError:
-            await ws.close(code=1011)
-            return
-        await ws.accept(subprotocol=upstream.subprotocol)
+    attach_relay(api, viser_port, policy)
 
-        async def browser_to_viser() -> None:
-            while True:
-                message = await ws.receive()
-                if message["type"] == "websocket.disconnect":
-                    return
-                data = message.get("bytes")
-                await upstream.send(data if data is not None else message.get("text", ""))
 
-        async def viser_to_browser() -> None:
-            async for data in upstream:
-                if isinstance(data, bytes):
-                    await ws.send_bytes(data)
-                else:
-                    await ws.send_text(data)
+def attach_instructor_link(api: FastAPI, room: Classroom) -> None:
+    """``GET /instructor?token=…``: the private link printed at start. With the right token
+    it sets an HttpOnly cookie (this browser only, until it closes) and goes to the app,
+    whose tab is then the instructor's; with any other token it is a plain 404."""
 
-        tasks = [asyncio.create_task(browser_to_viser()), asyncio.create_task(viser_to_browser())]
-        try:
-            await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
-        except (WebSocketDisconnect, websockets.ConnectionClosed):
-            pass
-        finally:
-            for task in tasks:
-                task.cancel()
-            with contextlib.suppress(Exception):
-                await upstream.close()
-            with contextlib.suppress(Exception):
-                await ws.close()
+    @api.get("/instructor", include_in_schema=False)
+    def instructor(token: str = "") -> Response:
+        if not room.token_ok(token):
+            return PlainTextResponse("Not found", status_code=404)
+        response = RedirectResponse("/", status_code=303)
+        response.set_cookie(INSTRUCTOR_COOKIE, token, httponly=True, samesite="strict", path="/")
+        response.headers["Cache-Control"] = "no-store"
+        response.headers["Referrer-Policy"] = "no-referrer"
+        return response
 
 
 def port_is_free(host: str, port: int) -> bool:
@@ -109,20 +88,56 @@ def port_is_free(host: str, port: int) -> bool:
     return True
 
 
-def build(classroom: Classroom | None = None) -> tuple[FastAPI, viser.ViserServer]:
-    """The API with the viser page attached, and the running viser server with the GUI."""
+def local_hosts(host: str) -> list[str]:
+    """The names and addresses by which this server is reached when listening on ``host``."""
+    hosts = {"127.0.0.1", "localhost", "::1"}
+    if host in ("0.0.0.0", "::", ""):
+        hosts.add(socket.gethostname())
+        with contextlib.suppress(OSError):
+            hosts.add(socket.getfqdn())
+            for info in socket.getaddrinfo(socket.gethostname(), None):
+                hosts.add(str(info[4][0]))
+    else:
+        hosts.add(host)
+    return sorted(hosts)
+
+
+def build(
+    classroom: Classroom | None = None,
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    allow_origins: tuple[str, ...] = (),
+) -> tuple[FastAPI, viser.ViserServer]:
+    """The API with the viser page attached, and the running viser server with the GUI.
+
+    The websocket accepts the page's own origins (``host``'s addresses on ``port``) and
+    ``allow_origins`` (e.g. a reverse proxy's ``https://lab.example.org``)."""
     from app.gui.session import install
 
     server = start_viser()
-    install(server, classroom)
+    disable_share_tunnel(server)
+    policy = RelayPolicy(
+        origins=origins_for(local_hosts(host), port, allow_origins),
+        instructor_token_ok=classroom.token_ok if classroom is not None else lambda _t: False,
+    )
+    install(server, classroom, relay_secret=policy.secret)
     api = create_app()
-    attach_viser(api, server.get_port())
+    api.state.relay = policy
+    attach_viser(api, server.get_port(), policy)
+    if classroom is not None:
+        attach_instructor_link(api, classroom)
     return api, server
 
 
-def classroom_key(given: str | None) -> str:
-    """The instructor key: given, from $SCARA_LAB_INSTRUCTOR_KEY, or a new random one."""
-    key = given if given is not None else os.environ.get("SCARA_LAB_INSTRUCTOR_KEY")
+def classroom_key(given: str | None, key_file: str | None = None) -> str:
+    """The instructor key: given, from ``key_file``, from $SCARA_LAB_INSTRUCTOR_KEY, or a new
+    random one. (A key given on the command line is visible to every user of the machine in
+    the process list: prefer the file or the environment variable.)"""
+    key = given
+    if key is None and key_file is not None:
+        key = Path(key_file).read_text(encoding="utf-8")
+    if key is None:
+        key = os.environ.get("SCARA_LAB_INSTRUCTOR_KEY")
     if key is None or not key.strip():
         return new_key()
     return key.strip()
@@ -146,6 +161,8 @@ def serve(
     port: int = 8080,
     classroom: bool = False,
     instructor_key: str | None = None,
+    instructor_key_file: str | None = None,
+    allow_origins: tuple[str, ...] = (),
 ) -> int:
     """Run SCARA Lab until Ctrl-C or SIGTERM; exit code 0 on a clean stop."""
     if not 0 < port < 65536:
@@ -162,14 +179,24 @@ def serve(
             file=sys.stderr,
         )
         return 1
+    try:
+        key = classroom_key(instructor_key, instructor_key_file) if classroom else ""
+    except OSError as exc:
+        print(f"scara-lab: cannot read the instructor key file: {exc.strerror}", file=sys.stderr)
+        return 2
     print("SCARA Lab: preparing the derivation…", flush=True)
-    room = Classroom(classroom_key(instructor_key)) if classroom else None
-    api, viser_server = build(room)
+    room = Classroom(key) if classroom else None
+    api, viser_server = build(room, host, port, allow_origins)
     shown = f"[{host}]" if ":" in host else host
     if room is not None:
         urls = "  ".join(student_urls(host, port))
         print(f"SCARA Lab classroom. Students open: {urls}", flush=True)
-        print(f"Instructor key: {room.key}  (enter it in the app's Classroom folder)", flush=True)
+        print(
+            f"Instructor link (private: it makes its tab the instructor): "
+            f"http://{shown}:{port}/instructor?token={room.token}",
+            flush=True,
+        )
+        print(f"Instructor key: {room.key}  (or type it in the app's Classroom folder)", flush=True)
     ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
     config = uvicorn.Config(
         api,
@@ -177,12 +204,14 @@ def serve(
         port=port,
         log_level="warning",
         lifespan="on",
+        ws_max_size=1 << 20,  # the page's messages are small; 1 MiB is plenty
         ws="websockets-sansio" if _has_sansio() else "auto",
     )
     server = _QuietServer(config, ready_message=ready)
     try:
         server.run()
     finally:
+        print(f"SCARA Lab: {api.state.relay.summary()}", flush=True)
         if room is not None:
             room.stop()
         with contextlib.redirect_stdout(io.StringIO()):

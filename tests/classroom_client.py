@@ -35,6 +35,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.error
 import urllib.request
 from collections.abc import Callable
 from pathlib import Path
@@ -100,9 +101,19 @@ def gui_update(uuid: str, value: Any) -> dict[str, Any]:
 class GuiClient:
     """One simulated tab: its websocket, the GUI the server sent it, and what it received."""
 
-    def __init__(self, url: str, name: str = "tab") -> None:
+    def __init__(
+        self,
+        url: str,
+        name: str = "tab",
+        headers: dict[str, str] | None = None,
+        local_address: str | None = None,
+    ) -> None:
         self.url = url
         self.name = name
+        #: Connect from this loopback address (127.0.0.2, …): another "machine" of the class.
+        self.local_address = local_address
+        #: Extra handshake headers: a browser's ``Origin``, the instructor link's ``Cookie``.
+        self.headers = headers or {}
         self.ws: Any = None
         self.gui: dict[str, dict[str, Any]] = {}
         self.notifications: list[dict[str, Any]] = []
@@ -130,6 +141,8 @@ class GuiClient:
             compression=None,
             open_timeout=timeout,
             ping_interval=None,
+            additional_headers=self.headers,
+            **({"local_addr": (self.local_address, 0)} if self.local_address else {}),
         )
         self.connected_at = time.perf_counter()
         self._reader = asyncio.create_task(self._read())
@@ -297,9 +310,15 @@ class GuiClient:
         await self.set_value(self.find(label, "GuiSliderMessage"), float(value))
 
 
-async def open_tab(url: str, name: str = "tab", timeout: float = 30.0) -> GuiClient:
+async def open_tab(
+    url: str,
+    name: str = "tab",
+    timeout: float = 30.0,
+    headers: dict[str, str] | None = None,
+    local_address: str | None = None,
+) -> GuiClient:
     """A connected tab whose GUI has arrived."""
-    tab = await GuiClient(url, name).connect(timeout)
+    tab = await GuiClient(url, name, headers, local_address).connect(timeout)
     if not await tab.wait_until(tab.ready, timeout):
         await tab.close()
         raise TimeoutError(f"{name}: no GUI within {timeout} s (closed={tab.closed})")
@@ -362,20 +381,25 @@ class LabServer:
     on a full pipe however much it prints.
     """
 
-    def __init__(self, key: str, port: int | None = None) -> None:
+    def __init__(
+        self,
+        key: str,
+        port: int | None = None,
+        env: dict[str, str] | None = None,
+        args: tuple[str, ...] = (),
+    ) -> None:
         self.key = key
         self.port = port or free_port()
         self.log = tempfile.TemporaryFile(mode="w+b")
-        env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+        # The key in the environment, as the README advises (argv is visible to `ps`).
+        env = {
+            **os.environ,
+            "PYTHONUNBUFFERED": "1",
+            "SCARA_LAB_INSTRUCTOR_KEY": key,
+            **(env or {}),
+        }
         self.proc = subprocess.Popen(
-            [
-                *scara_lab_command(),
-                "--classroom",
-                "--instructor-key",
-                key,
-                "--port",
-                str(self.port),
-            ],
+            [*scara_lab_command(), "--classroom", "--port", str(self.port), *args],
             stdout=self.log,
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
@@ -413,6 +437,30 @@ class LabServer:
     def alive(self) -> bool:
         return self.proc.poll() is None
 
+    def instructor_link(self) -> str:
+        """The private instructor link the server printed at start."""
+        match = re.search(r"(http://\S+/instructor\?token=[\w-]+)", self.output())
+        if match is None:
+            raise AssertionError(f"no instructor link printed:\n{self.output()}")
+        return match.group(1)
+
+    def instructor_cookie(self) -> str:
+        """Open the link as a browser would and keep the cookie it sets (``name=value``)."""
+
+        class NoRedirect(urllib.request.HTTPRedirectHandler):
+            def redirect_request(self, *_args: Any, **_kwargs: Any) -> None:
+                return None
+
+        opener = urllib.request.build_opener(NoRedirect)
+        try:
+            opener.open(self.instructor_link(), timeout=10)
+        except urllib.error.HTTPError as exc:  # the 303 is raised when not followed
+            if exc.code != 303:
+                raise
+            cookie = exc.headers.get("set-cookie", "")
+            return cookie.split(";", 1)[0]
+        raise AssertionError("the instructor link did not redirect")
+
     def health(self, timeout: float = 10.0) -> int:
         """The HTTP status of ``GET /api/health`` (0 if it does not answer)."""
         try:
@@ -433,11 +481,16 @@ class LabServer:
         return int(self.proc.returncode)
 
 
-def start_server(key: str, attempts: int = 3) -> LabServer:
+def start_server(
+    key: str,
+    attempts: int = 3,
+    env: dict[str, str] | None = None,
+    args: tuple[str, ...] = (),
+) -> LabServer:
     """A ready server on a free port (retried: a free port can be taken before it binds)."""
     last = ""
     for _ in range(attempts):
-        server = LabServer(key)
+        server = LabServer(key, env=env, args=args)
         if server.wait_ready():
             return server
         last = server.output()

@@ -7,8 +7,9 @@ from dataclasses import dataclass, field
 
 import pytest
 
-from app.gui.classroom import (
-    GLOBAL_FAILURES_PER_MINUTE,
+from app.classroom import (
+    ADDRESS_FAILURES_PER_MINUTE,
+    MAX_KEY_LENGTH,
     Classroom,
     NotInstructor,
     new_key,
@@ -19,6 +20,7 @@ from app.gui.classroom import (
 class FakeTab:
     client_id: int
     following: bool = True
+    peer: str = ""
     poses: list[tuple[float, ...]] = field(default_factory=list)
     revealed: list[str] = field(default_factory=list)
     resets: int = 0
@@ -110,18 +112,47 @@ def test_wrong_keys_are_slowed_down_per_tab():
     assert room.login(s, "k3y-for-test") == (True, "instructor")
 
 
-def test_many_wrong_keys_from_many_tabs_lock_the_server_for_a_minute():
+def test_wrong_keys_from_fresh_tabs_slow_down_that_address_only():
+    """A student opening fresh tabs and guessing is slowed down by address (a reconnect
+    does not reset it); a student elsewhere and the instructor's link are untouched."""
     room, clock, _, _ = room_with(0)
-    tabs = [FakeTab(100 + i) for i in range(GLOBAL_FAILURES_PER_MINUTE + 1)]
-    for tab in tabs:
+    for i in range(ADDRESS_FAILURES_PER_MINUTE + 5):
+        tab = FakeTab(100 + i, peer="10.0.0.66")
         room.join(tab)
         room.login(tab, "guess")
-    fresh = FakeTab(999)
+        clock.now += 0.01
+    fresh = FakeTab(999, peer="10.0.0.66")
     room.join(fresh)
     ok, message = room.login(fresh, "k3y-for-test")
-    assert not ok and "wait a minute" in message
+    assert not ok and ("wait" in message)
+    other = FakeTab(1000, peer="10.0.0.7")
+    room.join(other)
+    assert room.login(other, "k3y-for-test") == (True, "instructor")
+    teacher = FakeTab(1001, peer="10.0.0.66")  # even from the guessing address
+    room.join(teacher)
+    assert room.token_ok(room.token)
+    room.grant(teacher)
+    assert room.is_instructor(teacher)
     clock.now += 61
     assert room.login(fresh, "k3y-for-test")[0] is True
+
+
+def test_the_link_token_is_long_random_and_checked_exactly():
+    room, _, _, _ = room_with(0)
+    assert len(room.token) >= 43  # 256 bits, url-safe base64
+    assert Classroom("k").token != room.token
+    assert not room.token_ok(room.token[:-1])
+    assert not room.token_ok(room.token + "x")
+    assert not room.token_ok("")
+    assert not room.token_ok("x" * 1_000_000)
+
+
+def test_a_huge_or_non_text_key_is_wrong_and_the_server_survives():
+    room, _, _, students = room_with(2)
+    assert room.login(students[0], "x" * 1_000_000) == (False, "wrong key")
+    assert room.login(students[1], None) == (False, "wrong key")
+    assert len("x" * (MAX_KEY_LENGTH + 1)) > MAX_KEY_LENGTH
+    assert not any(room.is_instructor(s) for s in students)
 
 
 def test_keys_are_compared_in_constant_time(monkeypatch):

@@ -38,7 +38,6 @@ from tests.classroom_client import (
     GuiClient,
     LabServer,
     click_any,
-    login_instructor,
     open_tab,
     set_follow,
     start_server,
@@ -88,8 +87,11 @@ async def students(lab: LabServer, n: int, prefix: str = "student") -> list[GuiC
 
 
 async def instructor(lab: LabServer, follow: bool) -> GuiClient:
-    tab = await open_tab(lab.ws, "instructor")
-    await login_instructor(tab, KEY, follow=follow)
+    """The instructor's tab, opened through the private link (its cookie)."""
+    tab = await open_tab(lab.ws, "instructor", headers={"Cookie": lab.instructor_cookie()})
+    assert await tab.wait_until(lambda: tab.role() == "instructor", WAIT), tab.status_text()
+    if follow:
+        await set_follow(tab, True)
     return tab
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from app.gui.classroom import Classroom, NotInstructor
+from app.classroom import Classroom, NotInstructor
+from app.gui.guard import one_of
 from app.gui.render import PARTS, esc
 
 if TYPE_CHECKING:
@@ -79,7 +80,9 @@ class ClassroomControls:
             h["reveal"] = gui.add_button(w["reveal"])
             h["reveal"].on_click(
                 lambda _: self.action(
-                    lambda: self.classroom.reveal_all(self.session, str(h["question"].value))
+                    lambda: self.classroom.reveal_all(
+                        self.session, one_of(h["question"].value, questions, "1b")
+                    )
                 )
             )
             h["reset"] = gui.add_button(w["reset"], color="red")

@@ -13,6 +13,7 @@ import numpy as np
 import viser
 import viser.transforms as vtf
 
+from app.gui.guard import clamp, finite, one_of
 from app.motion import cycle_state, cycle_values, gizmo_target, workspace_values
 
 if TYPE_CHECKING:
@@ -117,9 +118,7 @@ class MotionControls:
             h["time"] = gui.add_slider(
                 w["time"], 0.0, round(cycle["cycle_time"], 3), 0.001, round(self.t, 3)
             )
-            h["time"].on_update(
-                lambda _: None if self._quiet_time else self.scrub(float(h["time"].value))
-            )
+            h["time"].on_update(lambda _: None if self._quiet_time else self._scrubbed())
             h["cycle_time"] = gui.add_html(
                 f'<div data-testid="cycle-time" style="font-size:0.85em">'
                 f"{w['cycle_time'].format(t=cycle['cycle_time'])}</div>"
@@ -199,11 +198,15 @@ class MotionControls:
     def _gizmo_moved(self, event: Any) -> None:
         phase = getattr(event, "phase", "update")
         self._dragging = phase != "end"
-        x, y, z = (float(v) for v in self.gizmo.position)
-        rotation = vtf.SO3(np.asarray(self.gizmo.wxyz, dtype=float))
+        position, wxyz = tuple(self.gizmo.position), tuple(self.gizmo.wxyz)
+        if not finite(*position, *wxyz) or not any(wxyz):
+            self.snap_gizmo()  # a forged pose: back to where E is
+            return
+        x, y, z = (float(v) for v in position)
+        rotation = vtf.SO3(np.asarray(wxyz, dtype=float)).normalize()
         x_axis = rotation.as_matrix()[:, 0]
         phi = math.atan2(float(x_axis[1]), float(x_axis[0]))
-        elbow = str(self.h["elbow"].value) if self.h else "right"
+        elbow = one_of(self.h["elbow"].value, ("right", "left"), "right") if self.h else "right"
         result = gizmo_target(x, y, z, phi, elbow, dict(self.session.state.params) or None)
         if result["ok"]:
             self.session.set_pose(tuple(result["q"]))
@@ -256,6 +259,19 @@ class MotionControls:
 
     def pause(self) -> None:
         self.playing = False
+
+    def _scrubbed(self) -> None:
+        """The time slider moved (its value checked: the browser's word is not trusted)."""
+        handle = self.h["time"]
+        top = float(cycle_values(dict(self.session.state.params) or None)["cycle_time"])
+        checked = clamp(handle.value, 0.0, top, self.t)
+        if checked.changed:
+            self._quiet_time = True
+            try:
+                handle.value = round(checked.value, 3)
+            finally:
+                self._quiet_time = False
+        self.scrub(checked.value)
 
     def scrub(self, t: float) -> None:
         self.t = t

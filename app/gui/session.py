@@ -17,10 +17,11 @@ from typing import Any
 
 import viser
 
+from app.classroom import Classroom
 from app.gui import render
 from app.gui.check_panel import CheckControls
-from app.gui.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
+from app.gui.guard import clamp
 from app.gui.motion_panel import MotionControls
 from app.gui.scene import (
     ArmScene,
@@ -33,6 +34,7 @@ from app.gui.scene import (
 from app.gui.texts import answer_html, question_texts, words
 from app.i18n import t
 from app.panels import NEAR_SINGULAR_INDEX, panel_values
+from app.relay import Facts, close_connection, facts_of
 from app.state import StudentState
 from models.evaluate import resolve_params
 from models.robot import JOINTS, PARAMETERS
@@ -105,9 +107,15 @@ class Handles:
 class Session:
     """The SCARA Lab of one browser tab."""
 
-    def __init__(self, client: viser.ClientHandle, classroom: Classroom | None = None) -> None:
+    def __init__(
+        self,
+        client: viser.ClientHandle,
+        classroom: Classroom | None = None,
+        facts: Facts | None = None,
+    ) -> None:
         self.client = client
         self.client_id = client.client_id
+        self.peer = facts.peer if facts is not None else ""
         self.classroom = classroom
         self.classroom_controls = ClassroomControls(self, classroom) if classroom else None
         self.following = True
@@ -115,6 +123,10 @@ class Session:
         self.student_mode = False
         self.frames_visible = [True] * 5
         self.lock = threading.RLock()
+        #: Each slider's range in display units, as built (never the browser's word for it).
+        self._ranges: dict[str, list[tuple[float, float]]] = {
+            name: [(0.0, 0.0)] * 4 for name in ("q", "qd", "qdd")
+        }
         self._quiet = False
         self._last_live = 0.0
         self._live_stale = False
@@ -125,8 +137,11 @@ class Session:
         client.camera.position = (0.55, -1.05, 0.45)
         client.camera.look_at = (0.3, 0.0, -0.12)
         client.camera.up_direction = (0.0, 0.0, 1.0)
-        self.build_gui()
-        self.refresh(static=True)
+        # Built under the tab's lock: a control moved while the GUI is still being built
+        # runs its callback once the build is over, on the complete handles.
+        with self.lock:
+            self.build_gui()
+            self.refresh(static=True)
 
     # ---- building -------------------------------------------------------------------------
     def build_gui(self) -> None:
@@ -152,7 +167,9 @@ class Session:
         h.status = gui.add_html("")
         with gui.add_folder("q  (θ1, θ2, d3, θ4)"):
             for i, (joint, label) in enumerate(zip(JOINTS, _JOINT_LABELS, strict=True)):
-                lo, hi = _to_display(i, joint.lower), _to_display(i, joint.upper)
+                lo = round(_to_display(i, joint.lower), 6)
+                hi = round(_to_display(i, joint.upper), 6)
+                self._ranges["q"][i] = (lo, hi)
                 step = 1.0 if joint.kind == "prismatic" else 0.5
                 s = gui.add_slider(
                     label, min=lo, max=hi, step=step, initial_value=_to_display(i, self.state.q[i])
@@ -240,6 +257,7 @@ class Session:
         handles = []
         with gui.add_folder(title, expand_by_default=expand):
             for i, (label, top) in enumerate(zip(labels, tops, strict=True)):
+                self._ranges[which][i] = (-top, top)
                 s = gui.add_slider(
                     label,
                     min=-top,
@@ -257,13 +275,49 @@ class Session:
             if self._quiet:
                 return
             with self.lock:
-                handles = getattr(self.handles, which)
-                values = tuple(_to_si(k, float(handles[k].value)) for k in range(4))
+                values = self._read_sliders(which)
+                if values == getattr(self.state, which):
+                    return
                 self.state = self.state.with_(**{which: values})
                 self.refresh()
                 self._moved_by_user()
 
         return callback
+
+    def _read_sliders(self, which: str) -> tuple[float, ...]:
+        """The four sliders of ``which`` (q, qd or qdd) in SI, each checked against its
+        range; a bad value is put back in the slider and the tab is told."""
+        handles = getattr(self.handles, which)
+        current = getattr(self.state, which)
+        values = []
+        for k, handle in enumerate(handles):
+            lower, upper = self._ranges[which][k]
+            checked = clamp(handle.value, lower, upper, _to_display(k, current[k]))
+            if checked.changed:
+                self._quiet = True
+                try:
+                    handle.value = checked.value
+                finally:
+                    self._quiet = False
+                self._notify_clamped(str(handle.label), lower, upper, checked.value)
+            values.append(_to_si(k, checked.value))
+        return tuple(values)
+
+    def _notify_clamped(self, control: str, lower: float, upper: float, value: float) -> None:
+        lang = self.state.lang
+        self.client.add_notification(
+            t("value_clamped_title", lang),
+            t(
+                "value_clamped",
+                lang,
+                control=control,
+                lower=f"{lower:g}",
+                upper=f"{upper:g}",
+                value=f"{value:g}",
+            ),
+            color="yellow",
+            auto_close_seconds=5.0,
+        )
 
     def _param_callback(self, name: str, factor: float, handle: Any) -> Any:
         def callback(_: Any) -> None:
@@ -463,8 +517,16 @@ class Session:
             handle.content = answer_html(qid, lang, values)
 
 
-def install(server: viser.ViserServer, classroom: Classroom | None = None) -> dict[int, Session]:
+def install(
+    server: viser.ViserServer,
+    classroom: Classroom | None = None,
+    relay_secret: str | None = None,
+) -> dict[int, Session]:
     """Give every browser tab that connects its own :class:`Session` (in ``classroom``).
+
+    With ``relay_secret``, a connection that did not come through the relay (someone on
+    this machine talking to viser's private port) is closed, and a tab whose handshake
+    carried the private instructor link's cookie is the instructor at once.
 
     viser runs the connect and disconnect callbacks as separate jobs, so a tab that
     closes while its session is being built may be "disconnected" before it has joined:
@@ -476,7 +538,11 @@ def install(server: viser.ViserServer, classroom: Classroom | None = None) -> di
 
     @server.on_client_connect
     def _(client: viser.ClientHandle) -> None:
-        session = Session(client, classroom)
+        facts = facts_of(server, client.client_id, relay_secret)
+        if not facts.relayed:
+            close_connection(server, client.client_id)
+            return
+        session = Session(client, classroom, facts)
         with lock:
             if client.client_id in gone:
                 gone.discard(client.client_id)
@@ -484,6 +550,8 @@ def install(server: viser.ViserServer, classroom: Classroom | None = None) -> di
             sessions[client.client_id] = session
             if classroom is not None:
                 classroom.join(session)
+                if facts.instructor:
+                    classroom.grant(session)
 
     @server.on_client_disconnect
     def _(client: viser.ClientHandle) -> None:

@@ -170,6 +170,9 @@ def lab_app(chromium_executable: Path) -> Iterator[RunningApp]:
     code = app.stop()
     assert code == 0, f"scara-lab exited with {code} on SIGTERM:\n{app.output()}"
     assert "Traceback" not in app.output(), app.output()
+    # The relay passes on only what the page sends: the real page never had a message dropped.
+    assert "dropped a websocket message" not in app.output(), app.output()
+    assert "websocket messages dropped: none" in app.output(), app.output()
 
 
 @pytest.fixture(scope="session")

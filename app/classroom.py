@@ -1,7 +1,10 @@
 """Classroom mode: one server for a whole class, led by an instructor who holds a key.
 
-The instructor enters the key in the app; the server compares it in constant
-time and slows down repeated wrong keys (per tab and for the whole server).
+The instructor opens the private link printed at start (it carries a long random
+token, so there is nothing to guess, and no student action can lock it out), or
+types the key in the app. The key is compared in constant time; repeated wrong
+keys slow down the tab *and the client address* that typed them, never anyone
+else, and never the link.
 Instructor actions — follow me, reveal an answer for everyone, reset everyone —
 are methods of :class:`Classroom` that check, on the server, that the calling
 session is an instructor; hiding the buttons in students' pages is only
@@ -23,10 +26,14 @@ from typing import Protocol
 BROADCAST_HZ = 30.0
 #: After this long without a new pose, followers' throttled panels are brought up to date.
 FLUSH_AFTER_S = 0.3
-#: After the n-th consecutive wrong key, a tab waits min(2**(n-1), 60) s before trying again.
+#: After the n-th consecutive wrong key, a tab (and its client address) waits
+#: min(2**(n-1), 60) s before trying again.
 MAX_LOCKOUT_S = 60.0
-#: Wrong keys from all tabs together, in a sliding minute, before every login waits.
-GLOBAL_FAILURES_PER_MINUTE = 20
+#: Wrong keys from one client address, in a sliding minute, before that address waits a
+#: minute (a student opening fresh tabs does not reset it; other addresses are not touched).
+ADDRESS_FAILURES_PER_MINUTE = 10
+#: Longest key compared; anything longer is wrong without being compared (and not stored).
+MAX_KEY_LENGTH = 256
 
 
 class Member(Protocol):
@@ -34,6 +41,8 @@ class Member(Protocol):
 
     client_id: int
     following: bool
+    #: The client's address as the relay saw it ("" when unknown).
+    peer: str
 
     def receive_pose(
         self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
@@ -50,6 +59,11 @@ class Member(Protocol):
 
 class NotInstructor(PermissionError):
     """An instructor action asked by a session that is not an instructor."""
+
+
+def new_token() -> str:
+    """The secret of the private instructor link: 256 random bits."""
+    return secrets.token_urlsafe(32)
 
 
 def new_key() -> str:
@@ -69,12 +83,14 @@ class Classroom:
     """The shared state of a class: members, instructors, the key, follow-me."""
 
     key: str
+    token: str = field(default_factory=new_token)
     clock: Callable[[], float] = time.monotonic
     members: dict[int, Member] = field(default_factory=dict)
     instructors: set[int] = field(default_factory=set)
     follow: bool = False
     _attempts: dict[int, _Attempts] = field(default_factory=dict)
-    _recent_failures: list[float] = field(default_factory=list)
+    _address_failures: dict[str, list[float]] = field(default_factory=dict)
+    _address_attempts: dict[str, _Attempts] = field(default_factory=dict)
     _lock: threading.RLock = field(default_factory=threading.RLock)
     _pending: tuple[int, tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
     _last_pose: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
@@ -108,24 +124,46 @@ class Classroom:
             return member.client_id in self.instructors
 
     # ---- the key -----------------------------------------------------------------------------
-    def login(self, member: Member, key: str) -> tuple[bool, str]:
-        """Try ``key``; returns (accepted, message). Wrong keys lock the tab out for a while."""
+    def token_ok(self, token: str) -> bool:
+        """Is ``token`` the private link's secret? (constant time)"""
+        if not isinstance(token, str) or len(token) > MAX_KEY_LENGTH:
+            return False
+        return hmac.compare_digest(token.encode("utf-8"), self.token.encode("utf-8"))
+
+    def grant(self, member: Member) -> None:
+        """Make ``member`` an instructor: its connection carried the private link's token
+        (checked by the relay with :meth:`token_ok`)."""
+        with self._lock:
+            self.instructors.add(member.client_id)
+        self._notify_all()
+
+    def login(self, member: Member, key: object) -> tuple[bool, str]:
+        """Try ``key``; returns (accepted, message). Wrong keys slow down this tab and its
+        client address, nobody else."""
         now = self.clock()
+        text = key.strip() if isinstance(key, str) else ""
         with self._lock:
             attempts = self._attempts.setdefault(member.client_id, _Attempts())
-            if now < attempts.locked_until:
-                return False, f"wait {attempts.locked_until - now:.0f} s before trying again"
-            self._recent_failures = [t for t in self._recent_failures if now - t < 60.0]
-            if len(self._recent_failures) >= GLOBAL_FAILURES_PER_MINUTE:
-                return False, "too many wrong keys on this server: wait a minute"
-            ok = hmac.compare_digest(key.strip().encode("utf-8"), self.key.encode("utf-8"))
+            address = member.peer or f"tab-{member.client_id}"
+            by_address = self._address_attempts.setdefault(address, _Attempts())
+            locked_until = max(attempts.locked_until, by_address.locked_until)
+            if now < locked_until:
+                return False, f"wait {locked_until - now:.0f} s before trying again"
+            recent = [t for t in self._address_failures.get(address, []) if now - t < 60.0]
+            self._address_failures[address] = recent
+            if len(recent) >= ADDRESS_FAILURES_PER_MINUTE:
+                return False, "too many wrong keys from this address: wait a minute"
+            ok = len(text) <= MAX_KEY_LENGTH and hmac.compare_digest(
+                text.encode("utf-8"), self.key.encode("utf-8")
+            )
             if ok:
                 attempts.failures = 0
                 self.instructors.add(member.client_id)
             else:
-                attempts.failures += 1
-                attempts.locked_until = now + min(2.0 ** (attempts.failures - 1), MAX_LOCKOUT_S)
-                self._recent_failures.append(now)
+                for a in (attempts, by_address):
+                    a.failures += 1
+                    a.locked_until = now + min(2.0 ** (a.failures - 1), MAX_LOCKOUT_S)
+                recent.append(now)
         self._notify_all()
         if ok:
             return True, "instructor"

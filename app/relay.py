@@ -1,0 +1,368 @@
+"""The websocket relay between a browser tab and the private viser server, and its guards.
+
+FastAPI serves the public address; viser listens on a private loopback port. Every
+tab's websocket comes in here and is relayed to viser, so this is where a hostile
+message is stopped before viser sees it:
+
+* **Origin.** A browser always sends the page's origin with a websocket. Only the
+  app's own origins (the addresses it listens on) and those the instructor adds
+  with ``--allow-origin`` are accepted, so a foreign web page a student has open
+  cannot join the class as a tab. A client that sends no Origin is not a browser
+  page (a script can forge any header anyway) and is let through.
+* **Message types.** The page sends a handful of viser message types (the camera,
+  GUI values, the gizmo). Anything else — viser's ``ShareUrlRequest`` first of all,
+  which would open a public tunnel — is dropped and counted. So is a text frame, a
+  frame that is not msgpack, and a GUI update that touches anything but ``value``.
+* **Facts for the app.** The relay tells viser, in headers of its own upstream
+  connection, who the tab is: the client's address, whether its handshake carried a
+  valid instructor cookie, and a per-process secret that proves the connection came
+  through the relay. :func:`facts_of` reads them back for a viser client.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import functools
+import hmac
+import math
+import secrets
+import sys
+import threading
+from collections import Counter
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+import msgspec
+import viser
+import websockets
+from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+
+#: What viser's own page (viser/client/src) sends in SCARA Lab: the camera (the first
+#: one makes viser build the tab), GUI values and button clicks, the gizmo at E.
+ALLOWED_MESSAGES: frozenset[str] = frozenset(
+    {
+        "ViewerCameraMessage",
+        "GuiUpdateMessage",
+        "TransformControlsUpdateMessage",
+        "TransformControlsDragStartMessage",
+        "TransformControlsDragEndMessage",
+    }
+)
+
+#: Headers of the relay's upstream connection (read by :func:`facts_of`).
+RELAY_HEADER = "X-Scara-Relay"
+PEER_HEADER = "X-Scara-Peer"
+INSTRUCTOR_HEADER = "X-Scara-Instructor"
+#: The cookie the private instructor link sets (HttpOnly: the page cannot read it).
+INSTRUCTOR_COOKIE = "scara_lab_instructor"
+
+
+# The messages the page sends, field by field as viser's ``_messages.py`` declares them,
+# decoded strictly: a missing field, a wrong type or an extra field is not passed on
+# (viser's own decoding would raise, and end the tab's connection with a traceback).
+class _Camera(
+    msgspec.Struct, tag_field="type", tag="ViewerCameraMessage", forbid_unknown_fields=True
+):
+    wxyz: tuple[float, float, float, float]
+    position: tuple[float, float, float]
+    fov: float
+    near: float
+    far: float
+    image_height: int
+    image_width: int
+    look_at: tuple[float, float, float]
+    up_direction: tuple[float, float, float]
+
+
+class _GuiUpdate(
+    msgspec.Struct, tag_field="type", tag="GuiUpdateMessage", forbid_unknown_fields=True
+):
+    uuid: str
+    updates: dict[str, Any]
+
+
+class _GizmoUpdate(
+    msgspec.Struct,
+    tag_field="type",
+    tag="TransformControlsUpdateMessage",
+    forbid_unknown_fields=True,
+):
+    name: str
+    wxyz: tuple[float, float, float, float]
+    position: tuple[float, float, float]
+    owner: str = ""
+
+
+class _GizmoStart(
+    msgspec.Struct,
+    tag_field="type",
+    tag="TransformControlsDragStartMessage",
+    forbid_unknown_fields=True,
+):
+    name: str
+    owner: str = ""
+
+
+class _GizmoEnd(
+    msgspec.Struct,
+    tag_field="type",
+    tag="TransformControlsDragEndMessage",
+    forbid_unknown_fields=True,
+):
+    name: str
+    owner: str = ""
+
+
+class _Head(msgspec.Struct):
+    """Just the type of a client message (other fields are skipped)."""
+
+    type: str = ""
+
+
+_PageMessage = _Camera | _GuiUpdate | _GizmoUpdate | _GizmoStart | _GizmoEnd
+_decode_head = msgspec.msgpack.Decoder(_Head).decode
+_decode_page = msgspec.msgpack.Decoder(_PageMessage).decode
+
+
+@functools.cache
+def _viser_message_names() -> frozenset[str]:
+    """The names of viser's message types (a dropped one is counted under its name)."""
+    from viser.infra._messages import Message
+
+    names: set[str] = set()
+    stack = [Message]
+    while stack:
+        cls = stack.pop()
+        for sub in cls.__subclasses__():
+            names.add(sub.__name__)
+            stack.append(sub)
+    return frozenset(names)
+
+
+def _scalar_or_vector(value: Any) -> bool:
+    if isinstance(value, bool | int | float | str) or value is None:
+        return True
+    return (
+        isinstance(value, list)
+        and len(value) <= 16
+        and all(isinstance(v, bool | int | float) for v in value)
+    )
+
+
+def _finite(*values: float) -> bool:
+    return all(math.isfinite(v) for v in values)
+
+
+def judge(data: bytes | str | None) -> str | None:
+    """``None`` if the frame may go to viser, else why it is dropped (a counter's name)."""
+    if not isinstance(data, bytes):
+        return "text frame"
+    try:
+        kind = _decode_head(data).type
+    except (msgspec.DecodeError, msgspec.ValidationError):
+        return "not a viser message"
+    if kind not in ALLOWED_MESSAGES:
+        return kind if kind in _viser_message_names() else "unknown message type"
+    try:
+        message = _decode_page(data)
+    except (msgspec.DecodeError, msgspec.ValidationError):
+        return f"malformed {kind}"
+    if isinstance(message, _GuiUpdate):
+        if set(message.updates) != {"value"}:
+            return "GuiUpdateMessage other than a value"
+        if not _scalar_or_vector(message.updates["value"]):
+            return "GuiUpdateMessage with a structured value"
+    elif isinstance(message, _Camera):
+        numbers = (*message.wxyz, *message.position, *message.look_at, *message.up_direction)
+        if not _finite(*numbers, message.fov, message.near, message.far):
+            return "ViewerCameraMessage with a value that is not finite"
+    elif isinstance(message, _GizmoUpdate) and not _finite(*message.wxyz, *message.position):
+        return "TransformControlsUpdateMessage with a value that is not finite"
+    return None
+
+
+@dataclass
+class RelayPolicy:
+    """Who may connect and what is passed on, with counts of what was refused."""
+
+    #: Accepted ``Origin`` values (scheme://host[:port]), compared exactly.
+    origins: frozenset[str]
+    #: True when ``token`` is a valid instructor token (classroom mode), else False.
+    instructor_token_ok: Callable[[str], bool] = lambda _token: False
+    secret: str = field(default_factory=lambda: secrets.token_urlsafe(32))
+    dropped: Counter[str] = field(default_factory=Counter)
+    refused_origins: int = 0
+    _lock: threading.Lock = field(default_factory=threading.Lock)
+
+    def origin_ok(self, origin: str | None) -> bool:
+        return origin is None or origin.rstrip("/").lower() in self.origins
+
+    def count_drop(self, reason: str, peer: str) -> None:
+        """Count a dropped frame; the first of each kind is logged (on standard error)."""
+        with self._lock:
+            first = reason not in self.dropped
+            self.dropped[reason] += 1
+        if first:
+            print(
+                f"scara-lab: dropped a websocket message from {peer or 'unknown'}: {reason} "
+                "(not sent by the app's page; further ones are counted)",
+                file=sys.stderr,
+                flush=True,
+            )
+
+    def summary(self) -> str:
+        """One line for the log at shutdown: what was refused."""
+        with self._lock:
+            parts = [f"{n} × {reason}" for reason, n in self.dropped.most_common()]
+            origins = self.refused_origins
+        dropped = ", ".join(parts) if parts else "none"
+        return f"websocket messages dropped: {dropped}; foreign origins refused: {origins}"
+
+    def stats(self) -> dict[str, Any]:
+        with self._lock:
+            return {"dropped": dict(self.dropped), "refused_origins": self.refused_origins}
+
+
+def origins_for(hosts: Iterable[str], port: int, extra: Iterable[str] = ()) -> frozenset[str]:
+    """``http://h:port`` and ``https://h:port`` for each host name or address, plus ``extra``."""
+    out: set[str] = set()
+    for host in hosts:
+        shown = f"[{host}]" if ":" in host and not host.startswith("[") else host
+        for scheme in ("http", "https"):
+            out.add(f"{scheme}://{shown}:{port}".lower())
+            if (scheme, port) in (("http", 80), ("https", 443)):
+                out.add(f"{scheme}://{shown}".lower())
+    out.update(o.rstrip("/").lower() for o in extra)
+    return frozenset(out)
+
+
+def attach_relay(api: FastAPI, viser_port: int, policy: RelayPolicy) -> None:
+    """Relay the websocket at ``/`` to viser on ``viser_port``, through ``policy``."""
+
+    @api.websocket("/")
+    async def relay(ws: WebSocket) -> None:
+        peer = ws.client.host if ws.client else ""
+        origin = ws.headers.get("origin")
+        if not policy.origin_ok(origin):
+            with policy._lock:
+                policy.refused_origins += 1
+                first = policy.refused_origins == 1
+            if first:
+                print(
+                    f"scara-lab: refused a websocket from a foreign page ({origin!r:.80}, "
+                    f"{peer}); --allow-origin adds an origin",
+                    file=sys.stderr,
+                    flush=True,
+                )
+            await ws.close(code=1008)  # before the handshake: the browser gets a 403
+            return
+        protocols = [p.strip() for p in ws.headers.get("sec-websocket-protocol", "").split(",")]
+        protocols = [p for p in protocols if p]
+        token = ws.cookies.get(INSTRUCTOR_COOKIE, "")
+        headers = {
+            RELAY_HEADER: policy.secret,
+            PEER_HEADER: peer,
+            INSTRUCTOR_HEADER: "1" if token and policy.instructor_token_ok(token) else "0",
+        }
+        try:
+            upstream = await websockets.connect(
+                f"ws://127.0.0.1:{viser_port}",
+                subprotocols=protocols or None,  # type: ignore[arg-type]
+                additional_headers=headers,
+                proxy=None,  # loopback: never through a proxy from the environment
+                max_size=None,
+                compression=None,
+            )
+        except OSError:
+            await ws.close(code=1011)
+            return
+        await ws.accept(subprotocol=upstream.subprotocol)
+
+        async def browser_to_viser() -> None:
+            while True:
+                message = await ws.receive()
+                if message["type"] == "websocket.disconnect":
+                    return
+                data = message.get("bytes")
+                if data is None:
+                    data = message.get("text")
+                reason = judge(data)
+                if reason is not None or not isinstance(data, bytes):
+                    policy.count_drop(reason or "text frame", peer)
+                    continue
+                await upstream.send(data)
+
+        async def viser_to_browser() -> None:
+            async for data in upstream:
+                if isinstance(data, bytes):
+                    await ws.send_bytes(data)
+                else:
+                    await ws.send_text(data)
+
+        tasks = [asyncio.create_task(browser_to_viser()), asyncio.create_task(viser_to_browser())]
+        try:
+            await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+        except (WebSocketDisconnect, websockets.ConnectionClosed):
+            pass
+        finally:
+            for task in tasks:
+                task.cancel()
+            with contextlib.suppress(Exception):
+                await upstream.close()
+            with contextlib.suppress(Exception):
+                await ws.close()
+
+
+# ---- what the app learns of a tab ----------------------------------------------------------------
+@dataclass(frozen=True)
+class Facts:
+    """What the relay said of a viser client's connection."""
+
+    relayed: bool
+    peer: str = ""
+    instructor: bool = False
+
+
+def facts_of(server: viser.ViserServer, client_id: int, secret: str | None) -> Facts:
+    """The relay's headers on ``client_id``'s connection (viser keeps the websockets
+    connection of each live client; its handshake request carries them)."""
+    if secret is None:  # no relay in front (tests that build viser alone)
+        return Facts(relayed=True)
+    connection = server._websock_server._live_connections.get(client_id)  # type: ignore[attr-defined]
+    request = getattr(connection, "request", None)
+    if request is None:
+        return Facts(relayed=False)
+    given = str(request.headers.get(RELAY_HEADER, ""))
+    if not hmac.compare_digest(given.encode(), secret.encode()):
+        return Facts(relayed=False)
+    return Facts(
+        relayed=True,
+        peer=str(request.headers.get(PEER_HEADER, ""))[:64],
+        instructor=request.headers.get(INSTRUCTOR_HEADER) == "1",
+    )
+
+
+def close_connection(server: viser.ViserServer, client_id: int) -> None:
+    """Close a viser client's websocket (a connection that did not come through the relay)."""
+    connection = server._websock_server._live_connections.get(client_id)  # type: ignore[attr-defined]
+    loop = server._event_loop  # type: ignore[attr-defined]
+    if connection is not None and loop is not None:
+        asyncio.run_coroutine_threadsafe(connection.close(1008, "not through the relay"), loop)
+
+
+def disable_share_tunnel(server: viser.ViserServer) -> None:
+    """Make viser's share tunnel impossible: no handler for its request messages, and the
+    method that opens it refuses. (Hiding the share button only hides the button.)"""
+    from viser import _messages
+
+    infra = server._websock_server  # type: ignore[attr-defined]
+    for message_cls in (_messages.ShareUrlRequest, _messages.ShareUrlDisconnect):
+        if message_cls in infra._incoming_handlers:
+            infra.unregister_handler(message_cls)
+
+    def refuse(*_args: object, **_kwargs: object) -> None:
+        return None
+
+    server.request_share_url = refuse  # type: ignore[method-assign]
