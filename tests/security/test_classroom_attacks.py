@@ -380,7 +380,9 @@ def test_a_forged_slider_value_is_clamped_with_a_notice(
             await tab.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": forged}})
             assert await tab.wait_until(lambda: bool(tab.notifications), WAIT)
             assert await tab.wait_until(lambda: tab.theta1() == shown, WAIT), tab.theta1()
-            assert await tab.wait_until(lambda: tab.gui[uuid]["value"] == shown, WAIT), tab.gui[uuid].get("value")
+            assert await tab.wait_until(lambda: tab.gui[uuid]["value"] == shown, WAIT), tab.gui[
+                uuid
+            ].get("value")
             # The tab is not broken: the next honest move works.
             await tab.move(THETA1, 20.0)
             assert await tab.wait_until(lambda: tab.theta1() == 20.0, WAIT)
