@@ -57,6 +57,12 @@ class Member(Protocol):
     def classroom_changed(self) -> None: ...
 
 
+class Stage(Protocol):
+    """Where the followers see the instructor's arm (drawn once for the whole class)."""
+
+    def show(self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]) -> None: ...
+
+
 class NotInstructor(PermissionError):
     """An instructor action asked by a session that is not an instructor."""
 
@@ -98,6 +104,8 @@ class Classroom:
     _thread: threading.Thread | None = None
     _stopped: bool = False
     broadcasts: int = 0
+    #: The shared arm the followers see (None: each follower's own arm is moved).
+    stage: Stage | None = None
 
     # ---- membership ------------------------------------------------------------------------
     def join(self, member: Member) -> None:
@@ -280,6 +288,11 @@ class Classroom:
             source, q, qd, qdd = pending
             last_source = source
             started = time.monotonic()
+            if self.stage is not None:
+                try:
+                    self.stage.show(q, qd, qdd)
+                except Exception:  # the scene must not stop the class
+                    pass
             for m in self._followers(source):
                 try:
                     m.receive_pose(q, qd, qdd)

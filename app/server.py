@@ -36,9 +36,15 @@ from app.relay import (
 
 
 def viser_client_html() -> str:
-    """viser's self-contained client page (no request leaves the server)."""
+    """viser's self-contained client page (no request leaves the server), with SCARA Lab's
+    address script (``app/static/address.js``: the address follows the tab's state)."""
     build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
-    return build.read_text(encoding="utf-8")
+    page = build.read_text(encoding="utf-8")
+    script = resources.files("app").joinpath("static/address.js").read_text("utf-8")
+    head = page.find("</head>")
+    if head < 0:
+        return page
+    return page[:head] + "<script>\n" + script + "\n</script>\n" + page[head:]
 
 
 def start_viser() -> viser.ViserServer:

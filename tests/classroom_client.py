@@ -49,7 +49,7 @@ import zstandard
 SUBPROTOCOL = f"viser-v{viser.__version__}"
 
 #: The pose readout of a tab (``app/gui/render.py``, ``status_html``).
-READOUT_THETA1 = re.compile(r'data-testid="readout-q">θ1 = (-?\d+(?:\.\d+)?)°')
+READOUT_THETA1 = re.compile(r'data-testid="readout-q"[^>]*>θ1 = (-?\d+(?:\.\d+)?)°')
 #: The classroom status of a tab (``app/gui/classroom_panel.py``).
 CLASSROOM_STATUS = re.compile(
     r'data-testid="classroom-status" data-role="(\w+)"[^>]*>([^<]*)</div>', re.S

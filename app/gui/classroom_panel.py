@@ -70,11 +70,7 @@ class ClassroomControls:
             h["login"] = gui.add_button(w["login"])
             h["login"].on_click(lambda _: self.login())
             h["follow"] = gui.add_checkbox(w["follow"], self.classroom.follow)
-            h["follow"].on_update(
-                lambda _: self.action(
-                    lambda: self.classroom.set_follow(self.session, bool(h["follow"].value))
-                )
-            )
+            h["follow"].on_update(lambda _: self.action(self._follow_changed))
             questions = tuple(q for qs in PARTS.values() for q in qs)
             h["question"] = gui.add_dropdown(w["question"], questions, initial_value="1b")
             h["reveal"] = gui.add_button(w["reveal"])
@@ -97,6 +93,12 @@ class ClassroomControls:
             h["rejoin"].on_click(lambda _: self.classroom.set_following(self.session, True))
         self.h = h
         self.update()
+
+    def _follow_changed(self) -> None:
+        on = bool(self.h["follow"].value)
+        self.classroom.set_follow(self.session, on)
+        if on:
+            self.session.broadcast_pose()  # the followers are put where the instructor is
 
     def login(self) -> None:
         ok, message = self.classroom.login(self.session, str(self.h["key"].value))

@@ -126,10 +126,9 @@ class MotionControls:
         self._quiet_time = False
         self.h = h
 
-    def build_plots(self, panel: Any) -> None:
-        """The cycle's plots, in a tab of the exercise panel."""
+    def build_plots(self, gui: viser.GuiApi) -> None:
+        """The cycle's plots, in the exercise panel's "Cycle" part (built when opened)."""
         w = self.words()
-        gui = self.session.client.gui
         data = cycle_values(dict(self.session.state.params) or None)
         t = np.asarray(data["t"], dtype=float)
         colours = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad", "#222222")
@@ -144,41 +143,40 @@ class MotionControls:
                 aspect=aspect,
             )
 
-        with panel.add_tab(w["tab"]):
-            text = w["cycle_time"].format(t=data["cycle_time"])
-            gui.add_html(f'<div style="font-size:0.85em">{text}</div>')
-            names = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
-            for title, values in (("q(t)", data["q_display"]), ("q̇(t)", data["qd_display"])):
-                plot(
-                    title,
-                    [
-                        (n, c, values[:, j])
-                        for j, (n, c) in enumerate(zip(names, colours, strict=False))
-                    ],
-                    2.2,
-                )
-            terms = data["tau_terms"]
-            for j, unit in enumerate(("N·m", "N·m", "N", "N·m")):
-                curves = [(f"τ{j + 1} ({unit})", "#222222", data["tau"][:, j])]
-                curves += [
-                    (label, colours[k], terms[name][:, j])
-                    for k, (label, name) in enumerate(
-                        (
-                            ("H q̈", "inertial"),
-                            ("B [q̇²]", "centrifugal"),
-                            ("C [q̇q̇]", "coriolis"),
-                            ("G", "gravity"),
-                        )
-                    )
-                ]
-                plot(f"τ{j + 1}(t)", curves, 2.2)
-            plot("det J(t)", [("det ²J (m²)", "#c62828", data["det_J_R2"])], 2.6)
-            plot("T(t)", [("T (J)", "#3b6fb6", data["T"])], 2.6)
+        text = w["cycle_time"].format(t=data["cycle_time"])
+        gui.add_html(f'<div style="font-size:0.85em">{text}</div>')
+        names = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
+        for title, values in (("q(t)", data["q_display"]), ("q̇(t)", data["qd_display"])):
             plot(
-                "τ_i q̇_i (t)",
-                [(f"P{j + 1} (W)", colours[j], data["power"][:, j]) for j in range(4)],
+                title,
+                [
+                    (n, c, values[:, j])
+                    for j, (n, c) in enumerate(zip(names, colours, strict=False))
+                ],
                 2.2,
             )
+        terms = data["tau_terms"]
+        for j, unit in enumerate(("N·m", "N·m", "N", "N·m")):
+            curves = [(f"τ{j + 1} ({unit})", "#222222", data["tau"][:, j])]
+            curves += [
+                (label, colours[k], terms[name][:, j])
+                for k, (label, name) in enumerate(
+                    (
+                        ("H q̈", "inertial"),
+                        ("B [q̇²]", "centrifugal"),
+                        ("C [q̇q̇]", "coriolis"),
+                        ("G", "gravity"),
+                    )
+                )
+            ]
+            plot(f"τ{j + 1}(t)", curves, 2.2)
+        plot("det J(t)", [("det ²J (m²)", "#c62828", data["det_J_R2"])], 2.6)
+        plot("T(t)", [("T (J)", "#3b6fb6", data["T"])], 2.6)
+        plot(
+            "τ_i q̇_i (t)",
+            [(f"P{j + 1} (W)", colours[j], data["power"][:, j]) for j in range(4)],
+            2.2,
+        )
 
     # ---- gizmo ------------------------------------------------------------------------------
     def _show_gizmo(self, on: bool) -> None:

@@ -35,15 +35,18 @@ def heading(text: str) -> str:
     return f'<div style="font-weight:600;margin:8px 0 2px 0">{esc(text)}</div>'
 
 
-def status_html(values: dict[str, Any]) -> str:
-    """Readout of the pose (degrees, millimetres) and the status messages."""
+def status_html(values: dict[str, Any], address: str = "", session: str = "") -> str:
+    """Readout of the pose (degrees, millimetres) and the status messages. ``address`` (the
+    page's address for this state, built by :func:`app.address.write`) and ``session`` go
+    in data attributes that the page's address script reads."""
     r = values["readout"]
     status = values["status"]
     colour = {"ok": "#1e7a46", "near": "#b36b00", "singular": "#c62828"}[
         status["singularity_level"]
     ]
     rows = (
-        f'<div data-testid="readout-q">θ1 = {esc(r["theta1"])} · θ2 = {esc(r["theta2"])} · '
+        f'<div data-testid="readout-q" data-scara-url="{esc(address)}" '
+        f'data-scara-session="{esc(session)}">θ1 = {esc(r["theta1"])} · θ2 = {esc(r["theta2"])} · '
         f"d3 = {esc(r['d3'])} · θ4 = {esc(r['theta4'])}</div>"
         f'<div data-testid="readout-E">E: {esc(r["E"])} · φ = {esc(r["phi"])}</div>'
         f'<div data-testid="singularity" data-level="{esc(status["singularity_level"])}" '

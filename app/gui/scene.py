@@ -51,6 +51,8 @@ class ArmScene:
     omega: viser.ArrowsHandle
     ellipse: viser.LineSegmentsHandle
     singular_label: viser.LabelHandle
+    #: The geometry last written (None: nothing yet), so that only what changed is sent.
+    shown: SceneGeometry | None = None
 
 
 def _cyl_z(
@@ -285,27 +287,49 @@ def scene_geometry(
     )
 
 
+def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    if a is None or b is None:
+        return a is b
+    return a.shape == b.shape and bool(np.array_equal(a, b))
+
+
 def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
-    """Write one state's geometry into a tab's scene."""
-    for frame, (wxyz, position) in zip(arm.frames[1:], g.frames, strict=True):
-        frame.wxyz = wxyz
-        frame.position = position
-    arm.velocity.visible = g.velocity is not None
-    if g.velocity is not None:
-        arm.velocity.points = g.velocity
-    arm.omega.visible = g.omega is not None
-    if g.omega is not None:
-        arm.omega.points = g.omega
-    arm.ellipse.points = g.ellipse
-    arm.link2.color = g.link2_colour
-    arm.ellipse.colors = g.ellipse_colour
-    arm.singular_label.visible = g.singular_text is not None
-    if g.singular_text is not None:
-        arm.singular_label.text = g.singular_text
-        arm.singular_label.position = g.singular_position
-    arm.d3_label.text = g.d3_text
-    arm.d3_label.position = g.d3_position
-    arm.frame_labels[3][0].text = g.r3_text
+    """Write one state's geometry into a scene: only the nodes whose drawing changed, so a
+    move of θ1 sends one frame's pose and the arrows, not the whole arm (and a label that
+    did not change does not move)."""
+    old = arm.shown
+    for k, (frame, (wxyz, position)) in enumerate(zip(arm.frames[1:], g.frames, strict=True)):
+        if old is None or not (_same(old.frames[k][0], wxyz) and _same(old.frames[k][1], position)):
+            frame.wxyz = wxyz
+            frame.position = position
+    if old is None or not _same(old.velocity, g.velocity):
+        arm.velocity.visible = g.velocity is not None
+        if g.velocity is not None:
+            arm.velocity.points = g.velocity
+    if old is None or not _same(old.omega, g.omega):
+        arm.omega.visible = g.omega is not None
+        if g.omega is not None:
+            arm.omega.points = g.omega
+    if old is None or not _same(old.ellipse, g.ellipse):
+        arm.ellipse.points = g.ellipse
+    if old is None or old.link2_colour != g.link2_colour:
+        arm.link2.color = g.link2_colour
+    if old is None or not _same(old.ellipse_colour, g.ellipse_colour):
+        arm.ellipse.colors = g.ellipse_colour
+    if old is None or (old.singular_text, old.singular_position.tobytes()) != (
+        g.singular_text,
+        g.singular_position.tobytes(),
+    ):
+        arm.singular_label.visible = g.singular_text is not None
+        if g.singular_text is not None:
+            arm.singular_label.text = g.singular_text
+            arm.singular_label.position = g.singular_position
+    if old is None or (old.d3_text, old.d3_position) != (g.d3_text, g.d3_position):
+        arm.d3_label.text = g.d3_text
+        arm.d3_label.position = g.d3_position
+    if old is None or old.r3_text != g.r3_text:
+        arm.frame_labels[3][0].text = g.r3_text
+    arm.shown = g
 
 
 def show_frames(arm: ArmScene, visible: list[bool]) -> None:

@@ -4,6 +4,13 @@ Each tab gets a :class:`Session` built in ``on_client_connect`` with the tab's o
 ``client.gui`` and ``client.scene``, so no tab changes another's view. Callbacks
 read their handles, update the state, call :func:`app.panels.panel_values` and
 write the handles: nothing more.
+
+A tab is kept light: only the open part of the exercise is built and written
+(:mod:`app.gui.exercise_panel`), a handle is written only when its content changed,
+the scene sends only the nodes that moved, and moves that arrive faster than the tab
+can be refreshed are merged (the latest pose wins; none is queued). A student who
+follows the instructor sees the classroom's one shared arm (:mod:`app.gui.stage`),
+drawn once for the whole class, and only their readout and sliders are written.
 """
 
 from __future__ import annotations
@@ -17,10 +24,11 @@ from typing import Any
 
 import viser
 
+from app import address
 from app.classroom import Classroom
 from app.gui import render
-from app.gui.check_panel import CheckControls
 from app.gui.classroom_panel import ClassroomControls
+from app.gui.exercise_panel import ExercisePanel
 from app.gui.guard import clamp
 from app.gui.motion_panel import MotionControls
 from app.gui.scene import (
@@ -31,7 +39,7 @@ from app.gui.scene import (
     scene_geometry,
     show_frames,
 )
-from app.gui.texts import answer_html, question_texts, words
+from app.gui.stage import Stage
 from app.i18n import t
 from app.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.relay import Facts, close_connection, facts_of
@@ -41,6 +49,13 @@ from models.robot import JOINTS, PARAMETERS
 
 #: Shortest interval (s) between two writes of a follower's live matrices during follow-me.
 FOLLOWER_PANEL_PERIOD = 0.25
+#: Width (px) of the browser's canvas at connection below which the exercise goes into the
+#: one control panel (phones, tablets), instead of a wide panel of its own on the right.
+WIDE_LAYOUT_MIN_WIDTH = 1280
+EXERCISE_PANEL_WIDTH = 640
+CONTROL_PANEL_WIDTH = 330
+#: The label of the hidden text input by which the page tells its address (address.js).
+ADDRESS_CHANNEL = "scara-lab-address"
 
 #: Named poses (SI): the exercise's check, the reachable singularity, a typical pick.
 PRESETS: dict[str, tuple[float, float, float, float]] = {
@@ -49,32 +64,9 @@ PRESETS: dict[str, tuple[float, float, float, float]] = {
     "pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
 }
 
-_QUESTION_TABS = {"1": "1 · MGD", "2": "2 · MCD", "3": "3 · Dynamique"}
-_QUESTION_TABS_EN = {"1": "1 · Geometry", "2": "2 · Kinematics", "3": "3 · Dynamics"}
-
-
-@lru_cache(maxsize=256)
-def _geometry(state: StudentState) -> SceneGeometry:
-    """The scene of a state, computed once for every tab that shows it (follow-me)."""
-    values = panel_values(state)
-    return scene_geometry(
-        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX
-    )
-
-
-def _to_display(joint_index: int, value_si: float) -> float:
-    """SI (rad, m) to what a person reads (degrees, millimetres)."""
-    return value_si * 1000 if JOINTS[joint_index].kind == "prismatic" else math.degrees(value_si)
-
-
-def _to_si(joint_index: int, value: float) -> float:
-    return value / 1000 if JOINTS[joint_index].kind == "prismatic" else math.radians(value)
-
-
 _JOINT_LABELS = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
 _SPEED_LABELS = ("θ̇1 (°/s)", "θ̇2 (°/s)", "ḋ3 (mm/s)", "θ̇4 (°/s)")
 _ACC_LABELS = ("θ̈1 (°/s²)", "θ̈2 (°/s²)", "d̈3 (mm/s²)", "θ̈4 (°/s²)")
-_ACC_RANGE = (3000.0, 3000.0, 10000.0, 6000.0)  # in the display units above
 # Parameters as people type them: lengths in mm, the rest SI.
 _PARAM_DISPLAY: dict[str, tuple[str, float]] = {
     "m1": ("m1 (kg)", 1.0),
@@ -86,22 +78,31 @@ _PARAM_DISPLAY: dict[str, tuple[str, float]] = {
     "g": ("g (m/s²)", 1.0),
 }
 
+_to_display = address.to_display
+_to_si = address.to_si
+
+
+@lru_cache(maxsize=256)
+def _geometry(state: StudentState) -> SceneGeometry:
+    """The scene of a state, computed once for every tab that shows it."""
+    values = panel_values(state)
+    return scene_geometry(
+        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX
+    )
+
 
 @dataclass
 class Handles:
-    """The GUI handles of one tab."""
+    """The GUI handles of one tab's control panel."""
 
-    status: Any = None
-    q: list[Any] = field(default_factory=list)
-    qd: list[Any] = field(default_factory=list)
-    qdd: list[Any] = field(default_factory=list)
-    params: dict[str, Any] = field(default_factory=dict)
-    frames: list[Any] = field(default_factory=list)
-    live: dict[str, Any] = field(default_factory=dict)
-    answer: dict[str, Any] = field(default_factory=dict)
-    reveal: dict[str, Any] = field(default_factory=dict)
-    student_mode: Any = None
-    panel: Any = None
+    status: viser.GuiHtmlHandle | None = None
+    q: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
+    qd: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
+    qdd: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
+    params: dict[str, viser.GuiNumberHandle[float]] = field(default_factory=dict)
+    frames: list[viser.GuiCheckboxHandle] = field(default_factory=list)
+    student_mode: viser.GuiCheckboxHandle | None = None
+    panel: viser.PanelHandle | None = None
 
 
 class Session:
@@ -112,28 +113,35 @@ class Session:
         client: viser.ClientHandle,
         classroom: Classroom | None = None,
         facts: Facts | None = None,
+        stage: Stage | None = None,
+        boot_id: str = "",
     ) -> None:
         self.client = client
         self.client_id = client.client_id
         self.peer = facts.peer if facts is not None else ""
         self.classroom = classroom
+        self.stage = stage
+        self.session_id = f"{boot_id}-{client.client_id}"
         self.classroom_controls = ClassroomControls(self, classroom) if classroom else None
         self.following = True
         self.state = StudentState()
         self.student_mode = False
         self.frames_visible = [True] * 5
         self.lock = threading.RLock()
-        #: Each slider's range in display units, as built (never the browser's word for it).
-        self._ranges: dict[str, list[tuple[float, float]]] = {
-            name: [(0.0, 0.0)] * 4 for name in ("q", "qd", "qdd")
-        }
+        self.ranges = address.display_ranges()
         self._quiet = False
         self._last_live = 0.0
         self._live_stale = False
+        # Moves merged while a refresh runs (the latest wins): see _schedule.
+        self._merge_lock = threading.Lock()
+        self._refreshing = False
+        self._dirty: set[str] = set()
+        self.wide = int(client.camera.image_width or 0) >= WIDE_LAYOUT_MIN_WIDTH
         self.handles = Handles()
-        self.arm: ArmScene = build_scene(client.scene)
+        self.arm: ArmScene | None = build_scene(client.scene)
+        self.on_stage = False
         self.motion = MotionControls(self)
-        self._values: dict[str, Any] | None = None
+        self.exercise = ExercisePanel(self, self.motion.build_plots, self.state.theta3)
         client.camera.position = (0.55, -1.05, 0.45)
         client.camera.look_at = (0.3, 0.0, -0.12)
         client.camera.up_direction = (0.0, 0.0, 1.0)
@@ -142,6 +150,19 @@ class Session:
         with self.lock:
             self.build_gui()
             self.refresh(static=True)
+
+    # ---- what the exercise panel reads (app.gui.exercise_panel.Tab) ----------------------
+    @property
+    def lang(self) -> str:
+        return self.state.lang
+
+    @property
+    def revealed(self) -> frozenset[str]:
+        return self.state.revealed
+
+    def values(self) -> dict[str, Any]:
+        """The panel values of the current state."""
+        return panel_values(self.state)
 
     # ---- building -------------------------------------------------------------------------
     def build_gui(self) -> None:
@@ -152,7 +173,7 @@ class Session:
             show_share_button=False, control_width="medium", brand_color=(38, 110, 190)
         )
         gui.main_panel.dock_left()
-        gui.main_panel.set_width(330)
+        gui.main_panel.set_width(CONTROL_PANEL_WIDTH)
         gui.add_markdown("**SCARA Lab** — Adept Cobra i600")
         if self.classroom_controls is not None:
             self.classroom_controls.build()
@@ -166,43 +187,32 @@ class Session:
         )
         h.status = gui.add_html("")
         with gui.add_folder("q  (θ1, θ2, d3, θ4)"):
-            for i, (joint, label) in enumerate(zip(JOINTS, _JOINT_LABELS, strict=True)):
-                lo = round(_to_display(i, joint.lower), 6)
-                hi = round(_to_display(i, joint.upper), 6)
-                self._ranges["q"][i] = (lo, hi)
-                step = 1.0 if joint.kind == "prismatic" else 0.5
+            for i, label in enumerate(_JOINT_LABELS):
+                lo, hi = self.ranges["q"][i]
+                step = 1.0 if JOINTS[i].kind == "prismatic" else 0.5
                 s = gui.add_slider(
                     label, min=lo, max=hi, step=step, initial_value=_to_display(i, self.state.q[i])
                 )
-                s.on_update(self._joint_callback("q", i))
+                s.on_update(self._joint_callback("q"))
                 h.q.append(s)
-        speeds = tuple(_to_display(i, j.max_speed) for i, j in enumerate(JOINTS))
-        h.qd = self._rate_sliders(gui, "q̇", "qd", _SPEED_LABELS, speeds, expand=True)
-        h.qdd = self._rate_sliders(gui, "q̈", "qdd", _ACC_LABELS, _ACC_RANGE, expand=False)
+        h.qd = self._rate_sliders(gui, "q̇", "qd", _SPEED_LABELS, expand=True)
+        h.qdd = self._rate_sliders(gui, "q̈", "qdd", _ACC_LABELS, expand=False)
         self.motion.build_controls(gui)
         presets = gui.add_button_group("Poses", tuple(PRESETS))
-        presets.on_click(lambda event: self.set_pose(PRESETS[event.target.value]))
-        reset = gui.add_button("Reset" if lang == "en" else "Réinitialiser")
+        presets.on_click(lambda event: self._preset(event.target.value))
+        reset = gui.add_button(t("reset", lang))
         reset.on_click(lambda _: self.reset())
         with gui.add_folder("Options", expand_by_default=False):
-            h.student_mode = gui.add_checkbox(
-                "Student mode" if lang == "en" else "Mode étudiant",
-                self.student_mode,
-                hint="Hide the answers until you ask for them"
-                if lang == "en"
-                else "Cacher les réponses jusqu'à ce que vous les demandiez",
+            student_mode = gui.add_checkbox(
+                t("student_mode", lang), self.student_mode, hint=t("student_mode_hint", lang)
             )
-            h.student_mode.on_update(lambda _: self.set_student_mode(h.student_mode.value))
+            student_mode.on_update(lambda _: self.set_student_mode(bool(student_mode.value)))
+            h.student_mode = student_mode
             for i in range(5):
                 cb = gui.add_checkbox(f"R{i}", self.frames_visible[i])
                 cb.on_update(self._frame_callback(i, cb))
                 h.frames.append(cb)
-        with gui.add_folder(
-            t("illustrative", lang)[:40] + "…"
-            if False
-            else ("Masses (illustratives)" if lang == "fr" else "Masses (illustrative)"),
-            expand_by_default=False,
-        ):
+        with gui.add_folder(t("masses_folder", lang), expand_by_default=False):
             gui.add_markdown(t("illustrative", lang))
             resolved = resolve_params(dict(self.state.params) or None)
             for name, (label, factor) in _PARAM_DISPLAY.items():
@@ -216,32 +226,18 @@ class Session:
                 )
                 num.on_update(self._param_callback(name, factor, num))
                 h.params[name] = num
-        # The exercise, question by question, in a wide panel on the right.
-        h.panel = gui.add_panel()
-        texts = question_texts(lang)
-        tabs = _QUESTION_TABS if lang == "fr" else _QUESTION_TABS_EN
-        for part, questions in render.PARTS.items():
-            with h.panel.add_tab(tabs[part]):
-                for qid in questions:
-                    gui.add_html(texts.get(qid, render.heading(qid)))
-                    h.live[qid] = gui.add_html("")
-                    if qid == "1a":
-                        theta3 = gui.add_dropdown(
-                            "θ3 (NB)",
-                            ("0", "π/2"),
-                            initial_value="0" if self.state.theta3 == "0" else "π/2",
-                        )
-                        theta3.on_update(self._theta3_callback(theta3))
-                    h.reveal[qid] = gui.add_button(
-                        ("Afficher la réponse " if lang == "fr" else "Show the answer ") + qid,
-                        visible=False,
-                    )
-                    h.reveal[qid].on_click(self._reveal_callback(qid))
-                    CheckControls(self).build(gui, qid)
-                    h.answer[qid] = gui.add_html("")
-        self.motion.build_plots(h.panel)
-        h.panel.dock_right()
-        h.panel.set_width(640)
+        channel = gui.add_text(ADDRESS_CHANNEL, "")
+        channel.on_update(lambda _: self._address_told(channel.value))
+        # The exercise, part by part: a wide panel on the right on a wide screen, else
+        # after the controls in the one panel (which phones show as a bottom sheet).
+        if self.wide:
+            h.panel = gui.add_panel()
+            with h.panel.add_tab("Exercice" if lang == "fr" else "Exercise"):
+                self.exercise.build(gui, self.exercise.open)
+            h.panel.dock_right()
+            h.panel.set_width(EXERCISE_PANEL_WIDTH)
+        else:
+            self.exercise.build(gui, self.exercise.open)
         self.handles = h
 
     def _rate_sliders(
@@ -250,39 +246,60 @@ class Session:
         title: str,
         which: str,
         labels: tuple[str, ...],
-        tops: tuple[float, ...],
         expand: bool,
-    ) -> list[Any]:
-        """A folder of four symmetric sliders (±top, display units) for q̇ or q̈."""
+    ) -> list[viser.GuiSliderHandle[float]]:
+        """A folder of four symmetric sliders (display units) for q̇ or q̈."""
         handles = []
         with gui.add_folder(title, expand_by_default=expand):
-            for i, (label, top) in enumerate(zip(labels, tops, strict=True)):
-                self._ranges[which][i] = (-top, top)
+            for i, label in enumerate(labels):
+                lo, hi = self.ranges[which][i]
                 s = gui.add_slider(
                     label,
-                    min=-top,
-                    max=top,
-                    step=top / 200,
+                    min=lo,
+                    max=hi,
+                    step=hi / 200,
                     initial_value=_to_display(i, getattr(self.state, which)[i]),
                 )
-                s.on_update(self._joint_callback(which, i))
+                s.on_update(self._joint_callback(which))
                 handles.append(s)
         return handles
 
     # ---- callbacks: read handles, update state, refresh -----------------------------------
-    def _joint_callback(self, which: str, i: int) -> Any:
+    def _joint_callback(self, which: str) -> Any:
         def callback(_: Any) -> None:
-            if self._quiet:
-                return
-            with self.lock:
-                values = self._read_sliders(which)
-                if values == getattr(self.state, which):
-                    return
-                self.state = self.state.with_(**{which: values})
-                self.refresh()
-                self._moved_by_user()
+            if not self._quiet:
+                self._schedule(which)
 
         return callback
+
+    def _schedule(self, which: str) -> None:
+        """A slider of ``which`` moved. One thread at a time refreshes this tab; a move that
+        arrives meanwhile is merged into the next refresh (the sliders' latest values), so
+        moves never queue up behind a slow refresh."""
+        with self._merge_lock:
+            self._dirty.add(which)
+            if self._refreshing:
+                return
+            self._refreshing = True
+        try:
+            while True:
+                with self._merge_lock:
+                    dirty, self._dirty = self._dirty, set()
+                    if not dirty:
+                        self._refreshing = False
+                        return
+                with self.lock:
+                    changes = {name: self._read_sliders(name) for name in sorted(dirty)}
+                    changed = {k: v for k, v in changes.items() if v != getattr(self.state, k)}
+                    if not changed:
+                        continue
+                    self.state = self.state.with_(**changed)
+                    self.refresh()
+                    self._moved_by_user()
+        except BaseException:
+            with self._merge_lock:
+                self._refreshing = False
+            raise
 
     def _read_sliders(self, which: str) -> tuple[float, ...]:
         """The four sliders of ``which`` (q, qd or qdd) in SI, each checked against its
@@ -291,7 +308,7 @@ class Session:
         current = getattr(self.state, which)
         values = []
         for k, handle in enumerate(handles):
-            lower, upper = self._ranges[which][k]
+            lower, upper = self.ranges[which][k]
             checked = clamp(handle.value, lower, upper, _to_display(k, current[k]))
             if checked.changed:
                 self._quiet = True
@@ -330,7 +347,7 @@ class Session:
                     resolve_params(params)
                 except ValueError as exc:
                     self.client.add_notification(
-                        "Valeur refusée" if self.state.lang == "fr" else "Value refused",
+                        t("value_refused", self.state.lang),
                         str(exc),
                         color="red",
                         auto_close_seconds=6.0,
@@ -345,26 +362,44 @@ class Session:
 
         return callback
 
-    def _frame_callback(self, i: int, handle: Any) -> Any:
+    def _frame_callback(self, i: int, handle: viser.GuiCheckboxHandle) -> Any:
         def callback(_: Any) -> None:
             self.frames_visible[i] = bool(handle.value)
-            show_frames(self.arm, self.frames_visible)
+            if self.arm is not None:
+                show_frames(self.arm, self.frames_visible)
 
         return callback
 
-    def _theta3_callback(self, handle: Any) -> Any:
-        def callback(_: Any) -> None:
-            self.set_theta3("0" if handle.value == "0" else "pi/2")
+    def _preset(self, name: object) -> None:
+        pose = PRESETS.get(name) if isinstance(name, str) else None
+        if pose is not None:
+            self.set_pose(pose)
 
-        return callback
-
-    def _reveal_callback(self, qid: str) -> Any:
-        def callback(_: Any) -> None:
-            with self.lock:
-                self.state = self.state.with_(revealed=self.state.revealed | {qid})
-                self.refresh(static=True)
-
-        return callback
+    def _address_told(self, text: object) -> None:
+        """The page told its address (a reload, a bookmark, a reconnection): start there."""
+        if not isinstance(text, str) or not text:
+            return
+        with self.lock:
+            read = address.read(text, self.state)
+            if read.corrections:
+                lang = read.state.lang
+                self.client.add_notification(
+                    t("address_corrected_title", lang),
+                    t("address_corrected", lang, details="; ".join(read.corrections[:6])),
+                    color="yellow",
+                    auto_close_seconds=8.0,
+                )
+            language_changed = read.state.lang != self.state.lang
+            self.state = read.state
+            self.exercise.open = read.tab
+            self.exercise.theta3 = self.state.theta3
+            if language_changed:
+                self.rebuild()
+                return
+            self._write_sliders(self.state.q, self.state.qd, self.state.qdd)
+            self.exercise.mark_stale()
+            self.exercise.show(read.tab, notify=False)
+            self.refresh(static=True)
 
     # ---- actions ----------------------------------------------------------------------------
     def set_pose(
@@ -377,6 +412,28 @@ class Session:
         self._apply_pose(q, qd, qdd)
         self._moved_by_user()
 
+    def _write_sliders(
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...] | None = None,
+        qdd: tuple[float, ...] | None = None,
+    ) -> dict[str, tuple[float, ...]]:
+        """Write the sliders that differ (without their callbacks); the changes, by name."""
+        changes: dict[str, tuple[float, ...]] = {}
+        self._quiet = True
+        try:
+            for name, values in (("q", q), ("qd", qd), ("qdd", qdd)):
+                if values is None:
+                    continue
+                for i, handle in enumerate(getattr(self.handles, name)):
+                    shown = round(_to_display(i, values[i]), 6)
+                    if handle.value != shown:
+                        handle.value = shown
+                changes[name] = tuple(values)
+        finally:
+            self._quiet = False
+        return changes
+
     def _apply_pose(
         self,
         q: tuple[float, ...],
@@ -384,23 +441,21 @@ class Session:
         qdd: tuple[float, ...] | None = None,
         throttle: float = 0.0,
     ) -> None:
-        """Write the sliders (without their callbacks), the state, and refresh once."""
+        """Write the sliders, the state, and refresh once."""
         with self.lock:
-            changes: dict[str, tuple[float, ...]] = {}
-            self._quiet = True
-            try:
-                for name, values in (("q", q), ("qd", qd), ("qdd", qdd)):
-                    if values is None:
-                        continue
-                    for i, handle in enumerate(getattr(self.handles, name)):
-                        shown = round(_to_display(i, values[i]), 6)
-                        if handle.value != shown:
-                            handle.value = shown
-                    changes[name] = tuple(values)
-            finally:
-                self._quiet = False
+            changes = self._write_sliders(q, qd, qdd)
             self.state = self.state.with_(**changes)
             self.refresh(throttle=throttle)
+
+    def reveal_here(self, question: str) -> None:
+        with self.lock:
+            self.state = self.state.with_(revealed=self.state.revealed | {question})
+            self.refresh(static=True)
+
+    def part_opened(self, part: str) -> None:
+        """The student opened another part: the address says so."""
+        with self.lock:
+            self._write_status(self.values())
 
     # ---- classroom --------------------------------------------------------------------------
     def _moved_by_user(self) -> None:
@@ -413,12 +468,19 @@ class Session:
         elif self.classroom.follow and self.following:
             self.classroom.set_following(self, False)
 
+    def broadcast_pose(self) -> None:
+        """Send this (instructor's) tab's pose to the followers now (follow-me just began)."""
+        if self.classroom is not None and self.classroom.is_instructor(self):
+            s = self.state
+            self.classroom.instructor_moved(self, s.q, s.qd, s.qdd)
+
     def receive_pose(
         self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
     ) -> None:
-        """The instructor's pose, for a following student: the scene, sliders and readout
-        at once, the live matrices at most every :data:`FOLLOWER_PANEL_PERIOD` s (the
-        classroom flushes the last pose when the instructor pauses)."""
+        """The instructor's pose, for a following student: the sliders and readout at once
+        (the arm is the class's shared one), the live matrices at most every
+        :data:`FOLLOWER_PANEL_PERIOD` s (the classroom flushes the last pose when the
+        instructor pauses)."""
         self._apply_pose(q, qd, qdd, throttle=FOLLOWER_PANEL_PERIOD)
 
     def flush(self) -> None:
@@ -428,14 +490,44 @@ class Session:
                 self.refresh()
 
     def reveal(self, question: str) -> None:
-        with self.lock:
-            self.state = self.state.with_(revealed=self.state.revealed | {question})
-            self.refresh(static=True)
+        self.reveal_here(question)
 
     def classroom_changed(self) -> None:
         with self.lock:
             if self.classroom_controls is not None:
                 self.classroom_controls.update()
+            self._use_stage(self._should_use_stage())
+
+    def _should_use_stage(self) -> bool:
+        room = self.classroom
+        return (
+            self.stage is not None
+            and room is not None
+            and room.follow
+            and self.following
+            and not room.is_instructor(self)
+        )
+
+    def _use_stage(self, on: bool) -> None:
+        """Show the class's shared arm (following) or this tab's own (exploring)."""
+        if on == self.on_stage:
+            return
+        self.on_stage = on
+        if on:
+            if self.arm is not None:  # this tab's variant goes: the shared one shows through
+                self.arm.frames[0].remove()
+                for node in (
+                    self.arm.velocity,
+                    self.arm.omega,
+                    self.arm.ellipse,
+                    self.arm.singular_label,
+                ):
+                    node.remove()
+                self.arm = None
+        else:
+            self.arm = build_scene(self.client.scene)
+            show_frames(self.arm, self.frames_visible)
+            apply_scene(self.arm, _geometry(self.state))
 
     def reset(self) -> None:
         with self.lock:
@@ -454,6 +546,7 @@ class Session:
     def set_theta3(self, theta3: str) -> None:
         with self.lock:
             self.state = self.state.with_(theta3=theta3)
+            self.exercise.theta3 = theta3
             self.refresh(static=True)
 
     def set_student_mode(self, on: bool) -> None:
@@ -465,56 +558,52 @@ class Session:
     def rebuild(self) -> None:
         """Build the whole GUI again (after a change of language or a reset)."""
         self.client.gui.reset()
+        open_part = self.exercise.open
+        self.exercise = ExercisePanel(self, self.motion.build_plots, self.state.theta3)
+        self.exercise.open = open_part
         self.build_gui()
-        show_frames(self.arm, self.frames_visible)
+        if self.arm is not None:
+            show_frames(self.arm, self.frames_visible)
         self.refresh(static=True)
         # The browser docks the new panel in the removed one's place and keeps that
         # column's width: size it again once the browser has docked it.
         panel = self.handles.panel
-        timer = threading.Timer(0.5, lambda: panel.set_width(640))
-        timer.daemon = True
-        timer.start()
+        if panel is not None:
+            timer = threading.Timer(0.5, lambda: panel.set_width(EXERCISE_PANEL_WIDTH))
+            timer.daemon = True
+            timer.start()
 
     # ---- the one place the panels are written -------------------------------------------
-    def values(self) -> dict[str, Any]:
-        """The panel values of the current state."""
-        return panel_values(self.state)
+    def _write_status(self, values: dict[str, Any]) -> None:
+        status = self.handles.status
+        if status is not None:
+            status.content = render.status_html(
+                values,
+                address=address.write(self.state, self.exercise.open),
+                session=self.session_id,
+            )
 
     def refresh(self, static: bool = False, throttle: float = 0.0) -> None:
-        """Write every panel and the scene from the panel values of the state.
+        """Write the panels and the scene from the panel values of the state.
 
-        With ``throttle`` > 0 the live matrices are written only if that long has passed
-        since they last were (``flush`` writes them later)."""
+        Only the open part of the exercise is written, and only what changed. With
+        ``throttle`` > 0 the live matrices are written only if that long has passed since
+        they last were (``flush`` writes them later)."""
         values = panel_values(self.state)
-        h = self.handles
         now = time.monotonic()
         write_live = static or throttle <= 0 or now - self._last_live >= throttle
         with self.client.atomic():
-            h.status.content = render.status_html(values)
+            self._write_status(values)
             if write_live:
                 self._last_live = now
                 self._live_stale = False
-                live_title = words(self.state.lang)["live"]
-                for qid, handle in h.live.items():
-                    block = render.live_html(qid, values)
-                    handle.content = render.heading(live_title) + block if block else ""
             else:
                 self._live_stale = True
-            if static:
-                self._write_answers(values)
+            self.exercise.write(values, live=write_live, answers=static)
             self.motion.snap_gizmo()
             self.motion.update_workspace()
-            apply_scene(self.arm, _geometry(self.state))
-
-    def _write_answers(self, values: dict[str, Any]) -> None:
-        lang = self.state.lang
-        for qid, handle in self.handles.answer.items():
-            hidden = self.student_mode and qid not in self.state.revealed
-            self.handles.reveal[qid].visible = hidden
-            if hidden:
-                handle.content = ""
-                continue
-            handle.content = answer_html(qid, lang, values)
+            if self.arm is not None:
+                apply_scene(self.arm, _geometry(self.state))
 
 
 def install(
@@ -535,6 +624,10 @@ def install(
     gone: set[int] = set()
     lock = threading.Lock()
     server.gui.configure_theme(show_share_button=False)
+    stage = Stage(server.scene, _geometry) if classroom is not None else None
+    if classroom is not None and stage is not None:
+        classroom.stage = stage
+    boot_id = f"{time.time_ns():x}"
 
     @server.on_client_connect
     def _(client: viser.ClientHandle) -> None:
@@ -542,7 +635,7 @@ def install(
         if not facts.relayed:
             close_connection(server, client.client_id)
             return
-        session = Session(client, classroom, facts)
+        session = Session(client, classroom, facts, stage, boot_id)
         with lock:
             if client.client_id in gone:
                 gone.discard(client.client_id)

@@ -273,7 +273,8 @@ class Lab:
 
     # panels
     def tab(self, name: str) -> None:
-        self.page.get_by_role("tab", name=name, exact=True).click()
+        """Open a part of the exercise panel (its button: "1 · MGD", "Cycle", …)."""
+        self.page.get_by_role("button", name=name, exact=True).click()
 
     def numbers(self, testid: str) -> list[str]:
         """The numbers of a live matrix (row by row), as displayed ('−' read as '-')."""

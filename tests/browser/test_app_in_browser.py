@@ -203,15 +203,24 @@ def test_preset_buttons_move_sliders_and_panels(lab: Lab, lab_url: str) -> None:
 
 
 def test_errata_verdicts(lab: Lab, lab_url: str) -> None:
-    """Across the three tabs: one verdict per printed answer; exactly the 5 errata are red."""
-    for name in TABS_FR:  # a tab's content is in the page once it has been opened
+    """Across the three parts: one verdict per printed answer; exactly the 5 errata are red.
+    Only the open part is in the page (a light tab), so each part is read in turn."""
+    verdicts: dict[str, str] = {}
+    last = {
+        "1 · MGD": "verdict-1b.A04_q0",
+        "2 · MCD": "verdict-2c.singular",
+        "3 · Dynamique": "verdict-3c.B21",
+    }
+    for name in TABS_FR:
         lab.tab(name)
-    lab.page.get_by_test_id("verdict-3c.B21").wait_for()
-    verdicts: dict[str, str] = lab.page.evaluate(
-        """() => Object.fromEntries([...document.querySelectorAll('[data-verdict]')]
-                 .map(e => [e.dataset.testid.replace(/^verdict-/, ''), e.dataset.verdict]))"""
-    )
-    assert lab.page.locator("[data-verdict]").count() == len(verdicts)  # no id twice
+        lab.page.get_by_test_id(last[name]).wait_for()
+        shown: dict[str, str] = lab.page.evaluate(
+            """() => Object.fromEntries([...document.querySelectorAll('[data-verdict]')]
+                     .map(e => [e.dataset.testid.replace(/^verdict-/, ''), e.dataset.verdict]))"""
+        )
+        assert lab.page.locator("[data-verdict]").count() == len(shown)  # no id twice
+        assert not set(shown) & set(verdicts), "a part shows another part's verdicts"
+        verdicts.update(shown)
     exercise = api_get(lab_url, "/api/exercise")
     answers = {a["id"]: a["matches"] for q in exercise["questions"] for a in q["answers"]}
     assert set(verdicts) == set(answers)
@@ -276,7 +285,7 @@ def test_language_switch_to_english(lab: Lab) -> None:
     lab.page.locator(f"[id='{lab.slider_id('Langue / Language')}']").click()
     lab.page.get_by_role("option", name="English", exact=True).click()
 
-    lab.page.get_by_role("tab", name="1 · Geometry", exact=True).wait_for()
+    lab.page.get_by_role("button", name="1 · Geometry", exact=True).wait_for()
     statement = lab.page.get_by_test_id("question-1a").locator("xpath=..")
     expect(lab.page.get_by_test_id("question-1a")).to_contain_text("Question 1(a)")
     expect(statement).to_contain_text(en)

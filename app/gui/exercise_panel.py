@@ -1,0 +1,177 @@
+"""The exercise beside the scene, part by part: only the open part is built and written.
+
+A row of buttons opens a part (1 · MGD, 2 · MCD, 3 · Dynamics, the cycle). A part's
+widgets are built the first time it is opened, and on every move only the open
+part's panels are written, and only those whose HTML changed: a move costs the tab
+the few kilobytes of what the student is looking at, not the whole exercise. A part
+that was closed while the pose changed is brought up to date when it is opened.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import viser
+
+from app.address import TABS
+from app.gui import render
+from app.gui.check_panel import CheckControls
+from app.gui.guard import one_of
+from app.gui.texts import answer_html, question_texts, words
+from app.i18n import t
+
+
+class Tab(Protocol):
+    """What the exercise panel needs of its browser tab."""
+
+    client: viser.ClientHandle
+    student_mode: bool
+
+    @property
+    def lang(self) -> str: ...
+
+    @property
+    def revealed(self) -> frozenset[str]: ...
+
+    def values(self) -> dict[str, Any]: ...
+
+    def reveal_here(self, question: str) -> None: ...
+
+    def set_theta3(self, theta3: str) -> None: ...
+
+    def part_opened(self, part: str) -> None: ...
+
+
+@dataclass
+class _Question:
+    live: viser.GuiHtmlHandle
+    answer: viser.GuiHtmlHandle
+    reveal: viser.GuiButtonHandle
+
+
+@dataclass
+class _Part:
+    folder: viser.GuiFolderHandle
+    built: bool = False
+    questions: dict[str, _Question] = field(default_factory=dict)
+    #: The live panels or the answers changed while the part was closed.
+    stale_live: bool = True
+    stale_answers: bool = True
+
+
+class ExercisePanel:
+    """The exercise's parts of one tab (see the module's docstring)."""
+
+    def __init__(
+        self,
+        tab: Tab,
+        build_cycle: Callable[[viser.GuiApi], None],
+        theta3: str,
+    ) -> None:
+        self.tab = tab
+        self.build_cycle = build_cycle
+        self.theta3 = theta3
+        self.open = "1"
+        self.parts: dict[str, _Part] = {}
+        #: The last HTML written into each handle (by id), so that a write of the same
+        #: HTML sends nothing.
+        self._sent: dict[int, str] = {}
+
+    # ---- building -------------------------------------------------------------------------
+    def build(self, gui: viser.GuiApi, open_part: str) -> None:
+        """The part buttons and one (empty) folder per part; then the open part."""
+        lang = self.tab.lang
+        labels = {part: t(f"part_{part}", lang) for part in TABS}
+        self._by_label = {label: part for part, label in labels.items()}
+        buttons = gui.add_button_group(t("parts", lang), tuple(labels.values()))
+        buttons.on_click(lambda event: self.show(self._part_of(event.target.value)))
+        for part in TABS:
+            folder = gui.add_folder(labels[part], visible=False)
+            self.parts[part] = _Part(folder)
+        self.show(open_part, notify=False)
+
+    def _part_of(self, label: object) -> str:
+        return self._by_label.get(one_of(label, tuple(self._by_label), ""), self.open)
+
+    def _build_part(self, part: str) -> None:
+        p = self.parts[part]
+        gui = self.tab.client.gui
+        with p.folder:
+            if part == "cycle":
+                self.build_cycle(gui)
+            else:
+                for qid in render.PARTS[part]:
+                    p.questions[qid] = self._build_question(gui, qid)
+        p.built = True
+
+    def _build_question(self, gui: viser.GuiApi, qid: str) -> _Question:
+        lang = self.tab.lang
+        gui.add_html(question_texts(lang).get(qid, render.heading(qid)))
+        live = gui.add_html("")
+        if qid == "1a":
+            theta3 = gui.add_dropdown(
+                "θ3 (NB)", ("0", "π/2"), initial_value="0" if self.theta3 == "0" else "π/2"
+            )
+            theta3.on_update(
+                lambda _: self.tab.set_theta3("pi/2" if theta3.value == "π/2" else "0")
+            )
+        reveal = gui.add_button(t("show_answer", lang, question=qid), visible=False)
+        reveal.on_click(lambda _: self.tab.reveal_here(qid))
+        CheckControls(self.tab).build(gui, qid)  # type: ignore[arg-type]
+        answer = gui.add_html("")
+        return _Question(live, answer, reveal)
+
+    # ---- showing ----------------------------------------------------------------------------
+    def show(self, part: str, notify: bool = True) -> None:
+        """Open ``part`` (built the first time), close the others, and bring it up to date."""
+        part = part if part in self.parts else "1"
+        self.open = part
+        for name, p in self.parts.items():
+            if name != part:
+                p.folder.visible = False
+        p = self.parts[part]
+        if not p.built:
+            self._build_part(part)
+        p.folder.visible = True
+        if p.stale_live or p.stale_answers:
+            self.write(self.tab.values(), live=True, answers=True)
+        if notify:
+            self.tab.part_opened(part)
+
+    # ---- writing ----------------------------------------------------------------------------
+    def _write(self, handle: viser.GuiHtmlHandle, content: str) -> None:
+        key = id(handle)
+        if self._sent.get(key) != content:
+            self._sent[key] = content
+            handle.content = content
+
+    def write(self, values: dict[str, Any], live: bool, answers: bool) -> None:
+        """Write the open part's live panels (``live``) and answers (``answers``); the other
+        parts are only marked out of date."""
+        for name, p in self.parts.items():
+            if name != self.open:
+                p.stale_live = p.stale_live or live
+                p.stale_answers = p.stale_answers or answers
+        p = self.parts[self.open]
+        if not p.built:
+            return
+        lang = values["lang"]
+        if live:
+            title = render.heading(words(lang)["live"])
+            for qid, q in p.questions.items():
+                block = render.live_html(qid, values)
+                self._write(q.live, title + block if block else "")
+            p.stale_live = False
+        if answers:
+            revealed = self.tab.revealed
+            for qid, q in p.questions.items():
+                hidden = self.tab.student_mode and qid not in revealed
+                q.reveal.visible = hidden
+                self._write(q.answer, "" if hidden else answer_html(qid, lang, values))
+            p.stale_answers = False
+
+    def mark_stale(self) -> None:
+        for p in self.parts.values():
+            p.stale_live = p.stale_answers = True

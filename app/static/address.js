@@ -1,0 +1,84 @@
+// SCARA Lab: the page's address follows the tab's state, and a reloaded or reconnected
+// tab starts from it (app/address.py reads and writes the address; app/gui/session.py).
+//
+// Server -> page: the server writes the state's address into the attribute
+//   data-scara-url of the pose readout, and the tab's session id into data-scara-session;
+//   this script copies the address to the address bar (history.replaceState: no reload,
+//   no history entry).
+// Page -> server: when a new session appears (a first load, or viser reconnecting after
+//   a server restart), this script types the address it has into the text input labelled
+//   "scara-lab-address" (kept out of sight), as a person would; the server reads it with
+//   app.address.read (numbers only, clamped; never evaluated).
+(() => {
+  const CHANNEL = "scara-lab-address";
+  let session = null; // the session we have told our address
+  let waitUntil = 0; // after telling it, leave the address alone until it answers...
+  let stale = null; // ...with another address than the one it had
+
+  function channelInput() {
+    for (const label of document.querySelectorAll("label")) {
+      if (label.textContent.trim() !== CHANNEL) continue;
+      let row = label;
+      while (row.parentElement && !row.querySelector("input")) row = row.parentElement;
+      const box = row.parentElement || row;
+      // Out of sight, and kept so: React may rewrite the style, never these attributes.
+      box.hidden = true;
+      box.style.display = "none";
+      box.setAttribute("aria-hidden", "true");
+      return row.querySelector("input");
+    }
+    return null;
+  }
+
+  function send(input, text) {
+    const setter = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
+    setter.call(input, text);
+    input.dispatchEvent(new Event("input", { bubbles: true }));
+  }
+
+  function sync() {
+    const readout = document.querySelector("[data-scara-url]");
+    if (!readout) return;
+    channelInput(); // keep the channel hidden
+    const url = readout.getAttribute("data-scara-url") || "";
+    const id = readout.getAttribute("data-scara-session");
+    if (id !== session) {
+      const input = channelInput();
+      if (!input) return; // its GUI is still arriving
+      session = id;
+      const query = window.location.search;
+      if (query.length > 1 && query !== url) {
+        send(input, query.slice(0, 512));
+        waitUntil = performance.now() + 3000;
+        stale = url;
+        return;
+      }
+    }
+    if (performance.now() < waitUntil && url === stale) {
+      return; // our address is on its way to the server
+    }
+    waitUntil = 0;
+    if (url.startsWith("?") && url !== window.location.search) {
+      window.history.replaceState(null, "", window.location.pathname + url);
+    }
+  }
+
+  let pending = false;
+  const observer = new MutationObserver(() => {
+    if (pending) return;
+    pending = true;
+    requestAnimationFrame(() => {
+      pending = false;
+      sync();
+    });
+  });
+  const start = () =>
+    observer.observe(document.body, {
+      subtree: true,
+      childList: true,
+      attributes: true,
+      attributeFilter: ["data-scara-url"],
+    });
+  if (document.body) start();
+  else document.addEventListener("DOMContentLoaded", start);
+})();
