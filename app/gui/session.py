@@ -52,6 +52,8 @@ FOLLOWER_PANEL_PERIOD = 0.25
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.
 WIDE_LAYOUT_MIN_WIDTH = 1280
+#: Below this width (px) the page is a phone's: viser's own bottom sheet holds both panels.
+PHONE_LAYOUT_MAX_WIDTH = 700
 EXERCISE_PANEL_WIDTH = 640
 CONTROL_PANEL_WIDTH = 330
 #: The label of the hidden text input by which the page tells its address (address.js).
@@ -136,7 +138,9 @@ class Session:
         self._merge_lock = threading.Lock()
         self._refreshing = False
         self._dirty: set[str] = set()
-        self.wide = int(client.camera.image_width or 0) >= WIDE_LAYOUT_MIN_WIDTH
+        width = int(client.camera.image_width or 0)
+        self.wide = width >= WIDE_LAYOUT_MIN_WIDTH
+        self.phone = 0 < width < PHONE_LAYOUT_MAX_WIDTH
         self.handles = Handles()
         self.arm: ArmScene | None = build_scene(client.scene)
         self.on_stage = False
@@ -172,8 +176,9 @@ class Session:
         gui.configure_theme(
             show_share_button=False, control_width="medium", brand_color=(38, 110, 190)
         )
-        gui.main_panel.dock_left()
-        gui.main_panel.set_width(CONTROL_PANEL_WIDTH)
+        if not self.phone:  # a phone keeps viser's own layout: a bottom sheet
+            gui.main_panel.dock_left()
+            gui.main_panel.set_width(CONTROL_PANEL_WIDTH)
         gui.add_markdown("**SCARA Lab** — Adept Cobra i600")
         if self.classroom_controls is not None:
             self.classroom_controls.build()
@@ -228,16 +233,19 @@ class Session:
                 h.params[name] = num
         channel = gui.add_text(ADDRESS_CHANNEL, "")
         channel.on_update(lambda _: self._address_told(channel.value))
-        # The exercise, part by part: a wide panel on the right on a wide screen, else
-        # after the controls in the one panel (which phones show as a bottom sheet).
+        # The exercise, part by part, in a panel of its own: on a wide screen a wide column
+        # on the right; on a tablet below the controls in the one left column (the scene
+        # keeps most of the screen); a phone shows both as sections of its bottom sheet.
+        h.panel = gui.add_panel()
+        with h.panel.add_tab(t("exercise_panel", lang)):
+            self.exercise.build(gui, self.exercise.open)
         if self.wide:
-            h.panel = gui.add_panel()
-            with h.panel.add_tab("Exercice" if lang == "fr" else "Exercise"):
-                self.exercise.build(gui, self.exercise.open)
             h.panel.dock_right()
             h.panel.set_width(EXERCISE_PANEL_WIDTH)
+        elif not self.phone:
+            h.panel.dock_below(gui.main_panel)
         else:
-            self.exercise.build(gui, self.exercise.open)
+            h.panel.expand()  # its section of the bottom sheet, open
         self.handles = h
 
     def _rate_sliders(
@@ -568,7 +576,7 @@ class Session:
         # The browser docks the new panel in the removed one's place and keeps that
         # column's width: size it again once the browser has docked it.
         panel = self.handles.panel
-        if panel is not None:
+        if panel is not None and self.wide:
             timer = threading.Timer(0.5, lambda: panel.set_width(EXERCISE_PANEL_WIDTH))
             timer.daemon = True
             timer.start()
