@@ -225,7 +225,7 @@ def test_every_erratum_is_explained_in_both_languages_in_two_to_four_sentences()
 
 def test_remarks_are_in_both_languages_and_point_to_a_question() -> None:
     remarks = load_remarks()
-    assert len({r.id for r in remarks}) == len(remarks) == 3
+    assert len({r.id for r in remarks}) == len(remarks) == 5
     assert {r.question for r in remarks} <= set(QUESTION_IDS)
     for r in remarks:
         assert r.fr.strip() and r.en.strip(), r.id
@@ -251,6 +251,29 @@ def test_remark_on_theta3_is_what_the_model_computes() -> None:
     # In the drawn configuration (all joints at 0) the DH angle of row 4 is π/2.
     q0 = dict.fromkeys(s.q, 0)
     assert rows[3].theta.subs(q0) == sp.pi / 2
+
+
+def test_remark_on_the_sign_of_G_is_what_the_model_computes(derivation) -> None:
+    """The course's G_i = ∂V/∂q_i, added on the actuators' side: τ3 at rest is G3 = -m3 g."""
+    assert sp.simplify(derivation.V - (-s.m3 * s.g * s.d3)) == 0
+    assert derivation.G == sp.Matrix([sp.diff(derivation.V, q) for q in s.q])
+    at_rest = {**{x: 0 for x in s.qd}, **{x: 0 for x in s.qdd}}
+    assert sp.simplify(derivation.tau.subs(at_rest) - derivation.G) == sp.zeros(4, 1)
+    remark = next(r for r in load_remarks() if r.question == "3b")
+    for lang in LANGUAGES:
+        text = remark.text(lang)
+        assert r"$G_i = \frac{\partial V}{\partial q_i}$" in text
+        assert "$V = -m_3 g d_3$" in text and "$G_3 = -m_3 g$" in text and "$+m_3 g$" in text
+
+
+def test_remark_on_the_vector_jacobian_is_what_the_model_computes(derivation) -> None:
+    """2 × 4 vectors, and their components in R2 give the 6 × 4 ²J of 2(c)."""
+    assert derivation.J_R2.shape == (6, 4)
+    assert derivation.J_R2.shape[0] == 3 * 2
+    remark = next(r for r in load_remarks() if r.question == "2b")
+    for lang in LANGUAGES:
+        assert r"$2 \times 4$" in remark.text(lang) and r"$6 \times 4$" in remark.text(lang)
+        assert "${}^2J$" in remark.text(lang)
 
 
 def test_remark_on_the_determinant_frames_is_what_the_model_computes(derivation) -> None:

@@ -14,6 +14,7 @@ import numpy as np
 import viser
 import viser.transforms as vtf
 
+from app.i18n import t
 from models.manipulability import ellipse_points
 from models.robot import DEFAULT_PARAMS
 
@@ -251,6 +252,7 @@ def scene_geometry(
     theta3: str,
     q: tuple[float, ...],
     near_index: float,
+    lang: str = "fr",
 ) -> SceneGeometry:
     """The poses of R1…R4 (from the elementary A_i), V_E and ω at E, the ellipse, the cue."""
     elementary = numbers["A"] if theta3 == "0" else numbers["A_theta3_half_pi"]
@@ -268,7 +270,8 @@ def scene_geometry(
     danger = 1.0 - index / near_index if index < near_index else 0.0
     singular_text = None
     if status["singularity_level"] != "ok":
-        singular_text = "singular: det J = 0" if status["singular"] else f"|sin θ2| = {index:.3f}"
+        singular = status["singular"]
+        singular_text = t("singular_label", lang) if singular else f"|sin θ2| = {index:.3f}"
     return SceneGeometry(
         frames=tuple(frames),
         velocity=np.array([[e, e + VELOCITY_SCALE * v]], np.float32) if moving else None,

@@ -56,7 +56,7 @@ def _geometry(state: StudentState) -> SceneGeometry:
     """The scene of a state, computed once for every tab that shows it (follow-me)."""
     values = panel_values(state)
     return scene_geometry(
-        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX
+        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX, state.lang
     )
 
 
