@@ -1,4 +1,4 @@
-"""The ``scara-lab`` command: the app (default), ``panels``, ``summary`` and ``bench``.
+"""The ``scara-lab`` command: the app (default), ``panels``, ``summary``, ``bench`` and more.
 
 * ``scara-lab [--host 127.0.0.1] [--port 8080]`` starts the browser app and the
   JSON API on one address;
@@ -7,6 +7,9 @@
 * ``scara-lab summary`` lists every printed answer of the exercise and whether the
   derivation confirms it;
 * ``scara-lab bench`` runs the model benchmark (needs the test extras for pinocchio).
+* ``scara-lab key``, ``scara-lab grade`` and ``scara-lab urdf``: the instructor's toolkit
+  (the printable corrected key, grading answer sheets, the robot as a URDF), see
+  :mod:`app.instructor.cli`.
 """
 
 from __future__ import annotations
@@ -17,6 +20,8 @@ import sys
 from typing import Any
 
 from pydantic import TypeAdapter, ValidationError
+
+from app.instructor import cli as instructor
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
@@ -107,7 +112,10 @@ def main(argv: list[str] | None = None) -> int:
     sub.add_parser("panels", help="panel values for JSON requests on standard input")
     sub.add_parser("summary", help="compare every printed answer with the derivation")
     sub.add_parser("bench", help="benchmark the model against pinocchio")
+    instructor.add_commands(sub)
     args = parser.parse_args(argv)
+    if args.command in instructor.COMMANDS:
+        return instructor.run(args)
     if args.command == "panels":
         # The bytes, so that input that is not UTF-8 is an error message, not a traceback.
         stream = getattr(sys.stdin, "buffer", sys.stdin)
