@@ -8,8 +8,15 @@ standard error for bad input).
 from __future__ import annotations
 
 import argparse
+import csv
+import html
 import sys
-from typing import Any
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from app.instructor.grading import SheetFile
 
 COMMANDS = ("key", "grade", "urdf")
 
@@ -21,6 +28,27 @@ def _fail(message: str) -> int:
 
 def add_commands(sub: Any) -> None:
     """Add the toolkit's subcommands to the ``scara-lab`` subparsers ``sub``."""
+    grade = sub.add_parser(
+        "grade",
+        help="grade answer sheets (TOML or JSON, see content/answer_sheet.example.toml)",
+    )
+    grade.add_argument("sheets", nargs="+", type=Path, metavar="SHEET")
+    grade.add_argument("--csv", type=Path, help="also write the marks to this CSV file")
+    grade.add_argument(
+        "--details",
+        type=Path,
+        default=Path("grading"),
+        metavar="DIR",
+        help="folder of the details files, one per student (default ./grading)",
+    )
+    grade.add_argument(
+        "--lang", choices=("fr", "en"), help="language of the verdicts (default: each sheet's)"
+    )
+    grade.add_argument(
+        "--marking",
+        type=Path,
+        help="a marking rule of your own (default content/marking.toml)",
+    )
     urdf = sub.add_parser("urdf", help="the robot as a URDF on standard output")
     urdf.add_argument(
         "--param",
@@ -57,8 +85,144 @@ def run_urdf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _details(graded: dict[str, Any], name: str) -> str:
+    """One student's details file (Markdown): points, then every item with its verdict."""
+    from app.i18n import t
+
+    lang = graded["lang"]
+    cell = lambda x: str(x).replace("|", "\\|").replace("\n", " ")  # noqa: E731
+    lines = [
+        f"# {t('grade_details_title', lang, student=name)}",
+        "",
+        t("grade_total", lang, total=graded["total"], out_of=graded["out_of"]),
+        "",
+        "| " + " | ".join(graded["points"]) + " |",
+        "|" + "---|" * len(graded["points"]),
+        "| " + " | ".join(str(v) for v in graded["points"].values()) + " |",
+        "",
+    ]
+    if graded["by_hand"]:
+        given = ", ".join(f"{q}: {v}" for q, v in graded["by_hand"].items())
+        lines += [f"{t('grade_by_hand', lang)}: {given}", ""]
+    columns = t("grade_columns", lang)
+    lines += [f"| {columns} |", "|" + "---|" * len(columns.split(" | "))]
+    for k, item in enumerate(graded["items"], start=1):
+        verdict = t(f"grade_verdict_{item['verdict']}", lang)
+        hint = " ".join([item["message"], *item["hints"]]).strip()
+        lines.append(
+            "| "
+            + " | ".join(
+                cell(x)
+                for x in (
+                    k,
+                    item["question"],
+                    item["quantity"],
+                    f"`{html.unescape(item['answer'])}`",
+                    verdict,
+                    item["points"],
+                    hint,
+                )
+            )
+            + " |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _unique(folder: Path, stem: str, used: set[str]) -> Path:
+    name, n = stem, 1
+    while name in used:
+        n += 1
+        name = f"{stem}-{n}"
+    used.add(name)
+    return folder / f"{name}.md"
+
+
+def run_grade(args: argparse.Namespace) -> int:
+    """Grade every sheet: one line each on standard output, a details file per student,
+    the marks in ``--csv``; a sheet that cannot be read is a line on standard error."""
+    from tqdm import tqdm
+
+    from app.instructor.grading import CheckCache, graded, read_sheet
+    from app.instructor.marking import load_marking_rule, mark, read_marking_rule
+
+    started = time.perf_counter()
+    try:
+        rule = read_marking_rule(args.marking) if args.marking else load_marking_rule()
+    except ValueError as exc:
+        return _fail(str(exc).splitlines()[0])
+    failed = 0
+    sheets: list[SheetFile] = []
+    for path in args.sheets:
+        try:
+            sf = read_sheet(path)
+            if args.lang:
+                sf = type(sf)(sf.path, sf.sheet.model_copy(update={"lang": args.lang}))
+            try:
+                mark([], dict(sf.sheet.by_hand), rule)
+            except ValueError as exc:
+                raise ValueError(f"{path}: {exc}") from None
+        except ValueError as exc:
+            print(f"scara-lab: {str(exc).splitlines()[0]}", file=sys.stderr)
+            failed += 1
+            continue
+        sheets.append(sf)
+    answers = [(a, sf.sheet.lang) for sf in sheets for a in sf.sheet.answers]
+    cache = CheckCache()
+    with tqdm(
+        total=len(answers), unit="answer", file=sys.stderr, disable=None, desc="grading"
+    ) as bar:
+        cache.run(answers, on_done=lambda: bar.update(1))
+    questions = [q.id for q in rule.questions]
+    width = max([len(sf.name) for sf in sheets] + [7])
+    print(f"{'student':{width}s}  " + "  ".join(f"{q:>6s}" for q in questions) + "     total")
+    rows = []
+    args.details.mkdir(parents=True, exist_ok=True)
+    used: set[str] = set()
+    for sf in sheets:
+        g = graded(sf.sheet, cache, rule)
+        marks = "  ".join(f"{g['points'][q]:>6g}" for q in questions)
+        print(f"{sf.name:{width}s}  {marks}  {g['total']:>6g}/{g['out_of']:g}")
+        _unique(args.details, sf.path.stem, used).write_text(_details(g, sf.name), "utf-8")
+        rows.append(
+            {
+                "file": str(sf.path),
+                "student": sf.name,
+                "student_id": sf.sheet.student_id or "",
+                **{q: g["points"][q] for q in questions},
+                "total": g["total"],
+                "out_of": g["out_of"],
+                **g["counts"],
+            }
+        )
+    if args.csv and rows:
+        with args.csv.open("w", newline="", encoding="utf-8") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+    elapsed = time.perf_counter() - started
+    print(
+        f"scara-lab: graded {len(sheets)} sheets, {len(answers)} answers "
+        f"({len({(a.question, a.quantity, a.answer, lang) for a, lang in answers})} distinct "
+        f"checks) in {elapsed:.1f} s; details in {args.details}/",
+        file=sys.stderr,
+    )
+    _shutdown_checker()
+    return 2 if failed else 0
+
+
+def _shutdown_checker() -> None:
+    """Stop the checker's worker processes (they would be ended at exit anyway)."""
+    from app import check
+
+    pool = getattr(check, "pool", None)
+    if pool is not None:
+        pool().shutdown()
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the toolkit's subcommand ``args.command``."""
     if args.command == "urdf":
         return run_urdf(args)
+    if args.command == "grade":
+        return run_grade(args)
     raise AssertionError(args.command)

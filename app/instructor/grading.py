@@ -1,0 +1,253 @@
+"""Grading answer sheets: each answer checked by "check my answer", then marked.
+
+A sheet (format: ``content/answer_sheet.example.toml``) is a list of (question, quantity,
+answer) in the course's plain notation, and the points the instructor gives by hand.
+Each answer goes to :func:`app.check.check_answer` (safe parsing, the same time limit per
+check, in its worker processes); :func:`app.instructor.marking.mark` turns the verdicts
+into points by the marking rule (``content/marking.toml``).
+
+Nothing is lost: an unknown quantity, an unreadable formula or a check that timed out is
+an item of the result with its verdict ("unknown", "invalid", "unchecked"), never an error.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import threading
+import tomllib
+from collections.abc import Callable, Iterable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from app.i18n import t
+from app.instructor.marking import MarkingRule, load_marking_rule, mark
+
+#: Most answers one sheet may hold (the catalogue has 94 results).
+MAX_ANSWERS = 300
+#: Longest answer text kept; a longer one than the checker's limit is "invalid: too long".
+MAX_ANSWER_CHARS = 10_000
+#: Checks run at once: the checker has at most 4 worker processes.
+PARALLEL_CHECKS = 4
+
+#: The verdict of an item, from the checker's ``status`` and ``verdict``.
+Verdict = Literal["right", "wrong", "invalid", "unknown", "unchecked"]
+VERDICTS: tuple[str, ...] = ("right", "wrong", "invalid", "unknown", "unchecked")
+
+Checker = Callable[[str, str, str, str], dict[str, Any]]
+
+
+class AnswerIn(BaseModel):
+    """One answer of a sheet."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    question: Annotated[str, Field(min_length=1, max_length=10, strict=True)] = Field(
+        description='"1b", "2a", "2c", "3a", "3b" or "3c"'
+    )
+    quantity: Annotated[str, Field(min_length=1, max_length=40, strict=True)] = Field(
+        description='the result, e.g. "A04[0,3]" (see GET /api/check/quantities)'
+    )
+    answer: Annotated[str, Field(max_length=MAX_ANSWER_CHARS, strict=True)] = Field(
+        description='the formula in plain notation, e.g. "a1*c1 + a2*c12"'
+    )
+
+
+ByHand = Annotated[float, Field(ge=0, le=100, allow_inf_nan=False)]
+
+
+class Sheet(BaseModel):
+    """An answer sheet: the body of ``POST /api/grade``, and a sheet file's content."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    answers: Annotated[list[AnswerIn], Field(max_length=MAX_ANSWERS)]
+    lang: Literal["fr", "en"] = "fr"
+    by_hand: dict[str, ByHand] = Field(
+        default_factory=dict,
+        description='points given by hand, by question, e.g. {"1a": 2.5} (see the marking rule)',
+    )
+    student: Annotated[str, Field(max_length=200)] | None = None
+    student_id: Annotated[str, Field(max_length=200)] | None = None
+
+
+@dataclass(frozen=True)
+class SheetFile:
+    """A sheet read from a file, with the name it is reported under."""
+
+    path: Path
+    sheet: Sheet
+
+    @property
+    def name(self) -> str:
+        return self.sheet.student or self.path.stem
+
+
+def _first_error(exc: ValidationError) -> str:
+    e = exc.errors()[0]
+    loc = ".".join(str(x) for x in e.get("loc", ())) or "sheet"
+    return f"{loc}: {e.get('msg', 'invalid')}"
+
+
+def read_sheet(path: Path) -> SheetFile:
+    """A sheet file, TOML (``.toml``) or JSON (any other name); ValueError, one line, naming
+    the file and the field."""
+    try:
+        text = path.read_text("utf-8")
+        data: Any = json.loads(text) if path.suffix.lower() != ".toml" else tomllib.loads(text)
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError) as exc:
+        reason = (str(exc).splitlines() or [type(exc).__name__])[0]
+        raise ValueError(f"{path}: {reason}") from None
+    try:
+        return SheetFile(path, Sheet.model_validate(data))
+    except ValidationError as exc:
+        raise ValueError(f"{path}: {_first_error(exc)}") from None
+
+
+def _plain(text: str) -> str:
+    return html.unescape(text)
+
+
+def _checker() -> Checker:
+    from app.check import check_answer  # imported late: it starts nothing until used
+
+    return check_answer
+
+
+def check_item(answer: AnswerIn, lang: str, checker: Checker) -> dict[str, Any]:
+    """One answer checked: ``verdict``, ``status``, ``message``, ``hint``, ``hints`` (plain
+    text), ``label``. An unknown quantity is the verdict "unknown", not an error."""
+    try:
+        r = checker(answer.question, answer.quantity, answer.answer, lang)
+    except ValueError:
+        return {
+            "verdict": "unknown",
+            "status": "unknown",
+            "message": t("grade_unknown", lang, quantity=answer.quantity, question=answer.question),
+            "hint": None,
+            "hints": [],
+            "label": answer.quantity,
+        }
+    status = str(r.get("status"))
+    if status == "checked":
+        verdict = "right" if r.get("verdict") == "right" else "wrong"
+    elif status == "invalid":
+        verdict = "invalid"
+    else:  # timeout, busy, error: could not be checked within the limits
+        verdict = "unchecked"
+    return {
+        "verdict": verdict,
+        "status": status,
+        "message": _plain(str(r.get("message", ""))),
+        "hint": r.get("hint"),
+        "hints": [_plain(str(h.get("text", ""))) for h in r.get("hints") or []],
+        "label": str((r.get("label") or {}).get("text", answer.quantity)),
+    }
+
+
+class CheckCache:
+    """Checks of distinct (question, quantity, answer, lang), run once each, in parallel.
+
+    A class often gives the same answer to a result: it is checked once. ``on_done`` is
+    called after each answer (a progress bar)."""
+
+    def __init__(self, checker: Checker | None = None) -> None:
+        self.checker = checker or _checker()
+        self._results: dict[tuple[str, str, str, str], dict[str, Any]] = {}
+        self._lock = threading.Lock()
+
+    def _key(self, a: AnswerIn, lang: str) -> tuple[str, str, str, str]:
+        return (a.question, a.quantity, a.answer, lang)
+
+    def run(
+        self,
+        answers: Iterable[tuple[AnswerIn, str]],
+        on_done: Callable[[], None] | None = None,
+    ) -> None:
+        """Check every (answer, lang) not yet checked; the first alone (it starts the
+        checker's workers), then :data:`PARALLEL_CHECKS` at a time."""
+        todo: list[tuple[AnswerIn, str]] = []
+        seen: set[tuple[str, str, str, str]] = set()
+        repeats = 0
+        for a, lang in answers:
+            key = self._key(a, lang)
+            if key in self._results or key in seen:
+                repeats += 1
+                continue
+            seen.add(key)
+            todo.append((a, lang))
+
+        def one(item: tuple[AnswerIn, str]) -> None:
+            a, lang = item
+            result = check_item(a, lang, self.checker)
+            with self._lock:
+                self._results[self._key(a, lang)] = result
+            if on_done:
+                on_done()
+
+        if todo:
+            one(todo[0])
+            with ThreadPoolExecutor(PARALLEL_CHECKS, thread_name_prefix="scara-grade") as pool:
+                list(pool.map(one, todo[1:]))
+        if on_done:
+            for _ in range(repeats):
+                on_done()
+
+    def result(self, a: AnswerIn, lang: str) -> dict[str, Any]:
+        return dict(self._results[self._key(a, lang)])
+
+
+def graded(sheet: Sheet, cache: CheckCache, rule: MarkingRule | None = None) -> dict[str, Any]:
+    """The marks of a sheet whose answers ``cache`` has checked (see :func:`grade`)."""
+    rule = rule or load_marking_rule()
+    items = []
+    for a in sheet.answers:
+        r = cache.result(a, sheet.lang)
+        items.append(
+            {
+                "question": a.question,
+                "quantity": a.quantity,
+                "label": r["label"],
+                "answer": html.escape(a.answer, quote=True),
+                **{k: r[k] for k in ("verdict", "status", "message", "hint", "hints")},
+            }
+        )
+    marks = mark(items, dict(sheet.by_hand), rule)
+    for item in items:
+        if not item["counted"]:
+            item["hints"] = [t("grade_superseded", sheet.lang), *item["hints"]]
+        elif not item["marked"] and item["verdict"] != "unknown":
+            item["hints"] = [t("grade_not_marked", sheet.lang), *item["hints"]]
+    counts = {v: sum(1 for i in items if i["verdict"] == v) for v in VERDICTS}
+    return {
+        "student": sheet.student,
+        "student_id": sheet.student_id,
+        "lang": sheet.lang,
+        "items": items,
+        **marks,
+        "counts": counts,
+        "marking_rule": rule.source,
+    }
+
+
+def grade(
+    sheet: Sheet, rule: MarkingRule | None = None, checker: Checker | None = None
+) -> dict[str, Any]:
+    """Check and mark one sheet.
+
+    Returns ``items`` (in the sheet's order: ``question``, ``quantity``, ``label``,
+    ``answer`` (HTML-escaped), ``verdict`` (right, wrong, invalid, unknown or unchecked),
+    ``status``, ``message``, ``hint`` (code), ``hints`` (texts), ``counted``, ``marked``,
+    ``points``), ``points`` by question, ``by_hand``, ``total``, ``out_of``, ``counts`` by
+    verdict and ``marking_rule``. ValueError (naming ``by_hand.<question>``) when the
+    points given by hand exceed the rule's.
+    """
+    rule = rule or load_marking_rule()
+    mark([], dict(sheet.by_hand), rule)  # refuse bad by-hand points before checking
+    cache = CheckCache(checker)
+    cache.run((a, sheet.lang) for a in sheet.answers)
+    return graded(sheet, cache, rule)

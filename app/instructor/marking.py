@@ -1,0 +1,192 @@
+"""The marking rule: how each question's points are shared among its results.
+
+Read from ``content/marking.toml`` (the rule itself is written there, for the instructor),
+or from an instructor's own copy. No checking here: :func:`mark` turns the verdicts of
+the checked answers into points.
+
+Examples
+--------
+>>> rule = load_marking_rule()
+>>> rule.out_of, [q.id for q in rule.questions]
+(16, ['1a', '1b', '2a', '2b', '2c', '3a', '3b', '3c'])
+>>> float(rule.question("2c").by_hand)
+1.0
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+
+@dataclass(frozen=True)
+class MarkedResult:
+    """A result that earns ``weight`` shares when any of its ``quantities`` is answered right."""
+
+    quantities: tuple[str, ...]
+    weight: Fraction
+
+
+@dataclass(frozen=True)
+class QuestionRule:
+    """A question's points: ``by_hand`` given by the instructor, the rest shared by weight."""
+
+    id: str
+    points: Fraction
+    by_hand: Fraction
+    results: tuple[MarkedResult, ...]
+
+    @property
+    def automatic(self) -> Fraction:
+        """The points the answers checked earn, at most."""
+        return self.points - self.by_hand
+
+    def share(self, result: MarkedResult) -> Fraction:
+        """The points ``result`` earns when answered right."""
+        total = sum((r.weight for r in self.results), Fraction(0))
+        return self.automatic * result.weight / total if total else Fraction(0)
+
+
+@dataclass(frozen=True)
+class MarkingRule:
+    """The marking rule of every question, in the exercise's order."""
+
+    questions: tuple[QuestionRule, ...]
+    source: str
+
+    @property
+    def out_of(self) -> int | float:
+        """The total the marks are out of."""
+        return _number(sum((q.points for q in self.questions), Fraction(0)))
+
+    def question(self, question_id: str) -> QuestionRule:
+        """The rule of ``question_id``; KeyError if there is none."""
+        for q in self.questions:
+            if q.id == question_id:
+                return q
+        raise KeyError(question_id)
+
+    def marked_quantities(self) -> dict[str, str]:
+        """Every quantity the rule marks, with its question."""
+        return {x: q.id for q in self.questions for r in q.results for x in r.quantities}
+
+
+def _number(x: Fraction) -> int | float:
+    """A Fraction as an int when whole, else a float rounded to 3 decimals."""
+    return int(x) if x.denominator == 1 else round(float(x), 3)
+
+
+def _fraction(value: Any, where: str) -> Fraction:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"{where}: expected a number, got {value!r:.40}")
+    f = Fraction(str(value))
+    if f < 0:
+        raise ValueError(f"{where}: must be zero or positive, got {value}")
+    return f
+
+
+def _result(item: Any, where: str) -> MarkedResult:
+    if isinstance(item, str):
+        return MarkedResult((item,), Fraction(1))
+    if isinstance(item, dict) and set(item) <= {"any_of", "weight"} and "any_of" in item:
+        ids = item["any_of"]
+        if not isinstance(ids, list) or not ids or not all(isinstance(x, str) for x in ids):
+            raise ValueError(f"{where}.any_of: expected a list of quantity ids")
+        return MarkedResult(tuple(ids), _fraction(item.get("weight", 1), f"{where}.weight"))
+    raise ValueError(f"{where}: expected a quantity id or {{ any_of = [...], weight = w }}")
+
+
+def parse_marking_rule(data: dict[str, Any], source: str) -> MarkingRule:
+    """A marking rule from its TOML data; ValueError naming the place of a mistake."""
+    questions = []
+    for k, q in enumerate(data.get("question", [])):
+        where = f"{source}: question[{k}]"
+        if not isinstance(q, dict) or set(q) - {"id", "points", "by_hand", "results"}:
+            raise ValueError(f"{where}: expected id, points, by_hand and results")
+        points = _fraction(q.get("points"), f"{where}.points")
+        by_hand = _fraction(q.get("by_hand", 0), f"{where}.by_hand")
+        if by_hand > points:
+            raise ValueError(f"{where}.by_hand: more than the question's {q['points']} points")
+        results = tuple(
+            _result(item, f"{where}.results[{i}]") for i, item in enumerate(q.get("results", []))
+        )
+        if by_hand < points and not any(r.weight for r in results):
+            raise ValueError(f"{where}: points left to share but no result to share them")
+        questions.append(QuestionRule(str(q.get("id")), points, by_hand, results))
+    if not questions:
+        raise ValueError(f"{source}: no [[question]]")
+    return MarkingRule(tuple(questions), source)
+
+
+@lru_cache(maxsize=1)
+def load_marking_rule() -> MarkingRule:
+    """The marking rule of ``content/marking.toml``."""
+    text = resources.files("content").joinpath("marking.toml").read_text("utf-8")
+    return parse_marking_rule(tomllib.loads(text), "content/marking.toml")
+
+
+def read_marking_rule(path: Path) -> MarkingRule:
+    """An instructor's own marking rule; ValueError with a one-line reason."""
+    try:
+        data = tomllib.loads(path.read_text("utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    return parse_marking_rule(data, str(path))
+
+
+def mark(
+    items: list[dict[str, Any]], by_hand: dict[str, float], rule: MarkingRule
+) -> dict[str, Any]:
+    """Points of one sheet from its checked ``items`` (in the sheet's order).
+
+    Each item needs ``question``, ``quantity`` and ``verdict``; this sets its ``counted``
+    (False when a later answer to the same quantity supersedes it), ``marked`` (the rule
+    marks its quantity) and ``points`` (what it earned). ``by_hand`` gives the instructor's
+    points by question (each at most the question's ``by_hand``; ValueError otherwise).
+
+    Returns ``points`` (by question), ``by_hand``, ``total`` and ``out_of``.
+    """
+    for qid, value in by_hand.items():
+        try:
+            allowed = rule.question(qid).by_hand
+        except KeyError:
+            raise ValueError(f"by_hand.{qid}: no such question in the marking rule") from None
+        if _fraction(value, f"by_hand.{qid}") > allowed:
+            raise ValueError(f"by_hand.{qid}: at most {_number(allowed)} points, got {value}")
+    last: dict[str, int] = {}
+    for k, item in enumerate(items):
+        last[item["quantity"]] = k
+    marked = rule.marked_quantities()
+    for k, item in enumerate(items):
+        item["counted"] = last[item["quantity"]] == k
+        item["marked"] = marked.get(item["quantity"]) == item["question"]
+        item["points"] = 0
+    right = {
+        item["quantity"]: k
+        for k, item in enumerate(items)
+        if item["counted"] and item["marked"] and item["verdict"] == "right"
+    }
+    points: dict[str, int | float] = {}
+    total = Fraction(0)
+    for q in rule.questions:
+        earned = Fraction(str(by_hand.get(q.id, 0)))
+        for result in q.results:
+            hits = [right[x] for x in result.quantities if x in right]
+            if hits:
+                share = q.share(result)
+                earned += share
+                first = items[min(hits)]
+                first["points"] = _number(Fraction(str(first["points"])) + share)
+        points[q.id] = _number(earned)
+        total += earned
+    return {
+        "points": points,
+        "by_hand": {qid: by_hand.get(qid, 0) for qid in points if rule.question(qid).by_hand},
+        "total": _number(total),
+        "out_of": rule.out_of,
+    }
