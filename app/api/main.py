@@ -16,7 +16,7 @@ from fastapi_offline import FastAPIOffline
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app.api.limits import BodySizeLimit
-from app.api.routers import check, exercise, grade, health, panels, robot, urdf
+from app.api.routers import check, exercise, grade, health, key, panels, robot, urdf
 from app.api.schemas import error_body
 
 
@@ -81,7 +81,7 @@ def create_app() -> FastAPI:
     )
     for r in (panels.router, robot.router, exercise.router, health.router, check.router):
         api.include_router(r)
-    for r in (urdf.router, grade.router):  # the instructor's toolkit (issue 15)
+    for r in (urdf.router, grade.router, key.router):  # the instructor's toolkit (issue 15)
         api.include_router(r)
     api.add_exception_handler(ValueError, _value_error)
     api.add_exception_handler(RequestValidationError, _validation_error)

@@ -32,6 +32,7 @@ from app.gui.scene import (
 )
 from app.gui.texts import answer_html, question_texts, words
 from app.i18n import t
+from app.instructor.key_page import key_link_html
 from app.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.state import StudentState
 from models.evaluate import resolve_params
@@ -176,6 +177,7 @@ class Session:
                 else "Cacher les réponses jusqu'à ce que vous les demandiez",
             )
             h.student_mode.on_update(lambda _: self.set_student_mode(h.student_mode.value))
+            gui.add_html(key_link_html(lang))  # the printable corrected key (issue 15)
             for i in range(5):
                 cb = gui.add_checkbox(f"R{i}", self.frames_visible[i])
                 cb.on_update(self._frame_callback(i, cb))

@@ -49,6 +49,10 @@ def add_commands(sub: Any) -> None:
         type=Path,
         help="a marking rule of your own (default content/marking.toml)",
     )
+    key = sub.add_parser(
+        "key", help="the printable corrected key, one HTML page on standard output"
+    )
+    key.add_argument("--lang", choices=("fr", "en"), default="fr", help="language (default fr)")
     urdf = sub.add_parser("urdf", help="the robot as a URDF on standard output")
     urdf.add_argument(
         "--param",
@@ -219,10 +223,29 @@ def _shutdown_checker() -> None:
         pool().shutdown()
 
 
+def run_key(args: argparse.Namespace) -> int:
+    """The corrected key, self-contained, on standard output (UTF-8)."""
+    from app.i18n import t
+    from app.instructor.key_page import key_html, math_font_path
+
+    if math_font_path() is None:
+        print(f"scara-lab: {t('key_font_missing', args.lang)}", file=sys.stderr)
+    page = key_html(args.lang)
+    out = getattr(sys.stdout, "buffer", None)
+    if out is not None:
+        out.write(page.encode("utf-8"))
+        out.flush()
+    else:
+        sys.stdout.write(page)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the toolkit's subcommand ``args.command``."""
     if args.command == "urdf":
         return run_urdf(args)
+    if args.command == "key":
+        return run_key(args)
     if args.command == "grade":
         return run_grade(args)
     raise AssertionError(args.command)
