@@ -160,5 +160,5 @@ def key_link_html(lang: str) -> str:
     label = html.escape(t("key_print_link", lang))
     return (
         f'<a href="/key?lang={html.escape(lang)}" target="_blank" rel="noopener" '
-        f'data-testid="key-link">🖨 {label}</a>'
+        f'data-testid="key-link">{label}</a>'
     )
