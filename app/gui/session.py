@@ -41,6 +41,7 @@ from app.gui.scene import (
 )
 from app.gui.stage import Stage
 from app.i18n import t
+from app.instructor.key_page import key_link_html
 from app.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.relay import Facts, close_connection, facts_of
 from app.state import StudentState
@@ -89,7 +90,7 @@ def _geometry(state: StudentState) -> SceneGeometry:
     """The scene of a state, computed once for every tab that shows it."""
     values = panel_values(state)
     return scene_geometry(
-        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX
+        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX, state.lang
     )
 
 
@@ -213,6 +214,7 @@ class Session:
             )
             student_mode.on_update(lambda _: self.set_student_mode(bool(student_mode.value)))
             h.student_mode = student_mode
+            gui.add_html(key_link_html(lang))  # the printable corrected key
             for i in range(5):
                 cb = gui.add_checkbox(f"R{i}", self.frames_visible[i])
                 cb.on_update(self._frame_callback(i, cb))
