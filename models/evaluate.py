@@ -77,17 +77,8 @@ def _vector(value: Any, name: str) -> tuple[float, float, float, float]:
     return out[0], out[1], out[2], out[3]
 
 
-#: Magnitudes a parameter may take, by unit: tiny or huge values would overflow or divide
-#: by zero (the singularity index divides by a1·a2) without teaching anything.
-_RANGES: dict[str, tuple[float, float]] = {
-    "m": (1e-6, 100.0),
-    "kg": (0.0, 1e6),
-    "kg·m²": (0.0, 1e6),
-    "m/s²": (0.0, 1000.0),
-}
-
-
 def _check_param(name: str, value: Any) -> float:
+    """The value as a float within the parameter's bounds (:class:`models.robot.Parameter`)."""
     spec = PARAMETERS.get(name)
     if spec is None:
         raise ValueError(f"params: unknown parameter {name!r}; known: {', '.join(_PARAM_NAMES)}")
@@ -96,15 +87,18 @@ def _check_param(name: str, value: Any) -> float:
     f = float(value)
     if not math.isfinite(f):
         raise ValueError(f"params.{name}: must be finite, got {f}")
-    if spec.must_be_positive and f <= 0:
-        raise ValueError(f"params.{name}: must be positive, got {f} {spec.unit}")
-    if name == "g" and f < 0:
-        raise ValueError(f"params.g: must be zero or positive (gravity along -z0), got {f}")
-    low, high = _RANGES[spec.unit]
-    if spec.must_be_positive and f < low:
-        raise ValueError(f"params.{name}: at least {low:g} {spec.unit}, got {f:g}")
-    if abs(f) > high:
-        raise ValueError(f"params.{name}: at most {high:g} {spec.unit} in size, got {f:g}")
+    low, high, unit = spec.minimum, spec.maximum, spec.unit
+    if spec.exclusive_minimum and f <= low:
+        word = "positive" if low == 0 else f"above {low:g} {unit}"
+        raise ValueError(f"params.{name}: must be {word}, got {f:g} {unit}")
+    if low == -high and abs(f) > high:
+        raise ValueError(f"params.{name}: at most {high:g} {unit} in size, got {f:g}")
+    if f < low:
+        if low == 0:
+            raise ValueError(f"params.{name}: must be zero or positive, got {f:g} {unit}")
+        raise ValueError(f"params.{name}: at least {low:g} {unit}, got {f:g}")
+    if f > high:
+        raise ValueError(f"params.{name}: at most {high:g} {unit}, got {f:g}")
     return f
 
 
@@ -122,11 +116,34 @@ def resolve_params(params: Mapping[str, Any] | None) -> dict[str, float]:
     return out
 
 
+#: Parameter dicts already validated: ``tuple(params.items())`` → the values in
+#: :data:`_PARAM_NAMES` order. A hit skips the validation, the cost of which was 4× that
+#: of the evaluation itself. Booleans compare equal to 0 and 1, so a hit is taken only
+#: when no value is a bool (those are refused by the validation).
+_VALIDATED: dict[tuple[tuple[Any, Any], ...], tuple[float, ...]] = {}
+_VALIDATED_MAX = 512
+
+
 def _param_values(params: Mapping[str, Any] | None) -> tuple[float, ...]:
     if params is None:
         return _DEFAULT_PARAM_VALUES
+    if type(params) is dict:
+        try:
+            key = tuple(params.items())
+            hit = _VALIDATED.get(key)
+        except TypeError:  # an unhashable value: the validation says what is wrong
+            hit = key = None
+        if hit is not None and bool not in map(type, params.values()):
+            return hit
+    else:
+        key = None
     resolved = resolve_params(params)
-    return tuple(resolved[n] for n in _PARAM_NAMES)
+    values = tuple(resolved[n] for n in _PARAM_NAMES)
+    if key is not None:
+        if len(_VALIDATED) >= _VALIDATED_MAX:
+            _VALIDATED.clear()
+        _VALIDATED[key] = values
+    return values
 
 
 def joints_outside_limits(q: Sequence[float]) -> list[str]:

@@ -109,14 +109,27 @@ JOINTS: tuple[Joint, ...] = (
 
 @dataclass(frozen=True)
 class Parameter:
-    """A parameter of the model, its default value (SI) and whether it is illustrative."""
+    """A parameter of the model: default (SI), bounds, and whether it is illustrative.
+
+    The bounds are the one place the accepted range of a parameter is written: the
+    evaluator, the JSON API's schema and the GUI's number inputs all read them. They
+    keep every result finite (the singularity index divides by a1·a2, H must stay
+    positive definite) without forbidding any robot worth studying.
+    """
 
     name: str
     default: float
     unit: str
     illustrative: bool
     description: str
-    must_be_positive: bool
+    minimum: float
+    maximum: float
+    #: True when ``minimum`` itself is refused (a mass or inertia must be > 0).
+    exclusive_minimum: bool = False
+
+    @property
+    def must_be_positive(self) -> bool:
+        return self.minimum > 0 or (self.minimum == 0 and self.exclusive_minimum)
 
     @property
     def symbol(self) -> sp.Symbol:
@@ -126,55 +139,31 @@ class Parameter:
         return symbols.PARAMETERS[self.name]
 
 
+def _length(name: str, default: float, illustrative: bool, description: str) -> Parameter:
+    """A length of at least a micrometre and at most 10 m."""
+    return Parameter(name, default, "m", illustrative, description, 1e-6, 10.0)
+
+
+def _mass(name: str, default: float, description: str, unit: str = "kg") -> Parameter:
+    """A (illustrative) mass or inertia: positive, at most 10,000 kg (1,000 kg·m²)."""
+    top = 1e4 if unit == "kg" else 1e3
+    return Parameter(name, default, unit, True, description, 0.0, top, exclusive_minimum=True)
+
+
 #: Every parameter, by name. Masses and inertia are the app's illustrative choice.
 PARAMETERS: dict[str, Parameter] = {
     p.name: p
     for p in (
-        Parameter("a1", 0.325, "m", False, "length of link 1 (O0 to O1)", True),
-        Parameter("a2", 0.275, "m", False, "length of link 2 (O1 to O2)", True),
-        Parameter("d4", -0.020, "m", False, "gripper offset along z3 (O3 to E = O4)", False),
-        Parameter(
-            "m1",
-            16.28,
-            "kg",
-            True,
-            "mass of body C1 (a CAD-derived URDF's inner link, unverified)",
-            True,
-        ),
-        Parameter(
-            "m2",
-            8.42,
-            "kg",
-            True,
-            "mass of body C2 (a CAD-derived URDF's outer link, unverified)",
-            True,
-        ),
-        Parameter(
-            "m3",
-            2.19,
-            "kg",
-            True,
-            "mass of body C3 at O3: 0.19 kg quill plus the 2 kg rated payload",
-            True,
-        ),
-        Parameter(
-            "lG1",
-            0.1625,
-            "m",
-            True,
-            "distance of G1 from the axis (O0, z0): half of a1",
-            True,
-        ),
-        Parameter(
-            "lG2",
-            0.1375,
-            "m",
-            True,
-            "distance of G2 from the axis (O1, z1): half of a2",
-            True,
-        ),
-        Parameter("I4", 0.005, "kg·m²", True, "moment of inertia of C4 about (O4, z4)", True),
-        Parameter("g", 9.81, "m/s²", False, "gravitational acceleration, along -z0", False),
+        _length("a1", 0.325, False, "length of link 1 (O0 to O1)"),
+        _length("a2", 0.275, False, "length of link 2 (O1 to O2)"),
+        Parameter("d4", -0.020, "m", False, "gripper offset along z3 (O3 to E = O4)", -10.0, 10.0),
+        _mass("m1", 16.28, "mass of body C1 (a CAD-derived URDF's inner link, unverified)"),
+        _mass("m2", 8.42, "mass of body C2 (a CAD-derived URDF's outer link, unverified)"),
+        _mass("m3", 2.19, "mass of body C3 at O3: 0.19 kg quill plus the 2 kg rated payload"),
+        _length("lG1", 0.1625, True, "distance of G1 from the axis (O0, z0): half of a1"),
+        _length("lG2", 0.1375, True, "distance of G2 from the axis (O1, z1): half of a2"),
+        _mass("I4", 0.005, "moment of inertia of C4 about (O4, z4)", unit="kg·m²"),
+        Parameter("g", 9.81, "m/s²", False, "gravitational acceleration, along -z0", 0.0, 100.0),
     )
 }
 

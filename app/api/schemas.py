@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated, Any, TypeAlias
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, create_model
 
 from app.state import THETA3_CHOICES, StudentState
+from models.robot import PARAMETERS, Parameter
 
 #: Longest list ``POST /api/panels/batch`` accepts.
 MAX_BATCH = 10_000
@@ -16,36 +17,38 @@ MAX_BATCH = 10_000
 Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e3, le=1e3)]
 Speed = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e4, le=1e4)]
 Acceleration = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e6, le=1e6)]
-# Lengths at least a micrometre, as models.evaluate requires: the singularity index
-# |det J| / (a1 a2) divides by a product that underflows to 0 for a1 = a2 = 1e-200.
-Length = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1e-6, le=10)]
-LinkLength = Length
-Mass = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=1e4)]
-Inertia = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=1e3)]
 
 
-class Params(BaseModel):
-    """Overrides of the model's parameters (SI); any omitted keeps its default."""
+def _bounded(spec: Parameter) -> Any:
+    """The JSON number type of one parameter, with the bounds written on its Parameter."""
+    low = {"gt": spec.minimum} if spec.exclusive_minimum else {"ge": spec.minimum}
+    field = Field(strict=True, allow_inf_nan=False, le=spec.maximum, **low)  # type: ignore[call-overload]
+    return Annotated[float, field]
 
+
+def _description(spec: Parameter) -> str:
+    kind = "illustrative default" if spec.illustrative else "default"
+    return f"{spec.description}, {spec.unit} ({kind} {spec.default:g})"
+
+
+class _ParamsBase(BaseModel):
     model_config = ConfigDict(extra="forbid")
-
-    a1: LinkLength | None = Field(None, description="link 1 length, m (default 0.325)")
-    a2: LinkLength | None = Field(None, description="link 2 length, m (default 0.275)")
-    d4: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-10, le=10)] | None = Field(
-        None, description="gripper offset along z3, m (default -0.020)"
-    )
-    m1: Mass | None = Field(None, description="mass of C1, kg (illustrative default)")
-    m2: Mass | None = Field(None, description="mass of C2, kg (illustrative default)")
-    m3: Mass | None = Field(None, description="mass of C3, kg (illustrative default)")
-    lG1: Length | None = Field(None, description="distance of G1 from z0, m (illustrative)")
-    lG2: Length | None = Field(None, description="distance of G2 from z1, m (illustrative)")
-    I4: Inertia | None = Field(None, description="inertia of C4 about z4, kg·m² (illustrative)")
-    g: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=100)] | None = Field(
-        None, description="gravity, m/s² along -z0 (default 9.81)"
-    )
 
     def overrides(self) -> dict[str, float]:
         return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
+#: Overrides of the model's parameters (SI); any omitted keeps its default. Built from
+#: :data:`models.robot.PARAMETERS`, so the bounds are those the evaluator applies.
+Params: TypeAlias = create_model(  # type: ignore[call-overload, valid-type]
+    "Params",
+    __base__=_ParamsBase,
+    __doc__="Overrides of the model's parameters (SI); any omitted keeps its default.",
+    **{
+        name: (_bounded(spec) | None, Field(None, description=_description(spec)))
+        for name, spec in PARAMETERS.items()
+    },
+)
 
 
 class PanelRequest(BaseModel):

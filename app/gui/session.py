@@ -193,7 +193,8 @@ class Session:
                 num = gui.add_number(
                     label,
                     initial_value=round(resolved[name] * factor, 6),
-                    min=0.0 if name == "g" else 1e-6,
+                    min=spec.minimum * factor,
+                    max=spec.maximum * factor,
                     step=0.001,
                     hint=spec.description,
                 )

@@ -50,6 +50,9 @@ def robot() -> dict[str, Any]:
             "illustrative": p.illustrative,
             "description": p.description,
             "must_be_positive": p.must_be_positive,
+            "minimum": p.minimum,
+            "maximum": p.maximum,
+            "exclusive_minimum": p.exclusive_minimum,
         }
         for p in PARAMETERS.values()
     ]
