@@ -6,6 +6,8 @@
   standard input and prints the panel values as JSON (the fields of ``POST /api/panels``);
 * ``scara-lab summary`` lists every printed answer of the exercise and whether the
   derivation confirms it;
+* ``scara-lab simulate`` reads one simulation request (the body of ``POST /api/simulate``)
+  on standard input and prints the result as JSON;
 * ``scara-lab bench`` runs the model benchmark (needs the test extras for pinocchio).
 """
 
@@ -61,6 +63,33 @@ def run_panels(stdin: str | bytes) -> tuple[int, str]:
     return 0, json.dumps(out)
 
 
+def _read_json(stdin: str | bytes) -> tuple[Any, str | None]:
+    try:
+        return json.loads(stdin), None
+    except RecursionError:
+        return None, "standard input is not JSON: nested too deeply"
+    except ValueError as exc:
+        reason = (str(exc).splitlines() or ["unreadable"])[0].split("; use sys.")[0]
+        return None, f"standard input is not JSON: {reason}"
+
+
+def run_simulate(stdin: str | bytes) -> tuple[int, str]:
+    """The ``simulate`` command on a given input text: (exit code, standard output)."""
+    from app.api.simulation_schemas import SimulateRequest
+    from app.simulation import simulate
+
+    data, problem = _read_json(stdin)
+    if problem is not None:
+        return _fail(problem), ""
+    try:
+        out = simulate(SimulateRequest.model_validate(data))
+    except ValidationError as exc:
+        return _fail(_first_error(exc)), ""
+    except ValueError as exc:
+        return _fail(str(exc).splitlines()[0]), ""
+    return 0, json.dumps(out)
+
+
 def _summary() -> int:
     from models.printed_answers import compare_all
 
@@ -105,6 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command")
     sub.add_parser("serve", help="start the browser app and the API (the default)")
     sub.add_parser("panels", help="panel values for JSON requests on standard input")
+    sub.add_parser("simulate", help="simulate the arm for a JSON request on standard input")
     sub.add_parser("summary", help="compare every printed answer with the derivation")
     sub.add_parser("bench", help="benchmark the model against pinocchio")
     args = parser.parse_args(argv)
@@ -112,6 +142,11 @@ def main(argv: list[str] | None = None) -> int:
         # The bytes, so that input that is not UTF-8 is an error message, not a traceback.
         stream = getattr(sys.stdin, "buffer", sys.stdin)
         code, out = run_panels(stream.read())
+        if out:
+            print(out)
+        return code
+    if args.command == "simulate":
+        code, out = run_simulate(getattr(sys.stdin, "buffer", sys.stdin).read())
         if out:
             print(out)
         return code

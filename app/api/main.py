@@ -16,7 +16,7 @@ from fastapi_offline import FastAPIOffline
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app.api.limits import BodySizeLimit
-from app.api.routers import check, exercise, health, panels, robot
+from app.api.routers import check, exercise, health, panels, robot, simulate
 from app.api.schemas import error_body
 
 
@@ -79,7 +79,8 @@ def create_app() -> FastAPI:
         description="Every value the SCARA Lab panels show, in SI units. "
         "Masses and inertia defaults are illustrative.",
     )
-    for r in (panels.router, robot.router, exercise.router, health.router, check.router):
+    routers = (panels, robot, exercise, health, check, simulate)
+    for r in (m.router for m in routers):
         api.include_router(r)
     api.add_exception_handler(ValueError, _value_error)
     api.add_exception_handler(RequestValidationError, _validation_error)
