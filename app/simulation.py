@@ -50,7 +50,7 @@ def simulate(request: SimulateRequest) -> dict[str, Any]:
     if scenario in ("free", "torque"):
         method = method or "DOP853"
         _check_steps(request, duration, method == "rk4")
-        integration = {
+        integration: dict[str, Any] = {
             "method": method,
             "rtol": request.rtol,
             "atol": request.atol,

@@ -146,12 +146,10 @@ class _Plant:
             reaction[j] = lam
             return tuple(qdd), tau, tuple(reaction)
         h, b = self._mass_and_bias(q, qd)
-        qdd, reaction = constrained_accelerations(h, b, np.array(tau), self.locked)
-        return tuple(qdd.tolist()), tau, tuple(reaction.tolist())
+        accel, stop = constrained_accelerations(h, b, np.array(tau), self.locked)
+        return tuple(accel.tolist()), tau, tuple(stop.tolist())
 
-    def _mass_and_bias(
-        self, q: Sequence[float], qd: Sequence[float]
-    ) -> tuple[FloatArray, FloatArray]:
+    def _mass_and_bias(self, q: Any, qd: Any) -> tuple[FloatArray, FloatArray]:
         flat = gen.mass_and_bias(*q, *qd, *self.p)
         return np.array(flat[:16]).reshape(4, 4), np.array(flat[16:])
 
