@@ -12,6 +12,7 @@ import numpy as np
 
 from app.api.simulation_schemas import MAX_STEPS, SimulateRequest
 from models import scenarios
+from models.simulation import DEFAULT_STEP
 
 #: Duration (s) when the request gives none (control: one cycle).
 DEFAULT_DURATION = 2.0
@@ -30,10 +31,10 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _check_steps(request: SimulateRequest, duration: float, fixed: bool) -> None:
-    if fixed and duration / request.step > MAX_STEPS:
+def _check_steps(step: float, duration: float, fixed: bool) -> None:
+    if fixed and duration / step > MAX_STEPS:
         raise ValueError(
-            f"step: duration / step = {duration / request.step:.0f} steps, at most "
+            f"step: duration / step = {duration / step:.0f} steps, at most "
             f"{MAX_STEPS:,}: take a longer step or a shorter duration"
         )
 
@@ -47,14 +48,17 @@ def simulate(request: SimulateRequest) -> dict[str, Any]:
     method = request.method
     common: dict[str, Any] = {"samples": request.samples, "params": params}
     scenario = request.scenario
+    step = request.step or (
+        scenarios.RESOLVED_RATE_STEP if scenario == "resolved_rate" else DEFAULT_STEP
+    )
     if scenario in ("free", "torque"):
         method = method or "DOP853"
-        _check_steps(request, duration, method == "rk4")
+        _check_steps(step, duration, method == "rk4")
         integration: dict[str, Any] = {
             "method": method,
             "rtol": request.rtol,
             "atol": request.atol,
-            "step": request.step,
+            "step": step,
             "stops": request.stops,
         }
         if scenario == "free":
@@ -79,14 +83,14 @@ def simulate(request: SimulateRequest) -> dict[str, Any]:
                 "method: the control scenario runs its controller at a fixed step (rk4)"
             )
         c = request.control or _default("control")
-        _check_steps(request, request.duration or 1.0, True)
+        _check_steps(step, request.duration or 1.0, True)
         out = scenarios.control(
             request.duration,
             controller=c.controller,
             bandwidth=c.bandwidth,
             damping=c.damping,
             payload=c.payload,
-            step=request.step,
+            step=step,
             stops=request.stops,
             **common,
         )
@@ -96,10 +100,10 @@ def simulate(request: SimulateRequest) -> dict[str, Any]:
     else:
         if method not in (None, "rk4"):
             raise ValueError("method: resolved rate integrates q̇ = J⁻¹ V at a fixed step (rk4)")
-        _check_steps(request, duration, True)
+        _check_steps(step, duration, True)
         rr = request.resolved_rate or _default("resolved_rate")
         out = scenarios.resolved_rate(
-            request.q0, rr.velocity, duration, step=request.step, **common
+            request.q0, rr.velocity, duration, step=step, **common
         )
     result = _plain(out)
     result["scenario"] = scenario

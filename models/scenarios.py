@@ -37,6 +37,8 @@ CONTROLLERS: tuple[str, ...] = ("pd", "computed_torque")
 PROFILES: tuple[str, ...] = ("step", "pulse")
 #: The rows of J (R0) that the reduced Jacobian keeps: vx, vy, vz, ωz.
 REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
+#: Default step (s) of the resolved-rate integration: a 500 Hz jog loop.
+RESOLVED_RATE_STEP = 2e-3
 _MAX_SPEED = np.array([j.max_speed for j in JOINTS])
 _LOWER = np.array([j.lower for j in JOINTS])
 _UPPER = np.array([j.upper for j in JOINTS])
@@ -248,9 +250,16 @@ def control(
 
     def computed_torque(t: float, q: Sequence[float], qd: Sequence[float]) -> tuple[float, ...]:
         q_d, v_d, a_d = reference(t)
-        u = [a_d[j] + kv * (v_d[j] - qd[j]) + kp * (q_d[j] - q[j]) for j in range(4)]
-        flat = gen.mass_and_bias(*q, *qd, *pc)
-        return tuple(sum(flat[4 * i + j] * u[j] for j in range(4)) + flat[16 + i] for i in range(4))
+        u0, u1, u2, u3 = (
+            a_d[j] + kv * (v_d[j] - qd[j]) + kp * (q_d[j] - q[j]) for j in range(4)
+        )
+        f = gen.mass_and_bias(*q, *qd, *pc)  # Ĥ row by row, then b̂: τ = Ĥ u + b̂
+        return (
+            f[0] * u0 + f[1] * u1 + f[2] * u2 + f[3] * u3 + f[16],
+            f[4] * u0 + f[5] * u1 + f[6] * u2 + f[7] * u3 + f[17],
+            f[8] * u0 + f[9] * u1 + f[10] * u2 + f[11] * u3 + f[18],
+            f[12] * u0 + f[13] * u1 + f[14] * u2 + f[15] * u3 + f[19],
+        )
 
     law = pd if controller == "pd" else computed_torque
     n = _grid(total, samples)
@@ -372,7 +381,7 @@ def resolved_rate(
     duration: float = 2.0,
     samples: int | None = None,
     params: Mapping[str, float] | None = None,
-    step: float = DEFAULT_STEP,
+    step: float = RESOLVED_RATE_STEP,
 ) -> dict[str, Any]:
     """Jog E at the velocity (vx, vy, vz in m/s, ωz in rad/s, R0): q̇ = J⁻¹ V, by RK4.
 

@@ -81,7 +81,9 @@ class SimulateRequest(BaseModel):
     method: Literal["DOP853", "RK45", "rk4"] | None = None
     rtol: Annotated[float, Field(strict=True, ge=1e-13, le=1e-3)] = 1e-10
     atol: Annotated[float, Field(strict=True, ge=1e-14, le=1e-3)] = 1e-10
-    step: Annotated[float, Field(strict=True, ge=1e-4, le=0.01)] = 1e-3
+    step: Annotated[float, Field(strict=True, ge=1e-4, le=0.01)] | None = Field(
+        None, description="s, fixed step (rk4; default 0.001, resolved rate 0.002)"
+    )
     stops: bool = True
     params: Params | None = None
     torque: TorqueInput | None = None
