@@ -102,9 +102,7 @@ def simulate(request: SimulateRequest) -> dict[str, Any]:
             raise ValueError("method: resolved rate integrates q̇ = J⁻¹ V at a fixed step (rk4)")
         _check_steps(step, duration, True)
         rr = request.resolved_rate or _default("resolved_rate")
-        out = scenarios.resolved_rate(
-            request.q0, rr.velocity, duration, step=step, **common
-        )
+        out = scenarios.resolved_rate(request.q0, rr.velocity, duration, step=step, **common)
     result = _plain(out)
     result["scenario"] = scenario
     result["units"] = UNITS

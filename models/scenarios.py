@@ -250,9 +250,7 @@ def control(
 
     def computed_torque(t: float, q: Sequence[float], qd: Sequence[float]) -> tuple[float, ...]:
         q_d, v_d, a_d = reference(t)
-        u0, u1, u2, u3 = (
-            a_d[j] + kv * (v_d[j] - qd[j]) + kp * (q_d[j] - q[j]) for j in range(4)
-        )
+        u0, u1, u2, u3 = (a_d[j] + kv * (v_d[j] - qd[j]) + kp * (q_d[j] - q[j]) for j in range(4))
         f = gen.mass_and_bias(*q, *qd, *pc)  # Ĥ row by row, then b̂: τ = Ĥ u + b̂
         return (
             f[0] * u0 + f[1] * u1 + f[2] * u2 + f[3] * u3 + f[16],

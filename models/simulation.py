@@ -205,6 +205,7 @@ class _Plant:
             elif q[j] >= _UPPER[j] - near and qd[j] >= 0 and not nearer_lower:
                 hitting[j] = "upper"
         lost = 0.0
+        resting = {j for j in hitting if qd[j] == 0.0}  # at rest on a stop: no impact to report
         if hitting:
             for j, side in hitting.items():
                 q[j] = _LOWER[j] if side == "lower" else _UPPER[j]
@@ -213,13 +214,14 @@ class _Plant:
             before = 0.5 * float(qd @ h @ qd)
             qd[:] = inelastic_impact(h, qd, self.locked)
             lost = before - 0.5 * float(qd @ h @ qd)
-            share = lost / len(hitting)
+            share = lost / max(1, len(hitting) - len(resting))
             for j, side in hitting.items():
-                report.contacts.append(Contact(float(t), JOINTS[j].name, side, "impact", share))
+                if j not in resting:
+                    report.contacts.append(Contact(float(t), JOINTS[j].name, side, "impact", share))
         before_locks = {**self.locked, **released}
         self.locked = self._consistent_locks(t, y, dict(self.locked), released)
         for j, side in before_locks.items():
-            if j not in self.locked:
+            if j not in self.locked and j not in resting:
                 report.contacts.append(Contact(float(t), JOINTS[j].name, side, "release", 0.0))
         return y, lost
 

@@ -30,6 +30,7 @@ from app.gui.scene import (
     scene_geometry,
     show_frames,
 )
+from app.gui.simulation_panel import SimulationControls
 from app.gui.texts import answer_html, question_texts, words
 from app.i18n import t
 from app.panels import NEAR_SINGULAR_INDEX, panel_values
@@ -121,6 +122,7 @@ class Session:
         self.handles = Handles()
         self.arm: ArmScene = build_scene(client.scene)
         self.motion = MotionControls(self)
+        self.simulation = SimulationControls(self)
         self._values: dict[str, Any] | None = None
         client.camera.position = (0.55, -1.05, 0.45)
         client.camera.look_at = (0.3, 0.0, -0.12)
@@ -224,6 +226,7 @@ class Session:
                     CheckControls(self).build(gui, qid)
                     h.answer[qid] = gui.add_html("")
         self.motion.build_plots(h.panel)
+        self.simulation.build(h.panel)
         h.panel.dock_right()
         h.panel.set_width(640)
         self.handles = h

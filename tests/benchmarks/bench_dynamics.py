@@ -133,8 +133,10 @@ def main() -> None:
 
     ivp_ours, sol = wall(lambda: ivp(ours), repeat=5)
     ivp_pin, _ = wall(lambda: ivp(theirs), repeat=5)
-    print(f"ours {ivp_ours * 1e3:.1f} ms, pinocchio {ivp_pin * 1e3:.1f} ms "
-          f"({ivp_ours / ivp_pin:.2f}x), {sol.nfev} evaluations")  # type: ignore[attr-defined]
+    print(
+        f"ours {ivp_ours * 1e3:.1f} ms, pinocchio {ivp_pin * 1e3:.1f} ms "
+        f"({ivp_ours / ivp_pin:.2f}x), {sol.nfev} evaluations"
+    )  # type: ignore[attr-defined]
     results["one_second"] = {
         "rk4_ours_s": ours_loop,
         "rk4_pinocchio_s": pin_loop,

@@ -1,0 +1,399 @@
+"""The "Simulation" tab of one browser tab: choose a scenario, run it from the current pose,
+play, pause and scrub the motion, with its plots. Values come from :mod:`app.simulation`
+(the same function as ``POST /api/simulate``); this module only draws them."""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from html import escape
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import viser
+from pydantic import ValidationError
+
+from app.api.simulation_schemas import SimulateRequest
+from app.gui import render
+from app.i18n import t
+from app.simulation import simulate
+
+if TYPE_CHECKING:
+    from app.gui.session import Session
+
+_SCENARIOS = ("free", "torque", "control", "statics", "resolved_rate")
+_JOINTS = ("θ1", "θ2", "d3", "θ4")
+_COLOURS = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad")
+_TERMS = (("H q̈", "inertial"), ("B [q̇²]", "centrifugal"), ("C [q̇q̇]", "coriolis"), ("G", "gravity"))
+_TERM_COLOURS = {"inertial": "#3b6fb6", "centrifugal": "#e08a1e", "coriolis": "#8e44ad"}
+_TERM_COLOURS["gravity"] = "#2e8b57"
+#: SI → display (°, °, mm, °) for each joint.
+_DISPLAY = np.array([180 / math.pi, 180 / math.pi, 1000.0, 180 / math.pi])
+_FPS = 30.0
+_JOG = 0.5  # s
+_FORCE_SCALE = 0.005  # m of arrow per N
+
+
+def _per_joint(labels: tuple[str, ...], values: np.ndarray) -> list[tuple[str, str, Any]]:
+    return [(n, c, values[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))]
+
+
+def _fmt(values: Any, digits: int = 3) -> str:
+    return "(" + ", ".join(f"{float(v):+.{digits}f}" for v in values) + ")"
+
+
+class SimulationControls:
+    """The widgets, plots, playback and scene arrow of the Simulation tab."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+        self.h: dict[str, Any] = {}
+        self.plots: list[Any] = []
+        self.result: dict[str, Any] | None = None
+        self.playing = False
+        self.t = 0.0
+        self._quiet = False
+        self.arrow = session.client.scene.add_arrows(
+            "/simulation_force",
+            points=np.zeros((1, 2, 3), np.float32),
+            colors=(200, 30, 30),
+            shaft_radius=0.004,
+            head_radius=0.01,
+            head_length=0.02,
+            visible=False,
+        )
+
+    def lang(self) -> str:
+        return self.session.state.lang
+
+    def w(self, key: str, **values: object) -> str:
+        return t(key, self.lang(), **values)
+
+    # ---- building ---------------------------------------------------------------------------
+    def build(self, panel: Any) -> None:
+        gui = self.session.client.gui
+        h: dict[str, Any] = {}
+        self.plots = []
+        with panel.add_tab(self.w("sim_tab")):
+            names = tuple(self.w(f"sim_{s}") for s in _SCENARIOS)
+            h["scenario"] = gui.add_dropdown(self.w("sim_scenario"), names, initial_value=names[0])
+            h["scenario"].on_update(lambda _: self._show_inputs())
+            h["duration"] = gui.add_number(
+                self.w("sim_duration"), 2.0, min=0.01, max=20.0, step=0.1
+            )
+            h["stops"] = gui.add_checkbox(self.w("sim_stops"), True)
+            h["joint"] = gui.add_dropdown(self.w("sim_joint"), _JOINTS, initial_value="θ1")
+            h["profile"] = gui.add_dropdown(self.w("sim_profile"), ("pulse", "step"))
+            h["amplitude"] = gui.add_number(self.w("sim_amplitude"), 20.0, min=-1e4, max=1e4)
+            h["start"] = gui.add_number(self.w("sim_start"), 0.1, min=0.0, max=20.0, step=0.01)
+            h["width"] = gui.add_number(self.w("sim_width"), 0.2, min=0.001, max=20.0, step=0.01)
+            h["controller"] = gui.add_dropdown(self.w("sim_controller"), ("computed_torque", "pd"))
+            h["bandwidth"] = gui.add_number(self.w("sim_bandwidth"), 10.0, min=0.1, max=50.0)
+            h["damping"] = gui.add_number(self.w("sim_damping"), 1.0, min=0.1, max=10.0, step=0.05)
+            h["payload"] = gui.add_number(self.w("sim_payload"), 0.0, min=0.0, max=20.0, step=0.5)
+            h["force"] = gui.add_vector3(self.w("sim_force"), (20.0, 0.0, 0.0), step=1.0)
+            h["moment"] = gui.add_vector3(self.w("sim_moment"), (0.0, 0.0, 0.0), step=0.1)
+            h["force"].on_update(lambda _: self._draw_arrow())
+            h["velocity"] = gui.add_vector3(self.w("sim_velocity"), (100.0, 0.0, 0.0), step=10.0)
+            h["omega"] = gui.add_number(self.w("sim_omega"), 0.0, min=-500.0, max=500.0)
+            h["jog"] = gui.add_button_group(self.w("sim_jog"), ("+x", "−x", "+y", "−y", "+z", "−z"))
+            h["jog"].on_click(lambda e: self._jog(str(e.target.value)))
+            h["run"] = gui.add_button(self.w("sim_run"))
+            h["run"].on_click(lambda _: self.run())
+            play = self.w("sim_play")
+            h["play"] = gui.add_button_group("×0.25", (play, self.w("sim_pause")))
+            h["play"].on_click(lambda e: self.play() if e.target.value == play else self.pause())
+            h["time"] = gui.add_slider(self.w("sim_time"), 0.0, 1.0, 0.001, 0.0)
+            h["time"].on_update(
+                lambda _: None if self._quiet else self.scrub(float(h["time"].value))
+            )
+            h["report"] = gui.add_html('<div data-testid="sim-report"></div>')
+            h["bars"] = gui.add_html("")
+            h["plots"] = gui.add_folder(self.w("sim_plots"), expand_by_default=True)
+        self.h = h
+        self._show_inputs()
+
+    def _scenario(self) -> str:
+        names = [self.w(f"sim_{s}") for s in _SCENARIOS]
+        value = str(self.h["scenario"].value)
+        return _SCENARIOS[names.index(value)] if value in names else "free"
+
+    def _show_inputs(self) -> None:
+        scenario = self._scenario()
+        groups = {
+            "torque": ("joint", "profile", "amplitude", "start", "width"),
+            "control": ("controller", "bandwidth", "damping", "payload"),
+            "statics": ("force", "moment"),
+            "resolved_rate": ("velocity", "omega", "jog"),
+        }
+        for name, keys in groups.items():
+            for key in keys:
+                self.h[key].visible = name == scenario
+        self.h["duration"].visible = scenario != "statics"
+        self.h["stops"].visible = scenario in ("free", "torque", "control")
+        self._draw_arrow()
+
+    # ---- running ----------------------------------------------------------------------------
+    def request(self, velocity: tuple[float, ...] | None = None) -> dict[str, Any]:
+        """The JSON body of ``POST /api/simulate`` for the inputs and the current pose."""
+        h, state = self.h, self.session.state
+        scenario = "resolved_rate" if velocity is not None else self._scenario()
+        body: dict[str, Any] = {
+            "scenario": scenario,
+            "q0": list(state.q),
+            "qd0": list(state.qd) if scenario in ("free", "torque") else None,
+            "params": dict(state.params) or None,
+            "stops": bool(h["stops"].value),
+        }
+        if scenario != "statics":
+            body["duration"] = _JOG if velocity is not None else float(h["duration"].value)
+        if scenario == "torque":
+            body["torque"] = {
+                "joint": _JOINTS.index(str(h["joint"].value)) + 1,
+                "profile": str(h["profile"].value),
+                "amplitude": float(h["amplitude"].value),
+                "start": float(h["start"].value),
+                "width": float(h["width"].value),
+            }
+        elif scenario == "control":
+            body["control"] = {
+                "controller": str(h["controller"].value),
+                "bandwidth": float(h["bandwidth"].value),
+                "damping": float(h["damping"].value),
+                "payload": float(h["payload"].value),
+            }
+        elif scenario == "statics":
+            body["statics"] = {
+                "force": [float(x) for x in h["force"].value],
+                "moment": [float(x) for x in h["moment"].value],
+            }
+        elif scenario == "resolved_rate":
+            if velocity is None:
+                vx, vy, vz = (float(x) / 1000 for x in h["velocity"].value)
+                velocity = (vx, vy, vz, math.radians(float(h["omega"].value)))
+            body["resolved_rate"] = {"velocity": list(velocity)}
+        return body
+
+    def run(self, velocity: tuple[float, ...] | None = None) -> None:
+        self.pause()
+        try:
+            result = simulate(SimulateRequest.model_validate(self.request(velocity)))
+        except ValidationError as exc:
+            e = exc.errors()[0]
+            where = ".".join(str(x) for x in e.get("loc", ()))
+            self._refused(f"{where}: {e.get('msg', 'invalid')}")
+            return
+        except ValueError as exc:
+            self._refused(str(exc).splitlines()[0])
+            return
+        self.result = result
+        duration = float(result["t"][-1])
+        self._quiet = True
+        self.h["time"].max = max(duration, 0.001)
+        self.h["time"].value = 0.0
+        self._quiet = False
+        self._write_report(result)
+        self._draw_plots(result)
+        self.scrub(0.0)
+        if velocity is not None or result["scenario"] == "resolved_rate":
+            self.play()
+
+    def _refused(self, message: str) -> None:
+        self.session.client.add_notification(
+            self.w("sim_refused"), message, color="red", auto_close_seconds=6.0
+        )
+
+    def _jog(self, direction: str) -> None:
+        speed = max(float(np.linalg.norm(self.h["velocity"].value)) / 1000, 0.01)
+        axis = "xyz".index(direction[-1])
+        v = [0.0, 0.0, 0.0, 0.0]
+        v[axis] = speed if direction[0] == "+" else -speed
+        self.run(tuple(v))
+
+    # ---- writing ----------------------------------------------------------------------------
+    def _write_report(self, r: dict[str, Any]) -> None:
+        lines = []
+        integration = r["integration"]
+        if r["scenario"] == "statics":
+            lines.append(
+                self.w("sim_statics_result", tau=_fmt(r["tau_F"]), total=_fmt(r["tau"][0]))
+            )
+            if r["singular"]:
+                lines.append(self.w("sim_radial", tau=_fmt(r["tau_radial"], 6)))
+        else:
+            error = integration.get("error_estimate")
+            if error is None and integration.get("rtol") is not None:
+                error = f"rtol {integration['rtol']:g}, atol {integration['atol']:g}"
+            elif error is not None:
+                error = f"{error:.1e}"
+            lost = r.get("energy_lost", [0.0])[-1]
+            lines.append(
+                self.w(
+                    "sim_report",
+                    method=integration["method"],
+                    error=error or "—",
+                    lost=f"{lost:.4f}",
+                    contacts=len(integration.get("contacts", [])),
+                )
+            )
+        if r["scenario"] == "control":
+            worst = np.asarray(r["tracking_error_max"]) * _DISPLAY
+            text = ", ".join(
+                f"{n} {v:.3g} {'mm' if n == 'd3' else '°'}"
+                for n, v in zip(_JOINTS, worst, strict=True)
+            )
+            lines.append(self.w("sim_tracking", errors=text))
+        body = "".join(f"<div>{escape(x)}</div>" for x in lines)
+        self.h[
+            "report"
+        ].content = f'<div data-testid="sim-report" style="font-size:0.85em">{body}</div>'
+
+    def _draw_plots(self, r: dict[str, Any]) -> None:
+        gui = self.session.client.gui
+        for handle in self.plots:
+            handle.remove()
+        self.plots = []
+        tt = np.asarray(r["t"], dtype=float)
+        if len(tt) < 2:
+            return
+
+        def plot(title: str, curves: list[tuple[str, str, Any]]) -> None:
+            series = (
+                viser.uplot.Series(label="t (s)", stroke="#000"),
+                *(viser.uplot.Series(label=n, stroke=c) for n, c, _ in curves),
+            )
+            data = (tt, *(np.asarray(y, dtype=float) for _, _, y in curves))
+            with self.h["plots"]:
+                self.plots.append(
+                    gui.add_uplot(
+                        data, series, title=title, scales={"x": {"time": False}}, aspect=2.2
+                    )
+                )
+
+        q = np.asarray(r["q"]) * _DISPLAY
+        qd = np.asarray(r["qd"]) * _DISPLAY
+        labels = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
+        plot(
+            "q(t)", [(n, c, q[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))]
+        )
+        plot(
+            "q̇(t)",
+            [(n, c, qd[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))],
+        )
+        if r["scenario"] == "control":
+            e = np.asarray(r["tracking_error"]) * _DISPLAY
+            plot("e = q_d − q", _per_joint(labels, e))
+        if r["scenario"] == "resolved_rate":
+            ratio = np.asarray(r["speed_ratio"])
+            plot(
+                "|q̇| / q̇max",
+                [
+                    (n, c, ratio[:, j])
+                    for j, (n, c) in enumerate(zip(_JOINTS, _COLOURS, strict=True))
+                ],
+            )
+        tau = np.asarray(r["tau"])
+        terms = {k: np.asarray(v) for k, v in r["tau_terms"].items()}
+        for j, unit in enumerate(("N·m", "N·m", "N", "N·m")):
+            curves = [(f"τ{j + 1} ({unit})", "#222222", tau[:, j])]
+            curves += [(label, _TERM_COLOURS[name], terms[name][:, j]) for label, name in _TERMS]
+            plot(f"τ{j + 1}(t)", curves)
+        T, V = np.asarray(r["T"]), np.asarray(r["V"])
+        plot(
+            "T, V, T + V (J)", [("T", "#3b6fb6", T), ("V", "#2e8b57", V), ("T + V", "#222", T + V)]
+        )
+
+    def _draw_arrow(self) -> None:
+        if not self.h:
+            return
+        on = self._scenario() == "statics"
+        self.arrow.visible = on
+        if not on:
+            return
+        a04 = np.asarray(self.session.values()["numbers"]["A04"], dtype=float)
+        e = a04[:3, 3]
+        f = np.asarray(self.h["force"].value, dtype=float) * _FORCE_SCALE
+        self.arrow.points = np.array([[e, e + f]], dtype=np.float32)
+
+    def _bars(self, k: int) -> None:
+        r = self.result
+        if r is None:
+            return
+        terms = {n: np.asarray(v)[k].tolist() for n, v in r["tau_terms"].items()}
+        values = {"numbers": {"tau_terms": terms, "tau": r["tau"][k]}, "lang": self.lang()}
+        html = render.bars_html(values).replace('data-testid="tau-bars-', 'data-testid="sim-bars-')
+        if r["scenario"] == "resolved_rate":
+            html += self._speed_bars(np.asarray(r["speed_ratio"][k]))
+        self.h["bars"].content = html
+
+    def _speed_bars(self, ratio: np.ndarray) -> str:
+        cells = []
+        for name, x in zip(_JOINTS, ratio, strict=True):
+            red = x >= 0.999
+            colour = "#c62828" if red else "#3b6fb6"
+            cells.append(
+                f'<div style="display:flex;align-items:center;height:14px;font-size:0.75em">'
+                f'<span style="width:30px">{name}</span>'
+                f'<span style="flex:1;height:9px;background:#eef1f5">'
+                f'<span data-testid="speed-bar-{name}" data-at-limit="{str(red).lower()}" '
+                f'style="display:block;width:{min(x, 1.0) * 100:.1f}%;height:9px;'
+                f'background:{colour}"></span></span>'
+                f'<span style="width:50px;text-align:right">{x * 100:.0f} %</span></div>'
+            )
+        r = self.result or {}
+        k_joint = next((s for s in reversed(r.get("saturating", [])) if s), None)
+        if k_joint is not None:
+            v = np.asarray(r["v_achieved"][-1]) * np.array([1000, 1000, 1000, 180 / math.pi])
+            note = self.w(
+                "sim_saturation", joint=k_joint, scale=f"{r['scale'][-1]:.3f}", v=_fmt(v, 1)
+            )
+        else:
+            note = self.w("sim_no_saturation")
+        return (
+            '<div data-testid="sim-speeds">'
+            + "".join(cells)
+            + f'<div style="font-size:0.8em">{escape(note)}</div></div>'
+        )
+
+    # ---- playback ---------------------------------------------------------------------------
+    def scrub(self, t: float) -> None:
+        r = self.result
+        if r is None:
+            return
+        tt = r["t"]
+        k = int(np.clip(np.searchsorted(tt, t), 0, len(tt) - 1))
+        self.t = float(tt[k])
+        self.session.set_pose(tuple(r["q"][k]), tuple(r["qd"][k]), tuple(r["qdd"][k]))
+        self._bars(k)
+        self._draw_arrow()
+
+    def play(self) -> None:
+        if self.playing or self.result is None:
+            return
+        self.playing = True
+        threading.Thread(target=self._run, daemon=True, name="scara-lab-simulation").start()
+
+    def pause(self) -> None:
+        self.playing = False
+
+    def _run(self) -> None:
+        period = 1.0 / _FPS
+        last = time.monotonic()
+        while self.playing and self.result is not None:
+            now = time.monotonic()
+            end = float(self.result["t"][-1])
+            self.t = min(end, self.t + (now - last) * 0.25)
+            last = now
+            try:
+                self.scrub(self.t)
+                self._quiet = True
+                self.h["time"].value = round(self.t, 3)
+                self._quiet = False
+            except Exception:  # the tab closed while playing
+                self.playing = False
+                return
+            if self.t >= end:
+                self.playing = False
+                return
+            time.sleep(max(0.0, period - (time.monotonic() - now)))

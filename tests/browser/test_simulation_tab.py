@@ -1,0 +1,55 @@
+"""The "Simulation" tab in a real browser: statics at the stretched arm (the radial force
+needs no torque), then a free motion played in the scene, checked against POST /api/simulate."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from tests.browser.test_app_in_browser import api_post, expect, readout_parts, set_pose
+
+if TYPE_CHECKING:
+    from tests.browser.conftest import Lab
+
+
+def choose(lab: Lab, label: str, option: str) -> None:
+    lab.page.locator(f"[id='{lab.slider_id(label)}']").click()
+    lab.page.get_by_role("option", name=option, exact=True).click()
+
+
+def run(lab: Lab) -> None:
+    lab.page.get_by_role("button", name="Lancer depuis la pose actuelle").click()
+
+
+def test_statics_at_the_stretched_arm_explains_the_radial_force(lab: Lab, lab_url: str) -> None:
+    set_pose(lab, (30.0, 0.0, 100.0, 0.0))
+    lab.tab("Simulation")
+    choose(lab, "Scénario", "statique τ = Jᵀ F")
+    run(lab)
+    report = lab.page.get_by_test_id("sim-report")
+    expect(report).to_contain_text("Bras tendu (θ₂ = 0)", timeout=20_000)
+    expected = api_post(
+        lab_url,
+        "/api/simulate",
+        {
+            "scenario": "statics",
+            "q0": [math.radians(30), 0.0, 0.1, 0.0],
+            "statics": {"force": [20.0, 0.0, 0.0]},
+        },
+    )
+    shown = "(" + ", ".join(f"{x:+.3f}" for x in expected["tau_F"]) + ")"
+    expect(report).to_contain_text(f"τ = Jᵀ F = {shown}")
+
+
+def test_a_free_motion_is_run_played_and_scrubbed_in_the_scene(lab: Lab) -> None:
+    set_pose(lab, (0.0, 60.0, 50.0, 0.0))
+    choose(lab, "Scénario", "libre (τ = 0)")
+    run(lab)
+    report = lab.page.get_by_test_id("sim-report")
+    expect(report).to_contain_text("Intégration : DOP853", timeout=30_000)
+    # The quill falls from 50 mm to its stop at 210 mm: one impact.
+    expect(report).to_contain_text("1 contact(s)")
+    lab.set("t simulé (s)", 1.0)  # scrub: the arm in the scene and the readout follow
+    lab.wait_readout(*readout_parts((0.0, 60.0, 210.0, 0.0)))
+    expect(lab.page.get_by_test_id("sim-bars-3")).to_contain_text("τ3")
+    assert not lab.errors, lab.errors
