@@ -7,7 +7,10 @@ Prints readable lines, then one JSON line with every number. Measures, from one 
 * ``models.evaluate_batch`` over 100,000 configurations, per configuration (cold and median);
 * pinocchio's forwardKinematics + updateFramePlacements + computeFrameJacobian + crba + rnea on
   the same state, with the model of ``tests/pinocchio_model.py`` (the one the tests check);
-* the ratios to pinocchio against the targets (evaluate ≤ 3x, batch per configuration ≤ 0.25x);
+* the same with a full parameter dict (validated once, then found in a cache), and with a dict
+  never seen before (validated on the call);
+* the ratios to pinocchio against the targets (evaluate ≤ 3x, batch per configuration ≤ 0.25x),
+  without and with params;
 * a fresh process up to a ready ``evaluate`` (minus the bare interpreter start), and a fresh
   symbolic ``models.derive()``.
 
@@ -35,7 +38,7 @@ import pinocchio as pin  # noqa: E402
 import sympy  # noqa: E402
 
 import models  # noqa: E402
-from models.robot import JOINTS  # noqa: E402
+from models.robot import DEFAULT_PARAMS, JOINTS  # noqa: E402
 from tests.benchmarks.machine import cpu_model, usable_cores  # noqa: E402
 from tests.pinocchio_model import build_model  # noqa: E402
 
@@ -125,6 +128,24 @@ def main() -> None:
     results["evaluate"] = ev
     results["evaluate_read_all"] = ev_read
 
+    # A full parameter dict (every parameter given, as the API and the GUI pass them).
+    params = {name: value * 1.05 for name, value in DEFAULT_PARAMS.items()}
+    models.evaluate(q, qd, qdd, params)
+    ev_params = per_call(lambda: models.evaluate(q, qd, qdd, params))
+    fresh = {"n": 0}
+
+    def evaluate_new_dict() -> None:  # a dict never seen: validated every call
+        fresh["n"] += 1
+        models.evaluate(q, qd, qdd, {**params, "g": 9.0 + (fresh["n"] % 100_000) * 1e-9})
+
+    ev_params_new = per_call(evaluate_new_dict)
+    print(
+        f"evaluate with a full params dict: median {ev_params['median_s'] * 1e6:.2f} µs/call "
+        f"(a dict never seen before, validated: {ev_params_new['median_s'] * 1e6:.2f} µs)"
+    )
+    results["evaluate_params"] = ev_params
+    results["evaluate_params_unseen"] = ev_params_new
+
     print(f"\n== models.evaluate_batch ({BATCH_N:,} configurations)")
     lower = np.array([j.lower for j in JOINTS])
     upper = np.array([j.upper for j in JOINTS])
@@ -147,7 +168,16 @@ def main() -> None:
         f"median of {REPEAT} runs: {batch_median * 1e3:.1f} ms "
         f"({batch_per_config * 1e6:.3f} µs/config; min {min(runs) * 1e3:.1f} ms)"
     )
+    params_runs = []
+    for _ in range(REPEAT):
+        start = time.perf_counter()
+        models.evaluate_batch(Q, Qd, Qdd, params)
+        params_runs.append(time.perf_counter() - start)
+    batch_params_per_config = statistics.median(params_runs) / BATCH_N
+    print(f"with a full params dict: {batch_params_per_config * 1e6:.3f} µs/config (median)")
     results["batch"] = {
+        "params_runs_s": params_runs,
+        "params_per_config_s": batch_params_per_config,
         "n": BATCH_N,
         "cold_s": cold,
         "runs_s": runs,
@@ -198,6 +228,20 @@ def main() -> None:
         f"{'met' if met_eval else 'NOT met'})"
     )
     print(f"evaluate + read all / pinocchio: {ratio_read:.2f}x (no target)")
+    ratio_params = ev_params["median_s"] / pin_all["median_s"]
+    ratio_params_new = ev_params_new["median_s"] / pin_all["median_s"]
+    ratio_batch_params = batch_params_per_config / pin_all["median_s"]
+    met_params = ratio_params <= TARGET_EVALUATE_VS_PIN
+    met_batch_params = ratio_batch_params <= TARGET_BATCH_VS_PIN
+    print(
+        f"evaluate with params / pinocchio: {ratio_params:.2f}x (target ≤ "
+        f"{TARGET_EVALUATE_VS_PIN}x: {'met' if met_params else 'NOT met'}); "
+        f"a dict never seen: {ratio_params_new:.2f}x"
+    )
+    print(
+        f"batch with params per config / pinocchio: {ratio_batch_params:.3f}x (target ≤ "
+        f"{TARGET_BATCH_VS_PIN}x: {'met' if met_batch_params else 'NOT met'})"
+    )
     print(
         f"batch per config / pinocchio: {ratio_batch:.3f}x (target ≤ {TARGET_BATCH_VS_PIN}x: "
         f"{'met' if met_batch else 'NOT met'})"
@@ -209,6 +253,11 @@ def main() -> None:
         "target_evaluate_vs_pinocchio": TARGET_EVALUATE_VS_PIN,
         "target_batch_vs_pinocchio": TARGET_BATCH_VS_PIN,
         "evaluate_target_met": met_eval,
+        "evaluate_params_vs_pinocchio": ratio_params,
+        "evaluate_params_unseen_vs_pinocchio": ratio_params_new,
+        "batch_params_per_config_vs_pinocchio": ratio_batch_params,
+        "evaluate_params_target_met": met_params,
+        "batch_params_target_met": met_batch_params,
         "batch_target_met": met_batch,
     }
 
