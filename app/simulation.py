@@ -48,9 +48,7 @@ def simulate(request: SimulateRequest) -> dict[str, Any]:
     method = request.method
     common: dict[str, Any] = {"samples": request.samples, "params": params}
     scenario = request.scenario
-    step = request.step or (
-        scenarios.RESOLVED_RATE_STEP if scenario == "resolved_rate" else DEFAULT_STEP
-    )
+    step = request.step or DEFAULT_STEP
     if scenario in ("free", "torque"):
         method = method or "DOP853"
         _check_steps(step, duration, method == "rk4")

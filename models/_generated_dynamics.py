@@ -3,8 +3,10 @@
 * ``mass_and_bias(q0..q3, qd0..qd3, a1, ..., g)``: H row by row (16), then the bias
   B [q̇²] + C [q̇ᵢq̇ⱼ] + G (4), a tuple of 20 floats;
 * ``forward(q0..q3, qd0..qd3, tau0..tau3, a1, ..., g)``: q̈ = H⁻¹ (τ − bias), 4 floats;
-* ``mass_and_bias_batch(..., out)``, ``forward_batch(..., out)``: the same over arrays,
-  filling the rows of ``out`` (shape (20, N) and (4, N)).
+* ``joint_rates(q0..q3, v0..v3, a1, ..., g)``: q̇ = J⁻¹ V for the reduced ⁰J (rows vx, vy,
+  vz, ωz), 4 floats (ZeroDivisionError at the singularity θ2 = 0);
+* ``mass_and_bias_batch``, ``forward_batch``, ``joint_rates_batch`` (``..., out``): the same
+  over arrays, filling the rows of ``out`` (shape (20, N), (4, N) and (4, N)).
 """
 # ruff: noqa
 # fmt: off
@@ -133,4 +135,35 @@ def forward_batch(q0, q1, q2, q3, qd0, qd1, qd2, qd3, tau0, tau1, tau2, tau3, a1
     out[1][:] = x18
     out[2][:] = (g*m3 + tau2)/m3
     out[3][:] = x17
+    return out
+
+
+def joint_rates(q0, q1, q2, q3, v0, v1, v2, v3, a1, a2, d4, m1, m2, m3, lG1, lG2, I4, g):
+    x0 = q0 + q1
+    x1 = a2*math.cos(x0)
+    x2 = a2*math.sin(x0)
+    x3 = math.sin(q1)
+    x4 = 1/(a1*a2*x3)
+    x5 = a1*math.cos(q0)
+    x6 = a1*math.sin(q0)
+    return (
+        -x4*(-v0*x1 - v1*x2),
+        -x4*(v0*(x1 + x5) + v1*(x2 + x6)),
+        -v2,
+        -x4*(-a1*a2*v3*x3 - v0*x5 - v1*x6),
+    )
+
+
+def joint_rates_batch(q0, q1, q2, q3, v0, v1, v2, v3, a1, a2, d4, m1, m2, m3, lG1, lG2, I4, g, out):
+    x0 = q0 + q1
+    x1 = a2*numpy.cos(x0)
+    x2 = a2*numpy.sin(x0)
+    x3 = numpy.sin(q1)
+    x4 = 1/(a1*a2*x3)
+    x5 = a1*numpy.cos(q0)
+    x6 = a1*numpy.sin(q0)
+    out[0][:] = -x4*(-v0*x1 - v1*x2)
+    out[1][:] = -x4*(v0*(x1 + x5) + v1*(x2 + x6))
+    out[2][:] = -v2
+    out[3][:] = -x4*(-a1*a2*v3*x3 - v0*x5 - v1*x6)
     return out

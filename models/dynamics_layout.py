@@ -32,10 +32,33 @@ def joint_accelerations(d: Derivation) -> sp.Matrix:
     return d.H.LDLsolve(TAU - bias(d))
 
 
+#: A velocity command of E in R0: vx, vy, vz (m/s), ωz (rad/s), the rows the reduced J keeps.
+V_COMMAND = sp.Matrix(sp.symbols("v_x v_y v_z omega_z", real=True))
+#: The rows of ⁰J (vx, vy, vz, ωx, ωy, ωz) that the reduced Jacobian keeps.
+REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
+
+
+def joint_rates(d: Derivation) -> sp.Matrix:
+    """``q̇ = J⁻¹ V = adj(J) V / det J`` for the reduced ⁰J (4×4), shape (4, 1).
+
+    The only division is by ``det J = −a1 a2 sin θ2`` (:attr:`Derivation.det_J_R0`):
+    the generated code divides by zero exactly at the singularity, nowhere else."""
+    reduced = d.J_R0.extract(list(REDUCED_ROWS), list(range(4)))
+    adjugate = reduced.adjugate().applyfunc(lambda e: sp.factor(sp.trigsimp(e)))
+    return (adjugate * V_COMMAND) / d.det_J_R0
+
+
 #: Arguments of the generated ``mass_and_bias``: q, q̇, then the parameters.
 MASS_AND_BIAS_ARGUMENTS: tuple[tuple[str, sp.Symbol], ...] = (
     *((f"q{i}", x) for i, x in enumerate(s.q)),
     *((f"qd{i}", x) for i, x in enumerate(s.qd)),
+    *((name, sym) for name, sym in s.PARAMETERS.items()),
+)
+
+#: Arguments of the generated ``joint_rates``: q, V, then the parameters.
+JOINT_RATES_ARGUMENTS: tuple[tuple[str, sp.Symbol], ...] = (
+    *((f"q{i}", x) for i, x in enumerate(s.q)),
+    *((f"v{i}", x) for i, x in enumerate(V_COMMAND)),
     *((name, sym) for name, sym in s.PARAMETERS.items()),
 )
 

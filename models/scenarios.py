@@ -37,8 +37,6 @@ CONTROLLERS: tuple[str, ...] = ("pd", "computed_torque")
 PROFILES: tuple[str, ...] = ("step", "pulse")
 #: The rows of J (R0) that the reduced Jacobian keeps: vx, vy, vz, ωz.
 REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
-#: Default step (s) of the resolved-rate integration: a 500 Hz jog loop.
-RESOLVED_RATE_STEP = 2e-3
 _MAX_SPEED = np.array([j.max_speed for j in JOINTS])
 _LOWER = np.array([j.lower for j in JOINTS])
 _UPPER = np.array([j.upper for j in JOINTS])
@@ -229,6 +227,7 @@ def control(
     # The desired motion at every RK4 stage time: k·h/2 (the cycle repeats).
     times = np.arange(2 * n_steps + 1) * (h / 2)
     qd_all, qdd_d_all, qddd_all = plan.state_at(times, wrap=True)
+    half_steps_per_second = 2.0 / h
     desired = {
         round(float(x) / (h / 2)): (a.tolist(), b.tolist(), c.tolist())
         for x, a, b, c in zip(times, qd_all, qdd_d_all, qddd_all, strict=True)
@@ -238,9 +237,10 @@ def control(
     inertia = np.diag(h0).tolist()
 
     def reference(t: float) -> tuple[list[float], list[float], list[float]]:
-        key = round(t / (h / 2))
-        if key in desired and abs(key * h / 2 - t) < 1e-9:
-            return desired[key]
+        key = round(t * half_steps_per_second)
+        hit = desired.get(key)
+        if hit is not None and abs(key * h / 2 - t) < 1e-9:
+            return hit
         a, b, c = plan.state_at(t, wrap=True)  # a sample time between two stages
         return a.tolist(), b.tolist(), c.tolist()
 
@@ -250,7 +250,10 @@ def control(
 
     def computed_torque(t: float, q: Sequence[float], qd: Sequence[float]) -> tuple[float, ...]:
         q_d, v_d, a_d = reference(t)
-        u0, u1, u2, u3 = (a_d[j] + kv * (v_d[j] - qd[j]) + kp * (q_d[j] - q[j]) for j in range(4))
+        u0 = a_d[0] + kv * (v_d[0] - qd[0]) + kp * (q_d[0] - q[0])
+        u1 = a_d[1] + kv * (v_d[1] - qd[1]) + kp * (q_d[1] - q[1])
+        u2 = a_d[2] + kv * (v_d[2] - qd[2]) + kp * (q_d[2] - q[2])
+        u3 = a_d[3] + kv * (v_d[3] - qd[3]) + kp * (q_d[3] - q[3])
         f = gen.mass_and_bias(*q, *qd, *pc)  # Ĥ row by row, then b̂: τ = Ĥ u + b̂
         return (
             f[0] * u0 + f[1] * u1 + f[2] * u2 + f[3] * u3 + f[16],
@@ -361,31 +364,19 @@ def _vector3(value: Any, name: str) -> tuple[float, float, float]:
     return out
 
 
-def saturate(qd: FloatArray) -> tuple[FloatArray, float, int | None]:
-    """(q̇ scaled, scale s ∈ (0, 1], the joint that saturates or None): the joint speeds
-    scaled down together, so that E keeps its direction of motion, until the fastest
-    joint relative to its limit is at it."""
-    ratio = np.abs(qd) / _MAX_SPEED
-    worst = int(np.argmax(ratio))
-    if not np.isfinite(ratio).all() or ratio[worst] > 1.0:
-        scale = 1.0 / float(ratio[worst]) if np.isfinite(ratio[worst]) else 0.0
-        return qd * scale, scale, worst
-    return qd, 1.0, None
-
-
 def resolved_rate(
     q0: Sequence[float],
     velocity: Sequence[float] = (0.1, 0.0, 0.0, 0.0),
     duration: float = 2.0,
     samples: int | None = None,
     params: Mapping[str, float] | None = None,
-    step: float = RESOLVED_RATE_STEP,
+    step: float = DEFAULT_STEP,
 ) -> dict[str, Any]:
     """Jog E at the velocity (vx, vy, vz in m/s, ωz in rad/s, R0): q̇ = J⁻¹ V, by RK4.
 
     The reduced Jacobian (rows vx, vy, vz, ωz) is inverted at each step; near θ2 → 0
-    the joint speeds it asks for blow up, so they are scaled down together
-    (:func:`saturate`) to the i600's limits: ``saturating`` names the joint at its limit
+    the joint speeds it asks for blow up, so they are scaled down together to the
+    i600's limits: ``saturating`` names the joint at its limit
     at each sample, ``v_achieved`` is the E velocity actually obtained (J q̇). A joint
     reaching its range stops the motion there (``stopped_by``). q̈ is the derivative of
     the sampled q̇; τ = H q̈ + B [q̇²] + C [q̇ᵢq̇ⱼ] + G the efforts this motion needs.
@@ -399,52 +390,65 @@ def resolved_rate(
         raise ValueError("q0: outside the i600's joint ranges")
     stopped: dict[str, Any] | None = None
 
-    def rate(q: FloatArray) -> tuple[FloatArray, float, int | None]:
-        r = evaluate(q.tolist(), params=params) if params else evaluate(q.tolist())
-        jac = _reduced_jacobian(np.asarray(r["J_R0"]))
-        if float(r["singularity_index"]) <= 1e-12:
-            # J⁻¹ V is unbounded along J's null vector: the joint that leads it saturates.
+    p = _param_values(params)
+    vl = v.tolist()
+    top = _MAX_SPEED.tolist()
+
+    def rate(q: Sequence[float]) -> tuple[list[float], float, int | None]:
+        """(q̇, s, joint): J⁻¹ V scaled by s ∈ (0, 1] so that the fastest joint, relative to
+        its limit, is at it (all joints together: E keeps its direction); that joint."""
+        try:
+            raw = gen.joint_rates(*q, *vl, *p)  # J⁻¹ V, generated from the derivation
+        except ZeroDivisionError:  # θ2 = 0 exactly: J⁻¹ V is unbounded along J's null vector
+            jac = _reduced_jacobian(np.asarray(evaluate(list(q), params=params)["J_R0"]))
             null = np.linalg.svd(jac)[2][-1]
-            return np.zeros(4), 0.0, int(np.argmax(np.abs(null) / _MAX_SPEED))
-        return saturate(np.linalg.solve(jac, v))
+            return [0.0, 0.0, 0.0, 0.0], 0.0, int(np.argmax(np.abs(null) / _MAX_SPEED))
+        ratios = [abs(x) / m for x, m in zip(raw, top, strict=True)]
+        worst = max(range(4), key=ratios.__getitem__)
+        if ratios[worst] > 1.0:
+            scale = 1.0 / ratios[worst]
+            return [x * scale for x in raw], scale, worst
+        return list(raw), 1.0, None
 
     n_steps = max(1, math.ceil(duration / step - 1e-9))
     h = duration / n_steps
     grid = np.linspace(0.0, duration, n)
     qs = np.empty((n, 4))
-    q = qv.copy()
+    q = qv.tolist()
     qs[0] = q
     filled = 1
+    lower, upper = _LOWER.tolist(), _UPPER.tolist()
     for i in range(n_steps):
         t_next = (i + 1) * h
         if stopped is None:
             k1 = rate(q)[0]
-            k2 = rate(q + h / 2 * k1)[0]
-            k3 = rate(q + h / 2 * k2)[0]
-            k4 = rate(q + h * k3)[0]
-            new = q + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            beyond = np.flatnonzero((new < _LOWER) | (new > _UPPER))
-            if beyond.size:
-                j = int(beyond[0])
-                stopped = {"joint": JOINTS[j].name, "t": t_next}
-                new = np.clip(new, _LOWER, _UPPER)
+            k2 = rate([a + h / 2 * b for a, b in zip(q, k1, strict=True)])[0]
+            k3 = rate([a + h / 2 * b for a, b in zip(q, k2, strict=True)])[0]
+            k4 = rate([a + h * b for a, b in zip(q, k3, strict=True)])[0]
+            new = [
+                a + h / 6 * (b + 2 * c + 2 * d + e)
+                for a, b, c, d, e in zip(q, k1, k2, k3, k4, strict=True)
+            ]
+            beyond = [j for j in range(4) if not lower[j] <= new[j] <= upper[j]]
+            if beyond:
+                stopped = {"joint": JOINTS[beyond[0]].name, "t": t_next}
+                new = [min(max(x, lo), hi) for x, lo, hi in zip(new, lower, upper, strict=True)]
             q = new
         while filled < n and grid[filled] <= t_next + 1e-12:
             qs[filled] = q
             filled += 1
-    qds = np.empty((n, 4))
-    scales = np.empty(n)
+    qds = np.zeros((n, 4))
+    scales = np.zeros(n)
     saturating: list[str | None] = []
     stop_index = n
     if stopped is not None:
         stop_index = int(np.searchsorted(grid, stopped["t"] - 1e-12))
-    for k in range(n):  # one 4×4 solve per sample
+    for k in range(n):  # the saturation at each sample
         if k >= stop_index:
-            qds[k], scales[k] = 0.0, 0.0
             saturating.append(None)
             continue
-        qd, s, worst = rate(qs[k])
-        qds[k], scales[k] = qd, s
+        qd, scale, worst = rate(qs[k].tolist())
+        qds[k], scales[k] = qd, scale
         saturating.append(JOINTS[worst].name if worst is not None else None)
     qdds = np.gradient(qds, grid, axis=0) if n > 2 else np.zeros_like(qds)
     batch = evaluate_batch(qs, qds, qdds, params)

@@ -120,3 +120,18 @@ def test_an_inelastic_impact_stops_the_joint_conserves_the_other_momenta_and_los
     # The impulse acts along joint 1 only: the momenta p = H q̇ of the other joints are kept.
     np.testing.assert_allclose((h @ after)[1:], (h @ qd)[1:], atol=1e-12)
     assert 0.5 * after @ h @ after < 0.5 * qd @ h @ qd
+
+
+@settings(max_examples=40, deadline=None)
+@given(q=joint_values(), v=st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4))
+def test_generated_joint_rates_solve_the_reduced_jacobian(q, v) -> None:
+    """q̇ = adj(J) V / det J (generated) equals a numerical solve of J q̇ = V, rows vx vy vz ωz."""
+    from models import _generated_dynamics as gen
+    from models.evaluate import _param_values
+
+    jac = np.asarray(evaluate(q)["J_R0"])[[0, 1, 2, 5], :]
+    if abs(np.linalg.det(jac)) < 1e-4:
+        return  # near θ2 = 0 both sides blow up; the saturation tests cover it
+    expected = np.linalg.solve(jac, v)
+    got = np.array(gen.joint_rates(*q, *v, *_param_values(None)))
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9)

@@ -82,7 +82,7 @@ class SimulateRequest(BaseModel):
     rtol: Annotated[float, Field(strict=True, ge=1e-13, le=1e-3)] = 1e-10
     atol: Annotated[float, Field(strict=True, ge=1e-14, le=1e-3)] = 1e-10
     step: Annotated[float, Field(strict=True, ge=1e-4, le=0.01)] | None = Field(
-        None, description="s, fixed step (rk4; default 0.001, resolved rate 0.002)"
+        None, description="s, the fixed step (rk4, control, resolved rate; default 0.001)"
     )
     stops: bool = True
     params: Params | None = None

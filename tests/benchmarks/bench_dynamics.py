@@ -157,7 +157,7 @@ def main() -> None:
             Q0, QD0, 10.0, params={"g": 0.0}, stops=False
         ),
         "control, computed torque, RK4 1 kHz + error estimate": lambda: scenarios.control(10.0),
-        "resolved rate, RK4 500 Hz": lambda: scenarios.resolved_rate(
+        "resolved rate, RK4 1 kHz": lambda: scenarios.resolved_rate(
             [0.0, 1.5, 0.1, 0.0], (0.0, 0.01, 0.0, 0.0), 10.0
         ),
     }
