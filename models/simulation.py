@@ -154,6 +154,8 @@ class _Plant:
         return np.array(flat[:16]).reshape(4, 4), np.array(flat[16:])
 
     def rhs(self, t: float, y: Sequence[float]) -> list[float]:
+        if isinstance(y, np.ndarray):  # from solve_ivp: numpy scalars are slow in the math
+            y = y.tolist()
         qdd, tau, _ = self.accelerations(t, y)
         power = tau[0] * y[4] + tau[1] * y[5] + tau[2] * y[6] + tau[3] * y[7]
         return [y[4], y[5], y[6], y[7], *qdd, power]
@@ -162,6 +164,8 @@ class _Plant:
     def stop_values(self, t: float, y: Sequence[float]) -> list[float]:
         """One value per joint, positive while nothing happens, crossing zero at an event:
         the distance to a stop for a free joint, the stop's push for a locked one."""
+        if isinstance(y, np.ndarray):
+            y = y.tolist()
         out = []
         reaction: tuple[float, ...] | None = None
         for j in range(4):

@@ -87,6 +87,8 @@ def main() -> None:
     zeros = np.zeros(4)
 
     def ours(t: float, y):
+        if isinstance(y, np.ndarray):  # solve_ivp's state: floats for the generated code
+            y = y.tolist()
         return [y[4], y[5], y[6], y[7], *gen.forward(*y[:8], 0.0, 0.0, 0.0, 0.0, *p)]
 
     def theirs(t: float, y):
