@@ -40,7 +40,11 @@ def _per_joint(labels: tuple[str, ...], values: np.ndarray) -> list[tuple[str, s
 
 
 def _fmt(values: Any, digits: int = 3) -> str:
-    return "(" + ", ".join(f"{float(v):+.{digits}f}" for v in values) + ")"
+    """(+1.234, +0.000, …), with no "-0.000" for a rounding residue."""
+    tiny = 0.5 * 10.0**-digits
+    return (
+        "(" + ", ".join(f"{0.0 if abs(v) < tiny else float(v):+.{digits}f}" for v in values) + ")"
+    )
 
 
 class SimulationControls:
@@ -221,6 +225,9 @@ class SimulationControls:
             )
             if r["singular"]:
                 lines.append(self.w("sim_radial", tau=_fmt(r["tau_radial"], 6)))
+        elif r["scenario"] == "resolved_rate":
+            step = f"{integration['method']}, {integration['step'] * 1000:g} ms"
+            lines.append(self.w("sim_report_rate", method=step))
         else:
             error = integration.get("error_estimate")
             if error is None and integration.get("rtol") is not None:
