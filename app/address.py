@@ -20,7 +20,7 @@ from models.robot import JOINTS
 #: Longest address query read (a longer one is cut there).
 MAX_QUERY = 512
 #: The parts of the exercise panel, as they appear in the address (``tab=``).
-TABS: tuple[str, ...] = ("1", "2", "3", "cycle")
+TABS: tuple[str, ...] = ("1", "2", "3", "cycle", "sim")
 #: Display ranges of q̇ and q̈ (degrees or mm per s, s²), as the sliders have them.
 ACC_RANGE = (3000.0, 3000.0, 10000.0, 6000.0)
 

@@ -1,6 +1,6 @@
 """The exercise beside the scene, part by part: only the open part is built and written.
 
-A row of buttons opens a part (1 · MGD, 2 · MCD, 3 · Dynamics, the cycle). A part's
+A row of buttons opens a part (1 · MGD, 2 · MCD, 3 · Dynamics, the cycle, the simulation). A part's
 widgets are built the first time it is opened, and on every move only the open
 part's panels are written, and only those whose HTML changed: a move costs the tab
 the few kilobytes of what the student is looking at, not the whole exercise. A part
@@ -9,7 +9,7 @@ that was closed while the pose changed is brought up to date when it is opened.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -67,11 +67,12 @@ class ExercisePanel:
     def __init__(
         self,
         tab: Tab,
-        build_cycle: Callable[[viser.GuiApi], None],
+        builders: Mapping[str, Callable[[viser.GuiApi], None]],
         theta3: str,
     ) -> None:
         self.tab = tab
-        self.build_cycle = build_cycle
+        #: How the parts that are not questions are built ("cycle", "sim").
+        self.builders = builders
         self.theta3 = theta3
         self.open = "1"
         self.parts: dict[str, _Part] = {}
@@ -99,8 +100,8 @@ class ExercisePanel:
         p = self.parts[part]
         gui = self.tab.client.gui
         with p.folder:
-            if part == "cycle":
-                self.build_cycle(gui)
+            if part in self.builders:
+                self.builders[part](gui)
             else:
                 for qid in render.PARTS[part]:
                     p.questions[qid] = self._build_question(gui, qid)

@@ -39,6 +39,7 @@ from app.gui.scene import (
     scene_geometry,
     show_frames,
 )
+from app.gui.simulation_panel import SimulationControls
 from app.gui.stage import Stage
 from app.i18n import t
 from app.instructor.key_page import key_link_html
@@ -146,7 +147,8 @@ class Session:
         self.arm: ArmScene | None = build_scene(client.scene)
         self.on_stage = False
         self.motion = MotionControls(self)
-        self.exercise = ExercisePanel(self, self.motion.build_plots, self.state.theta3)
+        self.simulation = SimulationControls(self)
+        self.exercise = self._new_exercise_panel()
         client.camera.position = (0.55, -1.05, 0.45)
         client.camera.look_at = (0.3, 0.0, -0.12)
         client.camera.up_direction = (0.0, 0.0, 1.0)
@@ -170,6 +172,10 @@ class Session:
         return panel_values(self.state)
 
     # ---- building -------------------------------------------------------------------------
+    def _new_exercise_panel(self) -> ExercisePanel:
+        builders = {"cycle": self.motion.build_plots, "sim": self.simulation.build}
+        return ExercisePanel(self, builders, self.state.theta3)
+
     def build_gui(self) -> None:
         gui = self.client.gui
         lang = self.state.lang
@@ -227,7 +233,8 @@ class Session:
                 num = gui.add_number(
                     label,
                     initial_value=round(resolved[name] * factor, 6),
-                    min=0.0 if name == "g" else 1e-6,
+                    min=spec.minimum * factor,
+                    max=spec.maximum * factor,
                     step=0.001,
                     hint=spec.description,
                 )
@@ -569,7 +576,7 @@ class Session:
         """Build the whole GUI again (after a change of language or a reset)."""
         self.client.gui.reset()
         open_part = self.exercise.open
-        self.exercise = ExercisePanel(self, self.motion.build_plots, self.state.theta3)
+        self.exercise = self._new_exercise_panel()
         self.exercise.open = open_part
         self.build_gui()
         if self.arm is not None:

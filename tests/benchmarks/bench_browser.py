@@ -61,33 +61,51 @@ from tests.browser.conftest import CHROMIUM_ARGS  # noqa: E402
 
 CHROMIUM = os.environ.get("SCARA_LAB_CHROMIUM", "/usr/bin/chromium")
 VIEWPORT = {"width": 1440, "height": 900}  # --viewport changes it
-TARGET_MEDIAN_MS = 50.0
-TARGET_P95_MS = 100.0
+#: The issue's targets, against the trivial page measured in the same run.
+TARGET_MEDIAN_RATIO = 1.25
+TARGET_P95_RATIO = 1.5
+TARGET_READY_RATIO = 2.0
 WARMUP_MOVES = 10
 GAP_MS = 40  # between a change and the next key: a person does not press faster than this
 
-# The page side: arm() before a key press, then await window.__move.
-ARM = """(testid) => {
+# The page side: arm() before a key press, then await window.__move. It records the key's
+# timeStamp, the first change of the text it drives, and the LAST change of the page the move
+# causes (any mutation in the document until QUIET_MS pass without one), then that last
+# change painted: the frame after it has been produced (a requestAnimationFrame, then a task).
+QUIET_MS = 400
+ARM = """(args) => {
+  const [testid, quietMs] = args;
   const el = document.querySelector(`[data-testid="${testid}"]`);
   if (!el) throw new Error(`no ${testid}`);
   const before = el.textContent;
-  let container = el;
-  for (let k = 0; k < 4 && container.parentElement; k++) container = container.parentElement;
   window.__move = new Promise((resolve) => {
-    let start = null;
+    let start = null, first = null, last = null, quiet = null, painted = null, seq = 0;
     const onKey = (e) => { if (start === null) start = e.timeStamp; };
     document.addEventListener('keydown', onKey, {capture: true, once: true});
-    const done = (result) => { obs.disconnect(); clearTimeout(timer); resolve(result); };
+    const finish = () => {
+      obs.disconnect(); clearTimeout(timer);
+      resolve({start, dom: first, last, painted});
+    };
     const obs = new MutationObserver(() => {
-      const dom = performance.now();
-      const now = document.querySelector(`[data-testid="${testid}"]`);
-      if (!now || now.textContent === before) return;
-      obs.disconnect();
-      requestAnimationFrame(() => done({start, dom, frame: performance.now(),
-                                        text: now.textContent}));
+      const now = performance.now();
+      if (first === null) {
+        const cur = document.querySelector(`[data-testid="${testid}"]`);
+        if (!cur || cur.textContent === before) return;
+        first = now;
+      }
+      last = now;
+      const mine = ++seq;
+      // The frame that shows this change: after the next animation frame's callbacks,
+      // its paint, then this task.
+      requestAnimationFrame(() => setTimeout(() => {
+        if (mine === seq) painted = performance.now();
+      }, 0));
+      clearTimeout(quiet);
+      quiet = setTimeout(finish, quietMs);
     });
-    obs.observe(container, {subtree: true, childList: true, characterData: true});
-    const timer = setTimeout(() => done(null), 10000);
+    obs.observe(document.body, {subtree: true, childList: true, characterData: true,
+                                attributes: true});
+    const timer = setTimeout(() => { obs.disconnect(); resolve(null); }, 10000);
   });
 }"""
 
@@ -131,6 +149,52 @@ def serve_trivial() -> None:
         html.content = f'<span data-testid="readout-q">x = {slider.value:.1f}</span>'
 
     print(f"TRIVIAL http://127.0.0.1:{server.get_port()}/", flush=True)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
+    while True:
+        time.sleep(3600)
+
+
+def serve_scene_reference() -> None:
+    """The second reference page: SCARA Lab's 3-D scene (the same arm, frames and labels,
+    moved through ``apply_scene``) and one slider driving one HTML text, nothing else. Its
+    cost against the trivial page is the scene's; SCARA Lab's against it, the GUI's."""
+    import math
+
+    import viser
+
+    from app.gui.scene import apply_scene, build_scene, scene_geometry
+    from app.panels import NEAR_SINGULAR_INDEX, panel_values
+    from app.state import StudentState
+
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    server.gui.configure_theme(show_share_button=False)
+
+    @server.on_client_connect
+    def _(client: viser.ClientHandle) -> None:
+        arm = build_scene(client.scene)
+        client.camera.position = (0.55, -1.05, 0.45)
+        client.camera.look_at = (0.3, 0.0, -0.12)
+        client.camera.up_direction = (0.0, 0.0, 1.0)
+        slider = client.gui.add_slider("x", min=-105.0, max=105.0, step=0.5, initial_value=0.0)
+        html = client.gui.add_html('<span data-testid="readout-q">x = 0.0</span>')
+
+        def show(x: float) -> None:
+            state = StudentState(q=(math.radians(x), 0.5, 0.1, 0.0))
+            values = panel_values(state)
+            with client.atomic():
+                html.content = f'<span data-testid="readout-q">x = {x:.1f}</span>'
+                apply_scene(
+                    arm,
+                    scene_geometry(
+                        values["numbers"], values["status"], "0", state.q, NEAR_SINGULAR_INDEX
+                    ),
+                )
+
+        show(0.0)
+        slider.on_update(lambda _: show(float(slider.value)))
+
+    print(f"SCENE http://127.0.0.1:{server.get_port()}/", flush=True)
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
     while True:
         time.sleep(3600)
@@ -193,6 +257,7 @@ class Target:
         self.slider_label = slider_label
         self.ready_testid = ready_testid
         self.dom_ms: list[float] = []
+        self.last_ms: list[float] = []
         self.frame_ms: list[float] = []
         self.python_ms: list[float] = []
         self.lost = 0
@@ -236,7 +301,7 @@ def set_box(page: Any, label: str, value: float) -> None:
 
 
 def move(page: Any, thumb: Any, key: str) -> tuple[dict[str, float] | None, float]:
-    page.evaluate(ARM, "readout-q")
+    page.evaluate(ARM, ["readout-q", QUIET_MS])
     t0 = time.perf_counter()
     thumb.press(key)
     result = page.evaluate("() => window.__move")
@@ -258,11 +323,13 @@ def measure(browser: Any, target: Target, moves: int, round_index: int) -> None:
     for i in range(WARMUP_MOVES + moves):
         result, python_ms = move(page, thumb, "ArrowRight")
         if i >= WARMUP_MOVES:
-            if result is None or result["start"] is None:
+            if result is None or result["start"] is None or result["dom"] is None:
                 target.lost += 1
             else:
                 target.dom_ms.append(result["dom"] - result["start"])
-                target.frame_ms.append(result["frame"] - result["start"])
+                target.last_ms.append(result["last"] - result["start"])
+                painted = result["painted"] if result["painted"] is not None else result["last"]
+                target.frame_ms.append(painted - result["start"])
                 target.python_ms.append(python_ms)
         page.wait_for_timeout(GAP_MS)
     context.close()
@@ -286,9 +353,8 @@ def server_side_compute(moves: int) -> dict[str, float]:
         t0 = time.perf_counter()
         values = panel_values(state.with_(q=pose))
         render.status_html(values)
-        for questions in render.PARTS.values():
-            for qid in questions:
-                render.live_html(qid, values)
+        for qid in render.PARTS["1"]:  # the open part only, as the tab writes it
+            render.live_html(qid, values)
         times.append((time.perf_counter() - t0) * 1000)
     return summary(times)
 
@@ -332,9 +398,13 @@ def main() -> None:
         help="browser viewport WxH (the 3-D canvas is drawn in software: its size matters)",
     )
     parser.add_argument("--serve-trivial", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--serve-scene", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.serve_trivial:
         serve_trivial()
+        return
+    if args.serve_scene:
+        serve_scene_reference()
         return
 
     width, height = (int(x) for x in args.viewport.lower().split("x"))
@@ -350,9 +420,13 @@ def main() -> None:
     trivial_proc, trivial_url = start(
         [sys.executable, __file__, "--serve-trivial"], re.compile(r"TRIVIAL (\S+)")
     )
+    scene_proc, scene_url = start(
+        [sys.executable, __file__, "--serve-scene"], re.compile(r"SCENE (\S+)")
+    )
     targets = [
         Target("trivial viser page", trivial_url, "x", "readout-q"),
-        Target("SCARA Lab", lab_url, "θ1 (°)", "question-1a", other_label="θ2 (°)"),
+        Target("same scene + 1 text", scene_url, "x", "readout-q"),
+        Target("SCARA Lab", lab_url, "θ1 (°)", "live-1a", other_label="θ2 (°)"),
     ]
     per_round = -(-args.moves // args.rounds)
     if WARMUP_MOVES + per_round > 200:  # θ1 goes from 0 to at most 100° (its limit is 105°)
@@ -397,15 +471,19 @@ def main() -> None:
     finally:
         lab_code = stop(lab_proc)
         stop(trivial_proc)
+        stop(scene_proc)
     machine["load_average_at_end"] = load_average()
     print(f"  load average at end: {machine['load_average_at_end']}")
 
     results: dict[str, Any] = {"machine": machine, "targets": {}}
     results["scara_lab_server_compute"] = server_compute
-    print("\n== key press → changed text in the DOM (in the page: keydown timeStamp → observer)")
+    print("\n== key press → first change of the driven text (keydown timeStamp → observer)")
     for t in targets:
         print(line(t.name, summary(t.dom_ms)))
-    print("\n== key press → next frame (requestAnimationFrame after the change)")
+    print("\n== key press → the LAST change the move causes in the page")
+    for t in targets:
+        print(line(t.name, summary(t.last_ms)))
+    print("\n== key press → that last change painted (what the issue's targets are about)")
     for t in targets:
         print(line(t.name, summary(t.frame_ms)))
     print("\n== for reference: from Python (press() + awaiting the page's promise, CDP included)")
@@ -413,45 +491,52 @@ def main() -> None:
         print(line(t.name, summary(t.python_ms)))
     print(
         "\n== for reference: SCARA Lab's Python work per move, in this process "
-        "(panel_values + the panels' HTML; no viser, no network)"
+        "(panel_values + the open part's HTML; no viser, no network)"
     )
     print(line("panel_values + HTML", server_compute))
     for t in targets:
         results["targets"][t.name] = {
             "url": t.url,
-            "dom": summary(t.dom_ms),
-            "next_frame": summary(t.frame_ms),
+            "first_change": summary(t.dom_ms),
+            "last_change": summary(t.last_ms),
+            "last_change_painted": summary(t.frame_ms),
             "python_side": summary(t.python_ms),
             "lost_moves": t.lost,
             "page_ready_s": [round(x, 2) for x in t.load_s],
         }
 
-    trivial, lab = (summary(t.dom_ms) for t in targets)
+    trivial, scene, lab = (summary(t.frame_ms) for t in targets)
+    ready = {t.name: statistics.median(t.load_s) for t in targets}
     ratio = {
         "median": round(lab["median_ms"] / trivial["median_ms"], 2),
         "p95": round(lab["p95_ms"] / trivial["p95_ms"], 2),
+        "scene_reference_median": round(scene["median_ms"] / trivial["median_ms"], 2),
+        "page_ready": round(ready["SCARA Lab"] / ready["trivial viser page"], 2),
     }
     verdict = {
-        "median_le_50ms": lab["median_ms"] <= TARGET_MEDIAN_MS,
-        "p95_le_100ms": lab["p95_ms"] <= TARGET_P95_MS,
-        "no_worse_than_trivial": lab["median_ms"] <= trivial["median_ms"]
-        and lab["p95_ms"] <= trivial["p95_ms"],
+        "median_le_1.25x_trivial": ratio["median"] <= TARGET_MEDIAN_RATIO,
+        "p95_le_1.5x_trivial": ratio["p95"] <= TARGET_P95_RATIO,
+        "page_ready_le_2x_trivial": ratio["page_ready"] <= TARGET_READY_RATIO,
     }
     results["ratio_scara_lab_to_trivial"] = ratio
     results["targets_met"] = verdict
     results["scara_lab_exit_code_on_sigterm"] = lab_code
     print(
-        f"\n== ratio SCARA Lab / trivial page: median {ratio['median']:.2f}x, "
-        f"p95 {ratio['p95']:.2f}x"
+        f"\n== last change painted, SCARA Lab / trivial page: median {ratio['median']:.2f}x "
+        f"(target ≤ {TARGET_MEDIAN_RATIO}x: "
+        f"{'met' if verdict['median_le_1.25x_trivial'] else 'NOT met'}), "
+        f"p95 {ratio['p95']:.2f}x (target ≤ {TARGET_P95_RATIO}x: "
+        f"{'met' if verdict['p95_le_1.5x_trivial'] else 'NOT met'}); the same scene with one "
+        f"text: {ratio['scene_reference_median']:.2f}x"
+    )
+    print(
+        "== page ready (sliders live, the open part typeset): "
+        + ", ".join(f"{name} {sec:.1f} s" for name, sec in ready.items())
+        + f"; SCARA Lab / trivial {ratio['page_ready']:.2f}x (target ≤ {TARGET_READY_RATIO}x: "
+        f"{'met' if verdict['page_ready_le_2x_trivial'] else 'NOT met'})"
     )
     lost = {t.name: t.lost for t in targets}
     print(f"   lost moves (no change within 10 s): {lost}")
-    print(
-        f"   targets: median ≤ {TARGET_MEDIAN_MS:.0f} ms: "
-        f"{'yes' if verdict['median_le_50ms'] else 'NO'} · p95 ≤ {TARGET_P95_MS:.0f} ms: "
-        f"{'yes' if verdict['p95_le_100ms'] else 'NO'} · no worse than the trivial page: "
-        f"{'yes' if verdict['no_worse_than_trivial'] else 'NO'}"
-    )
     print(json.dumps(results))
 
 
