@@ -23,6 +23,7 @@ from app.state import THETA3_CHOICES, StudentState
 from models import derive, evaluate
 from models.derivation import Derivation
 from models.evaluate import UNITS_OF_FIELDS, Evaluation
+from models.labels import LABELS
 from models.printed_answers import compare_all, display_form
 from models.robot import JOINTS, PARAMETERS
 from models.symbols import C_PAIRS
@@ -47,42 +48,20 @@ UNITS: dict[str, str] = {
     "over_speed_limits": "joint names",
 }
 
-#: The left-hand side written before each derived result shown beside a printed one.
+#: The left-hand side written before each derived result shown beside a printed one (the
+#: one table of labels, :mod:`models.labels`).
 DERIVED_LHS: dict[str, str] = {
-    "A1": r"{}^{0}A_{1}",
-    "A2": r"{}^{1}A_{2}",
-    "A3": r"{}^{2}A_{3}",
-    "A4": r"{}^{3}A_{4}",
-    "A02": r"{}^{0}A_{2}",
-    "A03": r"{}^{0}A_{3}",
-    "A04": r"{}^{0}A_{4}",
-    "A04_at_q0": r"{}^{0}A_{4}\big|_{q=0}",
-    "omega_4": r"\vec{\omega}_{4/0}\big|_{\mathcal{R}_0}",
-    "v_E": r"\vec{V}_{E/\mathcal{R}_0}\big|_{\mathcal{R}_0}",
-    "J_vector": r"{}^{0}J",
-    "J_vector_shape": r"\dim \vec{J}",
-    "J_R2": r"{}^{2}J",
-    "det_J_R2": r"\det({}^{2}J)",
-    "singular_theta2": r"\theta_2",
-    "2T1": "2T_1",
-    "2T2": "2T_2",
-    "2T3": "2T_3",
-    "2T4": "2T_4",
-    "2T": "2T",
-    "H": "H",
-    "V": "V",
-    "G": "G",
-    "tau1": r"\tau_1",
-    "tau2": r"\tau_2",
-    "tau3": r"\tau_3",
-    "tau4": r"\tau_4",
-    "B12": "B_{12}",
-    "B21": "B_{21}",
-    "C1_12": "C_{1,12}",
+    name: LABELS[name].latex
+    for name in (
+        *("A1", "A2", "A3", "A4", "A02", "A03", "A04", "A04_at_q0", "omega_4", "v_E"),
+        *("J_vector", "J_vector_shape", "J_R2", "det_J_R2", "singular_theta2"),
+        *("2T1", "2T2", "2T3", "2T4", "2T", "H", "V", "G"),
+        *("tau1", "tau2", "tau3", "tau4", "B12", "B21", "C1_12"),
+    )
 }
 
-_LHS_A = (r"{}^{0}A_{1}", r"{}^{1}A_{2}", r"{}^{2}A_{3}", r"{}^{3}A_{4}")
-_LHS_A0 = (r"{}^{0}A_{1}", r"{}^{0}A_{2}", r"{}^{0}A_{3}", r"{}^{0}A_{4}")
+_LHS_A = tuple(LABELS[f"A{i}"].latex for i in range(1, 5))
+_LHS_A0 = tuple(LABELS[f"A0{i}"].latex for i in range(1, 5))
 
 
 def _theta3_value(choice: str) -> sp.Expr:
@@ -133,21 +112,23 @@ def typeset_formulas(theta3: str = "0") -> dict[str, Any]:
         "A": [f(a, lhs) for a, lhs in zip(d.A, _LHS_A, strict=True)],
         "A0": [f(a, lhs) for a, lhs in zip(d.A0, _LHS_A0, strict=True)],
         "A04": f(d.A04, _LHS_A0[3]),
-        "omega_4": f(d.omega_4, r"\vec{\omega}_{4/0}\big|_{\mathcal{R}_0}"),
-        "v_E": f(d.v_E, r"\vec{V}_{E/\mathcal{R}_0}\big|_{\mathcal{R}_0}"),
-        "J_R0": f(d.J_R0, r"{}^{0}J"),
-        "J_R2": f(d.J_R2, r"{}^{2}J"),
-        "det_J_R0": f(d.det_J_R0, r"\det({}^{0}J)"),
-        "det_J_R2": f(d.det_J_R2, r"\det({}^{2}J)"),
-        "singular_theta2": f(d.singular_theta2, r"\theta_2", relation=r"\in"),
-        "twice_T_bodies": [f(e, f"2T_{{{i + 1}}}") for i, e in enumerate(d.twice_T_bodies)],
-        "twice_T": f(d.twice_T, "2T"),
-        "H": f(d.H, "H"),
-        "V": f(d.V, "V"),
-        "G": f(d.G, "G"),
-        "B": f(d.B, "B"),
-        "C": f(d.C, "C"),
-        "tau": [f(e, rf"\tau_{{{i + 1}}}") for i, e in enumerate(d.tau)],
+        "omega_4": f(d.omega_4, LABELS["omega_4"].latex),
+        "v_E": f(d.v_E, LABELS["v_E"].latex),
+        "J_R0": f(d.J_R0, LABELS["J_R0"].latex),
+        "J_R2": f(d.J_R2, LABELS["J_R2"].latex),
+        "det_J_R0": f(d.det_J_R0, LABELS["det_J_R0"].latex),
+        "det_J_R2": f(d.det_J_R2, LABELS["det_J_R2"].latex),
+        "singular_theta2": f(d.singular_theta2, LABELS["singular_theta2"].latex, relation=r"\in"),
+        "twice_T_bodies": [
+            f(e, LABELS[f"2T{i + 1}"].latex) for i, e in enumerate(d.twice_T_bodies)
+        ],
+        "twice_T": f(d.twice_T, LABELS["2T"].latex),
+        "H": f(d.H, LABELS["H"].latex),
+        "V": f(d.V, LABELS["V"].latex),
+        "G": f(d.G, LABELS["G"].latex),
+        "B": f(d.B, LABELS["B"].latex),
+        "C": f(d.C, LABELS["C"].latex),
+        "tau": [f(e, LABELS[f"tau{i + 1}"].latex) for i, e in enumerate(d.tau)],
         "tau_course_form": {
             "latex": r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G",
             "mathml": typeset.mathml(

@@ -1,302 +1,566 @@
-"""Read formulas written in the course's plain notation, safely, into sympy.
+"""Read formulas written in the course's notation, safely, into sympy; and the bounds that
+guard the reader.
 
-``a1*c1 + a2*c12``, ``m3*d3d^2``, ``I4*(th1d + th2d + th4d)**2``… Names are the
-course's: joint variables ``theta1``/``th1``/``θ1``, ``d3``; velocities
-``th1d``/``theta1dot``/``θ̇1``, ``d3d``/``ḋ3``; accelerations ``th1dd``/``θ̈1``,
-``d3dd``/``d̈3``; parameters ``a1 a2 d4 m1 m2 m3 lG1 lG2 I4 g``; the shorthands
-``c1 s2 c12 s124…`` for cos/sin of sums of θ1, θ2, θ4; ``pi``; functions
-``cos sin tan sqrt``. θ3 is the constant DH angle (0 as printed), so ``th3``
-and its derivatives are 0.
+``a1*c1 + a2*c12``, ``2a1 s2 (m2 lG2 + m3 a2)``, ``m2*[a1^2 + lG2^2 + 2*a1*lG2*c2]*th1d^2``,
+``0,5*m1*lG1^2*th1d^2``, ``cos²(θ1)``, ``I4*(θ1' + θ2' + θ4')^2``,
+``\\frac{1}{2} m_1 l_{G_1}^2 \\dot{\\theta}_1^2``… Text is **never** handed to ``eval``,
+``sympify`` or ``parse_expr`` (they run Python's ``eval``): :mod:`models.notation_tokens`
+cuts it into tokens, :mod:`models.notation_names` reads the names, and the small
+recursive-descent parser below builds sympy objects directly, checking at each step:
 
-Text is **never** handed to ``eval``, ``sympify`` or ``parse_expr`` (they run
-Python's ``eval``). It is normalised, checked to be plain ASCII, parsed by
-:func:`ast.parse` (which only builds a tree) and the tree is walked with a
-whitelist of node types, names and functions, bounded in length, depth and
-exponent size. Anything else raises :class:`NotationError` with a short
-message fit to show a student.
+* length (:data:`MAX_LENGTH` characters), nesting (:data:`MAX_DEPTH` levels), size
+  (:data:`MAX_NODES` parts);
+* each exponent a whole number of at most :data:`MAX_EXPONENT` (or a simple fraction),
+  nested exponents multiplying to at most :data:`MAX_TOTAL_EXPONENT`, checked *before*
+  sympy builds the power; numbers of at most :data:`MAX_NUMBER_BITS` bits.
+
+Anything else raises :class:`NotationError` with a kind code (its sentence, in French and
+English, is in ``content/notation.toml``). The reading decisions are listed there too
+(``[help]``): implicit products, the decimal comma, powers of functions, primes…
+
+Grammar (juxtaposition is a product, like ``*``, read left to right)::
+
+    sum     := signs product (("+" | "-") signs product)*
+    product := power (("*" | "/") signs power | power)*
+    power   := atom ("^" exponent | superscript)?
+    atom    := number | name | function | "(" sum ")" | "[" sum "]" | "{" sum "}"
+             | \\frac {sum} {sum}
+    function:= (cos | sin | tan | sqrt) ("^" n | superscript)? ( "(" sum ")" | name )
 """
 
 from __future__ import annotations
 
-import ast
 import unicodedata
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
+from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
 import sympy as sp
 
 from models import symbols as s
+from models.notation_errors import NotationError
+from models.notation_names import resolve
+from models.notation_tokens import Token, tokenize
 
-MAX_LENGTH = 500
-MAX_DEPTH = 40
-MAX_EXPONENT = 10
-MAX_NODES = 400
-
-
-class NotationError(ValueError):
-    """The text is not a formula of the course's notation; the message says why."""
-
-
-_THETA = {1: s.theta1, 2: s.theta2, 4: s.theta4}
-
-# Unicode spellings mapped to ASCII names before parsing (longest first).
-_UNICODE = [
-    ("θ\u0308", "thdd"),
-    ("θ\u0307", "thd"),
-    ("d\u0308", "ddd"),
-    ("d\u0307", "dd_"),
-    ("ḋ", "dd_"),
-    ("θ", "th"),
-    ("ϑ", "th"),
-    ("·", "*"),
-    ("×", "*"),
-    ("−", "-"),
-    ("²", "**2"),
-    ("³", "**3"),
-    ("π", "pi"),
-    ("₁", "1"),
-    ("₂", "2"),
-    ("₃", "3"),
-    ("₄", "4"),
+__all__ = [
+    "MAX_DEPTH",
+    "MAX_EXPONENT",
+    "MAX_LENGTH",
+    "MAX_NODES",
+    "MAX_NUMBER_BITS",
+    "MAX_TOTAL_EXPONENT",
+    "NotationError",
+    "Reading",
+    "course_shorthand",
+    "parse",
+    "read",
 ]
 
+#: Longest text read, in characters (a pasted expansion of 2T is about 550).
+MAX_LENGTH = 2000
+#: Deepest nesting of brackets, functions and fractions.
+MAX_DEPTH = 40
+#: Largest number of parts (numbers, names, operations) of a formula.
+MAX_NODES = 2000
+#: Largest exponent, in absolute value.
+MAX_EXPONENT = 10
+#: Largest product of nested exponents, ``(x^a)^b`` counting a·b.
+MAX_TOTAL_EXPONENT = 20
+#: Largest size of a number in a formula, in bits (about 120 decimal digits).
+MAX_NUMBER_BITS = 400
+#: Largest absolute value of a number as typed.
+MAX_NUMBER = 10**12
 
-def _base_names() -> dict[str, sp.Expr]:
-    names: dict[str, sp.Expr] = {"pi": sp.pi}
-    for i, sym, vel, acc in zip((1, 2, 3, 4), s.q, s.qd, s.qdd, strict=True):
-        if i == 3:
-            for spelled in ("d3",):
-                names[spelled] = sym
-            for spelled in ("d3d", "d3dot", "dd_3", "dot_d3", "d3_dot"):
-                names[spelled] = vel
-            for spelled in ("d3dd", "d3ddot", "ddd3", "ddot_d3", "d3_ddot"):
-                names[spelled] = acc
-            for spelled in (
-                "th3",
-                "theta3",
-                "th3d",
-                "theta3d",
-                "theta3dot",
-                "thd3",
-                "th3dd",
-                "theta3dd",
-                "theta3ddot",
-                "thdd3",
-            ):
-                names[spelled] = sp.S.Zero
-            continue
-        for stem in ("th", "theta", "t"):
-            names[f"{stem}{i}"] = sym
-            names[f"{stem}{i}d"] = vel
-            names[f"{stem}{i}dot"] = vel
-            names[f"{stem}{i}dd"] = acc
-            names[f"{stem}{i}ddot"] = acc
-        names[f"thetadot{i}"] = vel
-        names[f"thetaddot{i}"] = acc
-        names[f"thd{i}"] = vel
-        names[f"thdd{i}"] = acc
-    names.update(
-        {
-            "a1": s.a1,
-            "a2": s.a2,
-            "d4": s.d4,
-            "m1": s.m1,
-            "m2": s.m2,
-            "m3": s.m3,
-            "lG1": s.lG1,
-            "lG2": s.lG2,
-            "l_G1": s.lG1,
-            "l_G2": s.lG2,
-            "I4": s.I4,
-            "g": s.g,
-        }
-    )
-    # Shorthands c_ij…, s_ij… for sums of distinct angles among θ1, θ2, θ4.
-    for digits in ("1", "2", "4", "12", "14", "24", "124"):
-        angle = sum((_THETA[int(k)] for k in digits), sp.S.Zero)
-        names[f"c{digits}"] = sp.cos(angle)
-        names[f"s{digits}"] = sp.sin(angle)
-    return names
+_FUNCTIONS = {"cos": sp.cos, "sin": sp.sin, "tan": sp.tan, "sqrt": sp.sqrt}
+_CLOSING = {"(": ")", "[": "]", "{": "}"}
 
 
-BASE_NAMES: dict[str, sp.Expr] = _base_names()
-FUNCTIONS: dict[str, Callable[[sp.Expr], sp.Expr]] = {
-    "cos": sp.cos,
-    "sin": sp.sin,
-    "tan": sp.tan,
-    "sqrt": sp.sqrt,
-}
+@dataclass(frozen=True)
+class Reading:
+    """A formula as read: the sympy value and the notes a student should see.
+
+    ``notes``: ``theta3`` (θ3 was read as the constant 0), ``theta3_derivative`` (θ̇3 or
+    θ̈3 was read as 0).
+    """
+
+    value: Any
+    notes: frozenset[str]
 
 
-def _normalise(text: str) -> str:
+def read(text: Any, names: Mapping[str, Any] | None = None) -> Reading:
+    """Read ``text`` into a sympy expression (or a Matrix, for vector names) and its notes.
+
+    ``names`` adds allowed names, flattened (``H11``, ``C112``, a basis vector ``x1``).
+
+    >>> read("2a1 s2 (m2 lG2 + m3 a2)").value
+    2*a_1*(a_2*m_3 + l_{G_2}*m_2)*sin(theta_2)
+    >>> read("th3dd").notes
+    frozenset({'theta3_derivative'})
+    """
+    if not isinstance(text, str):
+        raise NotationError("not_text")
+    if len(text) > MAX_LENGTH:
+        raise NotationError("too_long", length=len(text), limit=MAX_LENGTH)
     text = unicodedata.normalize("NFC", text)
-    # NFC composes "d" + U+0307 into "ḋ"; undo that one so both spellings agree.
-    text = text.replace("ḋ", "d\u0307")
-    for uni, ascii_ in _UNICODE:
-        text = text.replace(uni, ascii_)
-    text = text.replace("^", "**")
-    return text
-
-
-def _bad_character(text: str) -> str | None:
-    for ch in text:
-        if ord(ch) > 127 or (not ch.isprintable() and ch not in " \t"):
-            name = unicodedata.name(ch, "unknown")
-            return f"unexpected character {ch!r} (U+{ord(ch):04X} {name})"
-    return None
+    if not text.strip():
+        raise NotationError("empty")
+    tokens = tokenize(text)
+    parser = _Parser(text, tokens, names or {})
+    value = parser.sum(0).expr
+    parser.finish()
+    _check_sizes(value)
+    return Reading(value, frozenset(parser.notes))
 
 
 def parse(text: Any, names: Mapping[str, Any] | None = None) -> Any:
-    """Parse ``text`` into a sympy expression (or a Matrix, for vector names).
-
-    ``names`` adds allowed names (for instance ``H11`` or a basis vector ``x1``)
-    to :data:`BASE_NAMES`.
+    """Parse ``text`` into a sympy expression (or a Matrix, for vector names): :func:`read`'s
+    value.
 
     >>> parse("a1*c1 + a2*c12")
     a_1*cos(theta_1) + a_2*cos(theta_1 + theta_2)
-    >>> parse("__import__('os')")
+    >>> parse("__import__('os')")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    models.notation.NotationError: not allowed in a formula: the function '__import__'
+    models.notation_errors.NotationError: The symbol “_” (column 1) has no meaning in a formula...
     """
-    if not isinstance(text, str):
-        raise NotationError("expected text")
-    if len(text) > MAX_LENGTH:
-        raise NotationError(f"too long: {len(text)} characters, at most {MAX_LENGTH}")
-    if not text.strip():
-        raise NotationError("empty formula")
-    normalised = _normalise(text)
-    bad = _bad_character(normalised)
-    if bad:
-        raise NotationError(bad)
-    if normalised.count("(") > MAX_DEPTH:
-        raise NotationError(f"too many parentheses (at most {MAX_DEPTH})")
-    try:
-        tree = ast.parse(normalised.strip(), mode="eval")
-    except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
-        msg = exc.msg if isinstance(exc, SyntaxError) else "not a formula"
-        raise NotationError(f"cannot read the formula: {msg}") from None
-    allowed = dict(BASE_NAMES)
-    if names:
-        allowed.update(names)
-    return _Builder(allowed).build(tree.body, 0)
+    return read(text, names).value
 
 
-class _Builder:
-    def __init__(self, names: Mapping[str, Any]) -> None:
+def _check_sizes(value: Any) -> None:
+    """Refuse what the parser's arithmetic produced but a check could not use."""
+    if isinstance(value, sp.MatrixBase):
+        return
+    if not isinstance(value, sp.Basic):
+        raise NotationError("not_text")
+    if value.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
+        raise NotationError("division_by_zero")
+    if value.has(sp.I):
+        raise NotationError("complex")
+    for node in sp.preorder_traversal(value):
+        if isinstance(node, sp.Rational) and (
+            abs(int(node.p)).bit_length() > MAX_NUMBER_BITS
+            or int(node.q).bit_length() > MAX_NUMBER_BITS
+        ):
+            raise NotationError("number_too_large")
+        if isinstance(node, sp.Pow) and node.exp.is_Number and abs(node.exp) > MAX_TOTAL_EXPONENT:
+            raise NotationError("too_many_powers", limit=MAX_TOTAL_EXPONENT)
+
+
+def _is_matrix(x: Any) -> bool:
+    return isinstance(x, sp.MatrixBase)
+
+
+class _Value:
+    """A value being built and its *weight*: the product of the exponents it sits under."""
+
+    __slots__ = ("expr", "weight")
+
+    def __init__(self, expr: Any, weight: Fraction = Fraction(1)) -> None:
+        self.expr = expr
+        self.weight = weight
+
+
+class _Parser:
+    def __init__(self, text: str, tokens: list[Token], names: Mapping[str, Any]) -> None:
+        self.text = text
+        self.tokens = tokens
+        self.k = 0
         self.names = names
-        self.count = 0
+        self.nodes = 0
+        self.notes: set[str] = set()
 
-    def build(self, node: ast.AST, depth: int) -> Any:
-        self.count += 1
-        if depth > MAX_DEPTH:
-            raise NotationError(f"formula nested too deeply (at most {MAX_DEPTH} levels)")
-        if self.count > MAX_NODES:
-            raise NotationError(f"formula too large (at most {MAX_NODES} parts)")
-        if isinstance(node, ast.Constant):
-            return self.number(node.value)
-        if isinstance(node, ast.Name):
-            if node.id not in self.names:
-                raise NotationError(f"unknown name {node.id!r}")
-            return self.names[node.id]
-        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-            value = self.build(node.operand, depth + 1)
-            return -value if isinstance(node.op, ast.USub) else value
-        if isinstance(node, ast.BinOp):
-            return self.binop(node, depth)
-        if isinstance(node, ast.Call):
-            return self.call(node, depth)
-        raise NotationError(f"not allowed in a formula: {_describe(node)}")
+    # -- helpers ---------------------------------------------------------------------------
 
-    def number(self, value: object) -> sp.Expr:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise NotationError(f"not allowed in a formula: the constant {value!r}"[:120])
-        if isinstance(value, int):
-            if abs(value) > 10**12:
-                raise NotationError("number too large")
-            return sp.Integer(value)
-        if value != value or abs(value) > 1e12:
-            raise NotationError("number too large")
-        frac = Fraction(repr(value))
-        return sp.Rational(frac.numerator, frac.denominator)
+    @property
+    def tok(self) -> Token:
+        return self.tokens[self.k]
 
-    def binop(self, node: ast.BinOp, depth: int) -> Any:
-        op = node.op
-        if isinstance(op, ast.Pow):
-            base = self.build(node.left, depth + 1)
-            exponent = self.exponent(node.right)
-            if isinstance(base, sp.MatrixBase):
-                raise NotationError("a vector cannot be raised to a power")
-            return base**exponent
-        left = self.build(node.left, depth + 1)
-        right = self.build(node.right, depth + 1)
-        if isinstance(op, ast.Add):
-            return left + right
-        if isinstance(op, ast.Sub):
-            return left - right
-        if isinstance(op, ast.Mult):
-            if isinstance(left, sp.MatrixBase) and isinstance(right, sp.MatrixBase):
-                raise NotationError("two vectors cannot be multiplied")
-            return left * right
-        if isinstance(op, ast.Div):
-            if isinstance(right, sp.MatrixBase):
-                raise NotationError("cannot divide by a vector")
-            if right == 0:
-                raise NotationError("division by zero")
-            return left / right
-        raise NotationError(f"operator not allowed: {type(op).__name__}")
+    def advance(self) -> Token:
+        token = self.tokens[self.k]
+        self.k += 1
+        return token
 
-    def exponent(self, node: ast.AST) -> sp.Expr:
-        sign = 1
-        while isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-            sign = -sign if isinstance(node.op, ast.USub) else sign
-            node = node.operand
-        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div):
-            num, den = _int_constant(node.left), _int_constant(node.right)
-            if num is not None and den is not None:
-                if abs(num) <= MAX_EXPONENT and 0 < den <= 4:
-                    return sign * sp.Rational(num, den)
-        whole = _int_constant(node)
-        if whole is not None and abs(whole) <= MAX_EXPONENT:
-            return sp.Integer(sign * whole)
-        raise NotationError(
-            f"exponents must be whole numbers from -{MAX_EXPONENT} to {MAX_EXPONENT} "
-            "(or a simple fraction like 1/2)"
+    def count(self, token: Token) -> None:
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            raise NotationError("too_large", limit=MAX_NODES, column=token.start + 1)
+
+    def fragment(self, start: int, end: int) -> str:
+        return self.text[max(0, start) : end].strip()[:40]
+
+    def starts_atom(self, token: Token) -> bool:
+        return token.kind in ("num", "name", "func", "open", "frac")
+
+    def finish(self) -> None:
+        token = self.tok
+        if token.kind == "end":
+            return
+        if token.kind == "close":
+            raise NotationError("unopened", bracket=_CLOSING[token.value], column=token.start + 1)
+        raise NotationError(  # pragma: no cover - the product loop takes every other token
+            "unexpected_symbol", symbol=token.text, column=token.start + 1
         )
 
-    def call(self, node: ast.Call, depth: int) -> Any:
-        if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
-            raise NotationError(f"not allowed in a formula: {_describe(node.func)}")
-        if node.keywords or len(node.args) != 1:
-            raise NotationError(f"{node.func.id}() takes exactly one argument")
-        arg = self.build(node.args[0], depth + 1)
-        if isinstance(arg, sp.MatrixBase):
-            raise NotationError(f"{node.func.id}() of a vector")
-        return FUNCTIONS[node.func.id](arg)
+    # -- sums and products -------------------------------------------------------------------
 
+    def signs(self) -> int:
+        """Read leading signs (any number, no recursion): +1 or -1."""
+        sign = 1
+        while self.tok.kind == "op" and self.tok.value in "+-":
+            if self.tok.value == "-":
+                sign = -sign
+            self.count(self.advance())
+        return sign
 
-def _int_constant(node: ast.AST) -> int | None:
-    """The value of an integer literal node, else None."""
-    if isinstance(node, ast.Constant) and type(node.value) is int:
-        return node.value
-    return None
+    def sum(self, depth: int) -> _Value:
+        terms: list[Any] = []
+        weight = Fraction(1)
+        sign = self.signs()
+        while True:
+            value = self.product(depth)
+            weight = max(weight, value.weight)
+            terms.append(value.expr if sign > 0 else -value.expr)
+            token = self.tok
+            if token.kind == "op" and token.value in "+-":
+                self.count(self.advance())
+                self.expect_operand(token)
+                sign = (1 if token.value == "+" else -1) * self.signs()
+                continue
+            break
+        if any(_is_matrix(t) for t in terms):
+            total = terms[0]
+            for t in terms[1:]:
+                if _is_matrix(total) != _is_matrix(t):
+                    raise NotationError("vector")
+                total = total + t
+            return _Value(total, weight)
+        return _Value(sp.Add(*terms), weight)
 
+    def expect_operand(self, op: Token) -> None:
+        """After an operator: something to operate on, else say so."""
+        token = self.tok
+        if (
+            token.kind == "end"
+            or token.kind == "close"
+            or (token.kind == "op" and token.value in "*/^")
+        ):
+            raise NotationError(
+                "missing_operand",
+                operator=op.text,
+                column=op.start + 1,
+                fragment=self.fragment(op.start - 12, token.end),
+            )
 
-def _describe(node: ast.AST) -> str:
-    if isinstance(node, ast.Attribute):
-        return "attribute access (.)"
-    if isinstance(node, ast.Name):
-        return f"the function {node.id!r}"
-    if isinstance(node, ast.Call):
-        return "a function call"
-    if isinstance(node, ast.Subscript):
-        return "indexing ([ ])"
-    if isinstance(node, ast.Lambda):
-        return "lambda"
-    if isinstance(node, ast.Constant):
-        return "that constant"
-    return type(node).__name__
+    def product(self, depth: int) -> _Value:
+        token = self.tok
+        if token.kind == "op" and token.value in "*/^":
+            raise NotationError(
+                "missing_operand",
+                operator=token.text,
+                column=token.start + 1,
+                fragment=self.fragment(token.start, token.end + 8),
+            )
+        if not self.starts_atom(token):
+            self.not_an_atom(token)
+        first = self.power(depth)
+        factors = [first.expr]
+        divisors: list[Any] = []
+        weight = first.weight
+        last_was_division = False
+        while True:
+            token = self.tok
+            if token.kind == "op" and token.value in "*/":
+                self.count(self.advance())
+                self.expect_operand(token)
+                sign = self.signs()
+                value = self.power(depth)
+                weight = max(weight, value.weight)
+                expr = value.expr if sign > 0 else -value.expr
+                if token.value == "*":
+                    factors.append(expr)
+                    last_was_division = False
+                else:
+                    if _is_matrix(expr):
+                        raise NotationError("vector")
+                    divisors.append(expr)
+                    last_was_division = True
+                continue
+            if self.starts_atom(token):
+                if token.kind == "num":
+                    previous = self.tokens[self.k - 1]
+                    raise NotationError(
+                        "missing_operator",
+                        column=token.start + 1,
+                        fragment=self.fragment(previous.start, token.end),
+                        left=previous.text,
+                        right=token.text,
+                    )
+                if last_was_division and not token.space_before:
+                    start = self.tokens[self.k - 2].start if self.k >= 2 else token.start
+                    raise NotationError(
+                        "ambiguous_division",
+                        column=token.start + 1,
+                        fragment=self.fragment(start, token.end),
+                    )
+                self.count(token)
+                value = self.power(depth)
+                weight = max(weight, value.weight)
+                factors.append(value.expr)
+                last_was_division = False
+                continue
+            break
+        return _Value(self.multiply(factors, divisors), weight)
+
+    def multiply(self, factors: list[Any], divisors: list[Any]) -> Any:
+        matrices = [f for f in factors if _is_matrix(f)]
+        if len(matrices) > 1:
+            raise NotationError("vector")
+        scalars = [f for f in factors if not _is_matrix(f)]
+        for d in divisors:
+            if d == 0:
+                raise NotationError("division_by_zero")
+        value = sp.Mul(*scalars) / sp.Mul(*divisors) if divisors else sp.Mul(*scalars)
+        return value * matrices[0] if matrices else value
+
+    def not_an_atom(self, token: Token) -> None:
+        if token.kind == "end":
+            if self.k == 0:
+                raise NotationError("empty")
+            previous = self.tokens[self.k - 1]
+            raise NotationError(
+                "missing_operand",
+                operator=previous.text,
+                column=previous.start + 1,
+                fragment=self.fragment(previous.start - 12, previous.end),
+            )
+        if token.kind == "close":
+            if self.k > 0 and self.tokens[self.k - 1].kind == "open":
+                raise NotationError("empty_group", column=token.start)
+            raise NotationError("unopened", bracket=_CLOSING[token.value], column=token.start + 1)
+        if token.kind == "sup":
+            raise NotationError(
+                "missing_operand", operator=token.text, column=token.start + 1, fragment=token.text
+            )
+        raise NotationError("unexpected_symbol", symbol=token.text, column=token.start + 1)
+
+    # -- powers --------------------------------------------------------------------------------
+
+    def power(self, depth: int) -> _Value:
+        base = self.atom(depth)
+        token = self.tok
+        if token.kind == "sup" or (token.kind == "op" and token.value == "^"):
+            exponent = self.exponent(depth)
+            if _is_matrix(base.expr):
+                raise NotationError("vector")
+            weight = base.weight * abs(exponent)
+            if weight > MAX_TOTAL_EXPONENT:
+                raise NotationError(
+                    "too_many_powers", limit=MAX_TOTAL_EXPONENT, column=token.start + 1
+                )
+            if exponent < 0 and base.expr == 0:
+                raise NotationError("division_by_zero")
+            after = self.tok
+            if after.kind == "sup" or (after.kind == "op" and after.value == "^"):
+                raise NotationError(
+                    "ambiguous_power",
+                    column=after.start + 1,
+                    fragment=self.fragment(token.start - 6, after.end + 4),
+                )
+            return _Value(
+                base.expr ** sp.Rational(exponent.numerator, exponent.denominator),
+                max(weight, Fraction(1)),
+            )
+        return base
+
+    def exponent(self, depth: int) -> Fraction:
+        """After ``^`` (or a superscript): a whole number up to :data:`MAX_EXPONENT` in absolute
+        value, or a simple fraction (``^(1/2)``, ``^{-1/2}``)."""
+        token = self.advance()
+        self.count(token)
+        if token.kind == "sup":
+            value = Fraction(int(token.value))
+        else:
+            self.expect_operand(token)
+            start = self.tok.start
+            sign = self.signs()
+            nxt = self.tok
+            if nxt.kind == "num":
+                self.advance()
+                if not nxt.value.isdigit():
+                    raise NotationError("exponent", column=nxt.start + 1, fragment=nxt.text)
+                value = sign * Fraction(int(nxt.value[:4]))
+            elif nxt.kind == "open":
+                inner = self.group(depth)
+                if not (isinstance(inner.expr, sp.Rational)):
+                    raise NotationError(
+                        "exponent", column=start + 1, fragment=self.fragment(start, self.tok.start)
+                    )
+                value = sign * Fraction(int(inner.expr.p), int(inner.expr.q))
+            else:
+                raise NotationError(
+                    "exponent", column=nxt.start + 1, fragment=self.fragment(start, nxt.end)
+                )
+        if abs(value) > MAX_EXPONENT or value.denominator > 4:
+            raise NotationError(
+                "exponent",
+                column=token.start + 1,
+                fragment=self.fragment(token.start, self.tokens[self.k - 1].end),
+                limit=MAX_EXPONENT,
+            )
+        return value
+
+    # -- atoms ---------------------------------------------------------------------------------
+
+    def atom(self, depth: int) -> _Value:
+        token = self.tok
+        if token.kind == "num":
+            self.advance()
+            self.count(token)
+            return _Value(self.number(token))
+        if token.kind == "name":
+            self.advance()
+            self.count(token)
+            value, notes = resolve(token.value, token.dots, self.names, token.start + 1)
+            self.notes.update(notes)
+            return _Value(value)
+        if token.kind == "open":
+            return self.group(depth)
+        if token.kind == "func":
+            return self.function(depth)
+        if token.kind == "frac":
+            return self.fraction(depth)
+        self.not_an_atom(token)
+        raise AssertionError  # pragma: no cover
+
+    def number(self, token: Token) -> sp.Expr:
+        try:
+            value = Fraction(token.value)
+        except (ValueError, ZeroDivisionError):
+            raise NotationError(
+                "number_format", column=token.start + 1, fragment=token.text
+            ) from None
+        if abs(value) > MAX_NUMBER:
+            raise NotationError("number_too_large", column=token.start + 1)
+        if value.denominator.bit_length() > MAX_NUMBER_BITS:
+            raise NotationError("number_too_large", column=token.start + 1)
+        return sp.Rational(value.numerator, value.denominator)
+
+    def group(self, depth: int) -> _Value:
+        opening = self.advance()
+        self.count(opening)
+        if depth + 1 > MAX_DEPTH:
+            raise NotationError("too_deep", limit=MAX_DEPTH, column=opening.start + 1)
+        if self.tok.kind == "close":
+            raise NotationError(
+                "empty_group",
+                column=opening.start + 1,
+                fragment=self.fragment(opening.start, self.tok.end),
+            )
+        if self.tok.kind == "end":
+            raise NotationError("unclosed", bracket=opening.text[-1], column=opening.start + 1)
+        inner = self.sum(depth + 1)
+        expr, weight = inner.expr, inner.weight
+        closing = self.tok
+        if closing.kind == "close":
+            if closing.value != opening.value:
+                raise NotationError(
+                    "mismatched",
+                    opening=opening.text.strip("\\"),
+                    closing=closing.text[-1],
+                    column=closing.start + 1,
+                    open_column=opening.start + 1,
+                )
+            self.advance()
+            return _Value(expr, weight)
+        if closing.kind == "end":
+            raise NotationError("unclosed", bracket=opening.text[-1], column=opening.start + 1)
+        raise NotationError(  # pragma: no cover - sum() stops only at these
+            "unexpected_symbol", symbol=closing.text, column=closing.start + 1
+        )
+
+    def function(self, depth: int) -> _Value:
+        func = self.advance()
+        self.count(func)
+        if depth + 1 > MAX_DEPTH:
+            raise NotationError("too_deep", limit=MAX_DEPTH, column=func.start + 1)
+        name = func.value
+        power: Fraction | None = None
+        token = self.tok
+        if token.kind == "sup" or (token.kind == "op" and token.value == "^"):
+            # cos²(θ1), cos^2(th1): the power of the function's value.
+            power = self.exponent(depth)
+            if power.denominator != 1 or power <= 0:
+                raise NotationError(
+                    "function_power",
+                    function=name,
+                    column=token.start + 1,
+                    fragment=self.fragment(func.start, self.tok.end),
+                )
+        token = self.tok
+        if token.kind == "open":
+            arg = self.group(depth)
+        elif token.kind == "name":
+            # sin θ2, \cos\theta_1: the argument is one name.
+            arg = self.atom(depth)
+            after = self.tok
+            if after.kind == "sup" or (after.kind == "op" and after.value == "^"):
+                raise NotationError(
+                    "ambiguous_function_power",
+                    function=name,
+                    column=after.start + 1,
+                    fragment=self.fragment(func.start, after.end + 2),
+                    argument=token.text.strip(),
+                )
+        elif token.kind == "num":
+            raise NotationError(
+                "bare_number_argument",
+                function=name,
+                column=token.start + 1,
+                fragment=self.fragment(func.start, token.end + 4),
+            )
+        else:
+            raise NotationError("function_argument", function=name, column=func.start + 1)
+        if _is_matrix(arg.expr):
+            raise NotationError("vector")
+        value = _FUNCTIONS[name](arg.expr)
+        weight = arg.weight / 2 if name == "sqrt" else arg.weight
+        if power is not None:
+            weight = max(weight, Fraction(1)) * power
+            if weight > MAX_TOTAL_EXPONENT:
+                raise NotationError(
+                    "too_many_powers", limit=MAX_TOTAL_EXPONENT, column=func.start + 1
+                )
+            value = value ** int(power)
+        return _Value(value, weight)
+
+    def fraction(self, depth: int) -> _Value:
+        """``\\frac{a}{b}`` (also ``\\frac12``: two single digits)."""
+        frac = self.advance()
+        self.count(frac)
+        if depth + 1 > MAX_DEPTH:
+            raise NotationError("too_deep", limit=MAX_DEPTH, column=frac.start + 1)
+        token = self.tok
+        if token.kind == "num" and len(token.value) == 2 and token.value.isdigit():
+            self.advance()
+            num, den = int(token.value[0]), int(token.value[1])
+            if den == 0:
+                raise NotationError("division_by_zero")
+            return _Value(sp.Rational(num, den))
+        parts = []
+        for _ in range(2):
+            token = self.tok
+            if token.kind != "open" or token.value != "{":
+                raise NotationError(
+                    "latex_argument", command="\\" + frac.value, column=frac.start + 1
+                )
+            parts.append(self.group(depth))
+        numerator, denominator = parts
+        if _is_matrix(denominator.expr):
+            raise NotationError("vector")
+        if denominator.expr == 0:
+            raise NotationError("division_by_zero")
+        return _Value(numerator.expr / denominator.expr, max(numerator.weight, denominator.weight))
 
 
 def course_shorthand(expr: Any) -> Any:
@@ -312,9 +576,10 @@ def course_shorthand(expr: Any) -> Any:
 
 
 def _shorthand_table() -> dict[sp.Expr, sp.Symbol]:
+    theta = {1: s.theta1, 2: s.theta2, 4: s.theta4}
     table: dict[sp.Expr, sp.Symbol] = {}
     for digits in ("1", "2", "4", "12", "14", "24", "124"):
-        angle = sum((_THETA[int(k)] for k in digits), sp.S.Zero)
+        angle = sum((theta[int(k)] for k in digits), sp.S.Zero)
         table[sp.cos(angle)] = sp.Symbol(f"c_{{{digits}}}", real=True)
         table[sp.sin(angle)] = sp.Symbol(f"s_{{{digits}}}", real=True)
     return table

@@ -134,7 +134,7 @@ RIGHT = {
 def test_right_answers_in_several_spellings(quantity: str, text: str) -> None:
     _expr, result = ac.check_text(quantity, text)
     assert result.verdict == "right", result
-    assert result.hint in (None, "simplify_further")
+    assert result.hint in (None, "simplify_further", "theta3_zero")
 
 
 def _ascii(expr: sp.Expr) -> str:
@@ -173,13 +173,21 @@ def _check(quantity: str, text: str) -> ac.CheckResult:
     return result
 
 
+def test_det_in_the_other_frame_names_the_frame() -> None:
+    """det ⁰J = −det ²J: the mix-up names the frame, not just a sign."""
+    r = _check("det_J_R2", "-a1*a2*s2")
+    assert r.codes == ("other_frame",) and r.data["label"].text == "det ⁰J"
+    r = _check("det_J_R0", "a1*a2*s2")
+    assert r.codes == ("other_frame",) and r.data["label"].text == "det ²J"
+    assert _check("det_J_R0", "-a1*a2*c2").hint == "sin_cos"
+
+
 def test_sign_of_the_whole_answer() -> None:
-    assert _check("det_J_R2", "-a1*a2*s2").hint == "sign"
-    assert _check("det_J_R0", "a1*a2*s2").hint == "sign"
     assert _check("G[2]", "m3*g").hint == "sign"
     assert _check("A04[2,3]", "d3 - d4").hint == "sign"
-    # The printed B12 has the sign of B21 (an erratum the derivation finds).
-    assert _check("B[0,1]", "a1*s2*(m2*lG2 + m3*a2)").hint == "sign"
+    # The printed B12 has the sign of B21 (an erratum the derivation finds): it is B21.
+    r = _check("B[0,1]", "a1*s2*(m2*lG2 + m3*a2)")
+    assert r.codes == ("sign", "other_quantity") and r.issues[1].data["label"].text == "B₂₁"
 
 
 def test_sign_of_one_term() -> None:
@@ -385,10 +393,12 @@ def test_parse_answer_refuses(text: str) -> None:
         ac.parse_answer(q, text)
 
 
-def test_h_names_only_for_tau() -> None:
+def test_course_names_only_for_tau() -> None:
     assert ac.check_text("tau4", "H41*th1dd + H42*th2dd + H44*th4dd")[1].verdict == "right"
-    with pytest.raises(NotationError, match="unknown name 'H11'"):
-        ac.check_text("2T", "H11*th1d^2")
+    for text in ("H11*th1d^2", "B12*th2d^2", "C112*th1d*th2d"):
+        with pytest.raises(NotationError) as caught:
+            ac.check_text("2T", text)
+        assert caught.value.kind == "course_term_elsewhere"
 
 
 def test_check_refuses_text() -> None:

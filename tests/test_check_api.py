@@ -22,6 +22,7 @@ from fastapi.testclient import TestClient
 
 from app import check
 from app.api.main import create_app
+from app.check import answer as check_answer_module
 
 #: Generous bound per request on this shared machine (the enforced limit is check.TIMEOUT_S).
 BOUND_S = 3.0
@@ -92,7 +93,10 @@ def test_right(client: TestClient, quantity: str, answer: str, lang: str) -> Non
 @pytest.mark.parametrize(
     ("quantity", "answer", "hint", "fr_word", "en_word"),
     [
-        ("det_J_R2", "-a1*a2*s2", "sign", "signe", "Sign"),
+        ("G[2]", "m3*g", "sign", "signe", "Sign"),
+        ("det_J_R0", "a1*a2*s2", "other_frame", "repère", "frame"),
+        ("2T1", "m1*lG1*th1d^2", "missing_square", "carré", "square"),
+        ("2T1", "2*m1*lG1^2*th1d^2", "factor", "en trop", "extra factor 2"),
         ("A04[0,3]", "a1*c1 - a2*c12", "sign_terms", "signe", "sign"),
         ("A04[0,3]", "a1*c1", "missing_terms", "manque", "Missing"),
         ("A04[0,3]", "a1*c1 + a2*c12 + d3", "extra_terms", "trop", "Not in the result"),
@@ -152,17 +156,23 @@ def test_echo_shows_what_was_understood(client: TestClient) -> None:
 
 
 def test_invalid_formula_localised(client: TestClient) -> None:
-    fr = ask(client, "A04[0,3]", "a1 c1", "fr")
-    en = ask(client, "A04[0,3]", "a1 c1", "en")
+    fr = ask(client, "A04[0,3]", "a1*c1 +", "fr")
+    en = ask(client, "A04[0,3]", "a1*c1 +", "en")
     assert fr["status"] == en["status"] == "invalid"
     assert fr["verdict"] is None and fr["echo"]["mathml"] is None
-    assert fr["hint"] == "error.syntax"
-    assert "syntaxe invalide" in fr["hints"][0]["text"]
-    assert "invalid syntax" in en["hints"][0]["text"]
+    assert fr["hint"] == en["hint"] == "error.missing_operand"
+    assert fr["hints"][0]["text"].startswith("Il manque un terme après « + » (colonne 7")
+    assert en["hints"][0]["text"].startswith("A term is missing after “+” (column 7")
+    assert "<code>+</code>" not in en["hints"][0]["text"]  # the text version has no markup
+    assert en["error"]["kind"] == "missing_operand"
+    assert en["error"]["message"].startswith("A term is missing")
     unknown = ask(client, "A04[0,3]", "a1*x", "en")
-    assert (
-        unknown["hint"] == "error.unknown_name" and "&#x27;x&#x27;" in unknown["hints"][0]["text"]
-    )
+    assert unknown["hint"] == "error.unknown_name"
+    assert "“x” (column 4)" in unknown["hints"][0]["text"]
+    assert "<code>x</code>" in unknown["hints"][0]["html"]
+    glued = ask(client, "A04[0,3]", "a1c1 + a2c12", "fr")
+    assert glued["hint"] == "error.glued_names"
+    assert "écrivez a1*c1" in glued["hints"][0]["text"]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -182,8 +192,11 @@ def test_quantities(client: TestClient) -> None:
     assert {"B[0,1]", "C[0,0]", "tau1", "tau4"} <= set(by_q["3c"])
     first = body["questions"][0]["quantities"][3]
     assert first["label"]["text"] == "⁰A₄ (1, 4)" and first["label"]["mathml"].startswith("<math")
-    assert body["limits"] == {"max_length": 500, "timeout_s": 1.0}
-    assert "notation" in body["notation"]
+    assert body["limits"] == {"max_length": 2000, "timeout_s": 1.0, "per_client": 2}
+    assert "notation" in body["notation"] and "**" in body["notation"]
+    rules = " ".join(body["notation_rules"])
+    for decided in ("0,5", "s2(…)", "cos²(θ1)", "θ1'", "\\frac", "C112", "1/2m1"):
+        assert decided in rules, decided
     assert client.get("/api/check/quantities").json()["lang"] == "fr"
     assert client.get("/api/check/quantities", params={"lang": "de"}).status_code == 422
 
@@ -211,14 +224,14 @@ def test_bad_requests_are_422(client: TestClient, body: dict[str, Any]) -> None:
 
 def test_answer_too_long_is_a_clear_422(client: TestClient) -> None:
     r = client.post(
-        "/api/check", json={"question": "1b", "quantity": "A04[0,3]", "answer": "a" * 501}
+        "/api/check", json={"question": "1b", "quantity": "A04[0,3]", "answer": "a" * 2001}
     )
     assert r.status_code == 422
     detail = r.json()["detail"][0]
     assert detail["loc"][-1] == "answer"
-    assert "500" in detail["msg"]
+    assert detail["msg"].startswith("answer: too long (2001 characters); at most 2000 are read.")
     r = client.post(
-        "/api/check", json={"question": "1b", "quantity": "A04[0,3]", "answer": "a" * 500}
+        "/api/check", json={"question": "1b", "quantity": "A04[0,3]", "answer": "a" * 2000}
     )
     assert r.status_code == 200 and r.json()["status"] == "invalid"
 
@@ -228,7 +241,7 @@ def test_one_megabyte_body(client: TestClient) -> None:
     big = "a1+" * ((1 << 20) // 3)
     r = client.post("/api/check", json={"question": "1b", "quantity": "A04[0,3]", "answer": big})
     assert r.status_code == 422
-    assert "500" in r.json()["detail"][0]["msg"]
+    assert "2000" in r.json()["detail"][0]["msg"]
     assert big[:100] not in r.text  # not echoed
     r = client.post(
         "/api/check",
@@ -243,7 +256,8 @@ def test_one_megabyte_body(client: TestClient) -> None:
 def test_check_answer_function_bounds_length() -> None:
     body = check.check_answer("1b", "A04[0,3]", "a" * 10**6, "en")
     assert body["status"] == "invalid" and body["hint"] == "error.too_long"
-    assert len(body["echo"]["text"]) < 600
+    assert body["hints"][0]["text"].startswith("The formula has 1000000 characters; I read at")
+    assert len(body["echo"]["text"]) < 2100
     with pytest.raises(ValueError, match="lang"):
         check.check_answer("1b", "A04[0,3]", "1", "de")
     with pytest.raises(ValueError, match="quantity"):
@@ -410,7 +424,7 @@ def test_timeout_is_enforced(client: TestClient, monkeypatch: pytest.MonkeyPatch
     assert check.pool().wait_ready()
     before = set(check.pool().pids())
     restarts = check.pool().restarts
-    monkeypatch.setattr(check, "CHECK_JOB", "spin")
+    monkeypatch.setattr(check_answer_module, "CHECK_JOB", "spin")
     for lang, words in (("en", "1 s limit"), ("fr", "limite de 1 s")):
         started = time.perf_counter()
         code, body, _ = post(client, question="1b", quantity="A04[0,3]", answer="a1", lang=lang)
@@ -419,7 +433,7 @@ def test_timeout_is_enforced(client: TestClient, monkeypatch: pytest.MonkeyPatch
         assert body["status"] == "timeout" and body["verdict"] is None
         assert words in body["message"]
         assert check.TIMEOUT_S <= elapsed < BOUND_S
-    monkeypatch.setattr(check, "CHECK_JOB", "check")
+    monkeypatch.setattr(check_answer_module, "CHECK_JOB", "check")
     assert check.pool().restarts == restarts + 2
     # The killed workers are gone, new ones answer.
     assert check.pool().wait_ready()
@@ -453,11 +467,10 @@ def test_many_concurrent_requests_with_timeouts(client: TestClient) -> None:
     assert check.pool().wait_ready()
 
     def normal(k: int) -> tuple[str, Any]:
+        # Many students (a client each: one client has at most check.CLIENT_LIMIT at once).
         answer = "a1*c1 + a2*c12" if k % 2 else "a1*c1 - a2*c12"
-        r = client.post(
-            "/api/check", json={"question": "1b", "quantity": "A04[0,3]", "answer": answer}
-        )
-        return ("right" if k % 2 else "wrong"), r.json()
+        body = check.check_answer("1b", "A04[0,3]", answer, "fr", client=f"student-{k}")
+        return ("right" if k % 2 else "wrong"), body
 
     def spinning(_k: int) -> tuple[str, Any]:
         return "timeout", check.pool().call("spin", (), timeout=0.5)
@@ -499,34 +512,29 @@ def test_json_roundtrip_of_response(client: TestClient) -> None:
 
 
 def test_texts_complete() -> None:
-    """Every hint code, status and error kind has its text in both languages."""
+    """Every hint code, status and kind of unreadable formula has its text in both languages,
+    and every kind the reader raises has a sentence."""
+    import re
+
     from models.answer_check import HINT_CODES
+    from models.notation_errors import error_kinds
 
     texts = check.hint_texts()
-    for code in (*HINT_CODES, "wrong_variable_term"):
+    variants = ("wrong_variable_term", "factor_double", "factor_half")
+    for code in (*HINT_CODES, *variants, "factor_terms_double", "factor_terms_half"):
         assert set(texts["hint"][code]) == {"fr", "en"}, code
-    for status in ("right", "wrong", "invalid", "timeout", "busy", "error"):
+    for status in ("right", "wrong", "invalid", "timeout", "busy", "busy_client", "error"):
         assert set(texts["status"][status]) == {"fr", "en"}, status
-    kinds = {kind for _prefix, kind, _part in check._ERROR_KINDS} | {"arguments", "invalid"}
-    for kind in kinds:
-        assert set(texts["error"][kind]) == {"fr", "en"}, kind
-    assert set(texts["notation"]) == {"fr", "en"}
+    raised: set[str] = set()
+    for path in Path("models").glob("notation*.py"):
+        raised |= set(re.findall(r'NotationError\(\s*"([a-z_]+)"', path.read_text("utf-8")))
+    raised |= {"too_long", "too_complex", "vector"}
+    assert raised <= set(error_kinds()), raised - set(error_kinds())
+    from models.notation_errors import texts as notation_texts
 
-
-@pytest.mark.parametrize(
-    ("message", "kind", "detail"),
-    [
-        ("unknown name 'x'", "unknown_name", "'x'"),
-        ("not allowed in a formula: lambda", "not_allowed", "lambda"),
-        ("cannot read the formula: invalid syntax", "syntax", "invalid syntax"),
-        ("formula nested too deeply (at most 40 levels)", "too_deep", "at most 40 levels"),
-        ("unexpected character 'а' (U+0430 CYRILLIC SMALL LETTER A)", "bad_character", None),
-        ("cos() takes exactly one argument", "arguments", None),
-        ("something new", "invalid", "something new"),
-    ],
-)
-def test_classify_error(message: str, kind: str, detail: str | None) -> None:
-    got_kind, got_detail = check.classify_error(message)
-    assert got_kind == kind
-    if detail is not None:
-        assert got_detail == detail
+    for kind, table in notation_texts()["error"].items():
+        assert {"fr", "en"} <= set(table), kind
+        fields = [set(re.findall(r"{(\w+)}", table[lang])) for lang in ("fr", "en")]
+        assert fields[0] == fields[1], kind  # the same placeholders in both languages
+    for lang in ("fr", "en"):
+        assert check.quantities(lang)["notation_rules"]

@@ -1,9 +1,9 @@
 """ "Check my answer" in a question's section: the student picks a result, types a
 formula, and sees the verdict, the hint and what the app understood (typeset).
 
-The checker is :func:`app.check.check_answer` (safe parsing, 1 s limit in a worker
-process), the same one behind ``POST /api/check``. Everything echoed is escaped
-there; this module only lays out its answer.
+The checker is :func:`app.check.check_answer` (safe reading, 1 s limit in a worker
+process, a fair share per tab), the same one behind ``POST /api/check``. Everything echoed
+is escaped there; this module only lays out its answer.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from app.check import check_answer, quantities
+from app.check.texts import words
 from app.gui.render import BOX, esc
 
 if TYPE_CHECKING:
@@ -18,31 +19,10 @@ if TYPE_CHECKING:
 
     from app.gui.session import Session
 
-_WORDS = {
-    "fr": {
-        "title": "Vérifier ma réponse",
-        "result": "Résultat",
-        "answer": "Ma formule",
-        "check": "Vérifier",
-        "understood": "Compris comme :",
-        "right": "Juste",
-        "wrong": "Pas encore",
-    },
-    "en": {
-        "title": "Check my answer",
-        "result": "Result",
-        "answer": "My formula",
-        "check": "Check",
-        "understood": "Understood as:",
-        "right": "Right",
-        "wrong": "Not yet",
-    },
-}
-
 
 def result_html(result: dict[str, Any], lang: str) -> str:
     """The checker's answer as HTML (its texts are escaped, its maths generated)."""
-    w = _WORDS[lang]
+    w = words(lang)
     verdict = result.get("verdict")
     colour = {"right": "#1e7a46", "wrong": "#c62828"}.get(str(verdict), "#b36b00")
     head = esc(w.get(str(verdict), "")) if verdict else ""
@@ -70,20 +50,28 @@ class CheckControls:
 
     def build(self, gui: viser.GuiApi, question: str) -> None:
         lang = self.session.state.lang
-        catalogue = {q["id"]: q["quantities"] for q in quantities(lang)["questions"]}
+        listing = quantities(lang)
+        catalogue = {q["id"]: q["quantities"] for q in listing["questions"]}
         items = catalogue.get(question)
         if not items:
             return
-        w = _WORDS[lang]
+        w = words(lang)
         labels = {f"{it['label']['text']}": it["id"] for it in items}
+        client = f"tab:{self.session.client_id}"
         with gui.add_folder(f"{w['title']} — {question}", expand_by_default=False):
             choice = gui.add_dropdown(w["result"], tuple(labels))
             answer = gui.add_text(w["answer"], "")
             button = gui.add_button(w["check"])
             out = gui.add_html("")
+            gui.add_html(
+                '<div data-testid="check-notation" style="font-size:0.8em;color:#555">'
+                f"{esc(listing['notation'])}</div>"
+            )
 
         def run(_: Any) -> None:
-            result = check_answer(question, labels[str(choice.value)], str(answer.value), lang)
+            result = check_answer(
+                question, labels[str(choice.value)], str(answer.value), lang, client=client
+            )
             out.content = result_html(result, lang)
 
         button.on_click(run)

@@ -6,8 +6,9 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, FastAPI, Query
-from pydantic import BaseModel, ConfigDict, Field
+from fastapi import APIRouter, FastAPI, Query, Request
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic_core import PydanticCustomError
 
 from app import check
 
@@ -24,6 +25,18 @@ async def _lifespan(_: FastAPI) -> AsyncIterator[None]:
 router = APIRouter(prefix="/api", tags=["check"], lifespan=_lifespan)
 
 
+def _bounded(answer: str) -> str:
+    """An answer of at most ``check.MAX_LENGTH`` characters, else a 422 with a sentence."""
+    if len(answer) > check.MAX_LENGTH:
+        raise PydanticCustomError(
+            "string_too_long",
+            "answer: too long ({length} characters); at most {limit} are read. Shorten it, "
+            "for example by factoring, or check one term at a time.",
+            {"length": len(answer), "limit": check.MAX_LENGTH},
+        )
+    return answer
+
+
 class CheckRequest(BaseModel):
     """A student's answer to one result of the exercise, in the course's plain notation."""
 
@@ -34,8 +47,14 @@ class CheckRequest(BaseModel):
         description='the result checked, e.g. "A04[0,3]", "2T3", "C[0,0]" '
         "(see GET /api/check/quantities)"
     )
-    answer: Annotated[str, Field(max_length=check.MAX_LENGTH, strict=True)] = Field(
-        description=f'the formula, at most {check.MAX_LENGTH} characters, e.g. "a1*c1 + a2*c12"'
+    answer: Annotated[
+        str,
+        Field(strict=True, json_schema_extra={"maxLength": check.MAX_LENGTH}),
+        AfterValidator(_bounded),
+    ] = Field(
+        description=f"the formula in the course's notation, at most {check.MAX_LENGTH} "
+        'characters, e.g. "a1*c1 + a2*c12", "2a1 s2 (m2 lG2 + m3 a2)", '
+        r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"'
     )
     lang: Literal["fr", "en"] = "fr"
 
@@ -59,13 +78,16 @@ class Label(BaseModel):
 
 
 class CheckError(BaseModel):
-    kind: str
-    message: str = Field(description="the parser's message (English), HTML-escaped")
+    kind: str = Field(description="why it could not be read (a key of content/notation.toml)")
+    message: str = Field(description="the reason as a sentence (English), HTML-escaped")
 
 
 class Limits(BaseModel):
     max_length: int = Field(description="longest answer, in characters")
     timeout_s: float = Field(description="time limit of one check, in seconds")
+    per_client: int = Field(
+        description="most checks one client (address) may have running or waiting at once"
+    )
 
 
 class CheckResponse(BaseModel):
@@ -85,14 +107,19 @@ class CheckResponse(BaseModel):
 
 
 @router.post("/check", response_model=CheckResponse)
-def check_answer(request: CheckRequest) -> Any:
+def check_answer(request: CheckRequest, http: Request) -> Any:
     """Right or wrong, with a hint when the mistake is recognised, and the answer typeset.
 
     One check is limited to ``limits.timeout_s`` seconds (the worker running it is killed
-    past that, ``status`` is then "timeout"). An unreadable formula gives ``status``
-    "invalid" with the reason; an unknown quantity, or one of another question, gives 422.
+    past that, ``status`` is then "timeout"). Each remote address has at most
+    ``limits.per_client`` checks running or waiting; one more gets ``status`` "busy" at
+    once. An unreadable formula gives ``status`` "invalid" with the reason; an unknown
+    quantity, or one of another question, gives 422.
     """
-    return check.check_answer(request.question, request.quantity, request.answer, request.lang)
+    address = http.client.host if http.client else "unknown"
+    return check.check_answer(
+        request.question, request.quantity, request.answer, request.lang, client=f"api:{address}"
+    )
 
 
 @router.get("/check/quantities")

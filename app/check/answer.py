@@ -1,0 +1,163 @@
+"""The app-level check: :func:`check_answer` (what ``POST /api/check`` and the GUI call)
+and :func:`quantities` (the catalogue and the notation's help).
+
+The text is read by :mod:`models.notation` (never ``eval``, ``sympify`` or
+``parse_expr``) and compared by :mod:`models.answer_check`, **in a worker process** of
+:mod:`app.check.pool` (1 s limit, a fair share per client). Every string of the response
+that derives from the student's text is HTML-escaped.
+"""
+
+from __future__ import annotations
+
+import html
+import time
+from typing import Any
+
+from app import typeset
+from app.check import texts
+from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
+from app.i18n import LANGUAGES
+from models import answer_check as ac
+from models import notation
+
+#: Longest answer read, in characters.
+MAX_LENGTH = notation.MAX_LENGTH
+#: The worker job :func:`check_answer` runs (tests swap in ``"spin"``, a job that never ends).
+CHECK_JOB = "check"
+
+
+def quantity_or_error(question: str | None, quantity: str) -> ac.Quantity:
+    """The catalogue entry of ``quantity`` (checked against ``question``), else ValueError."""
+    entry = ac.catalogue().get(quantity)
+    if entry is None:
+        raise ValueError(
+            f"quantity: unknown {quantity!r:.60}; see GET /api/check/quantities for the list"
+        )
+    if question is not None and question != entry.question:
+        raise ValueError(
+            f"question: {quantity} belongs to question {entry.question}, not {question!r:.20}"
+        )
+    return entry
+
+
+def label(entry: ac.Quantity) -> dict[str, str]:
+    """``{"text", "latex", "mathml"}`` of a quantity's label."""
+    return {
+        "text": entry.label,
+        "latex": entry.latex,
+        "mathml": typeset.mathml(entry.latex, display=False),
+    }
+
+
+def _limits() -> dict[str, Any]:
+    return {"max_length": MAX_LENGTH, "timeout_s": TIMEOUT_S, "per_client": CLIENT_LIMIT}
+
+
+def check_answer(
+    question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
+) -> dict[str, Any]:
+    """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
+
+    ``client`` names who asks, for a fair share of the workers (the GUI gives its tab's id,
+    the API the remote address; None, for trusted callers such as grading, has no limit).
+
+    Returns ``status`` ("checked", "invalid", "timeout", "busy" or "error"),
+    ``verdict`` ("right"/"wrong", or None unless checked), ``message`` (the verdict
+    line), ``hints`` (each ``code``, ``text``, ``html``), ``hint`` (the first code),
+    ``echo`` (the answer as understood, ``latex`` and ``mathml``; ``text``, the
+    student's text HTML-escaped), ``error`` (for "invalid": ``kind`` and ``message``, the
+    English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
+    quantity, a question that does not match, or a language that is not "fr" or "en".
+    """
+    if lang not in LANGUAGES:
+        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
+    entry = quantity_or_error(question, quantity)
+    if not isinstance(answer, str):
+        raise ValueError("answer: expected text")
+    started = time.perf_counter()
+    outcome: tuple[str, Any]
+    if len(answer) > MAX_LENGTH:  # never sent to a worker
+        data = {"length": str(len(answer)), "limit": str(MAX_LENGTH)}
+        message = notation.NotationError("too_long", **data).message("en")
+        outcome = (
+            "ok",
+            {"status": "invalid", "error": {"kind": "too_long", "data": data, "message": message}},
+        )
+    else:
+        outcome = pool().call(CHECK_JOB, (entry.id, answer), TIMEOUT_S, client)
+    elapsed_ms = (time.perf_counter() - started) * 1000
+    shown = answer if len(answer) <= MAX_LENGTH else answer[:MAX_LENGTH] + "…"
+    response: dict[str, Any] = {
+        "question": entry.question,
+        "quantity": entry.id,
+        "label": label(entry),
+        "lang": lang,
+        "status": "error",
+        "verdict": None,
+        "message": "",
+        "hint": None,
+        "hints": [],
+        "echo": {"text": html.escape(shown, quote=True), "latex": None, "mathml": None},
+        "error": None,
+        "elapsed_ms": round(elapsed_ms, 1),
+        "limits": _limits(),
+    }
+    kind, result = outcome
+    if kind != "ok" or not isinstance(result, dict):
+        status = {"timeout": "timeout", "busy": "busy", "limit": "busy"}.get(kind, "error")
+        response["status"] = status
+        key = "busy_client" if kind == "limit" else status
+        response["message"] = texts.status_message(key, lang, TIMEOUT_S)
+        return response
+    status = str(result.get("status", "error"))
+    if status not in ("checked", "invalid"):
+        status = "error"
+    response["status"] = status
+    if status == "checked":
+        verdict = result["verdict"]
+        response["verdict"] = verdict
+        response["message"] = texts.status_message(verdict, lang, TIMEOUT_S)
+        response["echo"].update(result.get("echo") or {})
+        hints = []
+        for issue in result.get("issues", []):
+            filled = texts.hint(issue["template"], issue["values"], lang)
+            hints.append({"code": issue["code"], **filled})
+        response["hints"] = hints
+        response["hint"] = hints[0]["code"] if hints else None
+    elif status == "invalid":
+        error = result.get("error") or {}
+        kind_ = str(error.get("kind", "not_text"))
+        if kind_ not in texts.error_kinds():
+            kind_ = "not_text"
+        data = {str(k): str(v) for k, v in (error.get("data") or {}).items()}
+        sentence = texts.error_sentence(kind_, data, lang)
+        response["message"] = texts.status_message("invalid", lang, TIMEOUT_S)
+        response["error"] = {
+            "kind": kind_,
+            "message": html.escape(str(error.get("message", "")), quote=True),
+        }
+        response["hints"] = [{"code": f"error.{kind_}", **sentence}]
+        response["hint"] = f"error.{kind_}"
+    else:
+        response["message"] = texts.status_message("error", lang, TIMEOUT_S)
+    return response
+
+
+def quantities(lang: str = "fr") -> dict[str, Any]:
+    """The checkable quantities per question, with their labels, and the notation's help."""
+    if lang not in LANGUAGES:
+        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
+    help_ = texts.notation_help(lang)
+    return {
+        "lang": lang,
+        "notation": help_["summary"],
+        "notation_rules": help_["rules"],
+        "limits": _limits(),
+        "questions": [
+            {
+                "id": question,
+                "quantities": [{"id": q.id, "label": label(q)} for q in items],
+            }
+            for question, items in ac.quantities_by_question().items()
+        ],
+    }
