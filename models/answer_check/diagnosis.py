@@ -54,6 +54,7 @@ HINT_CODES: tuple[str, ...] = (
     "wrong_power",  # {variable} to the power {used} instead of {expected}
     "sin_cos",  # sin and cos swapped
     "wrong_variable",  # {used} in place of {expected} (in {term} if given)
+    "wrong_variables",  # positions for velocities (or velocities for accelerations…)
     "missing_variable",  # the result depends on {variables}, the answer does not
     "unexpected_variable",  # the answer depends on {variables}, the result does not
     "missing_terms",  # {terms} of the result are missing
@@ -344,7 +345,20 @@ def _whole(q: Quantity, answer: sp.Expr, probe: Probe) -> Issue | None:
     for x, y in _substitutions(answer, expected):
         if close(probe(answer.xreplace({x: y})), ve):
             return Issue("wrong_variable", {"used": x, "expected": y})
+    for shift in _SHIFTS:
+        used = sorted(answer.free_symbols & set(shift), key=str)
+        if len(used) > 1 and close(probe(answer.xreplace(shift)), ve):
+            return Issue("wrong_variables", {"used": used, "expected": [shift[x] for x in used]})
     return None
+
+
+# Every joint variable one derivative off at once: q for q̇, q̇ for q, q̇ for q̈, q̈ for q̇.
+_SHIFTS: tuple[dict[sp.Symbol, sp.Symbol], ...] = (
+    dict(zip(s.q, s.qd, strict=True)),
+    dict(zip(s.qd, s.q, strict=True)),
+    dict(zip(s.qd, s.qdd, strict=True)),
+    dict(zip(s.qdd, s.qd, strict=True)),
+)
 
 
 def diagnose(q: Quantity, answer: sp.Expr, probe: Probe, small: bool) -> list[Issue]:
