@@ -371,13 +371,40 @@ def hostile_inputs(sentinel: Path) -> list[str]:
         "a1 # comment <b>",
         "",
         "   ",
+        # the new forms: brackets, implicit products, decimal comma, primes, LaTeX
+        "[" * 41 + "a1" + "]" * 41,
+        "{" * 500 + "a1" + "}" * 500,
+        "[(" * 300 + "a1" + ")]" * 300,
+        r"\frac{" * 150 + "1" + "}{2}" * 150,
+        r"\frac{" * 1000 + "1" + "}{2}" * 1000,
+        r"\sqrt{" * 200 + "a_1" + "}" * 200,
+        r"\left(" * 200 + "a_1" + r"\right)" * 200,
+        r"a_1^{1000}",
+        r"a_1^{10^{10}}",
+        r"{{{a_1^{10}}^{10}}^{10}}",
+        "cos^9(cos^9(cos^9(th1)))",
+        "a1 " * 666,
+        "(a1+a2)" * 285,
+        "(c1+s1+c2+s2+c4+s4+c12+s12)" * 10,
+        "(c1 + s1 + c2 + s2 + c4 + s4)^10 (a1 + a2 + d4 + m1 + m2 + m3)^10",
+        "0,5" * 600,
+        "9" * 1999,
+        "θ1" + "'" * 1000,
+        r"\dot{" * 300 + r"\theta" + "}" * 300,
+        "a1c1" * 500,
+        "<script>alert(1)</script>" * 40,
+        r"\text{<script>alert(1)</script>}",
+        r"\frac{<img src=x onerror=alert(1)>}{2}",
+        "l_{<svg onload=alert(1)>}",
+        "a1\u00a0c1 - a2\u202fc12",  # no-break spaces (read as spaces)
+        " + ".join(["m1*lG1^2*th1d^2"] * 133),
     ]
 
 
 def test_hostile_inputs(client: TestClient, tmp_path: Path) -> None:
     sentinel = tmp_path / SENTINEL_NAME
     inputs = hostile_inputs(sentinel)
-    assert len(inputs) >= 50
+    assert len(inputs) >= 100
     timings = []
     for text in inputs:
         started = time.perf_counter()
@@ -389,7 +416,7 @@ def test_hostile_inputs(client: TestClient, tmp_path: Path) -> None:
         timings.append(elapsed)
         TIMINGS.append(elapsed)
         assert elapsed < BOUND_S, (text[:80], elapsed)
-        if len(text) > 500:
+        if len(text) > check.MAX_LENGTH:
             assert r.status_code == 422
             continue
         assert r.status_code == 200, (text[:80], r.text[:300])
