@@ -536,6 +536,13 @@ def test_json_roundtrip_of_response(client: TestClient) -> None:
     body = ask(client, "tau1", "H11*th1dd", "en")
     assert json.loads(json.dumps(body)) == body
     assert body["label"]["text"] == "τ₁"
+    # τ's echo keeps the course's names as written (H₁₁), not their long values.
+    assert body["echo"]["latex"] == r"H_{11} \ddot{\theta}_{1}"
+    body = ask(client, "tau1", r"B_{12} \dot{\theta}_2^2 + C_{1,12} θ1' θ2'", "en")
+    assert (
+        body["echo"]["latex"]
+        == r"B_{12} \dot{\theta}_{2}^{2} + C_{1,12} \dot{\theta}_{1} \dot{\theta}_{2}"
+    )
 
 
 def test_texts_complete() -> None:

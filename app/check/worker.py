@@ -15,6 +15,7 @@ from typing import Any
 
 from app.check import render
 from models import answer_check as ac
+from models import notation
 from models.notation import NotationError
 
 #: Memory a worker may allocate beyond what it holds when it starts, in bytes.
@@ -47,8 +48,18 @@ def job_check(quantity: str, text: str) -> dict[str, Any]:
         "verdict": result.verdict,
         "exact": result.exact,
         "issues": issues,
-        "echo": render.echo(expr),
+        "echo": render.echo(_as_written(quantity, text, expr)),
     }
+
+
+def _as_written(quantity: str, text: str, expr: Any) -> Any:
+    """The answer to show: with the course's names kept (H₁₁, C₁,₁₂…) where it used them."""
+    if not ac.catalogue()[quantity].names:
+        return expr
+    try:
+        return notation.read(text, ac.course_name_symbols()).value
+    except NotationError:  # pragma: no cover - it was read once already
+        return expr
 
 
 def job_spin(*_args: Any) -> dict[str, Any]:

@@ -25,11 +25,9 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     w = words(lang)
     verdict = result.get("verdict")
     colour = {"right": "#1e7a46", "wrong": "#c62828"}.get(str(verdict), "#b36b00")
-    head = esc(w.get(str(verdict), "")) if verdict else ""
     parts = [
         f'<div data-testid="check-verdict" data-verdict="{esc(verdict or result["status"])}" '
-        f'style="color:{colour};font-weight:600">{head} {esc(result.get("message", ""))}'
-        "</div>"
+        f'style="color:{colour};font-weight:600">{esc(result.get("message", ""))}</div>'
     ]
     for hint in result.get("hints") or []:
         parts.append(f'<div data-testid="check-hint" style="font-size:0.9em">{hint["html"]}</div>')
@@ -37,7 +35,7 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     if echo.get("mathml"):
         parts.append(
             f'<div style="font-size:0.85em;color:#555">{esc(w["understood"])}</div>'
-            f'<div data-testid="check-echo">{echo["mathml"]}</div>'
+            f'<div data-testid="check-echo" style="overflow-x:auto">{echo["mathml"]}</div>'
         )
     return f'<div style="{BOX}">' + "".join(parts) + "</div>"
 

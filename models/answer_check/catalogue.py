@@ -85,6 +85,20 @@ def course_names() -> dict[str, sp.Expr]:
     return names
 
 
+def course_name_symbols() -> dict[str, sp.Symbol]:
+    """The same names as :func:`course_names`, each as a symbol printed as the course writes
+    it (``H_{11}``, ``C_{1,12}``): to show an answer as it was written."""
+    names: dict[str, sp.Symbol] = {}
+    for i in range(4):
+        for j in range(4):
+            names[f"H{i + 1}{j + 1}"] = sp.Symbol(entry("H", i, j).latex)
+            names[f"B{i + 1}{j + 1}"] = sp.Symbol(entry("B", i, j).latex)
+        for k, (a, b) in enumerate(s.C_PAIRS):
+            names[f"C{i + 1}{a}{b}"] = sp.Symbol(entry("C", i, k).latex)
+        names[f"G{i + 1}"] = sp.Symbol(entry("G", i).latex)
+    return names
+
+
 _CATALOGUE: dict[str, Quantity] = {}
 _LOCK = threading.Lock()
 
