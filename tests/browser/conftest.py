@@ -101,6 +101,9 @@ class RunningApp:
             text=True,
             encoding="utf-8",
             env=env,
+            # Outside any source tree: the app's check workers (a forkserver, whose sys.path
+            # starts with the working directory) then import the code the script runs.
+            cwd=tempfile.gettempdir(),
         )
         self.lines: list[str] = []
         self._queue: queue.Queue[str | None] = queue.Queue()
