@@ -28,7 +28,6 @@ import asyncio
 import contextlib
 import os
 import re
-import shutil
 import signal
 import socket
 import subprocess
@@ -346,13 +345,15 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+#: The source tree these tests belong to: the server they start runs its code.
+SOURCE_ROOT = Path(__file__).resolve().parents[1]
+
+
 def scara_lab_command() -> list[str]:
-    """The installed ``scara-lab`` script of this interpreter (``python -m app.cli`` if none)."""
-    beside = Path(sys.executable).with_name("scara-lab")
-    if beside.exists():
-        return [str(beside)]
-    found = shutil.which("scara-lab")
-    return [found] if found else [sys.executable, "-m", "app.cli"]
+    """``scara-lab`` of this source tree: ``python -m app.cli`` (the script's entry point,
+    ``app.cli:main``), run from :data:`SOURCE_ROOT`. Not the installed script: in a second
+    checkout (a git worktree) that one runs the code of the checkout it was installed from."""
+    return [sys.executable, "-m", "app.cli"]
 
 
 class LabServer:
@@ -380,6 +381,7 @@ class LabServer:
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
             env=env,
+            cwd=SOURCE_ROOT,
         )
 
     @property

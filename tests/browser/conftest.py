@@ -16,7 +16,6 @@ import json
 import os
 import queue
 import re
-import shutil
 import signal
 import socket
 import subprocess
@@ -71,13 +70,15 @@ def chromium_executable() -> Path:
 
 
 # ---- the app, as a user starts it -----------------------------------------------------------
+#: The source tree these tests belong to: the app they start runs its code.
+SOURCE_ROOT = Path(__file__).resolve().parents[2]
+
+
 def _scara_lab_command() -> list[str]:
-    """The installed ``scara-lab`` script of this interpreter's environment."""
-    beside = Path(sys.executable).with_name("scara-lab")
-    found = str(beside) if beside.exists() else shutil.which("scara-lab")
-    if found is None:
-        pytest.fail("the scara-lab command is not installed (pip install -e .)", pytrace=False)
-    return [found]
+    """``scara-lab`` of this source tree: ``python -m app.cli`` (the script's entry point,
+    ``app.cli:main``), run from :data:`SOURCE_ROOT`. Not the installed script: in a second
+    checkout (a git worktree) that one runs the code of the checkout it was installed from."""
+    return [sys.executable, "-m", "app.cli"]
 
 
 def _free_port() -> int:
@@ -101,9 +102,7 @@ class RunningApp:
             text=True,
             encoding="utf-8",
             env=env,
-            # Outside any source tree: the app's check workers (a forkserver, whose sys.path
-            # starts with the working directory) then import the code the script runs.
-            cwd=tempfile.gettempdir(),
+            cwd=SOURCE_ROOT,
         )
         self.lines: list[str] = []
         self._queue: queue.Queue[str | None] = queue.Queue()
