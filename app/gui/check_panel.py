@@ -55,7 +55,7 @@ class CheckControls:
             return
         w = words(lang)
         labels = {f"{it['label']['text']}": it["id"] for it in items}
-        client = f"tab:{self.session.client_id}"
+        client = f"tab:{self.session.client.client_id}"
         with gui.add_folder(f"{w['title']} — {question}", expand_by_default=False):
             choice = gui.add_dropdown(w["result"], tuple(labels))
             answer = gui.add_text(w["answer"], "")
