@@ -10,6 +10,7 @@ fresh computation.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -21,7 +22,7 @@ from typing import TypeVar
 T = TypeVar("T")
 
 _ROOT = Path(__file__).resolve().parent.parent
-_SOURCES = ("models/*.py", "content/*.toml", "app/typeset.py", "app/panels.py")
+_SOURCES = ("models/**/*.py", "content/*.toml", "app/typeset.py", "app/panels.py")
 
 
 def cache_dir() -> Path:
@@ -33,7 +34,15 @@ def enabled() -> bool:
     return os.environ.get("SCARA_LAB_CACHE", "on").lower() not in ("off", "0", "no")
 
 
+@functools.cache
 def source_key() -> str:
+    """:func:`compute_source_key`, taken once, when this module is imported with the code it
+    describes: a process that runs old code must never file its values under the key of
+    newer sources on disk (a server left running while the tree changes)."""
+    return compute_source_key()
+
+
+def compute_source_key() -> str:
     """A hash of the sources and library versions the cached values depend on."""
     h = hashlib.sha256()
     for pattern in _SOURCES:
@@ -63,3 +72,6 @@ def cached(name: str, compute: Callable[[], T]) -> T:
     except OSError:
         pass
     return value
+
+
+source_key()  # now, while the sources on disk are the ones this process imported

@@ -40,9 +40,11 @@ def test_cached_comparisons_equal_a_fresh_comparison(tmp_path, monkeypatch):
 
 
 def test_the_key_changes_with_the_sources(tmp_path, monkeypatch):
-    key = cache.source_key()
+    key = cache.compute_source_key()
+    assert cache.source_key() == key  # taken at import, from the same sources
     monkeypatch.setattr(cache, "_SOURCES", (*cache._SOURCES, "README.md"))
-    assert cache.source_key() != key
+    assert cache.compute_source_key() != key
+    assert cache.source_key() == key  # a running process keeps the key of its own code
 
 
 def test_cache_can_be_switched_off(tmp_path, monkeypatch):
