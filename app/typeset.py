@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import html
 import re
-from collections.abc import Sequence
 from functools import lru_cache
 from typing import Any
 
@@ -43,17 +42,6 @@ def number(x: float, digits: int = 4) -> str:
     if abs(x) < 0.5 * 10**-digits:
         x = 0.0
     return f"{x:.{digits}f}"
-
-
-def numeric_matrix_latex(values: Sequence[Any] | np.ndarray, digits: int = 4) -> str:
-    """LaTeX bmatrix of a numeric array (1-D arrays as a column)."""
-    arr = np.asarray(values, dtype=float)
-    if arr.ndim == 0:
-        return number(float(arr), digits)
-    if arr.ndim == 1:
-        arr = arr[:, None]
-    rows = [" & ".join(number(float(x), digits) for x in row) for row in arr]
-    return r"\begin{bmatrix}" + r" \\ ".join(rows) + r"\end{bmatrix}"
 
 
 def _inner(tex: str) -> str:

@@ -293,19 +293,6 @@ class Trajectory:
         q, qd, qdd = self.state_at(float(t), wrap)
         return evaluate(q.tolist(), qd.tolist(), qdd.tolist(), self._params(params))
 
-    def resample(self, dt: float) -> Trajectory:
-        """The same plan sampled with step at most ``dt`` (s)."""
-        return _sample(
-            self.segments,
-            self.waypoints,
-            self.elbow,
-            dt,
-            self.params,
-            self.max_speed,
-            self.max_acceleration,
-            self.fraction,
-        )
-
     def _params(self, params: Mapping[str, float] | None) -> dict[str, float]:
         return {**self.params, **(params or {})}
 

@@ -6,18 +6,22 @@ response schema conformance, negative data rejected, positive data accepted…),
 every 422 names a place in the body, and a 200 of ``POST /api/panels`` holds the numbers of
 ``models.evaluate`` at the state that was sent.
 
-Requests made (counted by the ``after_call`` hook, asserted by the last test):
-``POST /api/panels`` about 200 coverage cases + 600 fuzzed (797 in our runs),
-``POST /api/panels/batch`` about 200 coverage cases + 100 fuzzed (307; each batch response is
-~3 kB per state, so fewer there), and 10 for each GET route: 1,134 in all, ≥ 1,000 asserted.
+Requests made, counted by the ``after_call`` hook and checked after each test by the
+autouse fixture ``_counted`` (so each test checks its own requests, whatever the order the
+tests run in, alone or together): ``POST /api/panels`` about 200 coverage cases + 600 fuzzed
+(about 800 in our runs, at least 700 asserted), ``POST /api/panels/batch`` about 200 coverage
+cases + 100 fuzzed (about 310, at least 270: each batch response is ~3 kB per state, so fewer
+there), and 10 to 36 for each GET route: about 1,160 in all, the minimums adding up to ≥ 1,000.
 """
 
 from __future__ import annotations
 
 import collections
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
+import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
 
@@ -34,8 +38,20 @@ schema.config.generation.update(
 #: The GET routes of the panels issue (``/api/check…``, another feature, has its own tests).
 GET_ROUTES = ("/api/robot", "/api/exercise", "/api/health")
 
-#: HTTP requests made, by operation label ("POST /api/panels"…) and status code.
+#: HTTP requests made by the running test, by operation label ("POST /api/panels"…) and
+#: status code.
 REQUESTS: collections.Counter[tuple[str, int]] = collections.Counter()
+
+#: The fewest requests a test must have made to each operation it fuzzed.
+MINIMUM_REQUESTS = {
+    "POST /api/panels": 700,
+    "POST /api/panels/batch": 270,
+    "GET /api/robot": 10,
+    "GET /api/exercise": 20,
+    "GET /api/health": 10,
+}
+#: Operations whose requests must include both accepted (200) and refused (422) data, 50 each.
+BOTH_OUTCOMES = ("POST /api/panels", "POST /api/panels/batch")
 
 #: A positive batch longer than this is cut to this length before it is sent (still a valid
 #: batch). The coverage phase sends 9,999- and 10,000-long batches, ~12 s for those two
@@ -104,20 +120,28 @@ def test_get_routes_never_a_server_error(case: schemathesis.Case) -> None:
     _run(case)
 
 
-def test_zz_at_least_1000_requests_and_no_server_error() -> None:
-    """Runs after the fuzzing tests above (pytest keeps the file's order)."""
-    total = sum(REQUESTS.values())
-    by_operation = collections.Counter()
+@pytest.fixture(autouse=True)
+def _counted() -> Iterator[None]:
+    """After each test: its requests reached one operation, often enough, with no 5xx."""
+    REQUESTS.clear()
+    yield
+    by_operation: collections.Counter[str] = collections.Counter()
     for (label, _), n in REQUESTS.items():
         by_operation[label] += n
-    assert total >= 1000, (total, dict(by_operation))
-    assert set(by_operation) == {
-        "POST /api/panels",
-        "POST /api/panels/batch",
-        *(f"GET {path}" for path in GET_ROUTES),
-    }
+    if not by_operation:  # a test that makes no request (the one below)
+        return
+    assert len(by_operation) == 1, dict(by_operation)
+    ((label, total),) = by_operation.items()
+    assert total >= MINIMUM_REQUESTS[label], (label, dict(REQUESTS))
     assert not [key for key in REQUESTS if key[1] >= 500], REQUESTS
-    # Both kinds of data reached the panels endpoints: accepted (200) and refused (422).
-    for label in ("POST /api/panels", "POST /api/panels/batch"):
+    if label in BOTH_OUTCOMES:
         assert REQUESTS[(label, 200)] >= 50, REQUESTS
         assert REQUESTS[(label, 422)] >= 50, REQUESTS
+
+
+def test_the_fuzzing_makes_at_least_1000_requests_and_covers_every_route() -> None:
+    """The per-test minimums checked by ``_counted`` add up to ≥ 1,000 requests, over every
+    operation fuzzed here."""
+    fuzzed = {"POST /api/panels", "POST /api/panels/batch", *(f"GET {p}" for p in GET_ROUTES)}
+    assert set(MINIMUM_REQUESTS) == fuzzed
+    assert sum(MINIMUM_REQUESTS.values()) >= 1000

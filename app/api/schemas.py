@@ -6,7 +6,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from app.state import THETA3_CHOICES, StudentState
+from app.state import StudentState
 
 #: Longest list ``POST /api/panels/batch`` accepts.
 MAX_BATCH = 10_000
@@ -111,10 +111,6 @@ class PanelResponse(BaseModel):
 class Health(BaseModel):
     status: str
     version: str
-
-
-def theta3_choices() -> tuple[str, ...]:
-    return THETA3_CHOICES
 
 
 def error_body(field: str, message: str) -> dict[str, Any]:

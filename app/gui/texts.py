@@ -11,7 +11,7 @@ from typing import Any
 
 from app.exercise_text import Question, load_erratum, load_exercise, load_remarks
 from app.gui.render import BOX, comparison_html, derived_html, esc
-from app.typeset import mathml, rich_text
+from app.typeset import rich_text
 
 _WORDS = {
     "fr": {
@@ -158,7 +158,3 @@ def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
                 f"<b>{esc(w['remark'])}.</b> {rich_text(remark.text(lang))}</div>"
             )
     return '<div style="padding-right:14px">' + "".join(blocks) + "</div>"
-
-
-def inline(tex: str) -> str:
-    return mathml(tex, display=False)
