@@ -424,6 +424,18 @@ class CheckPool:
                 target=self._spawn, args=(self._generation,), daemon=True, name="scara-check-spawn"
             ).start()
 
+    def prepare(self) -> None:
+        """Start the forkserver now: it imports sympy and this module (about 1 s) in its own
+        process, alongside the derivation of the catalogue in this one."""
+        with self._cond:
+            if self._ctx is None:
+                self._ctx = _context()
+            ctx = self._ctx
+        if ctx.get_start_method() == "forkserver":
+            from multiprocessing import forkserver
+
+            forkserver.ensure_running()
+
     def start(self) -> None:
         """Start the missing workers (in the background; returns at once)."""
         with self._cond:
@@ -529,14 +541,17 @@ def pool() -> CheckPool:
     return _POOL
 
 
-def warm_up() -> None:
-    """Derive the results and start the workers, in the background (server start-up)."""
-
-    def run() -> None:
-        _catalogue_payload()
-        _POOL.start()
-
-    threading.Thread(target=run, daemon=True, name="scara-check-warm-up").start()
+def warm_up_now() -> None:
+    """Derive the results, start every worker and run one check through the pool, before
+    returning (the server's warm-up, :mod:`app.readiness`); RuntimeError if it fails."""
+    _POOL.prepare()
+    _catalogue_payload()
+    if not _POOL.wait_ready():
+        raise RuntimeError("the check workers did not start")
+    entry = next(iter(ac.catalogue().values()))
+    status, result = _POOL.call(CHECK_JOB, (entry.id, "0"))
+    if status != "ok" or not isinstance(result, dict) or result.get("status") != "checked":
+        raise RuntimeError(f"a first check did not answer: {status} {result!r:.100}")
 
 
 # --------------------------------------------------------------------------------------------

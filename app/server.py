@@ -8,6 +8,7 @@ websocket to viser (subprotocols passed on), and serves the API under ``/api``.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import errno
 import io
@@ -24,6 +25,7 @@ import viser
 from fastapi import FastAPI, Response
 from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
 
+from app import readiness
 from app.api.main import create_app
 from app.classroom import Classroom, new_key
 from app.relay import (
@@ -184,7 +186,7 @@ def serve(
     except OSError as exc:
         print(f"scara-lab: cannot read the instructor key file: {exc.strerror}", file=sys.stderr)
         return 2
-    print("SCARA Lab: preparing the derivation…", flush=True)
+    print("SCARA Lab: starting (warming up the derivation and the answer checker)…", flush=True)
     room = Classroom(key) if classroom else None
     api, viser_server = build(room, host, port, allow_origins)
     shown = f"[{host}]" if ":" in host else host
@@ -207,7 +209,7 @@ def serve(
         ws_max_size=1 << 20,  # the page's messages are small; 1 MiB is plenty
         ws="websockets-sansio" if _has_sansio() else "auto",
     )
-    server = _QuietServer(config, ready_message=ready)
+    server = _QuietServer(config, ready_message=ready, warm_up=readiness.current())
     try:
         server.run()
     finally:
@@ -222,16 +224,35 @@ def serve(
 
 class _QuietServer(uvicorn.Server):
     """uvicorn's server, stopping cleanly on SIGINT/SIGTERM without re-raising them, and
-    saying it is ready only once it listens."""
+    saying it is ready only once it listens *and* ``warm_up`` is done (``/api/health`` is
+    200 from then on).
 
-    def __init__(self, config: uvicorn.Config, ready_message: str) -> None:
+    It listens at once (the app's lifespan starts the warm-up in the background), so that a
+    probe gets 503 "starting" rather than a refused connection, and a page opened early is
+    served and built as soon as the derivation is there."""
+
+    #: How often (s) the warm-up is looked at before the "running" line is printed.
+    POLL_S = 0.02
+
+    def __init__(
+        self, config: uvicorn.Config, ready_message: str, warm_up: readiness.WarmUp
+    ) -> None:
         super().__init__(config)
         self.ready_message = ready_message
+        self.warm_up = warm_up
+        self._announcer: asyncio.Task[None] | None = None
 
     async def startup(self, sockets: list[socket.socket] | None = None) -> None:
         await super().startup(sockets)
         if self.started:
-            print(self.ready_message, flush=True)
+            self._announcer = asyncio.get_running_loop().create_task(self._announce())
+
+    async def _announce(self) -> None:
+        while not self.warm_up.ready:
+            if self.should_exit:
+                return
+            await asyncio.sleep(self.POLL_S)
+        print(self.ready_message, flush=True)
 
     @contextlib.contextmanager
     def capture_signals(self) -> Iterator[None]:

@@ -47,6 +47,8 @@ import websockets
 import zstandard
 
 SUBPROTOCOL = f"viser-v{viser.__version__}"
+#: The repository root (the servers started here run its code).
+ROOT = Path(__file__).resolve().parents[1]
 
 #: The pose readout of a tab (``app/gui/render.py``, ``status_html``).
 READOUT_THETA1 = re.compile(r'data-testid="readout-q">θ1 = (-?\d+(?:\.\d+)?)°')
@@ -395,6 +397,8 @@ class LabServer:
         env = {
             **os.environ,
             "PYTHONUNBUFFERED": "1",
+            # This checkout's code, whichever checkout the ``scara-lab`` script was installed from.
+            "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH")))),
             "SCARA_LAB_INSTRUCTOR_KEY": key,
             **(env or {}),
         }

@@ -21,6 +21,7 @@ from fastapi.testclient import TestClient
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from app import readiness
 from app.api import routers
 from app.api.main import create_app
 from app.api.schemas import MAX_BATCH
@@ -440,7 +441,8 @@ def test_exercise() -> None:
     assert CLIENT.get("/api/exercise", params={"lang": "de"}).status_code == 422
 
 
-def test_health() -> None:
+def test_health_is_ok_once_warm() -> None:
+    assert readiness.current().wait(120), "the warm-up did not finish"
     r = CLIENT.get("/api/health")
     assert r.status_code == 200
     assert r.json() == {"status": "ok", "version": version("scara-lab")}
@@ -532,6 +534,7 @@ def test_the_server_stays_up_after_bad_requests() -> None:
         ("/api/panels/batch", b"[]"),
         ("/api/panels/batch", json.dumps([{"q": [0] * 4}] * (MAX_BATCH + 1)).encode()),
     ]
+    assert readiness.current().wait(120), "the warm-up did not finish"
     with live_server() as base, httpx.Client(base_url=base, timeout=30) as http:
         for path, content in bad:
             r = http.post(path, content=content, headers={"content-type": "application/json"})

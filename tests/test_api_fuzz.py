@@ -25,11 +25,17 @@ import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
 
+from app import readiness
 from app.api.main import create_app
 from app.api.schemas import MAX_BATCH
 from models import evaluate
 
 APP = create_app()
+#: Health answers as a warm server does (its "starting" 503 is tested in test_readiness.py):
+#: a warm-up with nothing to do, done.
+_WARM = readiness.WarmUp(steps=())
+_WARM.wait()
+APP.dependency_overrides[readiness.current] = lambda: _WARM
 schema = schemathesis.openapi.from_asgi("/openapi.json", APP)
 schema.config.generation.update(
     modes=[schemathesis.GenerationMode.POSITIVE, schemathesis.GenerationMode.NEGATIVE]

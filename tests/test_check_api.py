@@ -20,7 +20,7 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from app import check
+from app import check, readiness
 from app.api.main import create_app
 
 #: Generous bound per request on this shared machine (the enforced limit is check.TIMEOUT_S).
@@ -32,6 +32,7 @@ TIMINGS: list[float] = []
 @pytest.fixture(scope="module")
 def client() -> Iterator[TestClient]:
     with TestClient(create_app()) as c:  # the lifespan warms the pool up
+        assert readiness.current().wait(check.STARTUP_TIMEOUT_S), "not warm"
         assert check.pool().wait_ready(), "the check workers did not start"
         yield c
 

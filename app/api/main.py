@@ -6,6 +6,8 @@ they work with no internet.
 
 from __future__ import annotations
 
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -15,6 +17,8 @@ from fastapi.responses import JSONResponse, Response
 from fastapi_offline import FastAPIOffline
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from app import check as answer_check
+from app import readiness
 from app.api.limits import BodySizeLimit
 from app.api.routers import check, exercise, health, panels, robot
 from app.api.schemas import error_body
@@ -71,9 +75,20 @@ def _unexpected(_: Request, exc: Exception) -> JSONResponse:
     )
 
 
+@asynccontextmanager
+async def _lifespan(_: FastAPI) -> AsyncIterator[None]:
+    """Warm up in the background (the server listens at once, ``/api/health`` says
+    "starting" until warm); stop the check workers at the end."""
+    readiness.current().start()
+    yield
+    answer_check.pool().shutdown()
+    readiness.current().reset()
+
+
 def create_app() -> FastAPI:
     """A new API application (the viser relay is added by :mod:`app.server`)."""
     api = FastAPIOffline(
+        lifespan=_lifespan,
         title="SCARA Lab API",
         version="0.1.0",
         description="Every value the SCARA Lab panels show, in SI units. "

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator
-from contextlib import asynccontextmanager
 from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, FastAPI, Query
+from fastapi import APIRouter, Query
 from pydantic import BaseModel, ConfigDict, Field
 
 from app import check
@@ -14,14 +12,7 @@ from app import check
 _QUESTION = Literal["1b", "2a", "2c", "3a", "3b", "3c"]
 
 
-@asynccontextmanager
-async def _lifespan(_: FastAPI) -> AsyncIterator[None]:
-    check.warm_up()  # in the background: the server starts at once
-    yield
-    check.pool().shutdown()
-
-
-router = APIRouter(prefix="/api", tags=["check"], lifespan=_lifespan)
+router = APIRouter(prefix="/api", tags=["check"])
 
 
 class CheckRequest(BaseModel):
