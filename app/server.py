@@ -28,6 +28,7 @@ from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
 from app import readiness
 from app.api.main import create_app
 from app.classroom import Classroom, new_key
+from app.memory import return_freed_memory_on_disconnect
 from app.relay import (
     INSTRUCTOR_COOKIE,
     RelayPolicy,
@@ -123,6 +124,7 @@ def build(
         instructor_token_ok=classroom.token_ok if classroom is not None else lambda _t: False,
     )
     install(server, classroom, relay_secret=policy.secret)
+    return_freed_memory_on_disconnect(server)
     api = create_app()
     api.state.relay = policy
     attach_viser(api, server.get_port(), policy)
