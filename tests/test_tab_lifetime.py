@@ -1,0 +1,154 @@
+"""A closed tab leaves nothing behind: its Session is freed, the class forgets it, and the
+server gives the freed memory back (:mod:`app.memory`).
+
+In-process: :func:`app.server.build` (viser, the relay, the classroom) served by uvicorn in a
+thread, and tabs over raw websockets through the relay as a browser connects. Each Session
+is watched through a weak reference.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import gc
+import socket
+import threading
+import time
+import weakref
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+import uvicorn
+
+from app import readiness
+from app.classroom import Classroom
+from app.gui import session as session_module
+from app.memory import ReturnFreedMemory
+from app.server import build
+from tests.classroom_client import open_tab
+
+CYCLES = 50
+
+
+@pytest.fixture
+def watched(monkeypatch: pytest.MonkeyPatch) -> list[weakref.ref[Any]]:
+    """A weak reference to every Session built while the test runs."""
+    refs: list[weakref.ref[Any]] = []
+    original = session_module.Session.__init__
+
+    def init(self: Any, *args: Any, **kwargs: Any) -> None:
+        refs.append(weakref.ref(self))
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(session_module.Session, "__init__", init)
+    return refs
+
+
+@pytest.fixture
+def classroom_server() -> Iterator[tuple[str, Classroom, Any]]:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = int(s.getsockname()[1])
+    room = Classroom("tab-lifetime-key-0123456789")
+    api, viser_server = build(room, "127.0.0.1", port)
+    server = uvicorn.Server(
+        uvicorn.Config(api, host="127.0.0.1", port=port, log_level="critical", lifespan="off")
+    )
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30
+    while not server.started:
+        assert time.monotonic() < deadline, "uvicorn did not start"
+        time.sleep(0.02)
+    assert readiness.current().wait(180)
+    try:
+        yield f"ws://127.0.0.1:{port}/", room, viser_server
+    finally:
+        server.should_exit = True
+        thread.join(10)
+        room.stop()
+        viser_server.stop()
+
+
+def _wait_until(predicate: Any, timeout: float = 20.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return bool(predicate())
+
+
+def test_closed_tabs_leave_no_session_behind(
+    classroom_server: tuple[str, Classroom, Any], watched: list[weakref.ref[Any]]
+) -> None:
+    url, room, viser_server = classroom_server
+
+    async def cycles() -> None:
+        for k in range(CYCLES):
+            tab = await open_tab(url, f"tab-{k}")
+            if k % 2:  # every other one vanishes (TCP reset) instead of closing politely
+                tab.abort()
+            await tab.close()
+
+    asyncio.run(cycles())
+    assert len(watched) == CYCLES
+    # viser runs the disconnect callbacks as jobs of its own: wait for them.
+    assert _wait_until(lambda: not viser_server.get_clients() and not room.members)
+    gc.collect()
+    alive = [r for r in watched if r() is not None]
+    assert alive == [], f"{len(alive)} of {CYCLES} closed tabs' Sessions are still referenced"
+    assert room.instructors == set() and room.student_count() == 0
+
+
+def test_an_open_tab_keeps_its_session(
+    classroom_server: tuple[str, Classroom, Any], watched: list[weakref.ref[Any]]
+) -> None:
+    """The check above can see a Session that is kept: an open tab's is."""
+    url, room, _ = classroom_server
+
+    async def scenario() -> None:
+        tab = await open_tab(url, "staying")
+        gc.collect()
+        assert len(watched) == 1 and watched[0]() is not None
+        assert room.student_count() == 1
+        await tab.close()
+
+    asyncio.run(scenario())
+
+
+def test_freed_memory_is_given_back_once_per_burst_of_closes() -> None:
+    calls: list[str] = []
+    done = threading.Event()
+
+    def trim() -> None:
+        calls.append("trim")
+        done.set()
+
+    returner = ReturnFreedMemory(delay=0.2, trim=trim, collect=lambda: calls.append("collect"))
+    try:
+        for _ in range(20):  # twenty tabs closing at once
+            returner.poke()
+        assert done.wait(10)
+        time.sleep(0.4)  # nothing else pending: no second run
+        assert calls == ["collect", "trim"]
+        assert returner.runs == 1
+        done.clear()
+        returner.poke()  # a later close: another run
+        assert done.wait(10)
+        assert calls == ["collect", "trim", "collect", "trim"]
+    finally:
+        returner.stop()
+
+
+def test_the_real_trim_runs_on_this_system() -> None:
+    """On glibc ``malloc_trim(0)`` is found and answers 0 or 1; elsewhere there is none."""
+    from app import memory
+
+    trim = memory._glibc_trim()
+    if trim is None:
+        import platform
+
+        assert platform.libc_ver()[0] != "glibc"
+        return
+    assert trim() in (0, 1)
