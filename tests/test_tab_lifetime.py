@@ -14,7 +14,7 @@ import socket
 import threading
 import time
 import weakref
-from collections.abc import Iterator
+from collections.abc import Awaitable, Callable, Iterator
 from typing import Any
 
 import pytest
@@ -70,6 +70,25 @@ def classroom_server() -> Iterator[tuple[str, Classroom, Any]]:
         viser_server.stop()
 
 
+def _run(scenario: Callable[[], Awaitable[None]], limit: float = 240.0) -> None:
+    """Run the scenario in a thread of its own: another test's Playwright (sync API) may
+    hold a running event loop on the main thread, where asyncio.run() would refuse."""
+    errors: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            asyncio.run(asyncio.wait_for(scenario(), limit))  # type: ignore[arg-type]
+        except BaseException as exc:
+            errors.append(exc)
+
+    thread = threading.Thread(target=target, name="tab-lifetime-scenario")
+    thread.start()
+    thread.join(limit + 10)
+    assert not thread.is_alive(), f"the scenario did not finish within {limit:g} s"
+    if errors:
+        raise errors[0]
+
+
 def _wait_until(predicate: Any, timeout: float = 20.0) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -91,7 +110,7 @@ def test_closed_tabs_leave_no_session_behind(
                 tab.abort()
             await tab.close()
 
-    asyncio.run(cycles())
+    _run(cycles)
     assert len(watched) == CYCLES
     # viser runs the disconnect callbacks as jobs of its own: wait for them.
     assert _wait_until(lambda: not viser_server.get_clients() and not room.members)
@@ -114,7 +133,7 @@ def test_an_open_tab_keeps_its_session(
         assert room.student_count() == 1
         await tab.close()
 
-    asyncio.run(scenario())
+    _run(scenario)
 
 
 def test_freed_memory_is_given_back_once_per_burst_of_closes() -> None:

@@ -41,6 +41,8 @@ CHROMIUM_ARGS = [
     "--disable-component-update",
     "--disable-sync",
 ]
+#: The repository root (the app started here runs its code).
+ROOT = Path(__file__).resolve().parents[2]
 #: Where screenshots go (git-ignored).
 ARTEFACTS = Path(__file__).resolve().parents[1] / "artefacts"
 #: The line ``scara-lab`` prints once it serves; what the tests wait for.
@@ -92,7 +94,9 @@ class RunningApp:
     def __init__(self, port: int) -> None:
         self.port = port
         self.stderr = tempfile.TemporaryFile(mode="w+", encoding="utf-8")
-        env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+        # This checkout's code, whichever checkout the ``scara-lab`` script was installed from.
+        path = os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))
+        env = {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONPATH": path}
         self.proc = subprocess.Popen(
             [*_scara_lab_command(), "--port", str(port)],
             stdout=subprocess.PIPE,
