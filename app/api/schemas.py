@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any, TypeAlias
+from typing import Annotated, Any, Literal, TypeAlias
 
 from pydantic import BaseModel, ConfigDict, Field, create_model
 
-from app.state import THETA3_CHOICES, StudentState
+from app.state import StudentState
 from models.robot import PARAMETERS, Parameter
 
 #: Longest list ``POST /api/panels/batch`` accepts.
@@ -112,12 +112,8 @@ class PanelResponse(BaseModel):
 
 
 class Health(BaseModel):
-    status: str
+    status: Literal["ok", "starting"]
     version: str
-
-
-def theta3_choices() -> tuple[str, ...]:
-    return THETA3_CHOICES
 
 
 def error_body(field: str, message: str) -> dict[str, Any]:

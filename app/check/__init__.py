@@ -24,7 +24,7 @@ from app.check.pool import (
     TIMEOUT_S,
     CheckPool,
     pool,
-    warm_up,
+    warm_up_now,
 )
 from app.check.render import plain
 from app.check.texts import hint_texts
@@ -44,5 +44,5 @@ __all__ = [
     "pool",
     "quantities",
     "quantity_or_error",
-    "warm_up",
+    "warm_up_now",
 ]
