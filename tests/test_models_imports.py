@@ -43,10 +43,22 @@ def test_importing_every_models_module_loads_no_app_viser_or_fastapi() -> None:
         check=True,
     )
     result = json.loads(out.stdout.splitlines()[-1])
-    expected = sorted(f"models.{p.stem}" for p in MODELS.glob("*.py") if p.stem != "__init__")
+    expected = sorted(_module_names())
     assert result["imported"] == expected
     loaded = {name.split(".")[0] for name in result["modules"]}
     assert loaded.isdisjoint(FORBIDDEN), sorted(loaded & set(FORBIDDEN))
+
+
+def _module_names() -> list[str]:
+    """Every module and subpackage of ``models`` (its files, its subfolders' too)."""
+    names = []
+    for path in MODELS.rglob("*.py"):
+        parts = path.relative_to(MODELS).with_suffix("").parts
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        if parts:
+            names.append(".".join(("models", *parts)))
+    return names
 
 
 def _imported_packages(source: str) -> set[str]:
@@ -62,7 +74,7 @@ def _imported_packages(source: str) -> set[str]:
 def test_no_import_statement_in_models_names_app_viser_or_fastapi() -> None:
     offenders = {
         path.name: sorted(_imported_packages(path.read_text(encoding="utf-8")) & set(FORBIDDEN))
-        for path in sorted(MODELS.glob("*.py"))
+        for path in sorted(MODELS.rglob("*.py"))
     }
     assert {name: found for name, found in offenders.items() if found} == {}
 

@@ -19,6 +19,9 @@ from models.manipulability import ellipse_points
 from models.robot import DEFAULT_PARAMS
 
 FLOOR_Z = -0.35  # m, below R0 (the plane of the links)
+FLOOR_X = (-0.55, 1.05)  # m, the floor's extent around the base
+FLOOR_Y = (-0.8, 0.8)
+FLOOR_CELL = 0.1  # m between two floor lines
 FRAME_NAMES = ("/R0", "/R0/R1", "/R0/R1/R2", "/R0/R1/R2/R3", "/R0/R1/R2/R3/R4")
 LINK_GREY = (205, 210, 218)
 ACCENT = (38, 110, 190)
@@ -89,19 +92,41 @@ def _arrow(scene: viser.SceneApi, name: str, colour: tuple[int, int, int]) -> vi
     )
 
 
+def _light(scene: viser.SceneApi) -> None:
+    """Light that is cheap to draw in software WebGL (SwiftShader, no GPU): viser's default
+    environment map costs seconds on the first frame (its pre-filtering) and its default
+    lights' three shadow cascades double every frame's cost, although nothing here casts a
+    shadow. So: the two default lights without shadows, and a hemisphere light instead of
+    the environment's fill."""
+    scene.configure_environment_map(None)
+    scene.configure_default_lights(enabled=True, cast_shadow=False)
+    scene.add_light_hemisphere(
+        "/fill", sky_color=(255, 255, 255), ground_color=(150, 150, 160), intensity=1.5
+    )
+
+
+def _floor(scene: viser.SceneApi) -> None:
+    """The floor as one node of thin lines, 100 mm apart: viser's grid is a shader over the
+    whole plane (most of the canvas) that also samples the shadow maps, for every pixel."""
+    xs = np.linspace(FLOOR_X[0], FLOOR_X[1], round((FLOOR_X[1] - FLOOR_X[0]) / FLOOR_CELL) + 1)
+    ys = np.linspace(FLOOR_Y[0], FLOOR_Y[1], round((FLOOR_Y[1] - FLOOR_Y[0]) / FLOOR_CELL) + 1)
+    segments = [((x, ys[0], FLOOR_Z), (x, ys[-1], FLOOR_Z)) for x in xs]
+    segments += [((xs[0], y, FLOOR_Z), (xs[-1], y, FLOOR_Z)) for y in ys]
+    scene.add_line_segments(
+        "/floor",
+        points=np.array(segments, np.float32),
+        colors=(196, 198, 204),
+        thickness=1.0,
+        thickness_units="screen",
+    )
+
+
 def build_scene(scene: viser.SceneApi) -> ArmScene:
     """Draw the arm at q = 0 and return the handles that move."""
     a1, a2, d4 = DEFAULT_PARAMS["a1"], DEFAULT_PARAMS["a2"], DEFAULT_PARAMS["d4"]
     scene.set_up_direction("+z")
-    scene.add_grid(
-        "/floor",
-        width=1.6,
-        height=1.6,
-        position=(0.25, 0.0, FLOOR_Z),
-        cell_size=0.1,
-        section_size=0.5,
-        shadow_opacity=0.0,
-    )
+    _light(scene)
+    _floor(scene)
     # Base column under O0, and the joint-1 housing.
     _cyl_z(
         scene,
