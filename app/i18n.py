@@ -21,3 +21,17 @@ def t(key: str, lang: str, **values: object) -> str:
     if lang not in LANGUAGES:
         raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r}")
     return strings()[key][lang].format(**values)
+
+
+def table(prefix: str, lang: str) -> dict[str, str]:
+    """Every string whose key starts with ``prefix_``, by the rest of its key, in ``lang``
+    (a module's interface strings: ``table("classroom", "fr")["folder"]``)."""
+    if lang not in LANGUAGES:
+        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r}")
+    return _table(prefix, lang)
+
+
+@lru_cache(maxsize=64)
+def _table(prefix: str, lang: str) -> dict[str, str]:
+    start = prefix + "_"
+    return {k[len(start) :]: v[lang] for k, v in strings().items() if k.startswith(start)}

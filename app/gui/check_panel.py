@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 from app.check import check_answer, quantities
 from app.check.texts import words
 from app.gui.render import BOX, esc
+from app.gui.style import BAD, GOOD, WARNING
 
 if TYPE_CHECKING:
     import viser
@@ -24,7 +25,7 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     """The checker's answer as HTML (its texts are escaped, its maths generated)."""
     w = words(lang)
     verdict = result.get("verdict")
-    colour = {"right": "#1e7a46", "wrong": "#c62828"}.get(str(verdict), "#b36b00")
+    colour = {"right": GOOD, "wrong": BAD}.get(str(verdict), WARNING)
     parts = [
         f'<div data-testid="check-verdict" data-verdict="{esc(verdict or result["status"])}" '
         f'style="color:{colour};font-weight:600">{esc(result.get("message", ""))}</div>'

@@ -7,48 +7,12 @@ from typing import TYPE_CHECKING, Any
 from app.classroom import Classroom, NotInstructor
 from app.gui.guard import one_of
 from app.gui.render import PARTS, esc
+from app.i18n import table
 
 if TYPE_CHECKING:
     from app.gui.session import Session
 
-_WORDS = {
-    "fr": {
-        "folder": "Classe",
-        "key": "Clé de l'enseignant",
-        "login": "Connexion enseignant",
-        "logout": "Déconnexion",
-        "follow": "Suivez-moi (diffuser ma pose)",
-        "reveal": "Révéler pour tous",
-        "question": "Question",
-        "reset": "Réinitialiser tous",
-        "leave": "Explorer seul·e",
-        "rejoin": "Rejoindre l'enseignant",
-        "following": "Vous suivez l'enseignant.",
-        "alone": "Vous explorez seul·e.",
-        "waiting": "Mode classe.",
-        "instructor": "Enseignant·e — {n} étudiant·e·s connecté·e·s",
-        "refused": "Clé refusée",
-        "forbidden": "Action réservée à l'enseignant",
-    },
-    "en": {
-        "folder": "Classroom",
-        "key": "Instructor key",
-        "login": "Instructor login",
-        "logout": "Log out",
-        "follow": "Follow me (broadcast my pose)",
-        "reveal": "Reveal for everyone",
-        "question": "Question",
-        "reset": "Reset everyone",
-        "leave": "Explore on my own",
-        "rejoin": "Rejoin the instructor",
-        "following": "You are following the instructor.",
-        "alone": "You are exploring on your own.",
-        "waiting": "Classroom mode.",
-        "instructor": "Instructor — {n} students connected",
-        "refused": "Key refused",
-        "forbidden": "Instructor only",
-    },
-}
+_WORDS = "classroom"  # interface strings: content/ui.toml, keys classroom_*
 
 
 class ClassroomControls:
@@ -62,7 +26,7 @@ class ClassroomControls:
 
     def build(self) -> None:
         gui = self.session.client.gui
-        w = _WORDS[self.session.state.lang]
+        w = table(_WORDS, self.session.state.lang)
         h: dict[str, Any] = {}
         with gui.add_folder(w["folder"]):
             h["status"] = gui.add_html("")
@@ -104,7 +68,7 @@ class ClassroomControls:
         ok, message = self.classroom.login(self.session, str(self.h["key"].value))
         self.h["key"].value = ""
         if not ok:
-            w = _WORDS[self.session.state.lang]
+            w = table(_WORDS, self.session.state.lang)
             self.session.client.add_notification(
                 w["refused"], message, color="red", auto_close_seconds=5.0
             )
@@ -113,7 +77,7 @@ class ClassroomControls:
         try:
             run()
         except NotInstructor:
-            w = _WORDS[self.session.state.lang]
+            w = table(_WORDS, self.session.state.lang)
             self.session.client.add_notification(
                 w["forbidden"], w["forbidden"], color="red", auto_close_seconds=5.0
             )
@@ -122,7 +86,7 @@ class ClassroomControls:
         """Show the controls of this tab's role and the classroom's status."""
         if not self.h:
             return
-        w = _WORDS[self.session.state.lang]
+        w = table(_WORDS, self.session.state.lang)
         instructor = self.classroom.is_instructor(self.session)
         for name in ("follow", "question", "reveal", "reset", "logout"):
             self.h[name].visible = instructor

@@ -14,43 +14,14 @@ import viser
 import viser.transforms as vtf
 
 from app.gui.guard import clamp, finite, one_of
+from app.gui.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TAU_UNITS, TERM_COLOURS
+from app.i18n import table
 from app.motion import cycle_state, cycle_values, gizmo_target, workspace_values
 
 if TYPE_CHECKING:
     from app.gui.session import Session
 
-_WORDS = {
-    "fr": {
-        "folder": "Mouvement",
-        "gizmo": "Poignée en E (MGI)",
-        "elbow": "Coude",
-        "workspace": "Espace de travail (hauteur de E)",
-        "play": "Lecture",
-        "pause": "Pause",
-        "speed": "Vitesse",
-        "time": "t (s)",
-        "cycle": "Cycle prise-dépose (25 mm ↑, 305 mm →, 25 mm ↓, retour)",
-        "cycle_time": "Durée du cycle : {t:.3f} s",
-        "unreachable": "Cible inatteignable",
-        "tab": "Cycle",
-        "joint": "Articulation",
-    },
-    "en": {
-        "folder": "Motion",
-        "gizmo": "Handle at E (inverse model)",
-        "elbow": "Elbow",
-        "workspace": "Workspace (at E's height)",
-        "play": "Play",
-        "pause": "Pause",
-        "speed": "Speed",
-        "time": "t (s)",
-        "cycle": "Pick-and-place cycle (25 mm ↑, 305 mm →, 25 mm ↓, back)",
-        "cycle_time": "Cycle time: {t:.3f} s",
-        "unreachable": "Target out of reach",
-        "tab": "Cycle",
-        "joint": "Joint",
-    },
-}
+_WORDS = "motion"  # interface strings: content/ui.toml, keys motion_*
 
 
 def _series(label: str, colour: str) -> viser.uplot.Series:
@@ -96,7 +67,7 @@ class MotionControls:
         self._workspace_key: tuple[Any, ...] | None = None
 
     def words(self) -> dict[str, str]:
-        return _WORDS[self.session.state.lang]
+        return table(_WORDS, self.session.state.lang)
 
     # ---- building ---------------------------------------------------------------------------
     def build_controls(self, gui: viser.GuiApi) -> None:
@@ -131,7 +102,7 @@ class MotionControls:
         w = self.words()
         data = cycle_values(dict(self.session.state.params) or None)
         t = np.asarray(data["t"], dtype=float)
-        colours = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad", "#222222")
+        colours = JOINT_COLOURS
 
         def plot(title: str, curves: list[tuple[str, str, np.ndarray]], aspect: float) -> None:
             series = (_series("t (s)", "#000"), *(_series(n, c) for n, c, _ in curves))
@@ -156,22 +127,20 @@ class MotionControls:
                 2.2,
             )
         terms = data["tau_terms"]
-        for j, unit in enumerate(("N·m", "N·m", "N", "N·m")):
-            curves = [(f"τ{j + 1} ({unit})", "#222222", data["tau"][:, j])]
+        for j, unit in enumerate(TAU_UNITS):
+            curves = [(f"τ{j + 1} ({unit})", TAU_COLOUR, data["tau"][:, j])]
             curves += [
-                (label, colours[k], terms[name][:, j])
-                for k, (label, name) in enumerate(
-                    (
-                        ("H q̈", "inertial"),
-                        ("B [q̇²]", "centrifugal"),
-                        ("C [q̇q̇]", "coriolis"),
-                        ("G", "gravity"),
-                    )
+                (label, TERM_COLOURS[name], terms[name][:, j])
+                for label, name in (
+                    ("H q̈", "inertial"),
+                    ("B [q̇²]", "centrifugal"),
+                    ("C [q̇q̇]", "coriolis"),
+                    ("G", "gravity"),
                 )
             ]
             plot(f"τ{j + 1}(t)", curves, 2.2)
-        plot("det J(t)", [("det ²J (m²)", "#c62828", data["det_J_R2"])], 2.6)
-        plot("T(t)", [("T (J)", "#3b6fb6", data["T"])], 2.6)
+        plot("det J(t)", [("det ²J (m²)", BAD, data["det_J_R2"])], 2.6)
+        plot("T(t)", [("T (J)", NEUTRAL, data["T"])], 2.6)
         plot(
             "τ_i q̇_i (t)",
             [(f"P{j + 1} (W)", colours[j], data["power"][:, j]) for j in range(4)],

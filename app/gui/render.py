@@ -6,6 +6,7 @@ from __future__ import annotations
 import html
 from typing import Any
 
+from app.gui.style import BAD, GOOD, TAU_COLOUR, TAU_UNITS, TERM_COLOURS, WARNING
 from app.i18n import t
 
 BOX = (
@@ -41,9 +42,7 @@ def status_html(values: dict[str, Any], address: str = "", session: str = "") ->
     in data attributes that the page's address script reads."""
     r = values["readout"]
     status = values["status"]
-    colour = {"ok": "#1e7a46", "near": "#b36b00", "singular": "#c62828"}[
-        status["singularity_level"]
-    ]
+    colour = {"ok": GOOD, "near": WARNING, "singular": BAD}[status["singularity_level"]]
     rows = (
         f'<div data-testid="readout-q" data-scara-url="{esc(address)}" '
         f'data-scara-session="{esc(session)}">θ1 = {esc(r["theta1"])} · θ2 = {esc(r["theta2"])} · '
@@ -54,7 +53,7 @@ def status_html(values: dict[str, Any], address: str = "", session: str = "") ->
         f"{status['singularity_index']:.4f}</div>"
     )
     for m in status["messages"]:
-        c = "#c62828" if m["level"] == "error" else "#b36b00"
+        c = BAD if m["level"] == "error" else WARNING
         rows += f'<div data-testid="status-message" style="color:{c}">{esc(m["text"])}</div>'
     return f'<div style="{BOX};font-size:0.85em">{rows}</div>'
 
@@ -64,14 +63,9 @@ def bars_html(values: dict[str, Any]) -> str:
     terms = values["numbers"]["tau_terms"]
     tau = values["numbers"]["tau"]
     names = ("inertial", "centrifugal", "coriolis", "gravity")
-    colours = {
-        "inertial": "#3b6fb6",
-        "centrifugal": "#e08a1e",
-        "coriolis": "#8e44ad",
-        "gravity": "#2e8b57",
-    }
+    colours = TERM_COLOURS
     scale = max([abs(x) for n in names for x in terms[n]] + [abs(x) for x in tau] + [1e-9])
-    units = ("N·m", "N·m", "N", "N·m")
+    units = TAU_UNITS
     rows = []
     for i in range(4):
         cells = []
@@ -79,7 +73,7 @@ def bars_html(values: dict[str, Any]) -> str:
             value = tau[i] if n == "tau" else terms[n][i]
             width = 50 * abs(value) / scale
             left = 50 if value >= 0 else 50 - width
-            colour = "#222" if n == "tau" else colours[n]
+            colour = TAU_COLOUR if n == "tau" else colours[n]
             label = f"τ{i + 1}" if n == "tau" else t(f"term_{n}", values["lang"])
             value = 0.0 if abs(value) < 5e-4 else value
             cells.append(
@@ -177,13 +171,13 @@ def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -
     if entry["matches"]:
         verdict = (
             f'<span data-testid="{esc(testid)}" data-verdict="match" '
-            f'style="color:#1e7a46;font-weight:600">{esc(t("match", lang))}</span>'
+            f'style="color:{GOOD};font-weight:600">{esc(t("match", lang))}</span>'
         )
         body = math_block(entry["printed"]["mathml"])
     else:
         verdict = (
             f'<span data-testid="{esc(testid)}" data-verdict="erratum" '
-            f'style="color:#c62828;font-weight:600">{esc(t("erratum", lang))}</span>'
+            f'style="color:{BAD};font-weight:600">{esc(t("erratum", lang))}</span>'
         )
         body = (
             f'<div style="font-size:0.8em;color:#555">{esc(t("printed", lang))}</div>'
@@ -198,7 +192,7 @@ def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -
             )
         if explanation:
             body += f'<div style="font-size:0.85em;margin-top:4px">{explanation}</div>'
-    border = "#1e7a46" if entry["matches"] else "#c62828"
+    border = GOOD if entry["matches"] else BAD
     return (
         f'<div style="{BOX};border-left:4px solid {border}">'
         f'<div style="font-size:0.85em">{esc(entry["label"])} — {verdict}</div>{body}</div>'

@@ -7,7 +7,7 @@ only: poses and vectors come from the panel values.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -31,16 +31,79 @@ OMEGA_SCALE = 0.02  # m per rad/s
 ELLIPSE_SCALE = 0.35  # m per (m/rad)
 
 
+_A1_MM = DEFAULT_PARAMS["a1"] * 1000
+_A2_MM = DEFAULT_PARAMS["a2"] * 1000
 _D4_MM = DEFAULT_PARAMS["d4"] * 1000
-#: Text, position in its own frame and anchor of each frame's origin label.
-_Anchor = Literal["bottom-left", "bottom-center", "center-right", "top-center"]
-_ORIGIN_LABELS: tuple[tuple[str, tuple[float, float, float], _Anchor], ...] = (
-    ("R0 · O0", (0.012, -0.014, 0.0), "bottom-left"),
-    ("R1 · O1", (0.012, 0.014, 0.0), "bottom-left"),
-    ("R2 · O2", (0.0, 0.0, -0.07), "bottom-center"),  # z2 points down: above the link
-    ("R3 · O3  (α3 = π)", (-0.015, 0.0, 0.0), "center-right"),
-    (f"R4 · O4 = E  (d4 = {_D4_MM:.0f} mm, α4 = π)", (0.0, 0.0, 0.05), "top-center"),
+_Anchor = Literal[
+    "top-left",
+    "top-center",
+    "top-right",
+    "center-left",
+    "center-center",
+    "center-right",
+    "bottom-left",
+    "bottom-center",
+    "bottom-right",
+]
+
+
+@dataclass(frozen=True)
+class LabelSpec:
+    """One label of the scene: where it hangs and how it is drawn (a screen-size label of
+    12 × ``scale`` CSS px, its box's ``anchor`` point on ``position``)."""
+
+    name: str  # scene node name
+    frame: int | None  # the frame it hangs in (index into FRAME_NAMES), None: the world
+    text: str
+    position: tuple[float, float, float]  # m, in that frame
+    anchor: _Anchor
+    scale: float  # viser's font_screen_scale
+
+
+def _frame_labels(
+    i: int, origin: str, at: tuple[float, float, float], anchor: _Anchor
+) -> tuple[LabelSpec, ...]:
+    name = FRAME_NAMES[i]
+    return (
+        LabelSpec(f"{name}/origin_label", i, origin, at, anchor, 0.8),
+        LabelSpec(f"{name}/x_label", i, f"x{i}", (0.1, 0.0, 0.0), "center-left", 0.7),
+        LabelSpec(f"{name}/z_label", i, f"z{i}", (0.0, 0.0, 0.1), "bottom-center", 0.7),
+    )
+
+
+#: Each frame's labels (origin, x, z). O2, O3 and O4 stand on one vertical line (and
+#: O2 = O3 at d3 = 0): their labels are spread out along it.
+FRAME_LABELS: tuple[tuple[LabelSpec, ...], ...] = (
+    _frame_labels(0, "R0 · O0", (0.012, -0.014, 0.0), "bottom-left"),
+    _frame_labels(1, "R1 · O1", (0.012, 0.014, 0.0), "bottom-left"),
+    _frame_labels(2, "R2 · O2", (0.0, 0.0, -0.07), "bottom-center"),  # z2 down: above
+    _frame_labels(3, "R3 · O3  (α3 = π, θ3 = 0)", (-0.015, 0.0, 0.0), "center-right"),
+    _frame_labels(
+        4, f"R4 · O4 = E  (d4 = {_D4_MM:.0f} mm, α4 = π)", (0.0, 0.0, 0.05), "top-center"
+    ),
 )
+A1_LABEL = LabelSpec(
+    "/R0/R1/a1_label",
+    1,
+    f"a1 = {_A1_MM:.0f} mm",
+    (-DEFAULT_PARAMS["a1"] / 2, 0.0, 0.07),
+    "bottom-center",
+    0.75,
+)
+#: R2's z points down (α2 = π): +z2 is below the link.
+A2_LABEL = LabelSpec(
+    "/R0/R1/R2/a2_label",
+    2,
+    f"a2 = {_A2_MM:.0f} mm  ·  α2 = π",
+    (-DEFAULT_PARAMS["a2"] / 2, 0.0, 0.08),
+    "top-center",
+    0.75,
+)
+#: Halfway between O2 and O3, on the quill (text and height follow d3).
+D3_LABEL = LabelSpec("/R0/R1/R2/R3/d3_label", 3, "d3 = 0 mm", (0.02, 0.0, 0.0), "center-left", 0.75)
+#: Above E (shown near a singularity).
+SINGULAR_LABEL = LabelSpec("/singular_label", None, "", (0.0, 0.0, 0.12), "bottom-center", 1.0)
+SINGULAR_LIFT = np.array([0.0, 0.0, 0.1])  # m above E
 
 
 @dataclass
@@ -121,6 +184,17 @@ def _floor(scene: viser.SceneApi) -> None:
     )
 
 
+def _add_label(scene: viser.SceneApi, spec: LabelSpec, visible: bool = True) -> viser.LabelHandle:
+    return scene.add_label(
+        spec.name,
+        spec.text,
+        position=spec.position,
+        font_screen_scale=spec.scale,
+        anchor=spec.anchor,
+        visible=visible,
+    )
+
+
 def build_scene(scene: viser.SceneApi) -> ArmScene:
     """Draw the arm at q = 0 and return the handles that move."""
     a1, a2, d4 = DEFAULT_PARAMS["a1"], DEFAULT_PARAMS["a2"], DEFAULT_PARAMS["d4"]
@@ -141,34 +215,7 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
     for i, name in enumerate(FRAME_NAMES):
         frame = scene.add_frame(name, axes_length=0.09, axes_radius=0.0035, origin_radius=0.007)
         frames.append(frame)
-        # O2, O3 and O4 stand on one vertical line (and O2 = O3 at d3 = 0): their labels
-        # are spread out along it, R2's above the link, R3's to the left, R4's below E.
-        text, position, anchor = _ORIGIN_LABELS[i]
-        labels.append(
-            [
-                scene.add_label(
-                    f"{name}/origin_label",
-                    text,
-                    position=position,
-                    font_screen_scale=0.8,
-                    anchor=anchor,
-                ),
-                scene.add_label(
-                    f"{name}/x_label",
-                    f"x{i}",
-                    position=(0.1, 0, 0),
-                    font_screen_scale=0.7,
-                    anchor="center-left",
-                ),
-                scene.add_label(
-                    f"{name}/z_label",
-                    f"z{i}",
-                    position=(0, 0, 0.1),
-                    font_screen_scale=0.7,
-                    anchor="bottom-center",
-                ),
-            ]
-        )
+        labels.append([_add_label(scene, spec) for spec in FRAME_LABELS[i]])
     # Link 1 lies along x1 from O0 (at -a1) to O1, just above the plane of the links.
     scene.add_box(
         "/R0/R1/link1",
@@ -180,13 +227,7 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
     )
     _cyl_z(scene, "/R0/R1/joint1", 0.06, 0.06, (-a1, 0, 0.03), (150, 156, 166))
     _cyl_z(scene, "/R0/R1/joint2", 0.05, 0.07, (0, 0, 0.0), (150, 156, 166))
-    scene.add_label(
-        "/R0/R1/a1_label",
-        f"a1 = {a1 * 1000:.0f} mm",
-        position=(-a1 / 2, 0, 0.07),
-        font_screen_scale=0.75,
-        anchor="bottom-center",
-    )
+    _add_label(scene, A1_LABEL)
     # Link 2 along x2 from O1 to O2; R2's z points down (α2 = π), so +z2 is below.
     link2 = scene.add_box(
         "/R0/R1/R2/link2",
@@ -196,23 +237,11 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
         cast_shadow=False,
         receive_shadow=False,
     )
-    scene.add_label(
-        "/R0/R1/R2/a2_label",
-        f"a2 = {a2 * 1000:.0f} mm  ·  α2 = π",
-        position=(-a2 / 2, 0, 0.08),
-        font_screen_scale=0.75,
-        anchor="top-center",
-    )
+    _add_label(scene, A2_LABEL)
     _cyl_z(scene, "/R0/R1/R2/quill_guide", 0.03, 0.08, (0, 0, 0.02), (150, 156, 166))
     # The quill moves with R3 (z3 up): from O3 up past the top of its 210 mm stroke.
     _cyl_z(scene, "/R0/R1/R2/R3/quill", 0.011, 0.29, (0, 0, 0.145), (90, 96, 108))
-    d3_label = scene.add_label(
-        "/R0/R1/R2/R3/d3_label",
-        "d3 = 0 mm",
-        position=(0.02, 0, 0.0),
-        font_screen_scale=0.75,
-        anchor="center-left",
-    )
+    d3_label = _add_label(scene, D3_LABEL)
     # The gripper on R4 (z4 down): a palm from O3 to O4, two fingers below E.
     scene.add_box(
         "/R0/R1/R2/R3/R4/palm",
@@ -236,14 +265,7 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
     ellipse = scene.add_line_segments(
         "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=(30, 160, 90), thickness=0.003
     )
-    singular_label = scene.add_label(
-        "/singular_label",
-        "",
-        position=(0, 0, 0.12),
-        font_screen_scale=1.0,
-        anchor="bottom-center",
-        visible=False,
-    )
+    singular_label = _add_label(scene, SINGULAR_LABEL, visible=False)
     return ArmScene(frames, labels, link2, d3_label, velocity, omega, ellipse, singular_label)
 
 
@@ -307,10 +329,10 @@ def scene_geometry(
         link2_colour=_blend(LINK_GREY, WARN, danger),
         ellipse_colour=np.array(_blend((30, 160, 90), WARN, danger), np.uint8),
         singular_text=singular_text,
-        singular_position=e + np.array([0.0, 0.0, 0.1]),
+        singular_position=e + SINGULAR_LIFT,
         # Halfway between O2 and O3, on the quill (R3's z is up, so O2 is at +d3).
         d3_text=f"d3 = {q[2] * 1000:.0f} mm",
-        d3_position=(0.02, 0.0, q[2] / 2),
+        d3_position=(D3_LABEL.position[0], D3_LABEL.position[1], q[2] / 2),
         r3_text=f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})",
     )
 
@@ -358,6 +380,29 @@ def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
     if old is None or old.r3_text != g.r3_text:
         arm.frame_labels[3][0].text = g.r3_text
     arm.shown = g
+
+
+def placed_labels(g: SceneGeometry) -> list[tuple[LabelSpec, np.ndarray]]:
+    """The labels drawn for one state (texts that move included, the hidden singularity
+    label left out), each with its anchor point in R0, i.e. the scene's world."""
+    poses = [vtf.SE3.identity()]
+    for wxyz, position in g.frames:
+        local = vtf.SE3.from_rotation_and_translation(vtf.SO3(np.asarray(wxyz)), position)
+        poses.append(poses[-1] @ local)
+    r3_origin = FRAME_LABELS[3][0]
+    specs = [
+        replace(spec, text=g.r3_text) if spec is r3_origin else spec
+        for labels in FRAME_LABELS
+        for spec in labels
+    ]
+    specs += [A1_LABEL, A2_LABEL, replace(D3_LABEL, text=g.d3_text, position=g.d3_position)]
+    placed = []
+    for spec in specs:
+        assert spec.frame is not None
+        placed.append((spec, poses[spec.frame].apply(np.asarray(spec.position, dtype=float))))
+    if g.singular_text is not None:
+        placed.append((replace(SINGULAR_LABEL, text=g.singular_text), g.singular_position))
+    return placed
 
 
 def show_frames(arm: ArmScene, visible: list[bool]) -> None:

@@ -50,7 +50,7 @@ from models.evaluate import resolve_params
 from models.robot import JOINTS, PARAMETERS
 
 #: Shortest interval (s) between two writes of a follower's live matrices during follow-me.
-FOLLOWER_PANEL_PERIOD = 0.25
+FOLLOWER_PANEL_PERIOD = 1.0
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.
 WIDE_LAYOUT_MIN_WIDTH = 1280

@@ -16,6 +16,7 @@ from pydantic import ValidationError
 
 from app.api.simulation_schemas import SimulateRequest
 from app.gui import render
+from app.gui.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
 from app.i18n import t
 from app.simulation import simulate
 
@@ -24,10 +25,9 @@ if TYPE_CHECKING:
 
 _SCENARIOS = ("free", "torque", "control", "statics", "resolved_rate")
 _JOINTS = ("θ1", "θ2", "d3", "θ4")
-_COLOURS = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad")
+_COLOURS = JOINT_COLOURS
 _TERMS = (("H q̈", "inertial"), ("B [q̇²]", "centrifugal"), ("C [q̇q̇]", "coriolis"), ("G", "gravity"))
-_TERM_COLOURS = {"inertial": "#3b6fb6", "centrifugal": "#e08a1e", "coriolis": "#8e44ad"}
-_TERM_COLOURS["gravity"] = "#2e8b57"
+_TERM_COLOURS = TERM_COLOURS
 #: SI → display (°, °, mm, °) for each joint.
 _DISPLAY = np.array([180 / math.pi, 180 / math.pi, 1000.0, 180 / math.pi])
 _FPS = 30.0
@@ -298,7 +298,7 @@ class SimulationControls:
         tau = np.asarray(r["tau"])
         terms = {k: np.asarray(v) for k, v in r["tau_terms"].items()}
         for j, unit in enumerate(("N·m", "N·m", "N", "N·m")):
-            curves = [(f"τ{j + 1} ({unit})", "#222222", tau[:, j])]
+            curves = [(f"τ{j + 1} ({unit})", TAU_COLOUR, tau[:, j])]
             curves += [(label, _TERM_COLOURS[name], terms[name][:, j]) for label, name in _TERMS]
             plot(f"τ{j + 1}(t)", curves)
         T, V = np.asarray(r["T"]), np.asarray(r["V"])
@@ -333,7 +333,7 @@ class SimulationControls:
         cells = []
         for name, x in zip(_JOINTS, ratio, strict=True):
             red = x >= 0.999
-            colour = "#c62828" if red else "#3b6fb6"
+            colour = BAD if red else NEUTRAL
             cells.append(
                 f'<div style="display:flex;align-items:center;height:14px;font-size:0.75em">'
                 f'<span style="width:30px">{name}</span>'

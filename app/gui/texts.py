@@ -11,34 +11,14 @@ from typing import Any
 
 from app.exercise_text import Question, load_erratum, load_exercise, load_remarks
 from app.gui.render import BOX, comparison_html, derived_html, esc
+from app.i18n import table
 from app.typeset import rich_text
 
-_WORDS = {
-    "fr": {
-        "question": "Question",
-        "points": "points",
-        "answer": "Réponse imprimée",
-        "derivation": "Dérivation de l'app (sympy)",
-        "live": "Valeurs à la pose courante",
-        "remark": "Remarque",
-        "other": "Autres résultats imprimés dans cette réponse",
-        "point": "point",
-    },
-    "en": {
-        "question": "Question",
-        "points": "points",
-        "answer": "Printed answer",
-        "derivation": "The app's derivation (sympy)",
-        "live": "Values at the current pose",
-        "remark": "Remark",
-        "other": "Other printed results in this answer",
-        "point": "point",
-    },
-}
+_WORDS = "text"  # interface strings: content/ui.toml, keys text_*
 
 
 def words(lang: str) -> dict[str, str]:
-    return _WORDS[lang]
+    return table(_WORDS, lang)
 
 
 def _p(text: str) -> str:

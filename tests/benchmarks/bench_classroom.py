@@ -55,7 +55,6 @@ from tests.classroom_client import (  # noqa: E402
     GuiClient,
     LabServer,
     cpu_seconds,
-    login_instructor,
     open_tab,
     rss_mb,
     start_server,
@@ -342,8 +341,11 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
 
     # ---- phase 1: connect --------------------------------------------------------------------
     t0 = time.perf_counter()
-    teacher = await open_tab(server.ws, "instructor")
-    await login_instructor(teacher, KEY, follow=False)
+    # The instructor opens the private link (its cookie): no key to type.
+    teacher = await open_tab(
+        server.ws, "instructor", headers={"Cookie": server.instructor_cookie()}
+    )
+    await teacher.wait_until(lambda: teacher.role() == "instructor", 30.0)
     to_gui: list[float] = []
     tabs = await connect_many(server.ws, args.students, "student", times=to_gui)
     connect_s = time.perf_counter() - t0
@@ -408,6 +410,16 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         f"{solo_hz:.1f} poses/s reach a student"
     )
     bytes0 = {t.name: t.bytes_in for t in tabs}
+    health_load: list[tuple[int, float]] = []
+
+    async def time_health() -> None:
+        while True:
+            t_h = time.perf_counter()
+            code = await asyncio.to_thread(server.health, 5.0)
+            health_load.append((code, time.perf_counter() - t_h))
+            await asyncio.sleep(0.5)
+
+    health_load_task = asyncio.create_task(time_health())
     before = Snap.take(pid)
     drag_tasks = [
         asyncio.create_task(drag_own(t, args.seconds, 20.0, i)) for i, t in enumerate(draggers)
@@ -415,6 +427,9 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
     moves = await drive(teacher, args.seconds, 30.0)
     drag_moves = await asyncio.gather(*drag_tasks)
     during = Snap.take(pid)
+    health_load_task.cancel()
+    with contextlib.suppress(asyncio.CancelledError):
+        await health_load_task
     # Let the last moves arrive: every follower must show the instructor's last value.
     last = moves[-1][1]
     settled = await wait_all(followers, lambda t: t.theta1() == last, 60.0)
@@ -450,6 +465,9 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         "draggers_left_follow_me": left,
         "followers": len(followers),
         "cpu_pct": round(cpu_pct(before, during), 1),
+        "health_checks": len(health_load),
+        "health_not_200_within_1s": sum(1 for c, d in health_load if c != 200 or d > 1.0),
+        "health_max_ms": round(max((d for _, d in health_load), default=0.0) * 1000, 1),
         "cpu_peak_pct": round(window["cpu_peak_pct"], 1),
         "rss_before_mb": round(before.rss, 1),
         "rss_max_mb": round(window["rss_max_mb"], 1),
@@ -499,6 +517,10 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         f"({L['poses_per_s_reaching_a_student']} poses/s; the latest pose wins); "
         f"last pose at {settled}/{len(followers)} followers "
         f"{settle_s:.2f} s after it was sent"
+    )
+    say(
+        f"  /api/health during the load: {L['health_checks']} checks, "
+        f"{L['health_not_200_within_1s']} not 200 within 1 s, slowest {L['health_max_ms']} ms"
     )
     say(
         f"  dragger's own slider -> own readout: {L['delay_dragger_own_readout']}; "

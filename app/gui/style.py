@@ -1,0 +1,22 @@
+"""Colours and display units of the panels and plots, in one place (a term of τ has the
+same colour in the τ bars, the cycle's plots and the simulation's)."""
+
+from __future__ import annotations
+
+#: The four terms of τ = H q̈ + B [q̇²] + C [q̇ᵢq̇ⱼ] + G, and τ itself.
+TERM_COLOURS: dict[str, str] = {
+    "inertial": "#3b6fb6",
+    "centrifugal": "#e08a1e",
+    "coriolis": "#8e44ad",
+    "gravity": "#2e8b57",
+}
+TAU_COLOUR = "#222222"
+#: One colour per joint θ1, θ2, d3, θ4 in plots of q, q̇, powers.
+JOINT_COLOURS: tuple[str, ...] = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad")
+#: Verdicts and levels.
+GOOD = "#1e7a46"
+WARNING = "#b36b00"
+BAD = "#c62828"
+NEUTRAL = "#3b6fb6"
+#: Units of τ's entries, joint by joint (d3 is prismatic: a force).
+TAU_UNITS: tuple[str, ...] = ("N·m", "N·m", "N", "N·m")
