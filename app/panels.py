@@ -26,6 +26,7 @@ from models.evaluate import UNITS_OF_FIELDS, Evaluation
 from models.labels import LABELS
 from models.printed_answers import compare_all, display_form
 from models.robot import JOINTS, PARAMETERS
+from models.scenarios import statics
 from models.symbols import C_PAIRS
 
 #: |sin θ2| below which the GUI warns that the arm is close to its singularity.
@@ -283,12 +284,19 @@ def compute_panel_values(state: StudentState) -> dict[str, Any]:
     """
     t("match", state.lang)  # validates the language
     _theta3_value(state.theta3)
-    result = evaluate(state.q, state.qd, state.qdd, dict(state.params) or None)
+    params = dict(state.params) or None
+    result = evaluate(state.q, state.qd, state.qdd, params)
+    live = _live_mathml(result, state.theta3)
+    # Statics beside question 2's Jacobian: τ = ⁰Jᵀ F for a 1 N radial force at E (zero
+    # at θ2 = 0, where E cannot move radially).
+    live["tau_radial"] = typeset.numeric(
+        statics(state.q, params=params)["tau_radial"], r"{}^{0}J^{T}\,F_{\rho}"
+    )
     return {
         "numbers": numbers_of(result),
         "status": _status(result, state.lang),
         "readout": _readout(result, state.q),
-        "live": _live_mathml(result, state.theta3),
+        "live": live,
         "formulas": symbolic_formulas(state.theta3),
         "exercise": exercise_comparisons(),
         "lang": state.lang,

@@ -18,7 +18,7 @@ from app.gui.style import BAD, GOOD, WARNING
 if TYPE_CHECKING:
     import viser
 
-    from app.gui.session import Session
+    from app.gui.tab import Tab
 
 
 def result_html(result: dict[str, Any], lang: str) -> str:
@@ -44,7 +44,7 @@ def result_html(result: dict[str, Any], lang: str) -> str:
 class CheckControls:
     """The "check my answer" widgets of each question that has checkable results."""
 
-    def __init__(self, session: Session) -> None:
+    def __init__(self, session: Tab) -> None:
         self.session = session
 
     def build(self, gui: viser.GuiApi, question: str) -> None:

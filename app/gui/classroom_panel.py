@@ -10,7 +10,7 @@ from app.gui.render import PARTS, esc
 from app.i18n import table
 
 if TYPE_CHECKING:
-    from app.gui.session import Session
+    from app.gui.tab import ClassroomTab
 
 _WORDS = "classroom"  # interface strings: content/ui.toml, keys classroom_*
 
@@ -19,7 +19,7 @@ class ClassroomControls:
     """Builds and updates the "Classroom" folder of a tab; every action goes through
     :class:`Classroom`, which checks the role on the server."""
 
-    def __init__(self, session: Session, classroom: Classroom) -> None:
+    def __init__(self, session: ClassroomTab, classroom: Classroom) -> None:
         self.session = session
         self.classroom = classroom
         self.h: dict[str, Any] = {}

@@ -19,7 +19,7 @@ from app.i18n import table
 from app.motion import cycle_state, cycle_values, gizmo_target, workspace_values
 
 if TYPE_CHECKING:
-    from app.gui.session import Session
+    from app.gui.tab import Tab
 
 _WORDS = "motion"  # interface strings: content/ui.toml, keys motion_*
 
@@ -35,7 +35,7 @@ _FPS = 30.0
 class MotionControls:
     """The motion controls, scene nodes and plots of one tab."""
 
-    def __init__(self, session: Session) -> None:
+    def __init__(self, session: Tab) -> None:
         self.session = session
         self.h: dict[str, Any] = {}
         self.playing = False

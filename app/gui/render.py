@@ -109,6 +109,11 @@ def live_html(question: str, values: dict[str, Any]) -> str:
         blocks += [math_block(live["omega_4"], "live-omega"), math_block(live["v_E"], "live-vE")]
     elif question == "2b":
         blocks.append(math_block(live["J_R0"], "live-J_R0"))
+        caption = esc(t("statics_radial", values["lang"]))
+        blocks.append(
+            f'<div style="font-size:0.85em;margin-top:4px">{caption}</div>'
+            + math_block(live["tau_radial"], "live-tau-radial")
+        )
     elif question == "2c":
         blocks.append(math_block(live["J_R2"], "live-J_R2"))
         blocks.append(math_block(live["det_J_R2"], "live-det_J_R2"))

@@ -21,7 +21,7 @@ from app.i18n import t
 from app.simulation import simulate
 
 if TYPE_CHECKING:
-    from app.gui.session import Session
+    from app.gui.tab import Tab
 
 _SCENARIOS = ("free", "torque", "control", "statics", "resolved_rate")
 _JOINTS = ("θ1", "θ2", "d3", "θ4")
@@ -50,7 +50,7 @@ def _fmt(values: Any, digits: int = 3) -> str:
 class SimulationControls:
     """The widgets, plots, playback and scene arrow of the Simulation tab."""
 
-    def __init__(self, session: Session) -> None:
+    def __init__(self, session: Tab) -> None:
         self.session = session
         self.h: dict[str, Any] = {}
         self.plots: list[Any] = []

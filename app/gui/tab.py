@@ -1,0 +1,53 @@
+"""What a panel needs of its browser tab: a narrow interface, not the whole Session.
+
+The panels (check, motion, simulation, classroom, exercise) are given an object of
+one of these shapes; :class:`app.gui.session.Session` is the one that has them all.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import viser
+
+from app.state import StudentState
+
+
+class Tab(Protocol):
+    """The tab's browser client, its state and its panel values, and a way to move."""
+
+    client: viser.ClientHandle
+
+    @property
+    def state(self) -> StudentState: ...
+
+    def values(self) -> dict[str, Any]: ...
+
+    def set_pose(
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...] | None = None,
+        qdd: tuple[float, ...] | None = None,
+    ) -> None: ...
+
+
+class ClassroomTab(Tab, Protocol):
+    """A tab in a class: it is a classroom member, and can broadcast its pose."""
+
+    client_id: int
+    following: bool
+    peer: str
+
+    def broadcast_pose(self) -> None: ...
+
+    def receive_pose(
+        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
+    ) -> None: ...
+
+    def reveal(self, question: str) -> None: ...
+
+    def flush(self) -> None: ...
+
+    def reset(self) -> None: ...
+
+    def classroom_changed(self) -> None: ...
