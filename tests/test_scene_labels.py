@@ -34,6 +34,9 @@ CAMERA_LOOK_AT = np.array([0.3, 0.0, -0.12])
 CAMERA_UP = np.array([0.0, 0.0, 1.0])
 FOV_Y = math.radians(75.0)
 VIEWPORT = (1440, 900)
+#: Each docked panel's edge (its resize handle) takes 4 px more (measured in Chromium:
+#: the canvas is 462 px wide at 1440 × 900).
+PANEL_EDGE_PX = 4
 EM_PX = 12.0  # CSS px per em at font_screen_scale 1
 PADDING = 0.2  # of the line height, around the text block
 GAP_PX = 1.0  # two boxes must stay at least this far apart
@@ -63,9 +66,10 @@ def text_box(spec: LabelSpec) -> tuple[float, float]:
     size = EM_PX * spec.scale
     ascent, descent = _font().getmetrics()
     line = (ascent + descent) / 1000 * size
-    width = _font().getlength(spec.text) / 1000 * size
+    lines = spec.text.split("\n")  # viser splits a label's lines on newlines
+    width = max(_font().getlength(text) for text in lines) / 1000 * size
     pad = PADDING * line
-    return width + pad, line + pad
+    return width + pad, line * len(lines) + pad
 
 
 def project(point: np.ndarray, width: int, height: int) -> tuple[float, float, float]:
@@ -102,13 +106,15 @@ def overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
     )
 
 
-def boxes(name: str, theta3: str) -> tuple[dict[str, tuple[float, ...]], int, int]:
+def boxes(
+    name: str, theta3: str, lang: str = "fr"
+) -> tuple[dict[str, tuple[float, ...]], int, int]:
     state = StudentState(q=PRESETS[name], theta3=theta3)
     values = panel_values(state)
     g = scene_geometry(
-        values["numbers"], values["status"], theta3, state.q, NEAR_SINGULAR_INDEX, "en"
+        values["numbers"], values["status"], theta3, state.q, NEAR_SINGULAR_INDEX, lang
     )
-    width = VIEWPORT[0] - CONTROL_PANEL_WIDTH - EXERCISE_PANEL_WIDTH
+    width = VIEWPORT[0] - CONTROL_PANEL_WIDTH - EXERCISE_PANEL_WIDTH - 2 * PANEL_EDGE_PX
     height = VIEWPORT[1]
     return (
         {spec.text: label_box(spec, point, width, height) for spec, point in placed_labels(g)},
@@ -131,16 +137,14 @@ def test_label_box_matches_viser_sizing() -> None:
     assert h == pytest.approx(12 * (1854 + 434) / 2048 * 1.2, rel=0.02)
 
 
+@pytest.mark.parametrize("lang", ["fr", "en"])
 @pytest.mark.parametrize("theta3", THETA3_CHOICES)
 @pytest.mark.parametrize("name", list(PRESETS))
-def test_no_two_labels_overlap_at_the_presets(name: str, theta3: str) -> None:
-    placed, width, height = boxes(name, theta3)
+def test_no_two_labels_overlap_at_the_presets(name: str, theta3: str, lang: str) -> None:
+    placed, width, height = boxes(name, theta3, lang)
     texts = list(placed)
     clashes = [
-        (a, b)
-        for i, a in enumerate(texts)
-        for b in texts[i + 1 :]
-        if overlap(placed[a], placed[b])
+        (a, b) for i, a in enumerate(texts) for b in texts[i + 1 :] if overlap(placed[a], placed[b])
     ]
     assert clashes == []
     outside = [

@@ -61,25 +61,55 @@ class LabelSpec:
 
 
 def _frame_labels(
-    i: int, origin: str, at: tuple[float, float, float], anchor: _Anchor
+    i: int,
+    origin: tuple[str, tuple[float, float, float], _Anchor],
+    x: tuple[float, _Anchor],
+    z: tuple[float, _Anchor],
 ) -> tuple[LabelSpec, ...]:
+    """A frame's origin label, and its x and z labels near the tips of the axes."""
     name = FRAME_NAMES[i]
     return (
-        LabelSpec(f"{name}/origin_label", i, origin, at, anchor, 0.8),
-        LabelSpec(f"{name}/x_label", i, f"x{i}", (0.1, 0.0, 0.0), "center-left", 0.7),
-        LabelSpec(f"{name}/z_label", i, f"z{i}", (0.0, 0.0, 0.1), "bottom-center", 0.7),
+        LabelSpec(f"{name}/origin_label", i, origin[0], origin[1], origin[2], 0.8),
+        LabelSpec(f"{name}/x_label", i, f"x{i}", (x[0], 0.0, 0.0), x[1], 0.7),
+        LabelSpec(f"{name}/z_label", i, f"z{i}", (0.0, 0.0, z[0]), z[1], 0.7),
     )
 
 
 #: Each frame's labels (origin, x, z). O2, O3 and O4 stand on one vertical line (and
-#: O2 = O3 at d3 = 0): their labels are spread out along it.
+#: O2 = O3 at d3 = 0), so their labels are spread out along it and to either side of it:
+#: R2's above the link (z2 points down), R3's below the link (z3 points up), R4's beside
+#: the quill, above (z4 points down). The places are chosen so that no two labels
+#: overlap at the presets, on the 1440 × 900 layout (tests/test_scene_labels.py).
 FRAME_LABELS: tuple[tuple[LabelSpec, ...], ...] = (
-    _frame_labels(0, "R0 · O0", (0.012, -0.014, 0.0), "bottom-left"),
-    _frame_labels(1, "R1 · O1", (0.012, 0.014, 0.0), "bottom-left"),
-    _frame_labels(2, "R2 · O2", (0.0, 0.0, -0.07), "bottom-center"),  # z2 down: above
-    _frame_labels(3, "R3 · O3  (α3 = π, θ3 = 0)", (-0.015, 0.0, 0.0), "center-right"),
     _frame_labels(
-        4, f"R4 · O4 = E  (d4 = {_D4_MM:.0f} mm, α4 = π)", (0.0, 0.0, 0.05), "top-center"
+        0,
+        ("R0 · O0", (0.012, -0.014, 0.0), "center-left"),
+        (0.1, "center-left"),
+        (0.1, "center-left"),
+    ),
+    _frame_labels(
+        1,
+        ("R1 · O1", (0.012, 0.014, 0.0), "center-left"),
+        (0.1, "center-left"),
+        (0.1, "top-center"),
+    ),
+    _frame_labels(
+        2,
+        ("R2 · O2", (0.0, 0.0, -0.07), "center-left"),
+        (0.12, "bottom-center"),
+        (0.1, "center-left"),
+    ),
+    _frame_labels(
+        3,
+        ("R3 · O3  (α3 = π, θ3 = 0)", (0.0, 0.0, -0.14), "top-center"),
+        (0.1, "center-right"),
+        (0.1, "center-left"),
+    ),
+    _frame_labels(
+        4,
+        (f"R4 · O4 = E  (d4 = {_D4_MM:.0f} mm, α4 = π)", (0.0, 0.0, 0.2), "center-right"),
+        (0.1, "top-center"),
+        (0.1, "center-right"),
     ),
 )
 A1_LABEL = LabelSpec(
@@ -87,23 +117,23 @@ A1_LABEL = LabelSpec(
     1,
     f"a1 = {_A1_MM:.0f} mm",
     (-DEFAULT_PARAMS["a1"] / 2, 0.0, 0.07),
-    "bottom-center",
+    "center-left",
     0.75,
 )
-#: R2's z points down (α2 = π): +z2 is below the link.
+#: R2's z points down (α2 = π): -z2 is above the link.
 A2_LABEL = LabelSpec(
     "/R0/R1/R2/a2_label",
     2,
     f"a2 = {_A2_MM:.0f} mm  ·  α2 = π",
-    (-DEFAULT_PARAMS["a2"] / 2, 0.0, 0.08),
-    "top-center",
+    (-DEFAULT_PARAMS["a2"] / 2, 0.0, -0.08),
+    "bottom-center",
     0.75,
 )
-#: Halfway between O2 and O3, on the quill (text and height follow d3).
-D3_LABEL = LabelSpec("/R0/R1/R2/R3/d3_label", 3, "d3 = 0 mm", (0.02, 0.0, 0.0), "center-left", 0.75)
-#: Above E (shown near a singularity).
-SINGULAR_LABEL = LabelSpec("/singular_label", None, "", (0.0, 0.0, 0.12), "bottom-center", 1.0)
-SINGULAR_LIFT = np.array([0.0, 0.0, 0.1])  # m above E
+#: Beside the quill, halfway between O2 and O3 (the height follows d3).
+D3_LABEL = LabelSpec("/R0/R1/R2/R3/d3_label", 3, "d3 = 0 mm", (-0.02, 0.0, 0.0), "top-right", 0.75)
+#: Above E, left of the quill (shown near a singularity).
+SINGULAR_LABEL = LabelSpec("/singular_label", None, "", (0.0, 0.0, 0.0), "center-right", 1.0)
+SINGULAR_LIFT = np.array([0.0, 0.0, 0.16])  # m above E
 
 
 @dataclass
