@@ -21,10 +21,11 @@
       let row = label;
       while (row.parentElement && !row.querySelector("input")) row = row.parentElement;
       const box = row.parentElement || row;
-      // Out of sight, and kept so: React may rewrite the style, never these attributes.
-      box.hidden = true;
-      box.style.display = "none";
-      box.setAttribute("aria-hidden", "true");
+      // Out of sight, and kept so (React may rewrite the style). Only when not yet so: a
+      // write of the same value is still a change of the page.
+      if (!box.hidden) box.hidden = true;
+      if (box.style.display !== "none") box.style.display = "none";
+      if (box.getAttribute("aria-hidden") !== "true") box.setAttribute("aria-hidden", "true");
       return row.querySelector("input");
     }
     return null;
