@@ -33,6 +33,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -354,6 +355,26 @@ async def set_follow(tab: GuiClient, on: bool) -> None:
 
 async def click_any(tab: GuiClient, labels: tuple[str, ...]) -> None:
     await tab.click(tab.find_any(labels, "GuiButtonMessage"))
+
+
+def run_in_thread(scenario: Callable[[], Any], limit: float = 80.0, name: str = "scenario") -> None:
+    """Run an async scenario (a coroutine function) within ``limit`` s, in a thread of its own:
+    another test's Playwright (sync API) may hold a running event loop on the main thread,
+    where asyncio.run() would refuse. Its exception, if any, is raised here."""
+    errors: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            asyncio.run(asyncio.wait_for(scenario(), limit))
+        except BaseException as exc:
+            errors.append(exc)
+
+    thread = threading.Thread(target=target, name=name)
+    thread.start()
+    thread.join(limit + 10)
+    assert not thread.is_alive(), f"the scenario did not finish within {limit:g} s"
+    if errors:
+        raise errors[0]
 
 
 # ---- the real server, as a user starts it -------------------------------------------------------

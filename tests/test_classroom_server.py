@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import threading
 import time
 from collections.abc import Awaitable, Callable, Iterator
 from typing import Any
@@ -39,6 +38,7 @@ from tests.classroom_client import (
     LabServer,
     click_any,
     open_tab,
+    run_in_thread,
     set_follow,
     start_server,
 )
@@ -64,22 +64,7 @@ def lab() -> Iterator[LabServer]:
 
 
 def run(lab: LabServer, scenario: Callable[[LabServer], Awaitable[None]]) -> None:
-    """Run the scenario in a thread of its own: another test's Playwright (sync API) may
-    hold a running event loop on the main thread, where asyncio.run() would refuse."""
-    errors: list[BaseException] = []
-
-    def target() -> None:
-        try:
-            asyncio.run(asyncio.wait_for(scenario(lab), 50.0))  # type: ignore[arg-type]
-        except BaseException as exc:
-            errors.append(exc)
-
-    thread = threading.Thread(target=target, name="classroom-scenario")
-    thread.start()
-    thread.join(60.0)
-    assert not thread.is_alive(), "the scenario did not finish within 60 s"
-    if errors:
-        raise errors[0]
+    run_in_thread(lambda: scenario(lab), 50.0, name="classroom-scenario")
 
 
 async def students(lab: LabServer, n: int, prefix: str = "student") -> list[GuiClient]:

@@ -8,7 +8,6 @@ is watched through a weak reference.
 
 from __future__ import annotations
 
-import asyncio
 import gc
 import socket
 import threading
@@ -25,7 +24,7 @@ from app.classroom import Classroom
 from app.gui import session as session_module
 from app.memory import ReturnFreedMemory
 from app.server import build
-from tests.classroom_client import open_tab
+from tests.classroom_client import open_tab, run_in_thread
 
 CYCLES = 50
 
@@ -71,22 +70,7 @@ def classroom_server() -> Iterator[tuple[str, Classroom, Any]]:
 
 
 def _run(scenario: Callable[[], Awaitable[None]], limit: float = 240.0) -> None:
-    """Run the scenario in a thread of its own: another test's Playwright (sync API) may
-    hold a running event loop on the main thread, where asyncio.run() would refuse."""
-    errors: list[BaseException] = []
-
-    def target() -> None:
-        try:
-            asyncio.run(asyncio.wait_for(scenario(), limit))  # type: ignore[arg-type]
-        except BaseException as exc:
-            errors.append(exc)
-
-    thread = threading.Thread(target=target, name="tab-lifetime-scenario")
-    thread.start()
-    thread.join(limit + 10)
-    assert not thread.is_alive(), f"the scenario did not finish within {limit:g} s"
-    if errors:
-        raise errors[0]
+    run_in_thread(scenario, limit, name="tab-lifetime-scenario")
 
 
 def _wait_until(predicate: Any, timeout: float = 20.0) -> bool:

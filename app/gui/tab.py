@@ -10,6 +10,7 @@ from typing import Any, Protocol
 
 import viser
 
+from app.classroom import Member
 from app.state import StudentState
 
 
@@ -31,23 +32,8 @@ class Tab(Protocol):
     ) -> None: ...
 
 
-class ClassroomTab(Tab, Protocol):
-    """A tab in a class: it is a classroom member, and can broadcast its pose."""
-
-    client_id: int
-    following: bool
-    peer: str
+class ClassroomTab(Tab, Member, Protocol):
+    """A tab in a class: a classroom member (:class:`app.classroom.Member`) that can
+    broadcast its pose."""
 
     def broadcast_pose(self) -> None: ...
-
-    def receive_pose(
-        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
-    ) -> None: ...
-
-    def reveal(self, question: str) -> None: ...
-
-    def flush(self) -> None: ...
-
-    def reset(self) -> None: ...
-
-    def classroom_changed(self) -> None: ...

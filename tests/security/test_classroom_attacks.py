@@ -39,6 +39,7 @@ from tests.classroom_client import (
     encode,
     login_instructor,
     open_tab,
+    run_in_thread,
     start_server,
 )
 
@@ -107,21 +108,7 @@ def lab(proxy: ProxyListener) -> Iterator[LabServer]:
 
 
 def run(scenario: Callable[[], Awaitable[None]], limit: float = 80.0) -> None:
-    """Run an async scenario in a thread of its own (Playwright may own the main loop)."""
-    errors: list[BaseException] = []
-
-    def target() -> None:
-        try:
-            asyncio.run(asyncio.wait_for(scenario(), limit))  # type: ignore[arg-type]
-        except BaseException as exc:
-            errors.append(exc)
-
-    thread = threading.Thread(target=target, name="attack")
-    thread.start()
-    thread.join(limit + 10)
-    assert not thread.is_alive(), "the scenario did not finish"
-    if errors:
-        raise errors[0]
+    run_in_thread(scenario, limit, name="attack")
 
 
 class Witness:
