@@ -536,3 +536,37 @@ def _viser_version() -> str:
     import viser
 
     return str(viser.__version__)
+
+
+def test_a_hostile_address_through_the_page_channel_is_clamped(lab: LabServer) -> None:
+    """The text input by which the page tells its address is a GUI value like any other:
+    any text is read as numbers only, clamped, never evaluated, and the tab keeps working."""
+
+    async def scenario() -> None:
+        honest = await witness(lab)
+        tab = await open_tab(lab.ws, "address-forger")
+        try:
+            channel = tab.find("scara-lab-address", "GuiTextMessage")
+            for text in (
+                "q=1e308,nan,-5,__import__('os')&lang=<img src=x onerror=alert(1)>",
+                "?" + "q=1,2,3,4&" * 200,
+                "tab=../../etc&theta3=45&qd=9e9,9e9,9e9,9e9",
+                "\x00\x01\x02",
+            ):
+                await tab.set_value(channel, text)
+            await tab.set_value(channel, "q=500,-500,999,0&qdd=1,2,3,4")
+            assert await tab.wait_until(lambda: tab.theta1() == 105.0, WAIT), tab.theta1()
+            readout = tab.html("readout-q") or ""
+            assert "θ2 = -150.0°" in readout and "d3 = 210.0 mm" in readout, readout
+            assert "<img" not in readout and "onerror" not in readout
+            assert any("Adresse" in str(n) or "Address" in str(n) for n in tab.notifications)
+            await tab.move(THETA1, 12.0)  # still a working tab
+            assert await tab.wait_until(lambda: tab.theta1() == 12.0, WAIT)
+            never_instructor(tab)
+            honest.unchanged()
+            assert lab.alive() and lab.health() == 200
+        finally:
+            await tab.close()
+            await honest.tab.close()
+
+    run(scenario)
