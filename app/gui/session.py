@@ -458,8 +458,9 @@ class Session:
         qdd: tuple[float, ...] | None = None,
         throttle: float = 0.0,
     ) -> None:
-        """Write the sliders, the state, and refresh once."""
-        with self.lock:
+        """Write the sliders, the state, and refresh once (one batch of messages: the
+        sliders and the panels reach the browser together)."""
+        with self.lock, self.client.atomic():
             changes = self._write_sliders(q, qd, qdd)
             self.state = self.state.with_(**changes)
             self.refresh(throttle=throttle)
