@@ -60,7 +60,7 @@ def generate_source() -> str:
     derivation = derive()
     outputs = fields(derivation)
     clean = {sym: sp.Symbol(name, real=True) for name, sym in ARGUMENTS}
-    exprs = [sp.sympify(e).xreplace(clean) for f in outputs for e in f.exprs]
+    exprs = [sp.sympify(e, strict=True).xreplace(clean) for f in outputs for e in f.exprs]
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), optimizations=None)
     layout = []
     offset = 0
@@ -130,7 +130,7 @@ def _function_pair(
 ) -> list[str]:
     """A scalar function returning a tuple and a batch one filling ``out``, from one cse."""
     clean = {sym: sp.Symbol(arg, real=True) for arg, sym in arguments}
-    cleaned = [sp.sympify(e).xreplace(clean) for e in exprs]
+    cleaned = [sp.sympify(e, strict=True).xreplace(clean) for e in exprs]
     replacements, reduced = sp.cse(cleaned, symbols=sp.numbered_symbols("x"), optimizations=None)
     args = ", ".join(arg for arg, _ in arguments)
     scalar_printer = PythonCodePrinter({"fully_qualified_modules": True})

@@ -89,7 +89,7 @@ def derive(theta3: sp.Expr = sp.S.Zero) -> Derivation:
     >>> d.G.T
     Matrix([[0, 0, -g*m_3, 0]])
     """
-    theta3 = sp.sympify(theta3)
+    theta3 = sp.sympify(theta3, strict=True)  # a number or an expression, never text
     elementary = q1.elementary_transforms(theta3)
     frames = q1.cumulative_transforms(elementary)
     a04 = frames[3]

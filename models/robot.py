@@ -68,7 +68,7 @@ def dh_table(theta3: sp.Expr | int = 0) -> tuple[DHRow, ...]:
 
     from models import symbols as s
 
-    theta3 = sp.sympify(theta3)
+    theta3 = sp.sympify(theta3, strict=True)  # a number or an expression, never text
     return (
         DHRow(alpha=sp.S.Zero, a=s.a1, theta=s.theta1, d=sp.S.Zero),
         DHRow(alpha=sp.pi, a=s.a2, theta=s.theta2, d=sp.S.Zero),

@@ -124,7 +124,7 @@ def split_dh_rows(
     subs = {s.PARAMETERS[name]: value for name, value in values.items()}
 
     def num(expr: Any) -> float:
-        value = sp.sympify(expr).subs(subs)
+        value = sp.sympify(expr, strict=True).subs(subs)
         if value.free_symbols:
             raise ValueError(f"DH entry {expr} is not constant here: {value}")
         return float(value)
@@ -132,11 +132,11 @@ def split_dh_rows(
     rows = []
     for i, row in enumerate(dh_table(theta3)):
         variable = s.q[i]
-        if variable in sp.sympify(row.theta).free_symbols:
+        if variable in sp.sympify(row.theta, strict=True).free_symbols:
             head = _rot_z(num(row.theta - variable))
             tail = _trans(z=num(row.d)) @ _trans(x=num(row.a)) @ _rot_x(num(row.alpha))
             rows.append(("revolute", head, tail))
-        elif variable in sp.sympify(row.d).free_symbols:
+        elif variable in sp.sympify(row.d, strict=True).free_symbols:
             head = _rot_z(num(row.theta)) @ _trans(z=num(row.d - variable))
             tail = _trans(x=num(row.a)) @ _rot_x(num(row.alpha))
             rows.append(("prismatic", head, tail))

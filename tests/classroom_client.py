@@ -37,7 +37,7 @@ import threading
 import time
 import urllib.error
 import urllib.request
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -523,6 +523,22 @@ def start_server(
         last = server.output()
         server.stop()
     raise RuntimeError(f"scara-lab could not start:\n{last}")
+
+
+@contextlib.contextmanager
+def running_server(
+    key: str, env: dict[str, str] | None = None, args: tuple[str, ...] = ()
+) -> Iterator[LabServer]:
+    """A ready server for a test module; on leaving, it must stop cleanly: exit code 0 on
+    SIGTERM and no traceback in its output."""
+    server = start_server(key, env=env, args=args)
+    try:
+        yield server
+    finally:
+        code = server.stop()
+        output = server.output()
+    assert code == 0, f"scara-lab exited with {code} on SIGTERM:\n{output}"
+    assert "Traceback" not in output, output
 
 
 # ---- the server process, from /proc -----------------------------------------------------------

@@ -39,8 +39,8 @@ from tests.classroom_client import (
     click_any,
     open_tab,
     run_in_thread,
+    running_server,
     set_follow,
-    start_server,
 )
 
 KEY = "ci-classroom-key-7f3k"
@@ -53,14 +53,8 @@ QUIET = 1.0  # seconds during which an update that must not come does not come
 
 @pytest.fixture(scope="module")
 def lab() -> Iterator[LabServer]:
-    server = start_server(KEY)
-    try:
+    with running_server(KEY) as server:
         yield server
-    finally:
-        code = server.stop()
-        output = server.output()
-    assert code == 0, f"scara-lab exited with {code} on SIGTERM:\n{output}"
-    assert "Traceback" not in output, output
 
 
 def run(lab: LabServer, scenario: Callable[[LabServer], Awaitable[None]]) -> None:

@@ -40,7 +40,7 @@ from tests.classroom_client import (
     login_instructor,
     open_tab,
     run_in_thread,
-    start_server,
+    running_server,
 )
 
 KEY = "ci-security-key-q8w"
@@ -97,14 +97,8 @@ def proxy() -> Iterator[ProxyListener]:
 def lab(proxy: ProxyListener) -> Iterator[LabServer]:
     url = f"http://127.0.0.1:{proxy.port}"
     env = {"HTTPS_PROXY": url, "https_proxy": url, "NO_PROXY": "", "no_proxy": ""}
-    server = start_server(KEY, env=env, args=("--allow-origin", EXTRA_ORIGIN))
-    try:
+    with running_server(KEY, env=env, args=("--allow-origin", EXTRA_ORIGIN)) as server:
         yield server
-    finally:
-        code = server.stop()
-        output = server.output()
-    assert code == 0, f"scara-lab exited with {code} on SIGTERM:\n{output}"
-    assert "Traceback" not in output, output
 
 
 def run(scenario: Callable[[], Awaitable[None]], limit: float = 80.0) -> None:
