@@ -51,10 +51,23 @@ def _inner(tex: str) -> str:
 
 
 _MINUS = "\u2212"
+#: The box of every live number (em): the same height and depth whatever its digits, so a
+#: slider move changes the text of a panel but not its size (the browser then lays out and
+#: paints the new digits only, and the panel's scrollbar does not move).
+NUMBER_HEIGHT_EM = 0.7
+NUMBER_DEPTH_EM = 0.05
+_PHANTOM_MINUS = f'<mphantom><mo lspace="0" rspace="0">{_MINUS}</mo></mphantom>'
 
 
 def _mn(x: float, digits: int) -> str:
-    return "<mn>" + number(x, digits).replace("-", _MINUS) + "</mn>"
+    """One live number in a box of fixed height and depth, its sign's place kept by an
+    invisible minus when it has none (so 0.5 and −0.5 are as wide)."""
+    shown = number(x, digits)
+    sign = "" if shown.startswith("-") else _PHANTOM_MINUS
+    return (
+        f'<mpadded height="{NUMBER_HEIGHT_EM}em" depth="{NUMBER_DEPTH_EM}em">'
+        f"{sign}<mn>{shown.replace('-', _MINUS)}</mn></mpadded>"
+    )
 
 
 def numeric(values: Any, lhs: str | None = None, digits: int = 4, unit: str = "") -> str:

@@ -13,7 +13,7 @@ BOX = (
     "margin:6px 0;padding:6px 8px;border-radius:6px;"
     "background:#f6f8fb;border:1px solid #e1e6ee;overflow-x:auto"
 )
-MATH = "overflow-x:auto;font-size:0.92em"
+MATH = "overflow-x:auto;font-size:0.92em;margin:3px 0"
 
 #: The parts of the exercise and the questions in each, in order.
 PARTS: dict[str, tuple[str, ...]] = {
@@ -30,6 +30,18 @@ def esc(value: object) -> str:
 def math_block(mathml: str, testid: str | None = None) -> str:
     attr = f' data-testid="{esc(testid)}"' if testid else ""
     return f'<div style="{MATH}"{attr}>{mathml}</div>'
+
+
+#: A row of small live blocks (2T₁…2T, the terms of τ): a grid of equal columns, whose
+#: number depends on the panel's width only, so that the digits of a pose never change
+#: how the row wraps (a flex row would: its items are as wide as their numbers).
+ROW = "display:grid;grid-template-columns:repeat(auto-fill,minmax({}em,1fr));gap:4px 14px"
+
+
+def number_row(blocks: list[str], column_em: float) -> str:
+    """``blocks`` in a row of columns at least ``column_em`` wide (the width of a block
+    with its widest numbers), wrapped as the panel's width requires."""
+    return f'<div style="{ROW.format(column_em)}">' + "".join(blocks) + "</div>"
 
 
 def heading(text: str) -> str:
@@ -121,10 +133,7 @@ def live_html(question: str, values: dict[str, Any]) -> str:
     elif question == "3a":
         row = [math_block(m, f"live-2T{i + 1}") for i, m in enumerate(live["T_bodies"])]
         row.append(math_block(live["T"], "live-2T"))
-        blocks.append(
-            '<div style="display:flex;flex-wrap:wrap;gap:4px 14px;'
-            'justify-content:center">' + "".join(row) + "</div>"
-        )
+        blocks.append(number_row(row, column_em=7.0))
         blocks.append(math_block(live["H"], "live-H"))
     elif question == "3b":
         blocks += [math_block(live["V"], "live-V"), math_block(live["G"], "live-G")]
@@ -135,10 +144,7 @@ def live_html(question: str, values: dict[str, Any]) -> str:
             math_block(live["tau"], "live-tau"),
         ]
         row = [math_block(m, f"live-tau-{k}") for k, m in live["tau_terms"].items()]
-        blocks.append(
-            '<div style="display:flex;flex-wrap:wrap;gap:4px 14px;'
-            'justify-content:center">' + "".join(row) + "</div>"
-        )
+        blocks.append(number_row(row, column_em=8.5))
         blocks.append(bars_html(values))
     if not blocks:
         return ""

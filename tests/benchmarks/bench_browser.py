@@ -78,15 +78,37 @@ ARM = """(args) => {
   const el = document.querySelector(`[data-testid="${testid}"]`);
   if (!el) throw new Error(`no ${testid}`);
   const before = el.textContent;
+  // What a mutation touched, in a few words (to tell which change of the page came last).
+  const describe = (m) => {
+    let node = m.target.nodeType === 1 ? m.target : m.target.parentElement;
+    const path = [];
+    for (let k = 0; node && node !== document.body && k < 4; k++, node = node.parentElement) {
+      const id = node.getAttribute('data-testid');
+      const cls = (node.getAttribute('class') || '').split(/\\s+/).filter(Boolean)[0];
+      path.push(node.tagName.toLowerCase() + (id ? `[${id}]` : cls ? `.${cls}` : ''));
+      if (id) break;
+    }
+    const what = m.type === 'attributes' ? `@${m.attributeName}` : m.type;
+    return `${what} ${path.join(' < ')}`;
+  };
   window.__move = new Promise((resolve) => {
     let start = null, first = null, last = null, quiet = null, painted = null, seq = 0;
-    const onKey = (e) => { if (start === null) start = e.timeStamp; };
+    let lastWhat = '', mutations = 0;
+    const frames = [];  // requestAnimationFrame times from the key until the end
+    const tick = (t) => { frames.push(t); if (!done) requestAnimationFrame(tick); };
+    let done = false;
+    const onKey = (e) => {
+      if (start === null) { start = e.timeStamp; requestAnimationFrame(tick); }
+    };
     document.addEventListener('keydown', onKey, {capture: true, once: true});
     const finish = () => {
-      obs.disconnect(); clearTimeout(timer);
-      resolve({start, dom: first, last, painted});
+      done = true; obs.disconnect(); clearTimeout(timer);
+      const upTo = painted !== null ? painted : last;
+      const inMove = frames.filter((t) => t <= upTo);
+      const gaps = inMove.slice(1).map((t, i) => t - inMove[i]);
+      resolve({start, dom: first, last, painted, lastWhat, mutations, gaps});
     };
-    const obs = new MutationObserver(() => {
+    const obs = new MutationObserver((list) => {
       const now = performance.now();
       if (first === null) {
         const cur = document.querySelector(`[data-testid="${testid}"]`);
@@ -94,6 +116,8 @@ ARM = """(args) => {
         first = now;
       }
       last = now;
+      mutations += list.length;
+      lastWhat = describe(list[list.length - 1]);
       const mine = ++seq;
       // The frame that shows this change: after the next animation frame's callbacks,
       // its paint, then this task.
@@ -105,7 +129,7 @@ ARM = """(args) => {
     });
     obs.observe(document.body, {subtree: true, childList: true, characterData: true,
                                 attributes: true});
-    const timer = setTimeout(() => { obs.disconnect(); resolve(null); }, 10000);
+    const timer = setTimeout(() => { done = true; obs.disconnect(); resolve(null); }, 10000);
   });
 }"""
 
@@ -209,7 +233,11 @@ def start(command: list[str], ready: re.Pattern[str], timeout: float = 90.0) -> 
         stdin=subprocess.DEVNULL,
         text=True,
         cwd=ROOT,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        env={
+            **os.environ,
+            "PYTHONUNBUFFERED": "1",
+            "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH")))),
+        },
     )
     lines: queue.Queue[str | None] = queue.Queue()
 
@@ -261,6 +289,11 @@ class Target:
         self.frame_ms: list[float] = []
         self.python_ms: list[float] = []
         self.lost = 0
+        #: Which change of the page came last, per move (counted), and how many mutations.
+        self.last_what: dict[str, int] = {}
+        self.mutations: list[float] = []
+        #: Intervals between animation frames during a move (the cost of a frame drawn).
+        self.frame_gaps: list[float] = []
         self.load_s: list[float] = []
 
 
@@ -331,6 +364,10 @@ def measure(browser: Any, target: Target, moves: int, round_index: int) -> None:
                 painted = result["painted"] if result["painted"] is not None else result["last"]
                 target.frame_ms.append(painted - result["start"])
                 target.python_ms.append(python_ms)
+                what = str(result.get("lastWhat", ""))
+                target.last_what[what] = target.last_what.get(what, 0) + 1
+                target.mutations.append(float(result.get("mutations", 0)))
+                target.frame_gaps.extend(float(g) for g in result.get("gaps", []))
         page.wait_for_timeout(GAP_MS)
     context.close()
 
@@ -413,9 +450,11 @@ def main() -> None:
 
     from playwright.sync_api import sync_playwright
 
-    lab_cmd = str(Path(sys.executable).with_name("scara-lab"))
+    # This checkout's code (``python -m app.cli`` from ROOT), not the installed ``scara-lab``
+    # script, which runs the code of the checkout it was installed from.
     lab_proc, lab_url = start(
-        [lab_cmd, "--port", str(free_port())], re.compile(r"SCARA Lab is running\. Open (\S+)")
+        [sys.executable, "-m", "app.cli", "--port", str(free_port())],
+        re.compile(r"SCARA Lab is running\. Open (\S+)"),
     )
     trivial_proc, trivial_url = start(
         [sys.executable, __file__, "--serve-trivial"], re.compile(r"TRIVIAL (\S+)")
@@ -486,6 +525,15 @@ def main() -> None:
     print("\n== key press → that last change painted (what the issue's targets are about)")
     for t in targets:
         print(line(t.name, summary(t.frame_ms)))
+    print("\n== interval between two animation frames during a move (a frame's cost)")
+    for t in targets:
+        print(line(t.name, summary(t.frame_gaps)))
+    print("\n== the LAST change of a move: what it was (moves), and DOM mutations per move")
+    for t in targets:
+        per_move = statistics.median(t.mutations) if t.mutations else 0
+        print(f"  {t.name:<22} {per_move:.0f} mutation records per move (median)")
+        for what, n in sorted(t.last_what.items(), key=lambda kv: -kv[1])[:4]:
+            print(f"      {n:4d} × {what}")
     print("\n== for reference: from Python (press() + awaiting the page's promise, CDP included)")
     for t in targets:
         print(line(t.name, summary(t.python_ms)))
@@ -501,6 +549,9 @@ def main() -> None:
             "last_change": summary(t.last_ms),
             "last_change_painted": summary(t.frame_ms),
             "python_side": summary(t.python_ms),
+            "frame_interval": summary(t.frame_gaps),
+            "mutation_records_per_move": statistics.median(t.mutations) if t.mutations else 0,
+            "last_change_was": t.last_what,
             "lost_moves": t.lost,
             "page_ready_s": [round(x, 2) for x in t.load_s],
         }

@@ -206,7 +206,13 @@ _LABEL_FOR = """(text) => {
 _MATRIX = """(el) => {
   const cells = [...el.querySelectorAll('mtable mtd')];
   const items = cells.length ? cells : [...el.querySelectorAll('mn')];
-  return items.map(c => c.textContent.replace(/\\u2212/g, '-').replace(/\\s+/g, ''));
+  // As displayed: an invisible minus (mphantom, keeping a sign's place) is not read.
+  const shown = (c) => {
+    const copy = c.cloneNode(true);
+    copy.querySelectorAll('mphantom').forEach((p) => p.remove());
+    return copy.textContent;
+  };
+  return items.map(c => shown(c).replace(/\\u2212/g, '-').replace(/\\s+/g, ''));
 }"""
 
 
