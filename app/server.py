@@ -37,17 +37,26 @@ from app.relay import (
     origins_for,
 )
 
+#: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
+#: DOMContentLoaded): the 3-D canvas's quality on software WebGL, the address.
+PAGE_SCRIPTS = ("static/render_quality.js", "static/address.js")
+
 
 def viser_client_html() -> str:
     """viser's self-contained client page (no request leaves the server), with SCARA Lab's
-    address script (``app/static/address.js``: the address follows the tab's state)."""
+    scripts (:data:`PAGE_SCRIPTS`: ``render_quality.js``, a lighter canvas where WebGL is
+    software; ``address.js``, the address follows the tab's state)."""
     build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
     page = build.read_text(encoding="utf-8")
-    script = resources.files("app").joinpath("static/address.js").read_text("utf-8")
     head = page.find("</head>")
     if head < 0:
         return page
-    return page[:head] + "<script>\n" + script + "\n</script>\n" + page[head:]
+    static = resources.files("app")
+    scripts = "".join(
+        "<script>\n" + static.joinpath(name).read_text("utf-8") + "\n</script>\n"
+        for name in PAGE_SCRIPTS
+    )
+    return page[:head] + scripts + page[head:]
 
 
 def start_viser() -> viser.ViserServer:

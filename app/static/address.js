@@ -37,6 +37,15 @@
     input.dispatchEvent(new Event("input", { bubbles: true }));
   }
 
+  // The address without its quality=… (the page's own setting, not the tab's state).
+  function withoutQuality(search) {
+    const kept = search
+      .replace(/^\?/, "")
+      .split("&")
+      .filter((part) => part && !part.startsWith("quality="));
+    return kept.length ? `?${kept.join("&")}` : "";
+  }
+
   function sync() {
     const readout = document.querySelector("[data-scara-url]");
     if (!readout) return;
@@ -47,7 +56,7 @@
       const input = channelInput();
       if (!input) return; // its GUI is still arriving
       session = id;
-      const query = window.location.search;
+      const query = withoutQuality(window.location.search);
       if (query.length > 1 && query !== url) {
         send(input, query.slice(0, 512));
         waitUntil = performance.now() + 3000;
@@ -59,8 +68,11 @@
       return; // our address is on its way to the server
     }
     waitUntil = 0;
-    if (url.startsWith("?") && url !== window.location.search) {
-      window.history.replaceState(null, "", window.location.pathname + url);
+    // The 3-D quality asked for in the address (render_quality.js) stays in it.
+    const quality = new URLSearchParams(window.location.search).get("quality");
+    const wanted = quality === "light" || quality === "full" ? `${url}&quality=${quality}` : url;
+    if (url.startsWith("?") && wanted !== window.location.search) {
+      window.history.replaceState(null, "", window.location.pathname + wanted);
     }
   }
 

@@ -420,7 +420,7 @@ def line(name: str, s: dict[str, float]) -> str:
     if not s.get("n"):
         return f"  {name:<22} no samples"
     return (
-        f"  {name:<22} median {s['median_ms']:7.1f} ms   p95 {s['p95_ms']:7.1f} ms   "
+        f"  {name[:30]:<30} median {s['median_ms']:7.1f} ms   p95 {s['p95_ms']:7.1f} ms   "
         f"max {s['max_ms']:7.1f} ms   min {s['min_ms']:6.1f} ms   n {s['n']}"
     )
 
@@ -433,6 +433,13 @@ def main() -> None:
         "--viewport",
         default="1440x900",
         help="browser viewport WxH (the 3-D canvas is drawn in software: its size matters)",
+    )
+    parser.add_argument(
+        "--variant",
+        action="append",
+        default=[],
+        metavar="QUERY",
+        help="also measure SCARA Lab's page with this query, e.g. quality=full (repeatable)",
     )
     parser.add_argument("--serve-trivial", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--serve-scene", action="store_true", help=argparse.SUPPRESS)
@@ -466,6 +473,11 @@ def main() -> None:
         Target("trivial viser page", trivial_url, "x", "readout-q"),
         Target("same scene + 1 text", scene_url, "x", "readout-q"),
         Target("SCARA Lab", lab_url, "θ1 (°)", "live-1a", other_label="θ2 (°)"),
+    ]
+    # SCARA Lab again with a query (one lever at a time: ?quality=full, ?fixedDpr=0.75…).
+    targets += [
+        Target(f"SCARA Lab ?{query}", f"{lab_url}?{query}", "θ1 (°)", "live-1a", "θ2 (°)")
+        for query in args.variant
     ]
     per_round = -(-args.moves // args.rounds)
     if WARMUP_MOVES + per_round > 200:  # θ1 goes from 0 to at most 100° (its limit is 105°)
@@ -556,9 +568,9 @@ def main() -> None:
             "page_ready_s": [round(x, 2) for x in t.load_s],
         }
 
-    trivial, scene, lab = (summary(t.frame_ms) for t in targets)
+    trivial, scene, lab = (summary(t.frame_ms) for t in targets[:3])
     ready = {t.name: statistics.median(t.load_s) for t in targets}
-    ratio = {
+    ratio: dict[str, Any] = {
         "median": round(lab["median_ms"] / trivial["median_ms"], 2),
         "p95": round(lab["p95_ms"] / trivial["p95_ms"], 2),
         "scene_reference_median": round(scene["median_ms"] / trivial["median_ms"], 2),
@@ -586,6 +598,16 @@ def main() -> None:
         + f"; SCARA Lab / trivial {ratio['page_ready']:.2f}x (target ≤ {TARGET_READY_RATIO}x: "
         f"{'met' if verdict['page_ready_le_2x_trivial'] else 'NOT met'})"
     )
+    for t in targets[3:]:
+        v = summary(t.frame_ms)
+        ratio[t.name] = {
+            "median": round(v["median_ms"] / trivial["median_ms"], 2),
+            "p95": round(v["p95_ms"] / trivial["p95_ms"], 2),
+        }
+        print(
+            f"== last change painted, {t.name} / trivial page: median "
+            f"{ratio[t.name]['median']:.2f}x, p95 {ratio[t.name]['p95']:.2f}x"
+        )
     lost = {t.name: t.lost for t in targets}
     print(f"   lost moves (no change within 10 s): {lost}")
     print(json.dumps(results))
