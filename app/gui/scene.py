@@ -373,6 +373,12 @@ def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
     return a.shape == b.shape and bool(np.array_equal(a, b))
 
 
+def _singular_cue(g: SceneGeometry) -> tuple[str, bytes] | None:
+    """What the singularity label shows: nothing while it is hidden (a hidden label is
+    not moved along with E on every move)."""
+    return None if g.singular_text is None else (g.singular_text, g.singular_position.tobytes())
+
+
 def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
     """Write one state's geometry into a scene: only the nodes whose drawing changed, so a
     move of θ1 sends one frame's pose and the arrows, not the whole arm (and a label that
@@ -396,10 +402,7 @@ def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
         arm.link2.color = g.link2_colour
     if old is None or not _same(old.ellipse_colour, g.ellipse_colour):
         arm.ellipse.colors = g.ellipse_colour
-    if old is None or (old.singular_text, old.singular_position.tobytes()) != (
-        g.singular_text,
-        g.singular_position.tobytes(),
-    ):
+    if old is None or _singular_cue(old) != _singular_cue(g):
         arm.singular_label.visible = g.singular_text is not None
         if g.singular_text is not None:
             arm.singular_label.text = g.singular_text
