@@ -38,14 +38,16 @@ from app.relay import (
 )
 
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
-#: DOMContentLoaded): the 3-D canvas's quality on software WebGL, the address.
-PAGE_SCRIPTS = ("static/render_quality.js", "static/address.js")
+#: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
+#: kept from viser's camera controls, the address.
+PAGE_SCRIPTS = ("static/render_quality.js", "static/slider_keys.js", "static/address.js")
 
 
 def viser_client_html() -> str:
     """viser's self-contained client page (no request leaves the server), with SCARA Lab's
     scripts (:data:`PAGE_SCRIPTS`: ``render_quality.js``, a lighter canvas where WebGL is
-    software; ``address.js``, the address follows the tab's state)."""
+    software; ``slider_keys.js``, an arrow key on a slider does not turn the camera;
+    ``address.js``, the address follows the tab's state)."""
     build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
     page = build.read_text(encoding="utf-8")
     head = page.find("</head>")
