@@ -31,6 +31,7 @@ from app.gui.classroom_panel import ClassroomControls
 from app.gui.exercise_panel import ExercisePanel
 from app.gui.guard import clamp
 from app.gui.motion_panel import MotionControls
+from app.gui.panels_first import panels_then_scene
 from app.gui.scene import (
     ArmScene,
     SceneGeometry,
@@ -311,7 +312,7 @@ class Session:
                     if not changed:
                         continue
                     self.state = self.state.with_(**changed)
-                    self.refresh()
+                    self.refresh(panels_first=True)
                     self._moved_by_user()
         except BaseException:
             with self._merge_lock:
@@ -601,16 +602,21 @@ class Session:
                 session=self.session_id,
             )
 
-    def refresh(self, static: bool = False, throttle: float = 0.0) -> None:
+    def refresh(
+        self, static: bool = False, throttle: float = 0.0, panels_first: bool = False
+    ) -> None:
         """Write the panels and the scene from the panel values of the state.
 
         Only the open part of the exercise is written, and only what changed. With
         ``throttle`` > 0 the live matrices are written only if that long has passed since
-        they last were (``flush`` writes them later)."""
+        they last were (``flush`` writes them later). With ``panels_first`` (a tab's own
+        slider move) the panels leave in a websocket frame of their own, before the
+        scene (:mod:`app.gui.panels_first`); otherwise both go in one batch."""
         values = panel_values(self.state)
         now = time.monotonic()
         write_live = static or throttle <= 0 or now - self._last_live >= throttle
-        with self.client.atomic():
+
+        def panels() -> None:
             self._write_status(values)
             if write_live:
                 self._last_live = now
@@ -618,10 +624,19 @@ class Session:
             else:
                 self._live_stale = True
             self.exercise.write(values, live=write_live, answers=static)
+
+        def scene() -> None:
             self.motion.snap_gizmo()
             self.motion.update_workspace()
             if self.arm is not None:
                 apply_scene(self.arm, _geometry(self.state))
+
+        if panels_first:
+            panels_then_scene(self.client, panels, scene)
+        else:
+            with self.client.atomic():
+                panels()
+                scene()
 
 
 def install(

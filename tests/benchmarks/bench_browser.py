@@ -1,35 +1,41 @@
-"""Benchmark in real Chromium: from a slider move to the changed panel text.
+"""Benchmark in real Chromium: from a slider move to the last change it causes, painted.
 
-``python tests/benchmarks/bench_browser.py [--moves 120] [--rounds 2]``
+``python tests/benchmarks/bench_browser.py [--moves 120] [--rounds 2] [--variant QUERY]``
 
-Measures, for (a) SCARA Lab through its one address (``scara-lab --port N``, FastAPI relaying
-viser's websocket) and (b) a trivial viser page (a ``viser.ViserServer`` on 127.0.0.1 with one
-slider and one ``add_html`` whose content is set in the slider's ``on_update``), the time from
-an ArrowRight on the slider's thumb to the change of the text it drives
-(``readout-q`` in both), then the distributions (median, p95, max, n) and their ratio.
+Measures, in one browser and in alternating rounds (so that a change of load on the
+machine, two cores shared with other workers, hits all alike):
+
+* (a) a trivial viser page (a ``viser.ViserServer`` with one slider and one ``add_html``
+  whose content is set in the slider's ``on_update``);
+* (b) the same trivial page with SCARA Lab's 3-D scene, moved by the slider (the scene's
+  cost against (a); SCARA Lab's against (b) is the GUI's);
+* (c) SCARA Lab through its one address (``python -m app.cli --port N`` from this checkout,
+  FastAPI relaying viser's websocket), and, with ``--variant QUERY``, the same page opened
+  at ``/?QUERY`` (e.g. ``quality=full``: viser's default canvas; ``fixedDpr=0.75``), one
+  lever at a time;
+
+the time from an ArrowRight on the slider's thumb to (1) the change of the text it drives
+(``readout-q`` in all), (2) the LAST change of the page the move causes (any DOM mutation
+until 400 ms pass without one), (3) that last change painted. The issue's targets are
+about (3): median ≤ 1.25× and p95 ≤ 1.5× the trivial page's.
 
 How a move is timed (inside the page, the more accurate of the two ways):
 
 * before the key, the page arms a one-shot ``keydown`` listener (capture phase) and a
-  ``MutationObserver`` on the text's container;
+  ``MutationObserver`` on the whole document;
 * Playwright presses ArrowRight on the thumb ``[role=slider]`` (real input events, through the
   browser's input pipeline: React and Mantine see a trusted key press);
-* the latency is ``performance.now()`` in the observer's callback (the DOM holds the new text)
-  minus the keydown event's ``timeStamp`` (when the browser created the event, so a busy main
-  thread that delays its handling counts too). Both clocks are the page's monotonic clock,
-  about 0.1 ms resolution.
+* a time is ``performance.now()`` in the observer's callback minus the keydown event's
+  ``timeStamp`` (when the browser created the event, so a busy main thread that delays its
+  handling counts too); "painted" is the task after the next ``requestAnimationFrame``
+  following the last change. Both clocks are the page's monotonic clock.
 
-Timing from Python instead (around ``press`` and a ``wait_for_function``) adds the CDP round
-trips of both calls and the polling granularity of ``wait_for_function`` (one animation
-frame, which here is often 100-300 ms: SwiftShader draws the 3-D scene in software). That
-Python-side time is printed too, for reference only. The "next frame" time (a
-``requestAnimationFrame`` after the mutation: the text is painted in that frame) is printed as
-well.
-
-The two targets run one after the other in the same browser, alternating in rounds, so that a
-change of load on the machine (two cores shared with other workers) hits both alike. Targets
-from the issue: SCARA Lab median ≤ 50 ms and p95 ≤ 100 ms, and no worse than the trivial
-page. Prints readable lines, then one JSON line. Not collected by pytest.
+Printed as well: what the last change of a move was (a mutation's type and the element it
+touched, so that a late layout change, e.g. a scrollbar, shows), the DOM mutation records
+per move, the interval between animation frames during a move (what one frame costs: the
+software WebGL draw, the DOM's layout and paint), and, for reference only, the time seen
+from Python (CDP round trips included) and SCARA Lab's Python work per move. Prints
+readable lines, then one JSON line. Not collected by pytest.
 """
 
 from __future__ import annotations
