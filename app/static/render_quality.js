@@ -5,7 +5,7 @@
 // the scene's WebGL context is asked for without multisampling (antialias: false; edges
 // are a little jagged). A real GPU keeps viser's defaults. Documented in the README
 // ("Performance"); the page's address can force either way: ?quality=full or
-// ?quality=light (app/gui/session.py keeps that parameter in the address).
+// ?quality=light (address.js keeps that parameter in the address as the tab moves).
 (() => {
   const SOFTWARE = /swiftshader|llvmpipe|softpipe|software|microsoft basic render/i;
 
@@ -13,6 +13,7 @@
   function rendererName() {
     try {
       const canvas = document.createElement("canvas");
+      canvas.width = canvas.height = 1;
       const gl = canvas.getContext("webgl");
       if (!gl) return "";
       const info = gl.getExtension("WEBGL_debug_renderer_info");

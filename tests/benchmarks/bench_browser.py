@@ -13,6 +13,10 @@ machine, two cores shared with other workers, hits all alike):
   FastAPI relaying viser's websocket), and, with ``--variant QUERY``, the same page opened
   at ``/?QUERY`` (e.g. ``quality=full``: viser's default canvas; ``fixedDpr=0.75``), one
   lever at a time;
+* (d) the trivial page again with SCARA Lab's ``app/static/slider_keys.js`` run before it:
+  viser's own page also turns its camera on every arrow key pressed on a slider (a redraw
+  and camera messages per key), SCARA Lab's no longer does; (d) is the trivial page
+  without that, for a fair reading of SCARA Lab against (a);
 
 the time from an ArrowRight on the slider's thumb to (1) the change of the text it drives
 (``readout-q`` in all), (2) the LAST change of the page the move causes (any DOM mutation
@@ -72,6 +76,7 @@ TARGET_MEDIAN_RATIO = 1.25
 TARGET_P95_RATIO = 1.5
 TARGET_READY_RATIO = 2.0
 WARMUP_MOVES = 10
+TRIVIAL_KEYS = "trivial + slider_keys.js"
 GAP_MS = 40  # between a change and the next key: a person does not press faster than this
 
 # The page side: arm() before a key press, then await window.__move. It records the key's
@@ -283,9 +288,17 @@ def stop(proc: Any) -> int:
 # ---- measuring ------------------------------------------------------------------------------
 class Target:
     def __init__(
-        self, name: str, url: str, slider_label: str, ready_testid: str, other_label: str = ""
+        self,
+        name: str,
+        url: str,
+        slider_label: str,
+        ready_testid: str,
+        other_label: str = "",
+        init_script: str = "",
     ) -> None:
         self.name = name
+        #: A script run in the page before its own (Playwright's init script), if any.
+        self.init_script = init_script
         self.other_label = other_label
         self.url = url
         self.slider_label = slider_label
@@ -305,6 +318,8 @@ class Target:
 
 def open_page(browser: Any, target: Target) -> tuple[Any, Any]:
     context = browser.new_context(viewport=VIEWPORT)
+    if target.init_script:
+        context.add_init_script(target.init_script)
     page = context.new_page()
     page.set_default_timeout(60_000)
     t0 = time.perf_counter()
@@ -480,6 +495,11 @@ def main() -> None:
         Target("same scene + 1 text", scene_url, "x", "readout-q"),
         Target("SCARA Lab", lab_url, "θ1 (°)", "live-1a", other_label="θ2 (°)"),
     ]
+    # The trivial page with SCARA Lab's slider_keys.js: viser's own page turns its camera
+    # on every arrow key pressed on a slider (a redraw, camera messages), SCARA Lab's no
+    # longer does. What the trivial page would cost without that, for a fair reading.
+    slider_keys = (ROOT / "app" / "static" / "slider_keys.js").read_text(encoding="utf-8")
+    targets.append(Target(TRIVIAL_KEYS, trivial_url, "x", "readout-q", init_script=slider_keys))
     # SCARA Lab again with a query (one lever at a time: ?quality=full, ?fixedDpr=0.75…).
     targets += [
         Target(f"SCARA Lab ?{query}", f"{lab_url}?{query}", "θ1 (°)", "live-1a", "θ2 (°)")
@@ -604,7 +624,18 @@ def main() -> None:
         + f"; SCARA Lab / trivial {ratio['page_ready']:.2f}x (target ≤ {TARGET_READY_RATIO}x: "
         f"{'met' if verdict['page_ready_le_2x_trivial'] else 'NOT met'})"
     )
-    for t in targets[3:]:
+    keys = summary(targets[3].frame_ms)
+    ratio["against_trivial_with_slider_keys"] = {
+        "median": round(lab["median_ms"] / keys["median_ms"], 2),
+        "p95": round(lab["p95_ms"] / keys["p95_ms"], 2),
+    }
+    print(
+        f"== last change painted, SCARA Lab / {TRIVIAL_KEYS} (the trivial page without "
+        f"viser's camera turning on a slider's arrow keys): median "
+        f"{ratio['against_trivial_with_slider_keys']['median']:.2f}x, p95 "
+        f"{ratio['against_trivial_with_slider_keys']['p95']:.2f}x"
+    )
+    for t in targets[4:]:
         v = summary(t.frame_ms)
         ratio[t.name] = {
             "median": round(v["median_ms"] / trivial["median_ms"], 2),
