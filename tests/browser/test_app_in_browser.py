@@ -76,7 +76,8 @@ def flat4(matrix: list[list[float]]) -> list[str]:
 
 def scalar(lab: Lab, testid: str) -> str:
     """The number after '=' in a typeset scalar such as det(²J) = 0.00000 m²."""
-    text = lab.page.get_by_test_id(testid).text_content() or ""
+    # As a person reads (and copies) it: an invisible minus keeping a sign's place is not text.
+    text = lab.page.get_by_test_id(testid).inner_text() or ""
     match = re.search(r"=\s*([-−]?\d+\.\d+)", text)
     assert match, f"no number in {testid}: {text!r}"
     return match.group(1).replace("−", "-")
