@@ -72,6 +72,13 @@ def new_token() -> str:
     return secrets.token_urlsafe(32)
 
 
+def token_matches(secret: str, given: object) -> bool:
+    """Is ``given`` the private link's ``secret``? (constant time; long texts are not compared)"""
+    if not isinstance(given, str) or len(given) > MAX_KEY_LENGTH:
+        return False
+    return hmac.compare_digest(given.encode("utf-8"), secret.encode("utf-8"))
+
+
 def new_key() -> str:
     """A fresh instructor key: 8 characters, easy to read aloud (no 0/O, 1/l)."""
     alphabet = "abcdefghjkmnpqrstuvwxyz23456789"
@@ -134,9 +141,7 @@ class Classroom:
     # ---- the key -----------------------------------------------------------------------------
     def token_ok(self, token: str) -> bool:
         """Is ``token`` the private link's secret? (constant time)"""
-        if not isinstance(token, str) or len(token) > MAX_KEY_LENGTH:
-            return False
-        return hmac.compare_digest(token.encode("utf-8"), self.token.encode("utf-8"))
+        return token_matches(self.token, token)
 
     def grant(self, member: Member) -> None:
         """Make ``member`` an instructor: its connection carried the private link's token

@@ -153,6 +153,12 @@ def main(argv: list[str] | None = None) -> int:
         "a reverse proxy serves the app); repeatable. By default only the app's own "
         "addresses are accepted",
     )
+    parser.add_argument(
+        "--one-process",
+        action="store_true",
+        help="run the GUI in the server's own process (by default it has a process of its "
+        "own: two cores for a class)",
+    )
     sub = parser.add_subparsers(dest="command")
     sub.add_parser("serve", help="start the browser app and the API (the default)")
     sub.add_parser("panels", help="panel values for JSON requests on standard input")
@@ -193,6 +199,7 @@ def main(argv: list[str] | None = None) -> int:
         instructor_key=args.instructor_key,
         instructor_key_file=args.instructor_key_file,
         allow_origins=tuple(args.allow_origin),
+        one_process=args.one_process,
     )
 
 

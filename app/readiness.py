@@ -50,8 +50,8 @@ class WarmUp:
     #: Seconds before a failed step is tried again.
     RETRY_AFTER_S = 5.0
 
-    def __init__(self, steps: Sequence[tuple[str, Callable[[], None]]] = STEPS) -> None:
-        self.steps = tuple(steps)
+    def __init__(self, steps: Sequence[tuple[str, Callable[[], object]]] = STEPS) -> None:
+        self.steps: tuple[tuple[str, Callable[[], object]], ...] = tuple(steps)
         self._cond = threading.Condition()
         self._ready = False
         self._generation = 0
@@ -63,6 +63,11 @@ class WarmUp:
     def ready(self) -> bool:
         with self._cond:
             return self._ready
+
+    def add_step(self, name: str, step: Callable[[], object]) -> None:
+        """Warm up ``step`` too, after the others (e.g. waiting for the GUI process)."""
+        with self._cond:
+            self.steps = (*self.steps, (name, step))
 
     def start(self) -> None:
         """Start warming up in the background (nothing if warm or already warming)."""

@@ -238,8 +238,12 @@ def origins_for(hosts: Iterable[str], port: int, extra: Iterable[str] = ()) -> f
     return frozenset(out)
 
 
-def attach_relay(api: FastAPI, viser_port: int, policy: RelayPolicy) -> None:
-    """Relay the websocket at ``/`` to viser on ``viser_port``, through ``policy``."""
+def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
+    """Relay the websocket at ``/`` to viser on ``viser_port``, through ``policy``.
+
+    ``viser_port`` may be a function: the port of the GUI process at the time a tab
+    connects (a restarted GUI process listens on a new one; 0 while none listens)."""
+    upstream_port = viser_port if callable(viser_port) else lambda: viser_port
 
     @api.websocket("/")
     async def relay(ws: WebSocket) -> None:
@@ -266,9 +270,12 @@ def attach_relay(api: FastAPI, viser_port: int, policy: RelayPolicy) -> None:
             PEER_HEADER: peer,
             INSTRUCTOR_HEADER: "1" if token and policy.instructor_token_ok(token) else "0",
         }
+        port = upstream_port()
         try:
+            if not port:
+                raise OSError("the GUI is starting")
             upstream = await websockets.connect(
-                f"ws://127.0.0.1:{viser_port}",
+                f"ws://127.0.0.1:{port}",
                 subprotocols=protocols or None,  # type: ignore[arg-type]
                 additional_headers=headers,
                 proxy=None,  # loopback: never through a proxy from the environment

@@ -16,7 +16,8 @@ import os
 import signal
 import socket
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from functools import partial
 from importlib import resources
 from pathlib import Path
 
@@ -27,7 +28,8 @@ from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
 
 from app import readiness
 from app.api.main import create_app
-from app.classroom import Classroom, new_key
+from app.classroom import Classroom, new_key, new_token, token_matches
+from app.gui_process import GuiConfig, GuiProcess
 from app.memory import return_freed_memory_on_disconnect
 from app.relay import (
     INSTRUCTOR_COOKIE,
@@ -57,7 +59,7 @@ def start_viser() -> viser.ViserServer:
     return server
 
 
-def attach_viser(api: FastAPI, viser_port: int, policy: RelayPolicy) -> None:
+def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
     """Serve viser's page at ``/`` and relay its websocket to ``viser_port``."""
     page = viser_client_html()
 
@@ -68,14 +70,14 @@ def attach_viser(api: FastAPI, viser_port: int, policy: RelayPolicy) -> None:
     attach_relay(api, viser_port, policy)
 
 
-def attach_instructor_link(api: FastAPI, room: Classroom) -> None:
+def attach_instructor_link(api: FastAPI, token_ok: Callable[[str], bool]) -> None:
     """``GET /instructor?token=…``: the private link printed at start. With the right token
     it sets an HttpOnly cookie (this browser only, until it closes) and goes to the app,
     whose tab is then the instructor's; with any other token it is a plain 404."""
 
     @api.get("/instructor", include_in_schema=False)
     def instructor(token: str = "") -> Response:
-        if not room.token_ok(token):
+        if not token_ok(token):
             return PlainTextResponse("Not found", status_code=404)
         response = RedirectResponse("/", status_code=303)
         response.set_cookie(INSTRUCTOR_COOKIE, token, httponly=True, samesite="strict", path="/")
@@ -135,8 +137,37 @@ def build(
     api.state.relay = policy
     attach_viser(api, server.get_port(), policy)
     if classroom is not None:
-        attach_instructor_link(api, classroom)
+        attach_instructor_link(api, classroom.token_ok)
     return api, server
+
+
+def build_split(
+    classroom_key: str | None = None,
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    allow_origins: tuple[str, ...] = (),
+) -> tuple[FastAPI, GuiProcess, str]:
+    """As :func:`build`, with the GUI (viser, the sessions, the classroom) in a process of
+    its own (:mod:`app.gui_process`); returns the API, the GUI process and the private
+    link's token. The API's warm-up waits for the GUI process's."""
+    token = new_token()
+    policy = RelayPolicy(
+        origins=origins_for(local_hosts(host), port, allow_origins),
+        instructor_token_ok=(
+            partial(token_matches, token) if classroom_key is not None else lambda _t: False
+        ),
+    )
+    gui = GuiProcess(
+        GuiConfig(relay_secret=policy.secret, classroom_key=classroom_key, classroom_token=token)
+    )
+    gui.start()
+    readiness.current().add_step("GUI process", gui.wait_ready)
+    api = create_app()
+    api.state.relay = policy
+    attach_viser(api, lambda: gui.port, policy)
+    if classroom_key is not None:
+        attach_instructor_link(api, partial(token_matches, token))
+    return api, gui, token
 
 
 def classroom_key(given: str | None, key_file: str | None = None) -> str:
@@ -173,8 +204,12 @@ def serve(
     instructor_key: str | None = None,
     instructor_key_file: str | None = None,
     allow_origins: tuple[str, ...] = (),
+    one_process: bool = False,
 ) -> int:
-    """Run SCARA Lab until Ctrl-C or SIGTERM; exit code 0 on a clean stop."""
+    """Run SCARA Lab until Ctrl-C or SIGTERM; exit code 0 on a clean stop.
+
+    The GUI runs in a process of its own (:mod:`app.gui_process`: two cores for a class),
+    unless ``one_process``."""
     if not 0 < port < 65536:
         print(f"scara-lab: --port must be between 1 and 65535, got {port}", file=sys.stderr)
         return 2
@@ -195,18 +230,29 @@ def serve(
         print(f"scara-lab: cannot read the instructor key file: {exc.strerror}", file=sys.stderr)
         return 2
     print("SCARA Lab: starting (warming up the derivation and the answer checker)…", flush=True)
-    room = Classroom(key) if classroom else None
-    api, viser_server = build(room, host, port, allow_origins)
+    room: Classroom | None = None
+    viser_server: viser.ViserServer | None = None
+    gui: GuiProcess | None = None
+    if one_process:
+        room = Classroom(key) if classroom else None
+        api, viser_server = build(room, host, port, allow_origins)
+        token = room.token if room is not None else ""
+    else:
+        try:
+            api, gui, token = build_split(key if classroom else None, host, port, allow_origins)
+        except RuntimeError as exc:
+            print(f"scara-lab: {exc}", file=sys.stderr)
+            return 1
     shown = f"[{host}]" if ":" in host else host
-    if room is not None:
+    if classroom:
         urls = "  ".join(student_urls(host, port))
         print(f"SCARA Lab classroom. Students open: {urls}", flush=True)
         print(
             f"Instructor link (private: it makes its tab the instructor): "
-            f"http://{shown}:{port}/instructor?token={room.token}",
+            f"http://{shown}:{port}/instructor?token={token}",
             flush=True,
         )
-        print(f"Instructor key: {room.key}  (or type it in the app's Classroom folder)", flush=True)
+        print(f"Instructor key: {key}  (or type it in the app's Classroom folder)", flush=True)
     ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
     config = uvicorn.Config(
         api,
@@ -224,8 +270,11 @@ def serve(
         print(f"SCARA Lab: {api.state.relay.summary()}", flush=True)
         if room is not None:
             room.stop()
-        with contextlib.redirect_stdout(io.StringIO()):
-            viser_server.stop()
+        if gui is not None:
+            gui.stop()
+        if viser_server is not None:
+            with contextlib.redirect_stdout(io.StringIO()):
+                viser_server.stop()
     print("SCARA Lab stopped.", flush=True)
     return 0
 

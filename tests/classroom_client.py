@@ -437,6 +437,10 @@ class LabServer:
     def pid(self) -> int:
         return self.proc.pid
 
+    def processes(self) -> list[int]:
+        """The server's process and every process below it (the GUI process among them)."""
+        return [self.proc.pid, *descendants(self.proc.pid)]
+
     @property
     def http(self) -> str:
         return f"http://127.0.0.1:{self.port}"
@@ -543,6 +547,22 @@ def running_server(
 
 # ---- the server process, from /proc -----------------------------------------------------------
 _TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+
+def descendants(pid: int) -> list[int]:
+    """Every process below ``pid`` (the GUI process, the answer checker's forkserver and
+    workers)."""
+    out: list[int] = []
+    todo = [pid]
+    while todo:
+        p = todo.pop()
+        with contextlib.suppress(OSError):
+            for task in os.listdir(f"/proc/{p}/task"):
+                with open(f"/proc/{p}/task/{task}/children", encoding="ascii") as f:
+                    kids = [int(x) for x in f.read().split()]
+                out += kids
+                todo += kids
+    return out
 
 
 def cpu_seconds(pid: int) -> float:

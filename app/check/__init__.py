@@ -12,6 +12,7 @@ and shared fairly.
 from app.check.answer import (
     CHECK_JOB,
     MAX_LENGTH,
+    Checker,
     check_answer,
     label,
     quantities,
@@ -39,6 +40,7 @@ __all__ = [
     "STARTUP_TIMEOUT_S",
     "TIMEOUT_S",
     "CheckPool",
+    "Checker",
     "check_answer",
     "hint_texts",
     "label",

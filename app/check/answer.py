@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import html
 import time
+from collections.abc import Callable
 from typing import Any
 
 from app import typeset
@@ -51,6 +52,11 @@ def label(entry: ac.Quantity) -> dict[str, str]:
 
 def _limits() -> dict[str, Any]:
     return {"max_length": MAX_LENGTH, "timeout_s": TIMEOUT_S, "per_client": CLIENT_LIMIT}
+
+
+#: What answers "check my answer": :func:`check_answer`, or its stand-in in the GUI process
+#: (:class:`app.gui_process.RemoteChecker`), with the same arguments and result.
+Checker = Callable[..., dict[str, Any]]
 
 
 def check_answer(

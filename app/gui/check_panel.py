@@ -1,16 +1,16 @@
 """ "Check my answer" in a question's section: the student picks a result, types a
 formula, and sees the verdict, the hint and what the app understood (typeset).
 
-The checker is :func:`app.check.check_answer` (safe reading, 1 s limit in a worker
-process, a fair share per tab), the same one behind ``POST /api/check``. Everything echoed
-is escaped there; this module only lays out its answer.
+The checker is the tab's ``checker``: :func:`app.check.check_answer` (safe reading, 1 s
+limit in a worker process, a fair share per tab), the same one behind ``POST /api/check``.
+Everything echoed is escaped there; this module only lays out its answer.
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from app.check import check_answer, quantities
+from app.check import quantities
 from app.check.texts import words
 from app.gui.render import BOX, esc
 from app.gui.style import BAD, GOOD, WARNING
@@ -68,7 +68,7 @@ class CheckControls:
             )
 
         def run(_: Any) -> None:
-            result = check_answer(
+            result = self.session.checker(
                 question, labels[str(choice.value)], str(answer.value), lang, client=client
             )
             out.content = result_html(result, lang)

@@ -25,6 +25,7 @@ from typing import Any
 import viser
 
 from app import address
+from app.check import Checker, check_answer
 from app.classroom import Classroom
 from app.gui import render
 from app.gui.classroom_panel import ClassroomControls
@@ -119,8 +120,11 @@ class Session:
         facts: Facts | None = None,
         stage: Stage | None = None,
         boot_id: str = "",
+        checker: Checker = check_answer,
     ) -> None:
         self.client = client
+        #: "Check my answer" (in the GUI process: asked of the main process's checker pool).
+        self.checker = checker
         self.client_id = client.client_id
         self.peer = facts.peer if facts is not None else ""
         self.classroom = classroom
@@ -628,6 +632,7 @@ def install(
     server: viser.ViserServer,
     classroom: Classroom | None = None,
     relay_secret: str | None = None,
+    checker: Checker = check_answer,
 ) -> dict[int, Session]:
     """Give every browser tab that connects its own :class:`Session` (in ``classroom``).
 
@@ -653,7 +658,7 @@ def install(
         if not facts.relayed:
             close_connection(server, client.client_id)
             return
-        session = Session(client, classroom, facts, stage, boot_id)
+        session = Session(client, classroom, facts, stage, boot_id, checker)
         with lock:
             if client.client_id in gone:
                 gone.discard(client.client_id)

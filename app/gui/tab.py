@@ -10,6 +10,7 @@ from typing import Any, Protocol
 
 import viser
 
+from app.check import Checker
 from app.classroom import Member
 from app.state import StudentState
 
@@ -18,6 +19,8 @@ class Tab(Protocol):
     """The tab's browser client, its state and its panel values, and a way to move."""
 
     client: viser.ClientHandle
+    #: "Check my answer" (:data:`app.check.Checker`).
+    checker: Checker
 
     @property
     def state(self) -> StudentState: ...

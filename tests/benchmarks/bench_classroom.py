@@ -55,6 +55,7 @@ from tests.classroom_client import (  # noqa: E402
     GuiClient,
     LabServer,
     cpu_seconds,
+    descendants,
     open_tab,
     rss_mb,
     start_server,
@@ -77,7 +78,7 @@ def machine_jiffies() -> tuple[int, int]:
 @dataclass
 class Snap:
     t: float
-    cpu: float  # server CPU seconds
+    cpu: float  # server CPU seconds (all its processes: the GUI process, the checkers)
     rss: float  # server RSS, MB
     own_cpu: float  # this process's CPU seconds
     machine: tuple[int, int] = (0, 0)  # (busy, total) jiffies of the machine
@@ -86,7 +87,7 @@ class Snap:
     def take(pid: int) -> Snap:
         return Snap(
             time.perf_counter(),
-            cpu_seconds(pid),
+            tree_cpu_seconds(pid),
             rss_mb(pid),
             time.process_time(),
             machine_jiffies(),
@@ -129,19 +130,13 @@ class Sampler:
         return {"rss_max_mb": max(s.rss for s in inside), "cpu_peak_pct": max(peaks)}
 
 
-def descendants(pid: int) -> list[int]:
-    """Every process below ``pid`` (the answer checker's forkserver and workers)."""
-    out: list[int] = []
-    todo = [pid]
-    while todo:
-        p = todo.pop()
+def tree_cpu_seconds(pid: int) -> float:
+    """CPU seconds of the server and every process below it (its GUI process, the checkers)."""
+    total = cpu_seconds(pid)
+    for k in descendants(pid):
         with contextlib.suppress(OSError):
-            for task in os.listdir(f"/proc/{p}/task"):
-                with open(f"/proc/{p}/task/{task}/children", encoding="ascii") as f:
-                    kids = [int(x) for x in f.read().split()]
-                out += kids
-                todo += kids
-    return out
+            total += cpu_seconds(k)
+    return total
 
 
 def tree_rss_mb(pid: int) -> tuple[float, int]:

@@ -160,7 +160,13 @@ def listening_ports(pid: int) -> set[int]:
 
 
 def private_viser_port(lab: LabServer) -> int:
-    others = listening_ports(lab.pid) - {lab.port}
+    """viser's private port: the one port the server's processes listen on besides the
+    public one (it is the GUI process's)."""
+    others: set[int] = set()
+    for pid in lab.processes():
+        with contextlib.suppress(OSError):
+            others |= listening_ports(pid)
+    others -= {lab.port}
     assert len(others) == 1, others
     return others.pop()
 
@@ -340,9 +346,13 @@ def test_a_one_megabyte_key_is_refused_and_the_server_stays_up(lab: LabServer) -
 
 
 def test_the_key_is_not_on_the_command_line(lab: LabServer) -> None:
-    with open(f"/proc/{lab.pid}/cmdline", "rb") as f:
-        argv = f.read().split(b"\0")
-    assert KEY.encode() not in argv
+    """Neither the server's command line nor its GUI process's (nor any process below it)
+    shows the key; the GUI process gets it through a pipe."""
+    processes = lab.processes()
+    assert len(processes) >= 3  # the server, the GUI process, the checker's forkserver
+    for pid in processes:
+        with contextlib.suppress(FileNotFoundError), open(f"/proc/{pid}/cmdline", "rb") as f:
+            assert KEY.encode() not in f.read(), pid
 
 
 # ---- 4. values from the browser are checked ------------------------------------------------
