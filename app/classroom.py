@@ -15,15 +15,19 @@ latest pose always winning; a student can leave and rejoin.
 
 from __future__ import annotations
 
+import contextlib
 import hmac
 import secrets
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Protocol
 
 BROADCAST_HZ = 30.0
+#: Longest the broadcast waits, before each follower, for the students' own moves being
+#: refreshed (the students exploring go first; the class gets fewer poses meanwhile).
+YIELD_LIMIT_S = 0.05
 #: After this long without a new pose, followers' throttled panels are brought up to date.
 FLUSH_AFTER_S = 0.3
 #: After the n-th consecutive wrong key, a tab (and its client address) waits
@@ -111,6 +115,9 @@ class Classroom:
     _thread: threading.Thread | None = None
     _stopped: bool = False
     broadcasts: int = 0
+    #: Students' own moves being refreshed now (see :meth:`exploring`).
+    _exploring: int = 0
+    _calm: threading.Condition = field(default_factory=threading.Condition)
     #: The shared arm the followers see (None: each follower's own arm is moved).
     stage: Stage | None = None
 
@@ -240,6 +247,26 @@ class Classroom:
         if on and self.follow and last is not None and not self.is_instructor(member):
             member.receive_pose(*last)
 
+    @contextlib.contextmanager
+    def exploring(self) -> Iterator[None]:
+        """A tab refreshes its student's own move: meanwhile the follow-me broadcast waits
+        (at most :data:`YIELD_LIMIT_S` per follower), so that a student dragging a slider
+        sees it at once even while the instructor leads a hall (one process, one core)."""
+        with self._calm:
+            self._exploring += 1
+        try:
+            yield
+        finally:
+            with self._calm:
+                self._exploring -= 1
+                if self._exploring == 0:
+                    self._calm.notify_all()
+
+    def _yield_to_explorers(self) -> None:
+        with self._calm:
+            if self._exploring:
+                self._calm.wait_for(lambda: self._exploring == 0, YIELD_LIMIT_S)
+
     # ---- internals ---------------------------------------------------------------------------
     def _others(self, member: Member) -> list[Member]:
         with self._lock:
@@ -299,6 +326,7 @@ class Classroom:
                 except Exception:  # the scene must not stop the class
                     pass
             for m in self._followers(source):
+                self._yield_to_explorers()
                 try:
                     m.receive_pose(q, qd, qdd)
                 except Exception:  # a vanished tab: skip it, keep serving the class

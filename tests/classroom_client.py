@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import math
 import os
 import re
 import signal
@@ -127,6 +128,9 @@ class GuiClient:
         self.close_error: BaseException | None = None
         #: (arrival time, θ1 shown) each time the readout's θ1 changed (``record_readout``).
         self.readout_log: list[tuple[float, float]] = []
+        #: (arrival time, θ1 of the arm drawn) each time the arm's joint 1 turned (frame
+        #: ``/R0/R1`` of the scene: the class's shared arm for a follower), with ``record_readout``.
+        self.arm_log: list[tuple[float, float]] = []
         self.record_readout = False
         #: Called with (arrival time, messages) for every frame.
         self.on_frame: Callable[[float, list[dict[str, Any]]], None] | None = None
@@ -186,6 +190,12 @@ class GuiClient:
                     self._saw_html(now, content)
         elif kind == "GuiRemoveMessage":
             self.gui.pop(m["uuid"], None)
+        elif kind == "SetOrientationMessage" and m.get("name") == "/R0/R1":
+            if self.record_readout:
+                w, _, _, z = m["wxyz"]
+                theta1 = round(math.degrees(2.0 * math.atan2(z, w)), 2)
+                if not self.arm_log or self.arm_log[-1][1] != theta1:
+                    self.arm_log.append((now, theta1))
         elif kind in ("NotificationShowMessage", "NotificationUpdateMessage"):
             self.notifications.append({"time": now, **m["props"]})
         elif kind.startswith("Gui") and "uuid" in m and isinstance(m.get("props"), dict):

@@ -15,6 +15,7 @@ drawn once for the whole class, and only their readout and sliders are written.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import threading
 import time
@@ -302,6 +303,7 @@ class Session:
             if self._refreshing:
                 return
             self._refreshing = True
+        room = self.classroom
         try:
             while True:
                 with self._merge_lock:
@@ -309,7 +311,7 @@ class Session:
                     if not dirty:
                         self._refreshing = False
                         return
-                with self.lock:
+                with room.exploring() if room is not None else contextlib.nullcontext(), self.lock:
                     changes = {name: self._read_sliders(name) for name in sorted(dirty)}
                     changed = {k: v for k, v in changes.items() if v != getattr(self.state, k)}
                     if not changed:

@@ -381,12 +381,15 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
     b = Snap.take(pid)
     await wait_all(tabs, lambda t: t.theta1() == solo[-1][1], 60.0)
     solo_d: list[float] = []
+    solo_arm: list[float] = []
     solo_exact: list[int] = []
     for t in tabs:
         d, _, e = delays(solo, t.readout_log)
         solo_d += d
         solo_exact.append(e)
+        solo_arm += delays(solo, t.arm_log)[0]
         t.readout_log.clear()
+        t.arm_log.clear()
     teacher.readout_log.clear()
     solo_hz = statistics.median(solo_exact) / (b.t - a.t)
     out["instructor_alone"] = {
@@ -396,12 +399,14 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         "cpu_pct": round(cpu_pct(a, b), 1),
         "machine_busy_pct_all_cores": round(machine_pct(a, b), 1),
         "delay_instructor_to_student": summary_ms(solo_d),
+        "delay_instructor_to_student_arm": summary_ms(solo_arm),
         "poses_per_s_reaching_a_student": round(solo_hz, 1),
     }
     say(
         f"instructor alone, {len(tabs)} following, {b.t - a.t:.1f} s at 30 Hz: server CPU "
         f"{cpu_pct(a, b):.1f} % (machine {machine_pct(a, b):.0f} % busy); "
         f"move -> student readout {summary_ms(solo_d)}; "
+        f"move -> student's arm {summary_ms(solo_arm)}; "
         f"{solo_hz:.1f} poses/s reach a student"
     )
     bytes0 = {t.name: t.bytes_in for t in tabs}
@@ -434,10 +439,12 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
     window = sampler.window(before.t, during.t)
 
     all_delays: list[float] = []
+    arm_delays: list[float] = []
     missing = 0
     exact: list[int] = []
     for t in followers:
         d, m, e = delays(moves, t.readout_log)
+        arm_delays += delays(moves, t.arm_log)[0]
         all_delays += d
         missing += m
         exact.append(e)
@@ -472,6 +479,7 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         "bench_process_cpu_pct": round(own_pct(before, during), 1),
         "machine_busy_pct_all_cores": round(machine_pct(before, during), 1),
         "delay_instructor_to_student": summary_ms(all_delays),
+        "delay_instructor_to_student_arm": summary_ms(arm_delays),
         "pairs_never_reflected": missing,
         "moves_seen_exactly_per_student_median": statistics.median(exact) if exact else 0,
         "poses_per_s_reaching_a_student": round(statistics.median(exact) / load_s, 1)
@@ -512,6 +520,9 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         f"({L['poses_per_s_reaching_a_student']} poses/s; the latest pose wins); "
         f"last pose at {settled}/{len(followers)} followers "
         f"{settle_s:.2f} s after it was sent"
+    )
+    say(
+        f"  instructor move -> student's arm (the shared arm): {L['delay_instructor_to_student_arm']}"
     )
     say(
         f"  /api/health during the load: {L['health_checks']} checks, "
@@ -712,6 +723,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--vanishers", type=int, default=10)
     parser.add_argument("--vanish-seconds", type=float, default=6.0)
     parser.add_argument("--early", type=int, default=20)
+    parser.add_argument(
+        "--one-process",
+        action="store_true",
+        help="start the server with --one-process (the GUI in the server's process)",
+    )
     args = parser.parse_args(argv)
 
     started = time.perf_counter()
@@ -729,7 +745,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{out['machine']['cores']} cores, load average {' '.join(load)} at start"
     )
     t = time.perf_counter()
-    server = start_server(KEY)
+    server = start_server(KEY, args=("--one-process",) if args.one_process else ())
     out["server_start_s"] = round(time.perf_counter() - t, 2)
     print(f"scara-lab --classroom ready in {out['server_start_s']} s (port {server.port})")
     try:
