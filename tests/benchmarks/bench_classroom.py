@@ -521,9 +521,8 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         f"last pose at {settled}/{len(followers)} followers "
         f"{settle_s:.2f} s after it was sent"
     )
-    say(
-        f"  instructor move -> student's arm (the shared arm): {L['delay_instructor_to_student_arm']}"
-    )
+    arm = L["delay_instructor_to_student_arm"]
+    say(f"  instructor move -> student's arm (the shared arm): {arm}")
     say(
         f"  /api/health during the load: {L['health_checks']} checks, "
         f"{L['health_not_200_within_1s']} not 200 within 1 s, slowest {L['health_max_ms']} ms"
