@@ -598,3 +598,36 @@ def thread_count(pid: int) -> int:
             if line.startswith("Threads:"):
                 return int(line.split()[1])
     return -1
+
+
+@contextlib.contextmanager
+def in_process_server(key: str) -> Iterator[tuple[str, Any, Any]]:
+    """:func:`app.server.build` (viser, the relay, a classroom with ``key``) served by
+    uvicorn in a thread of this process, so that a test can reach the sessions; yields the
+    websocket URL, the classroom and the viser server."""
+    import uvicorn
+
+    from app import readiness
+    from app.classroom import Classroom
+    from app.server import build
+
+    port = free_port()
+    room = Classroom(key)
+    api, viser_server = build(room, "127.0.0.1", port)
+    server = uvicorn.Server(
+        uvicorn.Config(api, host="127.0.0.1", port=port, log_level="critical", lifespan="off")
+    )
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30
+    while not server.started:
+        assert time.monotonic() < deadline, "uvicorn did not start"
+        time.sleep(0.02)
+    assert readiness.current().wait(180)
+    try:
+        yield f"ws://127.0.0.1:{port}/", room, viser_server
+    finally:
+        server.should_exit = True
+        thread.join(10)
+        room.stop()
+        viser_server.stop()

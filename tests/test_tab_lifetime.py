@@ -9,7 +9,6 @@ is watched through a weak reference.
 from __future__ import annotations
 
 import gc
-import socket
 import threading
 import time
 import weakref
@@ -17,14 +16,11 @@ from collections.abc import Awaitable, Callable, Iterator
 from typing import Any
 
 import pytest
-import uvicorn
 
-from app import readiness
 from app.classroom import Classroom
 from app.gui import session as session_module
 from app.memory import ReturnFreedMemory
-from app.server import build
-from tests.classroom_client import open_tab, run_in_thread
+from tests.classroom_client import in_process_server, open_tab, run_in_thread
 
 CYCLES = 50
 
@@ -45,28 +41,8 @@ def watched(monkeypatch: pytest.MonkeyPatch) -> list[weakref.ref[Any]]:
 
 @pytest.fixture
 def classroom_server() -> Iterator[tuple[str, Classroom, Any]]:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = int(s.getsockname()[1])
-    room = Classroom("tab-lifetime-key-0123456789")
-    api, viser_server = build(room, "127.0.0.1", port)
-    server = uvicorn.Server(
-        uvicorn.Config(api, host="127.0.0.1", port=port, log_level="critical", lifespan="off")
-    )
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 30
-    while not server.started:
-        assert time.monotonic() < deadline, "uvicorn did not start"
-        time.sleep(0.02)
-    assert readiness.current().wait(180)
-    try:
-        yield f"ws://127.0.0.1:{port}/", room, viser_server
-    finally:
-        server.should_exit = True
-        thread.join(10)
-        room.stop()
-        viser_server.stop()
+    with in_process_server("tab-lifetime-key-0123456789") as served:
+        yield served
 
 
 def _run(scenario: Callable[[], Awaitable[None]], limit: float = 240.0) -> None:

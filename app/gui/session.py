@@ -53,6 +53,10 @@ from models.robot import JOINTS, PARAMETERS
 
 #: Shortest interval (s) between two writes of a follower's live matrices during follow-me.
 FOLLOWER_PANEL_PERIOD = 1.0
+#: Shortest interval (s) between two writes of a follower's readout and sliders during
+#: follow-me (the class's shared arm shows every pose; a lecture hall costs half as many
+#: messages). The classroom writes the last pose when the instructor pauses.
+FOLLOWER_READOUT_PERIOD = 0.25
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.
 WIDE_LAYOUT_MIN_WIDTH = 1280
@@ -141,6 +145,12 @@ class Session:
         self._quiet = False
         self._last_live = 0.0
         self._live_stale = False
+        self._last_follow_write = 0.0
+        #: A pose received while following that the readout and sliders do not show yet.
+        self._follow_stale = False
+        #: The value last written into each slider, by (q|qd|qdd, index): a slider that
+        #: still shows it was not moved by the student.
+        self._written: dict[tuple[str, int], float] = {}
         # Moves merged while a refresh runs (the latest wins): see _schedule.
         self._merge_lock = threading.Lock()
         self._refreshing = False
@@ -261,6 +271,11 @@ class Session:
         else:
             h.panel.expand()  # its section of the bottom sheet, open
         self.handles = h
+        self._written = {
+            (name, i): handle.value
+            for name in ("q", "qd", "qdd")
+            for i, handle in enumerate(getattr(h, name))
+        }
 
     def _rate_sliders(
         self,
@@ -317,6 +332,7 @@ class Session:
                     if not changed:
                         continue
                     self.state = self.state.with_(**changed)
+                    self._catch_up_sliders()
                     self.refresh()
                     self._moved_by_user()
         except BaseException:
@@ -331,6 +347,11 @@ class Session:
         current = getattr(self.state, which)
         values = []
         for k, handle in enumerate(handles):
+            if self._follow_stale and handle.value == self._written.get((which, k)):
+                # Not moved by the student, and behind the pose received since: that pose
+                # (and the slider is brought up to it, see _catch_up_sliders).
+                values.append(current[k])
+                continue
             lower, upper = self.ranges[which][k]
             checked = clamp(handle.value, lower, upper, _to_display(k, current[k]))
             if checked.changed:
@@ -342,6 +363,25 @@ class Session:
                 self._notify_clamped(str(handle.label), lower, upper, checked.value)
             values.append(_to_si(k, checked.value))
         return tuple(values)
+
+    def _catch_up_sliders(self) -> None:
+        """The student moved while following: the sliders they did not touch, still at an
+        earlier pose of the instructor, are put at the pose they now start from."""
+        if not self._follow_stale:
+            return
+        s = self.state
+        self._quiet = True
+        try:
+            for which in ("q", "qd", "qdd"):
+                values = getattr(s, which)
+                for k, handle in enumerate(getattr(self.handles, which)):
+                    if handle.value == self._written.get((which, k)):
+                        shown = round(_to_display(k, values[k]), 6)
+                        handle.value = shown
+                        self._written[(which, k)] = shown
+        finally:
+            self._quiet = False
+        self._follow_stale = False
 
     def _notify_clamped(self, control: str, lower: float, upper: float, value: float) -> None:
         lang = self.state.lang
@@ -452,6 +492,7 @@ class Session:
                     shown = round(_to_display(i, values[i]), 6)
                     if handle.value != shown:
                         handle.value = shown
+                    self._written[(name, i)] = shown
                 changes[name] = tuple(values)
         finally:
             self._quiet = False
@@ -501,16 +542,30 @@ class Session:
     def receive_pose(
         self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
     ) -> None:
-        """The instructor's pose, for a following student: the sliders and readout at once
-        (the arm is the class's shared one), the live matrices at most every
-        :data:`FOLLOWER_PANEL_PERIOD` s (the classroom flushes the last pose when the
-        instructor pauses)."""
-        self._apply_pose(q, qd, qdd, throttle=FOLLOWER_PANEL_PERIOD)
+        """The instructor's pose, for a following student. The arm is the class's shared
+        one (every pose); the sliders and the readout are written at most every
+        :data:`FOLLOWER_READOUT_PERIOD` s and the live matrices every
+        :data:`FOLLOWER_PANEL_PERIOD` s; the classroom flushes the last pose when the
+        instructor pauses."""
+        now = time.monotonic()
+        with self.lock:
+            if now - self._last_follow_write < FOLLOWER_READOUT_PERIOD:
+                self.state = self.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
+                self._follow_stale = True
+                return
+            self._last_follow_write = now
+            self._apply_pose(q, qd, qdd, throttle=FOLLOWER_PANEL_PERIOD)
+            self._follow_stale = False
 
     def flush(self) -> None:
-        """Write the live panels if a throttled refresh left them behind."""
+        """Write what a throttled pose left behind: the sliders, the readout, the live
+        panels."""
         with self.lock:
-            if self._live_stale:
+            if self._follow_stale:
+                s = self.state
+                self._apply_pose(s.q, s.qd, s.qdd)
+                self._follow_stale = False
+            elif self._live_stale:
                 self.refresh()
 
     def reveal(self, question: str) -> None:
@@ -520,7 +575,10 @@ class Session:
         with self.lock:
             if self.classroom_controls is not None:
                 self.classroom_controls.update()
-            self._use_stage(self._should_use_stage())
+            on_stage = self._should_use_stage()
+            if not on_stage and self._follow_stale:  # no longer following: show the last pose
+                self.flush()
+            self._use_stage(on_stage)
 
     def _should_use_stage(self) -> bool:
         room = self.classroom
