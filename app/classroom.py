@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import hmac
+import math
 import secrets
 import threading
 import time
@@ -25,6 +26,16 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 BROADCAST_HZ = 30.0
+#: The class's budget, in tab updates per second (what one core serves with room to spare
+#: for students exploring on their own; measured by tests/benchmarks/bench_classroom.py).
+#: The shared arm goes to every tab of the class at once: it is redrawn at most
+#: STAGE_BUDGET / tabs times a second (30 up to 40 tabs, 6 for 200).
+STAGE_BUDGET = 1200.0
+#: A follower's sliders and readout: READOUT_BUDGET / followers times a second at most
+#: (every pose up to 20 followers, 3 a second for 200), the followers in turn.
+READOUT_BUDGET = 600.0
+#: A follower's live matrices, at most this often (Hz), the followers in turn.
+LIVE_HZ = 1.0
 #: Longest the broadcast waits, before each follower, for the students' own moves being
 #: refreshed (the students exploring go first; the class gets fewer poses meanwhile).
 YIELD_LIMIT_S = 0.05
@@ -49,12 +60,20 @@ class Member(Protocol):
     peer: str
 
     def receive_pose(
-        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
-    ) -> None: ...
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...],
+        qdd: tuple[float, ...],
+        readout: bool = True,
+        live: bool = True,
+    ) -> None:
+        """The instructor's pose; ``readout``/``live``: also write the sliders and
+        readout / the live matrices now (else keep the pose, for :meth:`flush`)."""
 
     def reveal(self, question: str) -> None: ...
 
-    def flush(self) -> None: ...
+    def flush(self) -> None:
+        """Write what the last poses left behind (the instructor paused)."""
 
     def reset(self) -> None: ...
 
@@ -87,6 +106,29 @@ def new_key() -> str:
     """A fresh instructor key: 8 characters, easy to read aloud (no 0/O, 1/l)."""
     alphabet = "abcdefghjkmnpqrstuvwxyz23456789"
     return "".join(secrets.choice(alphabet) for _ in range(8))
+
+
+@dataclass(frozen=True)
+class RoundPlan:
+    """How a class is served: a round every ``period`` s (the shared arm moves), and each
+    follower's readout every ``readout_every`` rounds and live matrices every
+    ``live_every`` rounds, the followers in turn (so that each round writes about as many)."""
+
+    period: float
+    readout_every: int
+    live_every: int
+
+
+def round_plan(tabs: int, followers: int) -> RoundPlan:
+    """The plan for a class of ``tabs`` tabs, ``followers`` of them following (see
+    :data:`STAGE_BUDGET`, :data:`READOUT_BUDGET`, :data:`LIVE_HZ`)."""
+    period = max(1.0 / BROADCAST_HZ, tabs / STAGE_BUDGET)
+    readout_period = followers / READOUT_BUDGET
+    return RoundPlan(
+        period=period,
+        readout_every=max(1, math.ceil(readout_period / period - 1e-9)),
+        live_every=max(1, math.ceil(1.0 / (LIVE_HZ * period) - 1e-9)),
+    )
 
 
 @dataclass
@@ -298,8 +340,9 @@ class Classroom:
                 self._thread.start()
 
     def _broadcast_loop(self) -> None:
-        period = 1.0 / BROADCAST_HZ
         last_source: int | None = None
+        rounds = 0
+        last_round = 0.0
         while not self._stopped:
             with self._wake:
                 if self._pending is None:
@@ -320,19 +363,32 @@ class Classroom:
             source, q, qd, qdd = pending
             last_source = source
             started = time.monotonic()
+            followers = self._followers(source)
+            tabs = len(self.members)
+            plan = round_plan(tabs, len(followers))
+            # After a pause (a pose typed, a first move) every follower is written at once.
+            everyone = started - last_round > 2.0 * plan.period
             if self.stage is not None:
                 try:
                     self.stage.show(q, qd, qdd)
                 except Exception:  # the scene must not stop the class
                     pass
-            for m in self._followers(source):
+            for i, m in enumerate(followers):
                 self._yield_to_explorers()
                 try:
-                    m.receive_pose(q, qd, qdd)
+                    m.receive_pose(
+                        q,
+                        qd,
+                        qdd,
+                        readout=everyone or (i + rounds) % plan.readout_every == 0,
+                        live=everyone or (i + rounds) % plan.live_every == 0,
+                    )
                 except Exception:  # a vanished tab: skip it, keep serving the class
                     continue
             self.broadcasts += 1
-            time.sleep(max(0.0, period - (time.monotonic() - started)))
+            rounds += 1
+            last_round = time.monotonic()
+            time.sleep(max(0.0, plan.period - (time.monotonic() - started)))
 
     def stop(self) -> None:
         with self._wake:

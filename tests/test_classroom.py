@@ -6,13 +6,20 @@ import time
 from dataclasses import dataclass, field
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from app.classroom import (
     ADDRESS_FAILURES_PER_MINUTE,
+    BROADCAST_HZ,
+    LIVE_HZ,
     MAX_KEY_LENGTH,
+    READOUT_BUDGET,
+    STAGE_BUDGET,
     Classroom,
     NotInstructor,
     new_key,
+    round_plan,
 )
 
 
@@ -22,16 +29,19 @@ class FakeTab:
     following: bool = True
     peer: str = ""
     poses: list[tuple[float, ...]] = field(default_factory=list)
+    #: (readout, live) of each pose received.
+    written: list[tuple[bool, bool]] = field(default_factory=list)
     revealed: list[str] = field(default_factory=list)
     resets: int = 0
     changes: int = 0
     flushes: int = 0
     vanished: bool = False
 
-    def receive_pose(self, q, qd, qdd):
+    def receive_pose(self, q, qd, qdd, readout=True, live=True):
         if self.vanished:
             raise ConnectionError("the browser went away mid-update")
         self.poses.append(tuple(q))
+        self.written.append((readout, live))
 
     def reveal(self, question):
         self.revealed.append(question)
@@ -255,4 +265,50 @@ def test_a_student_who_rejoins_is_put_where_the_instructor_is_at_once():
     assert students[0].poses == []
     room.set_following(students[0], True)
     assert students[0].poses[-1][0] == pytest.approx(0.7)
+    room.stop()
+
+
+# ---- a large class: the round plan ---------------------------------------------------------------
+@given(st.integers(min_value=1, max_value=2000), st.data())
+def test_the_round_plan_keeps_to_the_budgets(tabs, data):
+    followers = data.draw(st.integers(min_value=0, max_value=tabs))
+    plan = round_plan(tabs, followers)
+    assert plan.period >= 1.0 / BROADCAST_HZ - 1e-12
+    assert tabs / plan.period <= STAGE_BUDGET + 1e-6 or plan.period == 1.0 / BROADCAST_HZ
+    readouts_per_s = followers / (plan.period * plan.readout_every)
+    if followers / plan.period > READOUT_BUDGET:  # over budget at one readout a round
+        assert readouts_per_s <= READOUT_BUDGET + 1e-6
+    assert 1.0 / (plan.period * plan.live_every) <= LIVE_HZ + 1e-9
+    # Not slower than needed: one round fewer between readouts would break the budget.
+    if plan.readout_every > 1:
+        assert followers / (plan.period * (plan.readout_every - 1)) > READOUT_BUDGET
+
+
+def test_a_small_class_gets_every_pose_and_a_lecture_hall_fewer():
+    small = round_plan(21, 20)
+    assert small.period == pytest.approx(1.0 / BROADCAST_HZ) and small.readout_every == 1
+    hall = round_plan(201, 200)
+    assert 1.0 / hall.period == pytest.approx(STAGE_BUDGET / 201)  # the arm: 6 poses a second
+    assert hall.readout_every == 2
+
+
+def test_in_a_large_class_followers_are_written_in_turn_and_all_after_a_pause():
+    room, _, teacher, students = room_with(200)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    plan = round_plan(201, 200)
+    # A first move after a pause: everyone's readout at once.
+    room.instructor_moved(teacher, (0.1, 0, 0, 0), (0,) * 4, (0,) * 4)
+    assert wait_for(lambda: all(len(s.written) >= 1 for s in students))
+    assert all(s.written[0] == (True, True) for s in students)
+    # A stream: each round writes about 1/readout_every of the followers' readouts.
+    for k in range(12):
+        room.instructor_moved(teacher, (0.2 + 0.01 * k, 0, 0, 0), (0,) * 4, (0,) * 4)
+        time.sleep(plan.period / 2)
+    assert wait_for(lambda: all(s.flushes >= 1 for s in students), timeout=5.0)
+    rounds = min(len(s.written) for s in students)
+    assert rounds >= 3
+    for r in range(1, rounds):
+        shown = sum(1 for s in students if s.written[r][0])
+        assert abs(shown - 200 / plan.readout_every) <= 1, (r, shown)
     room.stop()

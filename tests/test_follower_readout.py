@@ -1,5 +1,6 @@
-"""A follower's readout and sliders are written at most every FOLLOWER_READOUT_PERIOD s
-(the class's shared arm shows every pose), and nothing is lost by it:
+"""In a large class a follower's readout and sliders are written every few poses, in turn
+(the class's shared arm shows every pose: :func:`app.classroom.round_plan`), and nothing is
+lost by it:
 
 * the pose received meanwhile is the tab's state, and reaches the readout and the sliders
   when the classroom flushes (the instructor paused);
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import asyncio
 import math
-import time
 import weakref
 from typing import Any
 
@@ -47,9 +47,8 @@ def slider(tab: GuiClient, label: str) -> float:
 
 
 def throttled_pose(session: Any, q: tuple[float, ...]) -> None:
-    """The instructor's pose ``q`` arriving just after the follower's last write."""
-    session._last_follow_write = time.monotonic()
-    session.receive_pose(q, (0.0,) * 4, (0.0,) * 4)
+    """The instructor's pose ``q``, in a round that is not this follower's turn."""
+    session.receive_pose(q, (0.0,) * 4, (0.0,) * 4, readout=False, live=False)
 
 
 def test_a_throttled_pose_is_the_state_and_reaches_the_tab_on_flush(

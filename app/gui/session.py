@@ -51,12 +51,6 @@ from app.state import StudentState
 from models.evaluate import resolve_params
 from models.robot import JOINTS, PARAMETERS
 
-#: Shortest interval (s) between two writes of a follower's live matrices during follow-me.
-FOLLOWER_PANEL_PERIOD = 1.0
-#: Shortest interval (s) between two writes of a follower's readout and sliders during
-#: follow-me (the class's shared arm shows every pose; a lecture hall costs half as many
-#: messages). The classroom writes the last pose when the instructor pauses.
-FOLLOWER_READOUT_PERIOD = 0.25
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.
 WIDE_LAYOUT_MIN_WIDTH = 1280
@@ -143,9 +137,7 @@ class Session:
         self.lock = threading.RLock()
         self.ranges = address.display_ranges()
         self._quiet = False
-        self._last_live = 0.0
         self._live_stale = False
-        self._last_follow_write = 0.0
         #: A pose received while following that the readout and sliders do not show yet.
         self._follow_stale = False
         #: The value last written into each slider, by (q|qd|qdd, index): a slider that
@@ -503,14 +495,14 @@ class Session:
         q: tuple[float, ...],
         qd: tuple[float, ...] | None = None,
         qdd: tuple[float, ...] | None = None,
-        throttle: float = 0.0,
+        live: bool = True,
     ) -> None:
         """Write the sliders, the state, and refresh once (one batch of messages: the
         sliders and the panels reach the browser together)."""
         with self.lock, self.client.atomic():
             changes = self._write_sliders(q, qd, qdd)
             self.state = self.state.with_(**changes)
-            self.refresh(throttle=throttle)
+            self.refresh(live=live)
 
     def reveal_here(self, question: str) -> None:
         with self.lock:
@@ -540,25 +532,28 @@ class Session:
             self.classroom.instructor_moved(self, s.q, s.qd, s.qdd)
 
     def receive_pose(
-        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...],
+        qdd: tuple[float, ...],
+        readout: bool = True,
+        live: bool = True,
     ) -> None:
         """The instructor's pose, for a following student. The arm is the class's shared
-        one (every pose); the sliders and the readout are written at most every
-        :data:`FOLLOWER_READOUT_PERIOD` s and the live matrices every
-        :data:`FOLLOWER_PANEL_PERIOD` s; the classroom flushes the last pose when the
-        instructor pauses."""
-        now = time.monotonic()
+        one; the classroom says whether this pose is also written into the sliders and the
+        readout (``readout``) and the live matrices (``live``): in a large class, each
+        follower's are written every few poses, in turn (:mod:`app.classroom`). What is not
+        written is kept, and written when the instructor pauses (:meth:`flush`)."""
         with self.lock:
-            if now - self._last_follow_write < FOLLOWER_READOUT_PERIOD:
+            if not readout:
                 self.state = self.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
                 self._follow_stale = True
                 return
-            self._last_follow_write = now
-            self._apply_pose(q, qd, qdd, throttle=FOLLOWER_PANEL_PERIOD)
+            self._apply_pose(q, qd, qdd, live=live)
             self._follow_stale = False
 
     def flush(self) -> None:
-        """Write what a throttled pose left behind: the sliders, the readout, the live
+        """Write what the last poses left behind: the sliders, the readout, the live
         panels."""
         with self.lock:
             if self._follow_stale:
@@ -665,22 +660,17 @@ class Session:
                 session=self.session_id,
             )
 
-    def refresh(self, static: bool = False, throttle: float = 0.0) -> None:
+    def refresh(self, static: bool = False, live: bool = True) -> None:
         """Write the panels and the scene from the panel values of the state.
 
         Only the open part of the exercise is written, and only what changed. With
-        ``throttle`` > 0 the live matrices are written only if that long has passed since
-        they last were (``flush`` writes them later)."""
+        ``live`` False the live matrices are not written (a follower's, between its turns:
+        ``flush`` writes them later)."""
         values = panel_values(self.state)
-        now = time.monotonic()
-        write_live = static or throttle <= 0 or now - self._last_live >= throttle
+        write_live = static or live
         with self.client.atomic():
             self._write_status(values)
-            if write_live:
-                self._last_live = now
-                self._live_stale = False
-            else:
-                self._live_stale = True
+            self._live_stale = not write_live
             self.exercise.write(values, live=write_live, answers=static)
             self.motion.snap_gizmo()
             self.motion.update_workspace()
