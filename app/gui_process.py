@@ -81,6 +81,17 @@ class RemoteChecker:
             with self.send_lock:
                 self.conn.send(("check", job, (question, quantity, answer, lang, client)))
             kind, value = future.result(timeout=CHECK_REPLY_TIMEOUT_S)
+        except (TimeoutError, OSError, ValueError):  # no answer: the tab says "busy, retry"
+            from app.check import TIMEOUT_S
+            from app.check.texts import status_message
+
+            return {
+                "status": "busy",
+                "verdict": None,
+                "message": status_message("busy", lang, TIMEOUT_S),
+                "hints": [],
+                "echo": {},
+            }
         finally:
             with self.lock:
                 self.waiting.pop(job, None)
@@ -101,8 +112,10 @@ class RemoteChecker:
 def child_main(conn: Connection, config: GuiConfig) -> None:
     """The GUI process: viser and the sessions, until told to stop or orphaned."""
     # Ctrl-C in the terminal reaches the whole process group: the main process decides.
+    # So does a service manager's SIGTERM; the main process stops this one through the pipe
+    # (and if the main process is killed, the pipe closes and this one stops too).
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, lambda *_: os._exit(0))
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     from app.check import quantities
     from app.classroom import Classroom
     from app.gui.session import install
@@ -162,7 +175,7 @@ class GuiProcess:
         self._process: Any = None
         self._conn: Connection | None = None
         self._send_lock = threading.Lock()
-        self._checks = ThreadPoolExecutor(max_workers=8, thread_name_prefix="scara-gui-check")
+        self._checks = ThreadPoolExecutor(max_workers=16, thread_name_prefix="scara-gui-check")
         self._restarts: list[float] = []
         self.restarts = 0
 

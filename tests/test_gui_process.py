@@ -152,3 +152,15 @@ def test_the_pipe_carries_checks_and_their_errors() -> None:
         remote("1b", "nope", "0", "fr", client="tab:7")
     for thread in threads:
         thread.join(5)
+
+
+def test_a_check_the_main_process_never_answers_is_busy_not_a_hang(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr("app.gui_process.CHECK_REPLY_TIMEOUT_S", 0.2)
+    gui_end, _main_end = Pipe()
+    remote = RemoteChecker(gui_end, threading.Lock())
+    result = remote("1b", "A01_11", "0", "fr", client="tab:1")
+    assert result["status"] == "busy" and result["verdict"] is None
+    assert result["message"]  # the tab says so, in its language
+    assert remote.waiting == {}
