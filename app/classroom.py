@@ -36,9 +36,9 @@ STAGE_BUDGET = 1200.0
 READOUT_BUDGET = 600.0
 #: A follower's live matrices, at most this often (Hz), the followers in turn.
 LIVE_HZ = 1.0
-#: Longest the broadcast waits, before each follower, for the students' own moves being
-#: refreshed (the students exploring go first; the class gets fewer poses meanwhile).
-YIELD_LIMIT_S = 0.05
+#: Longest a round of the broadcast waits, in all, for students' own moves being refreshed
+#: (the students exploring go first; the class's round is that much later).
+YIELD_PER_ROUND_S = 0.02
 #: After this long without a new pose, followers' throttled panels are brought up to date.
 FLUSH_AFTER_S = 0.3
 #: After the n-th consecutive wrong key, a tab (and its client address) waits
@@ -292,8 +292,8 @@ class Classroom:
     @contextlib.contextmanager
     def exploring(self) -> Iterator[None]:
         """A tab refreshes its student's own move: meanwhile the follow-me broadcast waits
-        (at most :data:`YIELD_LIMIT_S` per follower), so that a student dragging a slider
-        sees it at once even while the instructor leads a hall (one process, one core)."""
+        (at most :data:`YIELD_PER_ROUND_S` a round), so that a student dragging a slider
+        sees it soon even while the instructor leads a hall (one process, one core)."""
         with self._calm:
             self._exploring += 1
         try:
@@ -304,10 +304,12 @@ class Classroom:
                 if self._exploring == 0:
                     self._calm.notify_all()
 
-    def _yield_to_explorers(self) -> None:
+    def _yield_to_explorers(self, until: float) -> None:
+        """Wait while students' own moves are refreshed, until ``until`` at most."""
         with self._calm:
-            if self._exploring:
-                self._calm.wait_for(lambda: self._exploring == 0, YIELD_LIMIT_S)
+            left = until - time.monotonic()
+            if self._exploring and left > 0:
+                self._calm.wait_for(lambda: self._exploring == 0, left)
 
     # ---- internals ---------------------------------------------------------------------------
     def _others(self, member: Member) -> list[Member]:
@@ -373,8 +375,9 @@ class Classroom:
                     self.stage.show(q, qd, qdd)
                 except Exception:  # the scene must not stop the class
                     pass
+            yield_until = started + YIELD_PER_ROUND_S
             for i, m in enumerate(followers):
-                self._yield_to_explorers()
+                self._yield_to_explorers(yield_until)
                 try:
                     m.receive_pose(
                         q,
