@@ -26,16 +26,22 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 BROADCAST_HZ = 30.0
-#: The class's budget, in tab updates per second (what one core serves with room to spare
-#: for students exploring on their own; measured by tests/benchmarks/bench_classroom.py).
-#: The shared arm goes to every tab of the class at once: it is redrawn at most
-#: STAGE_BUDGET / tabs times a second (30 up to 40 tabs, 6 for 200).
-STAGE_BUDGET = 1200.0
+#: The class's budget, in tab updates per second, before any slowing down (see
+#: :func:`round_plan`). The shared arm goes to every tab of the class at once: it is
+#: redrawn at most STAGE_BUDGET / tabs times a second (30 up to 80 tabs, 12 for 200).
+STAGE_BUDGET = 2400.0
 #: A follower's sliders and readout: READOUT_BUDGET / followers times a second at most
-#: (every pose up to 20 followers, 3 a second for 200), the followers in turn.
-READOUT_BUDGET = 600.0
+#: (every pose up to 40 followers, 6 a second for 200), the followers in turn.
+READOUT_BUDGET = 1200.0
 #: A follower's live matrices, at most this often (Hz), the followers in turn.
 LIVE_HZ = 1.0
+#: How late the GUI's event loop may run a callback (s) before the class is served more
+#: slowly (fewer poses, never stale ones), and below which it is served faster again:
+#: the plan adapts to the machine (a round's messages are sent by that loop).
+LAG_HIGH_S = 0.04
+LAG_LOW_S = 0.012
+#: The slowest the plan goes: this many times fewer rounds and readouts than the budget.
+MAX_SLOWDOWN = 8.0
 #: Longest a round of the broadcast waits, in all, for students' own moves being refreshed
 #: (the students exploring go first; the class's round is that much later).
 YIELD_PER_ROUND_S = 0.02
@@ -85,6 +91,11 @@ class Stage(Protocol):
 
     def show(self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]) -> None: ...
 
+    def lag(self) -> float:
+        """How late (s) the GUI's event loop, which sends every tab's messages, runs a
+        callback now."""
+        ...
+
 
 class NotInstructor(PermissionError):
     """An instructor action asked by a session that is not an instructor."""
@@ -119,16 +130,27 @@ class RoundPlan:
     live_every: int
 
 
-def round_plan(tabs: int, followers: int) -> RoundPlan:
+def round_plan(tabs: int, followers: int, slowdown: float = 1.0) -> RoundPlan:
     """The plan for a class of ``tabs`` tabs, ``followers`` of them following (see
-    :data:`STAGE_BUDGET`, :data:`READOUT_BUDGET`, :data:`LIVE_HZ`)."""
-    period = max(1.0 / BROADCAST_HZ, tabs / STAGE_BUDGET)
-    readout_period = followers / READOUT_BUDGET
+    :data:`STAGE_BUDGET`, :data:`READOUT_BUDGET`, :data:`LIVE_HZ`), served ``slowdown``
+    times more slowly than the budget allows (:func:`next_slowdown`)."""
+    period = max(1.0 / BROADCAST_HZ, tabs / STAGE_BUDGET * slowdown)
+    readout_period = followers / READOUT_BUDGET * slowdown
     return RoundPlan(
         period=period,
         readout_every=max(1, math.ceil(readout_period / period - 1e-9)),
         live_every=max(1, math.ceil(1.0 / (LIVE_HZ * period) - 1e-9)),
     )
+
+
+def next_slowdown(slowdown: float, lag: float) -> float:
+    """The plan's next slowdown, from the event loop's ``lag`` (s) after a round: more
+    slowly as soon as the loop falls behind, faster again, gently, once it keeps up."""
+    if lag > LAG_HIGH_S:
+        return min(MAX_SLOWDOWN, slowdown * 1.25)
+    if lag < LAG_LOW_S:
+        return max(1.0, slowdown / 1.05)
+    return slowdown
 
 
 @dataclass
@@ -157,6 +179,8 @@ class Classroom:
     _thread: threading.Thread | None = None
     _stopped: bool = False
     broadcasts: int = 0
+    #: The plan's slowdown after the last round (1: the budget; see :func:`next_slowdown`).
+    slowdown: float = 1.0
     #: Students' own moves being refreshed now (see :meth:`exploring`).
     _exploring: int = 0
     _calm: threading.Condition = field(default_factory=threading.Condition)
@@ -345,6 +369,7 @@ class Classroom:
         last_source: int | None = None
         rounds = 0
         last_round = 0.0
+        slowdown = 1.0
         while not self._stopped:
             with self._wake:
                 if self._pending is None:
@@ -367,7 +392,7 @@ class Classroom:
             started = time.monotonic()
             followers = self._followers(source)
             tabs = len(self.members)
-            plan = round_plan(tabs, len(followers))
+            plan = round_plan(tabs, len(followers), slowdown)
             # After a pause (a pose typed, a first move) every follower is written at once.
             everyone = started - last_round > 2.0 * plan.period
             if self.stage is not None:
@@ -390,6 +415,12 @@ class Classroom:
                     continue
             self.broadcasts += 1
             rounds += 1
+            if self.stage is not None:
+                try:
+                    slowdown = next_slowdown(slowdown, self.stage.lag())
+                except Exception:  # no loop to ask (stopping): keep the plan
+                    pass
+            self.slowdown = slowdown
             last_round = time.monotonic()
             time.sleep(max(0.0, plan.period - (time.monotonic() - started)))
 

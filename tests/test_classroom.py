@@ -12,13 +12,17 @@ from hypothesis import strategies as st
 from app.classroom import (
     ADDRESS_FAILURES_PER_MINUTE,
     BROADCAST_HZ,
+    LAG_HIGH_S,
+    LAG_LOW_S,
     LIVE_HZ,
     MAX_KEY_LENGTH,
+    MAX_SLOWDOWN,
     READOUT_BUDGET,
     STAGE_BUDGET,
     Classroom,
     NotInstructor,
     new_key,
+    next_slowdown,
     round_plan,
 )
 
@@ -269,27 +273,56 @@ def test_a_student_who_rejoins_is_put_where_the_instructor_is_at_once():
 
 
 # ---- a large class: the round plan ---------------------------------------------------------------
-@given(st.integers(min_value=1, max_value=2000), st.data())
-def test_the_round_plan_keeps_to_the_budgets(tabs, data):
+@given(
+    st.integers(min_value=1, max_value=2000),
+    st.data(),
+    st.floats(min_value=1.0, max_value=MAX_SLOWDOWN),
+)
+def test_the_round_plan_keeps_to_the_budgets(tabs, data, slowdown):
     followers = data.draw(st.integers(min_value=0, max_value=tabs))
-    plan = round_plan(tabs, followers)
+    plan = round_plan(tabs, followers, slowdown)
+    stage_budget, readout_budget = STAGE_BUDGET / slowdown, READOUT_BUDGET / slowdown
     assert plan.period >= 1.0 / BROADCAST_HZ - 1e-12
-    assert tabs / plan.period <= STAGE_BUDGET + 1e-6 or plan.period == 1.0 / BROADCAST_HZ
+    assert tabs / plan.period <= stage_budget + 1e-6 or plan.period == 1.0 / BROADCAST_HZ
     readouts_per_s = followers / (plan.period * plan.readout_every)
-    if followers / plan.period > READOUT_BUDGET:  # over budget at one readout a round
-        assert readouts_per_s <= READOUT_BUDGET + 1e-6
+    if followers / plan.period > readout_budget:  # over budget at one readout a round
+        assert readouts_per_s <= readout_budget + 1e-6
     assert 1.0 / (plan.period * plan.live_every) <= LIVE_HZ + 1e-9
     # Not slower than needed: one round fewer between readouts would break the budget.
     if plan.readout_every > 1:
-        assert followers / (plan.period * (plan.readout_every - 1)) > READOUT_BUDGET
+        assert followers / (plan.period * (plan.readout_every - 1)) > readout_budget
 
 
 def test_a_small_class_gets_every_pose_and_a_lecture_hall_fewer():
     small = round_plan(21, 20)
     assert small.period == pytest.approx(1.0 / BROADCAST_HZ) and small.readout_every == 1
     hall = round_plan(201, 200)
-    assert 1.0 / hall.period == pytest.approx(STAGE_BUDGET / 201)  # the arm: 6 poses a second
+    assert 1.0 / hall.period == pytest.approx(STAGE_BUDGET / 201)  # the arm: 12 poses a second
     assert hall.readout_every == 2
+    slowed = round_plan(201, 200, 2.0)
+    assert slowed.period == pytest.approx(2 * hall.period)
+
+
+@given(st.floats(min_value=1.0, max_value=MAX_SLOWDOWN), st.floats(min_value=0.0, max_value=5.0))
+def test_the_plan_slows_down_when_the_loop_lags_and_recovers_when_it_keeps_up(slowdown, lag):
+    after = next_slowdown(slowdown, lag)
+    assert 1.0 <= after <= MAX_SLOWDOWN
+    if lag > LAG_HIGH_S:
+        assert after >= slowdown and (after > slowdown or slowdown == MAX_SLOWDOWN)
+    elif lag < LAG_LOW_S:
+        assert after <= slowdown and (after < slowdown or slowdown == 1.0)
+    else:
+        assert after == slowdown
+
+
+def test_a_lagging_loop_slows_the_class_and_a_free_one_brings_it_back():
+    slowdown = 1.0
+    for _ in range(50):  # the loop 200 ms late, round after round
+        slowdown = next_slowdown(slowdown, 0.2)
+    assert slowdown == MAX_SLOWDOWN
+    for _ in range(200):  # then keeping up
+        slowdown = next_slowdown(slowdown, 0.001)
+    assert slowdown == 1.0
 
 
 def test_in_a_large_class_followers_are_written_in_turn_and_all_after_a_pause():

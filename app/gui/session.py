@@ -697,7 +697,8 @@ def install(
     gone: set[int] = set()
     lock = threading.Lock()
     server.gui.configure_theme(show_share_button=False)
-    stage = Stage(server.scene, _geometry) if classroom is not None else None
+    loop = server._event_loop  # type: ignore[attr-defined]
+    stage = Stage(server.scene, _geometry, loop) if classroom is not None else None
     if classroom is not None and stage is not None:
         classroom.stage = stage
     boot_id = f"{time.time_ns():x}"

@@ -10,7 +10,9 @@ A student who leaves gets an arm of their own back, at the pose they were shown.
 
 from __future__ import annotations
 
+import asyncio
 import threading
+import time
 from collections.abc import Callable
 
 import viser
@@ -26,8 +28,11 @@ class Stage:
         self,
         scene: viser.SceneApi,
         geometry_of: Callable[[StudentState], SceneGeometry],
+        loop: asyncio.AbstractEventLoop | None = None,
     ) -> None:
         self.scene = scene
+        #: viser's event loop, which serialises and sends every tab's messages.
+        self.loop = loop
         self.geometry_of = geometry_of
         self.arm: ArmScene | None = None
         self.shown = 0
@@ -41,3 +46,14 @@ class Stage:
                 self.arm = build_scene(self.scene)
             apply_scene(self.arm, geometry)
             self.shown += 1
+
+    def lag(self, timeout: float = 1.0) -> float:
+        """How late (s) viser's event loop runs a callback scheduled now (``timeout`` at
+        most): the time a message waits before it is sent."""
+        if self.loop is None:
+            return 0.0
+        ran = threading.Event()
+        started = time.perf_counter()
+        self.loop.call_soon_threadsafe(ran.set)
+        ran.wait(timeout)
+        return time.perf_counter() - started
