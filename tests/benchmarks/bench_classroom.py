@@ -442,9 +442,17 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
     arm_delays: list[float] = []
     missing = 0
     exact: list[int] = []
+    # The arm's delays by when the move was sent: the first 2 s of the load (the draggers
+    # leave follow-me and build their own arm) and the rest.
+    arm_early: list[float] = []
+    arm_late: list[float] = []
     for t in followers:
         d, m, e = delays(moves, t.readout_log)
-        arm_delays += delays(moves, t.arm_log)[0]
+        a_d, a_m, _ = delays(moves, t.arm_log)
+        arm_delays += a_d
+        if a_m == 0:
+            for (sent, _), delay in zip(moves, a_d, strict=True):
+                (arm_early if sent - moves[0][0] < 2.0 else arm_late).append(delay)
         all_delays += d
         missing += m
         exact.append(e)
@@ -480,6 +488,8 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         "machine_busy_pct_all_cores": round(machine_pct(before, during), 1),
         "delay_instructor_to_student": summary_ms(all_delays),
         "delay_instructor_to_student_arm": summary_ms(arm_delays),
+        "delay_instructor_to_student_arm_first_2s": summary_ms(arm_early),
+        "delay_instructor_to_student_arm_after_2s": summary_ms(arm_late),
         "pairs_never_reflected": missing,
         "moves_seen_exactly_per_student_median": statistics.median(exact) if exact else 0,
         "poses_per_s_reaching_a_student": round(statistics.median(exact) / load_s, 1)
@@ -523,6 +533,10 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
     )
     arm = L["delay_instructor_to_student_arm"]
     say(f"  instructor move -> student's arm (the shared arm): {arm}")
+    say(
+        f"    moves of the first 2 s: {L['delay_instructor_to_student_arm_first_2s']}; "
+        f"after: {L['delay_instructor_to_student_arm_after_2s']}"
+    )
     say(
         f"  /api/health during the load: {L['health_checks']} checks, "
         f"{L['health_not_200_within_1s']} not 200 within 1 s, slowest {L['health_max_ms']} ms"
