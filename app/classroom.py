@@ -15,15 +15,36 @@ latest pose always winning; a student can leave and rejoin.
 
 from __future__ import annotations
 
+import contextlib
 import hmac
+import math
 import secrets
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Protocol
 
 BROADCAST_HZ = 30.0
+#: The class's budget, in tab updates per second, before any slowing down (see
+#: :func:`round_plan`). The shared arm goes to every tab of the class at once: it is
+#: redrawn at most STAGE_BUDGET / tabs times a second (30 up to 80 tabs, 12 for 200).
+STAGE_BUDGET = 2400.0
+#: A follower's sliders and readout: READOUT_BUDGET / followers times a second at most
+#: (every pose up to 40 followers, 6 a second for 200), the followers in turn.
+READOUT_BUDGET = 1200.0
+#: A follower's live matrices, at most this often (Hz), the followers in turn.
+LIVE_HZ = 1.0
+#: How late the GUI's event loop may run a callback (s) before the class is served more
+#: slowly (fewer poses, never stale ones), and below which it is served faster again:
+#: the plan adapts to the machine (a round's messages are sent by that loop).
+LAG_HIGH_S = 0.04
+LAG_LOW_S = 0.012
+#: The slowest the plan goes: this many times fewer rounds and readouts than the budget.
+MAX_SLOWDOWN = 8.0
+#: Longest a round of the broadcast waits, in all, for students' own moves being refreshed
+#: (the students exploring go first; the class's round is that much later).
+YIELD_PER_ROUND_S = 0.02
 #: After this long without a new pose, followers' throttled panels are brought up to date.
 FLUSH_AFTER_S = 0.3
 #: After the n-th consecutive wrong key, a tab (and its client address) waits
@@ -45,12 +66,20 @@ class Member(Protocol):
     peer: str
 
     def receive_pose(
-        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
-    ) -> None: ...
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...],
+        qdd: tuple[float, ...],
+        readout: bool = True,
+        live: bool = True,
+    ) -> None:
+        """The instructor's pose; ``readout``/``live``: also write the sliders and
+        readout / the live matrices now (else keep the pose, for :meth:`flush`)."""
 
     def reveal(self, question: str) -> None: ...
 
-    def flush(self) -> None: ...
+    def flush(self) -> None:
+        """Write what the last poses left behind (the instructor paused)."""
 
     def reset(self) -> None: ...
 
@@ -62,6 +91,11 @@ class Stage(Protocol):
 
     def show(self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]) -> None: ...
 
+    def lag(self) -> float:
+        """How late (s) the GUI's event loop, which sends every tab's messages, runs a
+        callback now."""
+        ...
+
 
 class NotInstructor(PermissionError):
     """An instructor action asked by a session that is not an instructor."""
@@ -72,10 +106,51 @@ def new_token() -> str:
     return secrets.token_urlsafe(32)
 
 
+def token_matches(secret: str, given: object) -> bool:
+    """Is ``given`` the private link's ``secret``? (constant time; long texts are not compared)"""
+    if not isinstance(given, str) or len(given) > MAX_KEY_LENGTH:
+        return False
+    return hmac.compare_digest(given.encode("utf-8"), secret.encode("utf-8"))
+
+
 def new_key() -> str:
     """A fresh instructor key: 8 characters, easy to read aloud (no 0/O, 1/l)."""
     alphabet = "abcdefghjkmnpqrstuvwxyz23456789"
     return "".join(secrets.choice(alphabet) for _ in range(8))
+
+
+@dataclass(frozen=True)
+class RoundPlan:
+    """How a class is served: a round every ``period`` s (the shared arm moves), and each
+    follower's readout every ``readout_every`` rounds and live matrices every
+    ``live_every`` rounds, the followers in turn (so that each round writes about as many)."""
+
+    period: float
+    readout_every: int
+    live_every: int
+
+
+def round_plan(tabs: int, followers: int, slowdown: float = 1.0) -> RoundPlan:
+    """The plan for a class of ``tabs`` tabs, ``followers`` of them following (see
+    :data:`STAGE_BUDGET`, :data:`READOUT_BUDGET`, :data:`LIVE_HZ`), served ``slowdown``
+    times more slowly than the budget allows (:func:`next_slowdown`)."""
+    period = max(1.0 / BROADCAST_HZ, tabs / STAGE_BUDGET * slowdown)
+    readout_period = followers / READOUT_BUDGET * slowdown
+    return RoundPlan(
+        period=period,
+        readout_every=max(1, math.ceil(readout_period / period - 1e-9)),
+        live_every=max(1, math.ceil(1.0 / (LIVE_HZ * period) - 1e-9)),
+    )
+
+
+def next_slowdown(slowdown: float, lag: float) -> float:
+    """The plan's next slowdown, from the event loop's ``lag`` (s) after a round: more
+    slowly as soon as the loop falls behind, faster again, gently, once it keeps up."""
+    if lag > LAG_HIGH_S:
+        return min(MAX_SLOWDOWN, slowdown * 1.25)
+    if lag < LAG_LOW_S:
+        return max(1.0, slowdown / 1.05)
+    return slowdown
 
 
 @dataclass
@@ -104,6 +179,11 @@ class Classroom:
     _thread: threading.Thread | None = None
     _stopped: bool = False
     broadcasts: int = 0
+    #: The plan's slowdown after the last round (1: the budget; see :func:`next_slowdown`).
+    slowdown: float = 1.0
+    #: Students' own moves being refreshed now (see :meth:`exploring`).
+    _exploring: int = 0
+    _calm: threading.Condition = field(default_factory=threading.Condition)
     #: The shared arm the followers see (None: each follower's own arm is moved).
     stage: Stage | None = None
 
@@ -134,9 +214,7 @@ class Classroom:
     # ---- the key -----------------------------------------------------------------------------
     def token_ok(self, token: str) -> bool:
         """Is ``token`` the private link's secret? (constant time)"""
-        if not isinstance(token, str) or len(token) > MAX_KEY_LENGTH:
-            return False
-        return hmac.compare_digest(token.encode("utf-8"), self.token.encode("utf-8"))
+        return token_matches(self.token, token)
 
     def grant(self, member: Member) -> None:
         """Make ``member`` an instructor: its connection carried the private link's token
@@ -235,6 +313,28 @@ class Classroom:
         if on and self.follow and last is not None and not self.is_instructor(member):
             member.receive_pose(*last)
 
+    @contextlib.contextmanager
+    def exploring(self) -> Iterator[None]:
+        """A tab refreshes its student's own move: meanwhile the follow-me broadcast waits
+        (at most :data:`YIELD_PER_ROUND_S` a round), so that a student dragging a slider
+        sees it soon even while the instructor leads a hall (one process, one core)."""
+        with self._calm:
+            self._exploring += 1
+        try:
+            yield
+        finally:
+            with self._calm:
+                self._exploring -= 1
+                if self._exploring == 0:
+                    self._calm.notify_all()
+
+    def _yield_to_explorers(self, until: float) -> None:
+        """Wait while students' own moves are refreshed, until ``until`` at most."""
+        with self._calm:
+            left = until - time.monotonic()
+            if self._exploring and left > 0:
+                self._calm.wait_for(lambda: self._exploring == 0, left)
+
     # ---- internals ---------------------------------------------------------------------------
     def _others(self, member: Member) -> list[Member]:
         with self._lock:
@@ -266,8 +366,10 @@ class Classroom:
                 self._thread.start()
 
     def _broadcast_loop(self) -> None:
-        period = 1.0 / BROADCAST_HZ
         last_source: int | None = None
+        rounds = 0
+        last_round = 0.0
+        slowdown = 1.0
         while not self._stopped:
             with self._wake:
                 if self._pending is None:
@@ -288,18 +390,39 @@ class Classroom:
             source, q, qd, qdd = pending
             last_source = source
             started = time.monotonic()
+            followers = self._followers(source)
+            tabs = len(self.members)
+            plan = round_plan(tabs, len(followers), slowdown)
+            # After a pause (a pose typed, a first move) every follower is written at once.
+            everyone = started - last_round > 2.0 * plan.period
             if self.stage is not None:
                 try:
                     self.stage.show(q, qd, qdd)
                 except Exception:  # the scene must not stop the class
                     pass
-            for m in self._followers(source):
+            yield_until = started + YIELD_PER_ROUND_S
+            for i, m in enumerate(followers):
+                self._yield_to_explorers(yield_until)
                 try:
-                    m.receive_pose(q, qd, qdd)
+                    m.receive_pose(
+                        q,
+                        qd,
+                        qdd,
+                        readout=everyone or (i + rounds) % plan.readout_every == 0,
+                        live=everyone or (i + rounds) % plan.live_every == 0,
+                    )
                 except Exception:  # a vanished tab: skip it, keep serving the class
                     continue
             self.broadcasts += 1
-            time.sleep(max(0.0, period - (time.monotonic() - started)))
+            rounds += 1
+            if self.stage is not None:
+                try:
+                    slowdown = next_slowdown(slowdown, self.stage.lag())
+                except Exception:  # no loop to ask (stopping): keep the plan
+                    pass
+            self.slowdown = slowdown
+            last_round = time.monotonic()
+            time.sleep(max(0.0, plan.period - (time.monotonic() - started)))
 
     def stop(self) -> None:
         with self._wake:

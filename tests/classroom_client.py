@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import math
 import os
 import re
 import signal
@@ -127,6 +128,9 @@ class GuiClient:
         self.close_error: BaseException | None = None
         #: (arrival time, θ1 shown) each time the readout's θ1 changed (``record_readout``).
         self.readout_log: list[tuple[float, float]] = []
+        #: (arrival time, θ1 of the arm drawn) each time the arm's joint 1 turned (frame
+        #: ``/R0/R1`` of the scene: the class's shared arm for a follower), with ``record_readout``.
+        self.arm_log: list[tuple[float, float]] = []
         self.record_readout = False
         #: Called with (arrival time, messages) for every frame.
         self.on_frame: Callable[[float, list[dict[str, Any]]], None] | None = None
@@ -186,6 +190,12 @@ class GuiClient:
                     self._saw_html(now, content)
         elif kind == "GuiRemoveMessage":
             self.gui.pop(m["uuid"], None)
+        elif kind == "SetOrientationMessage" and m.get("name") == "/R0/R1":
+            if self.record_readout:
+                w, _, _, z = m["wxyz"]
+                theta1 = round(math.degrees(2.0 * math.atan2(z, w)), 2)
+                if not self.arm_log or self.arm_log[-1][1] != theta1:
+                    self.arm_log.append((now, theta1))
         elif kind in ("NotificationShowMessage", "NotificationUpdateMessage"):
             self.notifications.append({"time": now, **m["props"]})
         elif kind.startswith("Gui") and "uuid" in m and isinstance(m.get("props"), dict):
@@ -437,6 +447,10 @@ class LabServer:
     def pid(self) -> int:
         return self.proc.pid
 
+    def processes(self) -> list[int]:
+        """The server's process and every process below it (the GUI process among them)."""
+        return [self.proc.pid, *descendants(self.proc.pid)]
+
     @property
     def http(self) -> str:
         return f"http://127.0.0.1:{self.port}"
@@ -545,6 +559,22 @@ def running_server(
 _TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
 
 
+def descendants(pid: int) -> list[int]:
+    """Every process below ``pid`` (the GUI process, the answer checker's forkserver and
+    workers)."""
+    out: list[int] = []
+    todo = [pid]
+    while todo:
+        p = todo.pop()
+        with contextlib.suppress(OSError):
+            for task in os.listdir(f"/proc/{p}/task"):
+                with open(f"/proc/{p}/task/{task}/children", encoding="ascii") as f:
+                    kids = [int(x) for x in f.read().split()]
+                out += kids
+                todo += kids
+    return out
+
+
 def cpu_seconds(pid: int) -> float:
     """User + system CPU time of a process (all its threads), from ``/proc/<pid>/stat``."""
     with open(f"/proc/{pid}/stat", encoding="ascii") as f:
@@ -568,3 +598,36 @@ def thread_count(pid: int) -> int:
             if line.startswith("Threads:"):
                 return int(line.split()[1])
     return -1
+
+
+@contextlib.contextmanager
+def in_process_server(key: str) -> Iterator[tuple[str, Any, Any]]:
+    """:func:`app.server.build` (viser, the relay, a classroom with ``key``) served by
+    uvicorn in a thread of this process, so that a test can reach the sessions; yields the
+    websocket URL, the classroom and the viser server."""
+    import uvicorn
+
+    from app import readiness
+    from app.classroom import Classroom
+    from app.server import build
+
+    port = free_port()
+    room = Classroom(key)
+    api, viser_server = build(room, "127.0.0.1", port)
+    server = uvicorn.Server(
+        uvicorn.Config(api, host="127.0.0.1", port=port, log_level="critical", lifespan="off")
+    )
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30
+    while not server.started:
+        assert time.monotonic() < deadline, "uvicorn did not start"
+        time.sleep(0.02)
+    assert readiness.current().wait(180)
+    try:
+        yield f"ws://127.0.0.1:{port}/", room, viser_server
+    finally:
+        server.should_exit = True
+        thread.join(10)
+        room.stop()
+        viser_server.stop()

@@ -6,13 +6,24 @@ import time
 from dataclasses import dataclass, field
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from app.classroom import (
     ADDRESS_FAILURES_PER_MINUTE,
+    BROADCAST_HZ,
+    LAG_HIGH_S,
+    LAG_LOW_S,
+    LIVE_HZ,
     MAX_KEY_LENGTH,
+    MAX_SLOWDOWN,
+    READOUT_BUDGET,
+    STAGE_BUDGET,
     Classroom,
     NotInstructor,
     new_key,
+    next_slowdown,
+    round_plan,
 )
 
 
@@ -22,16 +33,19 @@ class FakeTab:
     following: bool = True
     peer: str = ""
     poses: list[tuple[float, ...]] = field(default_factory=list)
+    #: (readout, live) of each pose received.
+    written: list[tuple[bool, bool]] = field(default_factory=list)
     revealed: list[str] = field(default_factory=list)
     resets: int = 0
     changes: int = 0
     flushes: int = 0
     vanished: bool = False
 
-    def receive_pose(self, q, qd, qdd):
+    def receive_pose(self, q, qd, qdd, readout=True, live=True):
         if self.vanished:
             raise ConnectionError("the browser went away mid-update")
         self.poses.append(tuple(q))
+        self.written.append((readout, live))
 
     def reveal(self, question):
         self.revealed.append(question)
@@ -255,4 +269,79 @@ def test_a_student_who_rejoins_is_put_where_the_instructor_is_at_once():
     assert students[0].poses == []
     room.set_following(students[0], True)
     assert students[0].poses[-1][0] == pytest.approx(0.7)
+    room.stop()
+
+
+# ---- a large class: the round plan ---------------------------------------------------------------
+@given(
+    st.integers(min_value=1, max_value=2000),
+    st.data(),
+    st.floats(min_value=1.0, max_value=MAX_SLOWDOWN),
+)
+def test_the_round_plan_keeps_to_the_budgets(tabs, data, slowdown):
+    followers = data.draw(st.integers(min_value=0, max_value=tabs))
+    plan = round_plan(tabs, followers, slowdown)
+    stage_budget, readout_budget = STAGE_BUDGET / slowdown, READOUT_BUDGET / slowdown
+    assert plan.period >= 1.0 / BROADCAST_HZ - 1e-12
+    assert tabs / plan.period <= stage_budget + 1e-6 or plan.period == 1.0 / BROADCAST_HZ
+    readouts_per_s = followers / (plan.period * plan.readout_every)
+    if followers / plan.period > readout_budget:  # over budget at one readout a round
+        assert readouts_per_s <= readout_budget + 1e-6
+    assert 1.0 / (plan.period * plan.live_every) <= LIVE_HZ + 1e-9
+    # Not slower than needed: one round fewer between readouts would break the budget.
+    if plan.readout_every > 1:
+        assert followers / (plan.period * (plan.readout_every - 1)) > readout_budget
+
+
+def test_a_small_class_gets_every_pose_and_a_lecture_hall_fewer():
+    small = round_plan(21, 20)
+    assert small.period == pytest.approx(1.0 / BROADCAST_HZ) and small.readout_every == 1
+    hall = round_plan(201, 200)
+    assert 1.0 / hall.period == pytest.approx(STAGE_BUDGET / 201)  # the arm: 12 poses a second
+    assert hall.readout_every == 2
+    slowed = round_plan(201, 200, 2.0)
+    assert slowed.period == pytest.approx(2 * hall.period)
+
+
+@given(st.floats(min_value=1.0, max_value=MAX_SLOWDOWN), st.floats(min_value=0.0, max_value=5.0))
+def test_the_plan_slows_down_when_the_loop_lags_and_recovers_when_it_keeps_up(slowdown, lag):
+    after = next_slowdown(slowdown, lag)
+    assert 1.0 <= after <= MAX_SLOWDOWN
+    if lag > LAG_HIGH_S:
+        assert after >= slowdown and (after > slowdown or slowdown == MAX_SLOWDOWN)
+    elif lag < LAG_LOW_S:
+        assert after <= slowdown and (after < slowdown or slowdown == 1.0)
+    else:
+        assert after == slowdown
+
+
+def test_a_lagging_loop_slows_the_class_and_a_free_one_brings_it_back():
+    slowdown = 1.0
+    for _ in range(50):  # the loop 200 ms late, round after round
+        slowdown = next_slowdown(slowdown, 0.2)
+    assert slowdown == MAX_SLOWDOWN
+    for _ in range(200):  # then keeping up
+        slowdown = next_slowdown(slowdown, 0.001)
+    assert slowdown == 1.0
+
+
+def test_in_a_large_class_followers_are_written_in_turn_and_all_after_a_pause():
+    room, _, teacher, students = room_with(200)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    plan = round_plan(201, 200)
+    # A first move after a pause: everyone's readout at once.
+    room.instructor_moved(teacher, (0.1, 0, 0, 0), (0,) * 4, (0,) * 4)
+    assert wait_for(lambda: all(len(s.written) >= 1 for s in students))
+    assert all(s.written[0] == (True, True) for s in students)
+    # A stream: each round writes about 1/readout_every of the followers' readouts.
+    for k in range(12):
+        room.instructor_moved(teacher, (0.2 + 0.01 * k, 0, 0, 0), (0,) * 4, (0,) * 4)
+        time.sleep(plan.period / 2)
+    assert wait_for(lambda: all(s.flushes >= 1 for s in students), timeout=5.0)
+    rounds = min(len(s.written) for s in students)
+    assert rounds >= 3
+    for r in range(1, rounds):
+        shown = sum(1 for s in students if s.written[r][0])
+        assert abs(shown - 200 / plan.readout_every) <= 1, (r, shown)
     room.stop()

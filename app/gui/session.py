@@ -15,6 +15,7 @@ drawn once for the whole class, and only their readout and sliders are written.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import threading
 import time
@@ -25,6 +26,7 @@ from typing import Any
 import viser
 
 from app import address
+from app.check import Checker, check_answer
 from app.classroom import Classroom
 from app.gui import render
 from app.gui.classroom_panel import ClassroomControls
@@ -50,8 +52,6 @@ from app.state import StudentState
 from models.evaluate import resolve_params
 from models.robot import JOINTS, PARAMETERS
 
-#: Shortest interval (s) between two writes of a follower's live matrices during follow-me.
-FOLLOWER_PANEL_PERIOD = 1.0
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.
 WIDE_LAYOUT_MIN_WIDTH = 1280
@@ -120,8 +120,11 @@ class Session:
         facts: Facts | None = None,
         stage: Stage | None = None,
         boot_id: str = "",
+        checker: Checker = check_answer,
     ) -> None:
         self.client = client
+        #: "Check my answer" (in the GUI process: asked of the main process's checker pool).
+        self.checker = checker
         self.client_id = client.client_id
         self.peer = facts.peer if facts is not None else ""
         self.classroom = classroom
@@ -135,8 +138,12 @@ class Session:
         self.lock = threading.RLock()
         self.ranges = address.display_ranges()
         self._quiet = False
-        self._last_live = 0.0
         self._live_stale = False
+        #: A pose received while following that the readout and sliders do not show yet.
+        self._follow_stale = False
+        #: The value last written into each slider, by (q|qd|qdd, index): a slider that
+        #: still shows it was not moved by the student.
+        self._written: dict[tuple[str, int], float] = {}
         # Moves merged while a refresh runs (the latest wins): see _schedule.
         self._merge_lock = threading.Lock()
         self._refreshing = False
@@ -257,6 +264,11 @@ class Session:
         else:
             h.panel.expand()  # its section of the bottom sheet, open
         self.handles = h
+        self._written = {
+            (name, i): handle.value
+            for name in ("q", "qd", "qdd")
+            for i, handle in enumerate(getattr(h, name))
+        }
 
     def _rate_sliders(
         self,
@@ -299,6 +311,7 @@ class Session:
             if self._refreshing:
                 return
             self._refreshing = True
+        room = self.classroom
         try:
             while True:
                 with self._merge_lock:
@@ -306,12 +319,13 @@ class Session:
                     if not dirty:
                         self._refreshing = False
                         return
-                with self.lock:
+                with room.exploring() if room is not None else contextlib.nullcontext(), self.lock:
                     changes = {name: self._read_sliders(name) for name in sorted(dirty)}
                     changed = {k: v for k, v in changes.items() if v != getattr(self.state, k)}
                     if not changed:
                         continue
                     self.state = self.state.with_(**changed)
+                    self._catch_up_sliders()
                     self.refresh(panels_first=True)
                     self._moved_by_user()
         except BaseException:
@@ -326,6 +340,11 @@ class Session:
         current = getattr(self.state, which)
         values = []
         for k, handle in enumerate(handles):
+            if self._follow_stale and handle.value == self._written.get((which, k)):
+                # Not moved by the student, and behind the pose received since: that pose
+                # (and the slider is brought up to it, see _catch_up_sliders).
+                values.append(current[k])
+                continue
             lower, upper = self.ranges[which][k]
             checked = clamp(handle.value, lower, upper, _to_display(k, current[k]))
             if checked.changed:
@@ -337,6 +356,25 @@ class Session:
                 self._notify_clamped(str(handle.label), lower, upper, checked.value)
             values.append(_to_si(k, checked.value))
         return tuple(values)
+
+    def _catch_up_sliders(self) -> None:
+        """The student moved while following: the sliders they did not touch, still at an
+        earlier pose of the instructor, are put at the pose they now start from."""
+        if not self._follow_stale:
+            return
+        s = self.state
+        self._quiet = True
+        try:
+            for which in ("q", "qd", "qdd"):
+                values = getattr(s, which)
+                for k, handle in enumerate(getattr(self.handles, which)):
+                    if handle.value == self._written.get((which, k)):
+                        shown = round(_to_display(k, values[k]), 6)
+                        handle.value = shown
+                        self._written[(which, k)] = shown
+        finally:
+            self._quiet = False
+        self._follow_stale = False
 
     def _notify_clamped(self, control: str, lower: float, upper: float, value: float) -> None:
         lang = self.state.lang
@@ -447,6 +485,7 @@ class Session:
                     shown = round(_to_display(i, values[i]), 6)
                     if handle.value != shown:
                         handle.value = shown
+                    self._written[(name, i)] = shown
                 changes[name] = tuple(values)
         finally:
             self._quiet = False
@@ -457,14 +496,14 @@ class Session:
         q: tuple[float, ...],
         qd: tuple[float, ...] | None = None,
         qdd: tuple[float, ...] | None = None,
-        throttle: float = 0.0,
+        live: bool = True,
     ) -> None:
         """Write the sliders, the state, and refresh once (one batch of messages: the
         sliders and the panels reach the browser together)."""
         with self.lock, self.client.atomic():
             changes = self._write_sliders(q, qd, qdd)
             self.state = self.state.with_(**changes)
-            self.refresh(throttle=throttle)
+            self.refresh(live=live)
 
     def reveal_here(self, question: str) -> None:
         with self.lock:
@@ -494,18 +533,35 @@ class Session:
             self.classroom.instructor_moved(self, s.q, s.qd, s.qdd)
 
     def receive_pose(
-        self, q: tuple[float, ...], qd: tuple[float, ...], qdd: tuple[float, ...]
+        self,
+        q: tuple[float, ...],
+        qd: tuple[float, ...],
+        qdd: tuple[float, ...],
+        readout: bool = True,
+        live: bool = True,
     ) -> None:
-        """The instructor's pose, for a following student: the sliders and readout at once
-        (the arm is the class's shared one), the live matrices at most every
-        :data:`FOLLOWER_PANEL_PERIOD` s (the classroom flushes the last pose when the
-        instructor pauses)."""
-        self._apply_pose(q, qd, qdd, throttle=FOLLOWER_PANEL_PERIOD)
+        """The instructor's pose, for a following student. The arm is the class's shared
+        one; the classroom says whether this pose is also written into the sliders and the
+        readout (``readout``) and the live matrices (``live``): in a large class, each
+        follower's are written every few poses, in turn (:mod:`app.classroom`). What is not
+        written is kept, and written when the instructor pauses (:meth:`flush`)."""
+        with self.lock:
+            if not readout:
+                self.state = self.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
+                self._follow_stale = True
+                return
+            self._apply_pose(q, qd, qdd, live=live)
+            self._follow_stale = False
 
     def flush(self) -> None:
-        """Write the live panels if a throttled refresh left them behind."""
+        """Write what the last poses left behind: the sliders, the readout, the live
+        panels."""
         with self.lock:
-            if self._live_stale:
+            if self._follow_stale:
+                s = self.state
+                self._apply_pose(s.q, s.qd, s.qdd)
+                self._follow_stale = False
+            elif self._live_stale:
                 self.refresh()
 
     def reveal(self, question: str) -> None:
@@ -515,7 +571,10 @@ class Session:
         with self.lock:
             if self.classroom_controls is not None:
                 self.classroom_controls.update()
-            self._use_stage(self._should_use_stage())
+            on_stage = self._should_use_stage()
+            if not on_stage and self._follow_stale:  # no longer following: show the last pose
+                self.flush()
+            self._use_stage(on_stage)
 
     def _should_use_stage(self) -> bool:
         room = self.classroom
@@ -602,27 +661,20 @@ class Session:
                 session=self.session_id,
             )
 
-    def refresh(
-        self, static: bool = False, throttle: float = 0.0, panels_first: bool = False
-    ) -> None:
+    def refresh(self, static: bool = False, live: bool = True, panels_first: bool = False) -> None:
         """Write the panels and the scene from the panel values of the state.
 
         Only the open part of the exercise is written, and only what changed. With
-        ``throttle`` > 0 the live matrices are written only if that long has passed since
-        they last were (``flush`` writes them later). With ``panels_first`` (a tab's own
-        slider move) the panels leave in a websocket frame of their own, before the
-        scene (:mod:`app.gui.panels_first`); otherwise both go in one batch."""
+        ``live`` False the live matrices are not written (a follower's, between its turns:
+        ``flush`` writes them later). With ``panels_first`` (a tab's own slider move) the
+        panels leave in a websocket frame of their own, before the scene
+        (:mod:`app.gui.panels_first`); otherwise both go in one batch."""
         values = panel_values(self.state)
-        now = time.monotonic()
-        write_live = static or throttle <= 0 or now - self._last_live >= throttle
+        write_live = static or live
 
         def panels() -> None:
             self._write_status(values)
-            if write_live:
-                self._last_live = now
-                self._live_stale = False
-            else:
-                self._live_stale = True
+            self._live_stale = not write_live
             self.exercise.write(values, live=write_live, answers=static)
 
         def scene() -> None:
@@ -643,6 +695,7 @@ def install(
     server: viser.ViserServer,
     classroom: Classroom | None = None,
     relay_secret: str | None = None,
+    checker: Checker = check_answer,
 ) -> dict[int, Session]:
     """Give every browser tab that connects its own :class:`Session` (in ``classroom``).
 
@@ -657,7 +710,8 @@ def install(
     gone: set[int] = set()
     lock = threading.Lock()
     server.gui.configure_theme(show_share_button=False)
-    stage = Stage(server.scene, _geometry) if classroom is not None else None
+    loop = server._event_loop  # type: ignore[attr-defined]
+    stage = Stage(server.scene, _geometry, loop) if classroom is not None else None
     if classroom is not None and stage is not None:
         classroom.stage = stage
     boot_id = f"{time.time_ns():x}"
@@ -668,7 +722,7 @@ def install(
         if not facts.relayed:
             close_connection(server, client.client_id)
             return
-        session = Session(client, classroom, facts, stage, boot_id)
+        session = Session(client, classroom, facts, stage, boot_id, checker)
         with lock:
             if client.client_id in gone:
                 gone.discard(client.client_id)

@@ -55,6 +55,7 @@ from tests.classroom_client import (  # noqa: E402
     GuiClient,
     LabServer,
     cpu_seconds,
+    descendants,
     open_tab,
     rss_mb,
     start_server,
@@ -77,7 +78,7 @@ def machine_jiffies() -> tuple[int, int]:
 @dataclass
 class Snap:
     t: float
-    cpu: float  # server CPU seconds
+    cpu: float  # server CPU seconds (all its processes: the GUI process, the checkers)
     rss: float  # server RSS, MB
     own_cpu: float  # this process's CPU seconds
     machine: tuple[int, int] = (0, 0)  # (busy, total) jiffies of the machine
@@ -86,7 +87,7 @@ class Snap:
     def take(pid: int) -> Snap:
         return Snap(
             time.perf_counter(),
-            cpu_seconds(pid),
+            tree_cpu_seconds(pid),
             rss_mb(pid),
             time.process_time(),
             machine_jiffies(),
@@ -129,19 +130,13 @@ class Sampler:
         return {"rss_max_mb": max(s.rss for s in inside), "cpu_peak_pct": max(peaks)}
 
 
-def descendants(pid: int) -> list[int]:
-    """Every process below ``pid`` (the answer checker's forkserver and workers)."""
-    out: list[int] = []
-    todo = [pid]
-    while todo:
-        p = todo.pop()
+def tree_cpu_seconds(pid: int) -> float:
+    """CPU seconds of the server and every process below it (its GUI process, the checkers)."""
+    total = cpu_seconds(pid)
+    for k in descendants(pid):
         with contextlib.suppress(OSError):
-            for task in os.listdir(f"/proc/{p}/task"):
-                with open(f"/proc/{p}/task/{task}/children", encoding="ascii") as f:
-                    kids = [int(x) for x in f.read().split()]
-                out += kids
-                todo += kids
-    return out
+            total += cpu_seconds(k)
+    return total
 
 
 def tree_rss_mb(pid: int) -> tuple[float, int]:
@@ -386,12 +381,15 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
     b = Snap.take(pid)
     await wait_all(tabs, lambda t: t.theta1() == solo[-1][1], 60.0)
     solo_d: list[float] = []
+    solo_arm: list[float] = []
     solo_exact: list[int] = []
     for t in tabs:
         d, _, e = delays(solo, t.readout_log)
         solo_d += d
         solo_exact.append(e)
+        solo_arm += delays(solo, t.arm_log)[0]
         t.readout_log.clear()
+        t.arm_log.clear()
     teacher.readout_log.clear()
     solo_hz = statistics.median(solo_exact) / (b.t - a.t)
     out["instructor_alone"] = {
@@ -401,12 +399,14 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         "cpu_pct": round(cpu_pct(a, b), 1),
         "machine_busy_pct_all_cores": round(machine_pct(a, b), 1),
         "delay_instructor_to_student": summary_ms(solo_d),
+        "delay_instructor_to_student_arm": summary_ms(solo_arm),
         "poses_per_s_reaching_a_student": round(solo_hz, 1),
     }
     say(
         f"instructor alone, {len(tabs)} following, {b.t - a.t:.1f} s at 30 Hz: server CPU "
         f"{cpu_pct(a, b):.1f} % (machine {machine_pct(a, b):.0f} % busy); "
         f"move -> student readout {summary_ms(solo_d)}; "
+        f"move -> student's arm {summary_ms(solo_arm)}; "
         f"{solo_hz:.1f} poses/s reach a student"
     )
     bytes0 = {t.name: t.bytes_in for t in tabs}
@@ -439,10 +439,20 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
     window = sampler.window(before.t, during.t)
 
     all_delays: list[float] = []
+    arm_delays: list[float] = []
     missing = 0
     exact: list[int] = []
+    # The arm's delays by when the move was sent: the first 2 s of the load (the draggers
+    # leave follow-me and build their own arm) and the rest.
+    arm_early: list[float] = []
+    arm_late: list[float] = []
     for t in followers:
         d, m, e = delays(moves, t.readout_log)
+        a_d, a_m, _ = delays(moves, t.arm_log)
+        arm_delays += a_d
+        if a_m == 0:
+            for (sent, _), delay in zip(moves, a_d, strict=True):
+                (arm_early if sent - moves[0][0] < 2.0 else arm_late).append(delay)
         all_delays += d
         missing += m
         exact.append(e)
@@ -477,6 +487,9 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         "bench_process_cpu_pct": round(own_pct(before, during), 1),
         "machine_busy_pct_all_cores": round(machine_pct(before, during), 1),
         "delay_instructor_to_student": summary_ms(all_delays),
+        "delay_instructor_to_student_arm": summary_ms(arm_delays),
+        "delay_instructor_to_student_arm_first_2s": summary_ms(arm_early),
+        "delay_instructor_to_student_arm_after_2s": summary_ms(arm_late),
         "pairs_never_reflected": missing,
         "moves_seen_exactly_per_student_median": statistics.median(exact) if exact else 0,
         "poses_per_s_reaching_a_student": round(statistics.median(exact) / load_s, 1)
@@ -517,6 +530,12 @@ async def bench(server: LabServer, args: argparse.Namespace, out: dict[str, Any]
         f"({L['poses_per_s_reaching_a_student']} poses/s; the latest pose wins); "
         f"last pose at {settled}/{len(followers)} followers "
         f"{settle_s:.2f} s after it was sent"
+    )
+    arm = L["delay_instructor_to_student_arm"]
+    say(f"  instructor move -> student's arm (the shared arm): {arm}")
+    say(
+        f"    moves of the first 2 s: {L['delay_instructor_to_student_arm_first_2s']}; "
+        f"after: {L['delay_instructor_to_student_arm_after_2s']}"
     )
     say(
         f"  /api/health during the load: {L['health_checks']} checks, "
@@ -717,6 +736,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--vanishers", type=int, default=10)
     parser.add_argument("--vanish-seconds", type=float, default=6.0)
     parser.add_argument("--early", type=int, default=20)
+    parser.add_argument(
+        "--one-process",
+        action="store_true",
+        help="start the server with --one-process (the GUI in the server's process)",
+    )
     args = parser.parse_args(argv)
 
     started = time.perf_counter()
@@ -734,7 +758,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{out['machine']['cores']} cores, load average {' '.join(load)} at start"
     )
     t = time.perf_counter()
-    server = start_server(KEY)
+    server = start_server(KEY, args=("--one-process",) if args.one_process else ())
     out["server_start_s"] = round(time.perf_counter() - t, 2)
     print(f"scara-lab --classroom ready in {out['server_start_s']} s (port {server.port})")
     try:
