@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import weakref
+from typing import Any
 
 import pytest
 from hypothesis import settings
@@ -18,6 +20,22 @@ settings.load_profile("default")
 @pytest.fixture(scope="session")
 def derivation() -> Derivation:
     return derive()
+
+
+@pytest.fixture
+def sessions_built(monkeypatch: pytest.MonkeyPatch) -> list[weakref.ref[Any]]:
+    """A weak reference to every GUI Session (browser tab) built while the test runs."""
+    from app.gui import session as session_module
+
+    refs: list[weakref.ref[Any]] = []
+    original = session_module.Session.__init__
+
+    def init(self: Any, *args: Any, **kwargs: Any) -> None:
+        refs.append(weakref.ref(self))
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(session_module.Session, "__init__", init)
+    return refs
 
 
 def joint_values() -> st.SearchStrategy[list[float]]:

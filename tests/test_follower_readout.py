@@ -21,25 +21,11 @@ from typing import Any
 
 import pytest
 
-from app.gui import session as session_module
 from tests.classroom_client import GuiClient, in_process_server, open_tab, run_in_thread
 
 THETA1 = "θ1 (°)"
 THETA2 = "θ2 (°)"
 WAIT = 20.0
-
-
-@pytest.fixture
-def sessions(monkeypatch: pytest.MonkeyPatch) -> list[weakref.ref[Any]]:
-    refs: list[weakref.ref[Any]] = []
-    original = session_module.Session.__init__
-
-    def init(self: Any, *args: Any, **kwargs: Any) -> None:
-        refs.append(weakref.ref(self))
-        original(self, *args, **kwargs)
-
-    monkeypatch.setattr(session_module.Session, "__init__", init)
-    return refs
 
 
 def slider(tab: GuiClient, label: str) -> float:
@@ -52,14 +38,14 @@ def throttled_pose(session: Any, q: tuple[float, ...]) -> None:
 
 
 def test_a_throttled_pose_is_the_state_and_reaches_the_tab_on_flush(
-    sessions: list[weakref.ref[Any]],
+    sessions_built: list[weakref.ref[Any]],
 ) -> None:
     with in_process_server("follower-readout-key-0123") as (url, _room, _viser):
 
         async def scenario() -> None:
             tab = await open_tab(url, "follower")
             try:
-                session = sessions[-1]()
+                session = sessions_built[-1]()
                 assert session is not None and tab.theta1() == 0.0
                 throttled_pose(session, (math.radians(25.0), 0.0, 0.0, 0.0))
                 assert session.state.q[0] == pytest.approx(math.radians(25.0))
@@ -76,14 +62,14 @@ def test_a_throttled_pose_is_the_state_and_reaches_the_tab_on_flush(
 
 
 def test_a_student_moving_while_behind_starts_from_the_latest_pose(
-    sessions: list[weakref.ref[Any]],
+    sessions_built: list[weakref.ref[Any]],
 ) -> None:
     with in_process_server("follower-readout-key-4567") as (url, _room, _viser):
 
         async def scenario() -> None:
             tab = await open_tab(url, "follower")
             try:
-                session = sessions[-1]()
+                session = sessions_built[-1]()
                 assert session is not None
                 # A pose the tab shows, then a later one it does not show yet.
                 session.receive_pose((math.radians(10.0), 0.0, 0.0, 0.0), (0.0,) * 4, (0.0,) * 4)

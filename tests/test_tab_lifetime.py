@@ -3,7 +3,7 @@ server gives the freed memory back (:mod:`app.memory`).
 
 In-process: :func:`app.server.build` (viser, the relay, the classroom) served by uvicorn in a
 thread, and tabs over raw websockets through the relay as a browser connects. Each Session
-is watched through a weak reference.
+is sessions_built through a weak reference.
 """
 
 from __future__ import annotations
@@ -18,25 +18,10 @@ from typing import Any
 import pytest
 
 from app.classroom import Classroom
-from app.gui import session as session_module
 from app.memory import ReturnFreedMemory
 from tests.classroom_client import in_process_server, open_tab, run_in_thread
 
 CYCLES = 50
-
-
-@pytest.fixture
-def watched(monkeypatch: pytest.MonkeyPatch) -> list[weakref.ref[Any]]:
-    """A weak reference to every Session built while the test runs."""
-    refs: list[weakref.ref[Any]] = []
-    original = session_module.Session.__init__
-
-    def init(self: Any, *args: Any, **kwargs: Any) -> None:
-        refs.append(weakref.ref(self))
-        original(self, *args, **kwargs)
-
-    monkeypatch.setattr(session_module.Session, "__init__", init)
-    return refs
 
 
 @pytest.fixture
@@ -59,7 +44,7 @@ def _wait_until(predicate: Any, timeout: float = 20.0) -> bool:
 
 
 def test_closed_tabs_leave_no_session_behind(
-    classroom_server: tuple[str, Classroom, Any], watched: list[weakref.ref[Any]]
+    classroom_server: tuple[str, Classroom, Any], sessions_built: list[weakref.ref[Any]]
 ) -> None:
     url, room, viser_server = classroom_server
 
@@ -71,17 +56,17 @@ def test_closed_tabs_leave_no_session_behind(
             await tab.close()
 
     _run(cycles)
-    assert len(watched) == CYCLES
+    assert len(sessions_built) == CYCLES
     # viser runs the disconnect callbacks as jobs of its own: wait for them.
     assert _wait_until(lambda: not viser_server.get_clients() and not room.members)
     gc.collect()
-    alive = [r for r in watched if r() is not None]
+    alive = [r for r in sessions_built if r() is not None]
     assert alive == [], f"{len(alive)} of {CYCLES} closed tabs' Sessions are still referenced"
     assert room.instructors == set() and room.student_count() == 0
 
 
 def test_an_open_tab_keeps_its_session(
-    classroom_server: tuple[str, Classroom, Any], watched: list[weakref.ref[Any]]
+    classroom_server: tuple[str, Classroom, Any], sessions_built: list[weakref.ref[Any]]
 ) -> None:
     """The check above can see a Session that is kept: an open tab's is."""
     url, room, _ = classroom_server
@@ -89,7 +74,7 @@ def test_an_open_tab_keeps_its_session(
     async def scenario() -> None:
         tab = await open_tab(url, "staying")
         gc.collect()
-        assert len(watched) == 1 and watched[0]() is not None
+        assert len(sessions_built) == 1 and sessions_built[0]() is not None
         assert room.student_count() == 1
         await tab.close()
 
