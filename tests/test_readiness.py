@@ -123,7 +123,10 @@ def test_the_real_warm_up_makes_the_first_check_answer() -> None:
 
     assert readiness.current().wait(check.STARTUP_TIMEOUT_S)
     body = check.check_answer("1b", "A04[0,3]", "a1*c1 + a2*c12", "en")
-    assert (body["status"], body["verdict"]) == ("checked", "right")
+    assert (body["status"], body["verdict"]) == ("checked", "right"), body
+    # A worker killed by an earlier test's time limit is replaced in the background: count
+    # the idle workers once every one is ready again.
+    assert check.pool().wait_ready(check.STARTUP_TIMEOUT_S)
     assert len(check.pool().pids()) == check.pool().size
 
 
