@@ -58,6 +58,12 @@ def test_the_address_can_ask_for_the_full_quality(browser: Any, lab_url: str) ->
     assert seen["address"] == "?q=30,0,0,0&quality=full", seen
 
 
+def test_a_hostile_quality_in_the_address_is_dropped(browser: Any, lab_url: str) -> None:
+    seen = _open(browser, lab_url + "?q=30,0,0,0&quality=%3Cscript%3Ealert(1)%3C/script%3E")
+    assert seen["quality"] == "light", seen  # the default on this software WebGL
+    assert seen["address"] == "?q=30,0,0,0", seen  # not kept, not echoed
+
+
 @pytest.mark.parametrize(
     ("query", "renderer", "quality"),
     [
