@@ -1,4 +1,4 @@
-"""The ``scara-lab`` command: the app (default), ``panels``, ``summary``, ``bench`` and more.
+"""The ``scara-lab`` command: the app (default), ``panels``, ``summary`` and more.
 
 * ``scara-lab [--host 127.0.0.1] [--port 8080]`` starts the browser app and the
   JSON API on one address;
@@ -8,7 +8,6 @@
   derivation confirms it;
 * ``scara-lab simulate`` reads one simulation request (the body of ``POST /api/simulate``)
   on standard input and prints the result as JSON;
-* ``scara-lab bench`` runs the model benchmark (needs the test extras for pinocchio).
 * ``scara-lab key``, ``scara-lab grade`` and ``scara-lab urdf``: the instructor's toolkit
   (the printable corrected key, grading answer sheets, the robot as a URDF), see
   :mod:`app.instructor.cli`.
@@ -42,8 +41,8 @@ def _first_error(exc: ValidationError) -> str:
 
 def run_panels(stdin: str | bytes) -> tuple[int, str]:
     """The ``panels`` command on a given input text (or its bytes): (exit code, standard output)."""
-    from app.api.schemas import MAX_BATCH, PanelRequest
-    from app.panels import numbers
+    from app.requests import MAX_BATCH, PanelRequest
+    from app.values.panels import numbers
 
     try:
         data: Any = json.loads(stdin)
@@ -80,8 +79,8 @@ def _read_json(stdin: str | bytes) -> tuple[Any, str | None]:
 
 def run_simulate(stdin: str | bytes) -> tuple[int, str]:
     """The ``simulate`` command on a given input text: (exit code, standard output)."""
-    from app.api.simulation_schemas import SimulateRequest
-    from app.simulation import simulate
+    from app.requests import SimulateRequest
+    from app.values.simulation import simulate
 
     data, problem = _read_json(stdin)
     if problem is not None:
@@ -96,22 +95,11 @@ def run_simulate(stdin: str | bytes) -> tuple[int, str]:
 
 
 def _summary() -> int:
-    from models.printed_answers import compare_all
+    from models.answers.printed_answers import compare_all
 
     for c in compare_all():
         verdict = "matches" if c.matches else f"ERRATUM, printed - derived = {c.difference}"
         print(f"{c.answer.id:18s} {c.answer.label:22s} {verdict}")
-    return 0
-
-
-def _bench() -> int:
-    import runpy
-    from pathlib import Path
-
-    script = Path(__file__).resolve().parent.parent / "tests" / "benchmarks" / "bench_models.py"
-    if not script.exists():
-        return _fail(f"benchmark script not found: {script}")
-    runpy.run_path(str(script), run_name="__main__")
     return 0
 
 
@@ -164,7 +152,6 @@ def main(argv: list[str] | None = None) -> int:
     sub.add_parser("panels", help="panel values for JSON requests on standard input")
     sub.add_parser("simulate", help="simulate the arm for a JSON request on standard input")
     sub.add_parser("summary", help="compare every printed answer with the derivation")
-    sub.add_parser("bench", help="benchmark the model against pinocchio")
     instructor.add_commands(sub)
     args = parser.parse_args(argv)
     if args.command in instructor.COMMANDS:
@@ -183,9 +170,7 @@ def main(argv: list[str] | None = None) -> int:
         return code
     if args.command == "summary":
         return _summary()
-    if args.command == "bench":
-        return _bench()
-    from app.server import serve
+    from app.server.serve import serve
 
     if (args.instructor_key is not None or args.instructor_key_file) and not args.classroom:
         return _fail("--instructor-key and --instructor-key-file need --classroom")

@@ -2,8 +2,8 @@
 
 * :func:`derive` — the symbolic derivation of questions 1–3 (:class:`Derivation`).
 * :func:`evaluate`, :func:`evaluate_batch` — every quantity, numerically, in SI.
-* :func:`models.inverse_geometric_model.inverse_geometric_model` — both elbows for a target.
-* :mod:`models.robot` — the DH table, limits and (illustrative) mass model.
+* :func:`models.motion.inverse_geometric_model.inverse_geometric_model` — both elbows for a target.
+* :mod:`models.derivation.robot` — the DH table, limits and (illustrative) mass model.
 
 The numeric entry points import no sympy (they run the code generated from the
 derivation), so ``import models; models.evaluate(q)`` is ready in a fraction of a
@@ -15,17 +15,17 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from models.evaluate import Evaluation, evaluate, evaluate_batch
+from models.numeric.evaluate import Evaluation, evaluate, evaluate_batch
 
 if TYPE_CHECKING:
-    from models.derivation import Derivation, derive
+    from models.derivation.derive import Derivation, derive
 
 __all__ = ["Derivation", "Evaluation", "derive", "evaluate", "evaluate_batch"]
 
 
 def __getattr__(name: str) -> Any:
     if name in ("Derivation", "derive"):
-        from models import derivation
+        from models.derivation import derive as derivation
 
         return getattr(derivation, name)
     raise AttributeError(f"module 'models' has no attribute {name!r}")

@@ -1,15 +1,16 @@
 """The exercise's robot as a URDF: the DH table, the i600's limits and the mass model.
 
 For ROS, MoveIt, pinocchio or a simulator: :func:`urdf` builds the XML with
-:mod:`xml.etree.ElementTree` from :func:`models.robot.dh_table`, :data:`models.robot.JOINTS`
-and the parameters (defaults of :data:`models.robot.PARAMETERS`, overridable).
+:mod:`xml.etree.ElementTree` from :func:`models.derivation.robot.dh_table`,
+:data:`models.derivation.robot.JOINTS` and the parameters (defaults of
+:data:`models.derivation.robot.PARAMETERS`, overridable).
 
 **URDF joints are not DH frames.** A URDF joint moves its child link by a rotation about,
 or a translation along, an axis *through the origin of the child's own frame*, placed by
 a constant ``<origin>`` in the parent's frame. A standard DH transform
 ``A_i = Rot_z(θ_i)·Trans_z(d_i)·Trans_x(a_i)·Rot_x(α_i)`` moves about the axis ``z_{i-1}``
 of the *previous* frame and then carries the constant offsets. So each ``A_i`` is split
-as ``head_i · motion_i(q_i) · tail_i`` (as ``tests/pinocchio_model.py`` does for pinocchio):
+as ``head_i · motion_i(q_i) · tail_i`` (as ``tests/support/pinocchio_model.py`` does for pinocchio):
 
 * revolute row (θ_i holds the joint variable, maybe plus a constant): ``head_i =
   Rot_z(offset)``, ``motion_i = Rot_z(q_i)``, ``tail_i = Trans_z(d_i)·Trans_x(a_i)·Rot_x(α_i)``;
@@ -47,9 +48,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from models.evaluate import resolve_params
-from models.robot import JOINTS, PARAMETERS, dh_table
-from models.symbols import JOINT_NAMES
+from models.derivation.robot import JOINTS, PARAMETERS, dh_table
+from models.derivation.symbols import JOINT_NAMES
+from models.numeric.evaluate import resolve_params
 
 #: The robot's name in the URDF.
 ROBOT_NAME = "cobra_i600_exercise"
@@ -119,7 +120,7 @@ def split_dh_rows(
     """
     import sympy as sp
 
-    from models import symbols as s
+    from models.derivation import symbols as s
 
     subs = {s.PARAMETERS[name]: value for name, value in values.items()}
 

@@ -10,8 +10,8 @@ import pytest
 from hypothesis import settings
 from hypothesis import strategies as st
 
-from models.derivation import Derivation, derive
-from models.robot import JOINTS
+from models.derivation.derive import Derivation, derive
+from models.derivation.robot import JOINTS
 
 settings.register_profile("default", deadline=None, max_examples=60)
 settings.load_profile("default")

@@ -81,5 +81,5 @@ def test_no_import_statement_in_models_names_app_viser_or_fastapi() -> None:
 
 def test_the_import_scan_sees_lazy_imports() -> None:
     """The scan above would catch an import hidden in a function."""
-    source = "def f():\n    from app.panels import numbers\n    import viser.transforms\n"
+    source = "def f():\n    from app.values.panels import numbers\n    import viser.transforms\n"
     assert _imported_packages(source) == {"app", "viser"}

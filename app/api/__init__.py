@@ -1,1 +1,1 @@
-"""SCARA Lab's JSON API (FastAPI): thin routers over :mod:`app.panels`."""
+"""SCARA Lab's JSON API (FastAPI): thin routers over :mod:`app.values.panels`."""

@@ -18,10 +18,10 @@ from fastapi_offline import FastAPIOffline
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app import check as answer_check
-from app import readiness
 from app.api.limits import BodySizeLimit
 from app.api.routers import check, exercise, grade, health, key, panels, robot, simulate, urdf
 from app.api.schemas import error_body
+from app.server import readiness
 
 
 def _value_error(_: Request, exc: Exception) -> JSONResponse:
@@ -86,7 +86,7 @@ async def _lifespan(_: FastAPI) -> AsyncIterator[None]:
 
 
 def create_app() -> FastAPI:
-    """A new API application (the viser relay is added by :mod:`app.server`)."""
+    """A new API application (the viser relay is added by :mod:`app.server.serve`)."""
     api = FastAPIOffline(
         lifespan=_lifespan,
         title="SCARA Lab API",

@@ -1,8 +1,8 @@
 """The app-level check: :func:`check_answer` (what ``POST /api/check`` and the GUI call)
 and :func:`quantities` (the catalogue and the notation's help).
 
-The text is read by :mod:`models.notation` (never ``eval``, ``sympify`` or
-``parse_expr``) and compared by :mod:`models.answer_check`, **in a worker process** of
+The text is read by :mod:`models.answers.notation` (never ``eval``, ``sympify`` or
+``parse_expr``) and compared by :mod:`models.answers.answer_check`, **in a worker process** of
 :mod:`app.check.pool` (1 s limit, a fair share per client). Every string of the response
 that derives from the student's text is HTML-escaped.
 """
@@ -14,12 +14,12 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from app import typeset
 from app.check import texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
+from app.html import typeset
 from app.i18n import LANGUAGES
-from models import answer_check as ac
-from models import notation
+from models.answers import answer_check as ac
+from models.answers import notation
 
 #: Longest answer read, in characters.
 MAX_LENGTH = notation.MAX_LENGTH
@@ -55,7 +55,7 @@ def _limits() -> dict[str, Any]:
 
 
 #: What answers "check my answer": :func:`check_answer`, or its stand-in in the GUI process
-#: (:class:`app.gui_process.RemoteChecker`), with the same arguments and result.
+#: (:class:`app.server.gui_process.RemoteChecker`), with the same arguments and result.
 Checker = Callable[..., dict[str, Any]]
 
 

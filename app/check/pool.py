@@ -33,7 +33,7 @@ from collections import deque
 from typing import Any
 
 from app.check.worker import worker_main
-from models import answer_check as ac
+from models.answers import answer_check as ac
 
 #: Time limit of one check (parse, compare, typeset), in seconds, enforced by killing the worker.
 TIMEOUT_S = 1.0
@@ -362,7 +362,7 @@ def pool() -> CheckPool:
 
 def warm_up_now() -> None:
     """Derive the results, start every worker and run one check through the pool, before
-    returning (the server's warm-up, :mod:`app.readiness`); RuntimeError if it fails."""
+    returning (the server's warm-up, :mod:`app.server.readiness`); RuntimeError if it fails."""
     from app.check.answer import CHECK_JOB
 
     _POOL.prepare()

@@ -2,7 +2,7 @@
 
 Runs in the worker process (slow printing is bounded by the check's time limit). The
 text version writes formulas in the course's plain notation (``a2*c12*θ̇1``); the MathML
-comes from sympy's LaTeX printer through :mod:`app.typeset`.
+comes from sympy's LaTeX printer through :mod:`app.html.typeset`.
 """
 
 from __future__ import annotations
@@ -11,11 +11,11 @@ from typing import Any
 
 import sympy as sp
 
-from app import typeset
-from models import notation
-from models import symbols as s
-from models.answer_check import Issue
-from models.labels import Label
+from app.html import typeset
+from models.answers import notation
+from models.answers.answer_check import Issue
+from models.derivation import symbols as s
+from models.derivation.labels import Label
 
 
 def _plain_names() -> dict[sp.Basic, sp.Symbol]:

@@ -3,7 +3,7 @@ sentences of unreadable formulas, the notation's help and the panel's words.
 
 Hints and statuses come from ``content/check_hints.toml``; the sentences of unreadable
 formulas and the notation's help from ``content/notation.toml`` (the same texts
-:class:`models.notation.NotationError` speaks). Templates are trusted (only ``&``, ``<``,
+:class:`models.answers.notation.NotationError` speaks). Templates are trusted (only ``&``, ``<``,
 ``>`` escaped); every value, which may come from the student's text, is escaped fully.
 """
 
@@ -16,7 +16,7 @@ from functools import lru_cache
 from importlib import resources
 from typing import Any
 
-from models.notation_errors import texts as notation_texts
+from models.answers.notation_errors import texts as notation_texts
 
 #: A value to put in a template: plain text, and MathML for the HTML version if it has one.
 Item = dict[str, str]

@@ -14,9 +14,9 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from app.check import render
-from models import answer_check as ac
-from models import notation
-from models.notation import NotationError
+from models.answers import answer_check as ac
+from models.answers import notation
+from models.answers.notation import NotationError
 
 #: Memory a worker may allocate beyond what it holds when it starts, in bytes.
 WORKER_MEMORY_BYTES = 1 << 30

@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING, Any
 
 from app.check import quantities
 from app.check.texts import words
-from app.gui.render import BOX, esc
-from app.gui.style import BAD, GOOD, WARNING
+from app.html.render import BOX, esc
+from app.html.style import BAD, GOOD, WARNING
 
 if TYPE_CHECKING:
     import viser

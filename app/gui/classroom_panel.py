@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 from app.classroom import Classroom, NotInstructor
 from app.gui.guard import one_of
-from app.gui.render import PARTS, esc
+from app.html.render import PARTS, esc
 from app.i18n import table
 
 if TYPE_CHECKING:

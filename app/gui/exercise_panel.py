@@ -15,12 +15,12 @@ from typing import Any, Protocol
 
 import viser
 
-from app.address import TABS
-from app.gui import render
 from app.gui.check_panel import CheckControls
 from app.gui.guard import one_of
-from app.gui.texts import answer_html, question_texts, words
+from app.html import render
+from app.html.texts import answer_html, question_texts, words
 from app.i18n import t
+from app.values.address import TABS
 
 
 class Tab(Protocol):

@@ -1,6 +1,6 @@
 """Motion in one tab: a gizmo at E solved by the inverse model, the workspace at E's
 height coloured by |det J|, and the pick-and-place cycle played, paused and scrubbed,
-with its plots. Values come from :mod:`app.motion`; this module only draws them."""
+with its plots. Values come from :mod:`app.values.motion`; this module only draws them."""
 
 from __future__ import annotations
 
@@ -14,9 +14,9 @@ import viser
 import viser.transforms as vtf
 
 from app.gui.guard import clamp, finite, one_of
-from app.gui.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TAU_UNITS, TERM_COLOURS
+from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TAU_UNITS, TERM_COLOURS
 from app.i18n import table
-from app.motion import cycle_state, cycle_values, gizmo_target, workspace_values
+from app.values.motion import cycle_state, cycle_values, gizmo_target, workspace_values
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab

@@ -15,8 +15,8 @@ import viser
 import viser.transforms as vtf
 
 from app.i18n import t
-from models.manipulability import ellipse_points
-from models.robot import DEFAULT_PARAMS
+from models.derivation.robot import DEFAULT_PARAMS
+from models.motion.manipulability import ellipse_points
 
 FLOOR_Z = -0.35  # m, below R0 (the plane of the links)
 FLOOR_X = (-0.55, 1.05)  # m, the floor's extent around the base
@@ -79,7 +79,7 @@ def _frame_labels(
 #: O2 = O3 at d3 = 0), so their labels are spread out along it and to either side of it:
 #: R2's above the link (z2 points down), R3's below the link (z3 points up), R4's beside
 #: the quill, above (z4 points down). The places are chosen so that no two labels
-#: overlap at the presets, on the 1440 × 900 layout (tests/test_scene_labels.py).
+#: overlap at the presets, on the 1440 × 900 layout (tests/app/gui/test_scene_labels.py).
 FRAME_LABELS: tuple[tuple[LabelSpec, ...], ...] = (
     _frame_labels(
         0,

@@ -2,7 +2,7 @@
 
 Each tab gets a :class:`Session` built in ``on_client_connect`` with the tab's own
 ``client.gui`` and ``client.scene``, so no tab changes another's view. Callbacks
-read their handles, update the state, call :func:`app.panels.panel_values` and
+read their handles, update the state, call :func:`app.values.panels.panel_values` and
 write the handles: nothing more.
 
 A tab is kept light: only the open part of the exercise is built and written
@@ -25,10 +25,8 @@ from typing import Any
 
 import viser
 
-from app import address
 from app.check import Checker, check_answer
 from app.classroom import Classroom
-from app.gui import render
 from app.gui.classroom_panel import ClassroomControls
 from app.gui.exercise_panel import ExercisePanel
 from app.gui.guard import clamp
@@ -44,13 +42,15 @@ from app.gui.scene import (
 )
 from app.gui.simulation_panel import SimulationControls
 from app.gui.stage import Stage
+from app.html import render
 from app.i18n import t
 from app.instructor.key_page import key_link_html
-from app.panels import NEAR_SINGULAR_INDEX, panel_values
-from app.relay import Facts, close_connection, facts_of
-from app.state import StudentState
-from models.evaluate import resolve_params
-from models.robot import JOINTS, PARAMETERS
+from app.server.relay import Facts, close_connection, facts_of
+from app.values import address
+from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
+from app.values.state import StudentState
+from models.derivation.robot import JOINTS, PARAMETERS
+from models.numeric.evaluate import resolve_params
 
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.

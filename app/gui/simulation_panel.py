@@ -1,5 +1,5 @@
 """The "Simulation" tab of one browser tab: choose a scenario, run it from the current pose,
-play, pause and scrub the motion, with its plots. Values come from :mod:`app.simulation`
+play, pause and scrub the motion, with its plots. Values come from :mod:`app.values.simulation`
 (the same function as ``POST /api/simulate``); this module only draws them."""
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ import numpy as np
 import viser
 from pydantic import ValidationError
 
-from app.api.simulation_schemas import SimulateRequest
-from app.gui import render
-from app.gui.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
+from app.html import render
+from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
 from app.i18n import t
-from app.simulation import simulate
+from app.requests import SimulateRequest
+from app.values.simulation import simulate
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab

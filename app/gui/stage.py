@@ -18,7 +18,7 @@ from collections.abc import Callable
 import viser
 
 from app.gui.scene import ArmScene, SceneGeometry, apply_scene, build_scene
-from app.state import StudentState
+from app.values.state import StudentState
 
 
 class Stage:

@@ -12,7 +12,7 @@ import viser
 
 from app.check import Checker
 from app.classroom import Member
-from app.state import StudentState
+from app.values.state import StudentState
 
 
 class Tab(Protocol):

@@ -4,9 +4,9 @@
 Every question 1(a)…3(c) with its points, its text as printed, the printed answer laid out
 as printed with each result's verdict (printed, derived and printed − derived for each
 erratum, with the explanation), the app's own derivation and the remarks: the very HTML of
-the app's exercise panels (:mod:`app.gui.texts`, :mod:`app.gui.render`), from the same
-sources (``content/``, :func:`app.panels.symbolic_formulas`,
-:func:`app.panels.exercise_comparisons`), all maths MathML. Presentation only.
+the app's exercise panels (:mod:`app.html.texts`, :mod:`app.html.render`), from the same
+sources (``content/``, :func:`app.values.panels.symbolic_formulas`,
+:func:`app.values.panels.exercise_comparisons`), all maths MathML. Presentation only.
 
 The page holds its styles and, when it is installed here, the Latin Modern Math font
 (base64, about 1 MB; GUST Font License, which allows embedding), so it opens offline.
@@ -22,11 +22,11 @@ import os
 from functools import lru_cache
 from pathlib import Path
 
-from app.exercise_text import load_errata, load_exercise
-from app.gui.texts import answer_html, question_texts
+from app.html.exercise_text import load_errata, load_exercise
+from app.html.texts import answer_html, question_texts
+from app.html.typeset import rich_text
 from app.i18n import t
-from app.panels import exercise_comparisons, symbolic_formulas
-from app.typeset import rich_text
+from app.values.panels import exercise_comparisons, symbolic_formulas
 
 #: Where the Latin Modern Math font is looked for (``$SCARA_LAB_MATH_FONT`` first).
 MATH_FONT_PATHS: tuple[str, ...] = (

@@ -1,5 +1,5 @@
 // SCARA Lab: the page's address follows the tab's state, and a reloaded or reconnected
-// tab starts from it (app/address.py reads and writes the address; app/gui/session.py).
+// tab starts from it (app/values/address.py reads and writes the address; app/gui/session.py).
 //
 // Server -> page: the server writes the state's address into the attribute
 //   data-scara-url of the pose readout, and the tab's session id into data-scara-session;
@@ -8,7 +8,7 @@
 // Page -> server: when a new session appears (a first load, or viser reconnecting after
 //   a server restart), this script types the address it has into the text input labelled
 //   "scara-lab-address" (kept out of sight), as a person would; the server reads it with
-//   app.address.read (numbers only, clamped; never evaluated).
+//   app.values.address.read (numbers only, clamped; never evaluated).
 (() => {
   const CHANNEL = "scara-lab-address";
   let session = null; // the session we have told our address

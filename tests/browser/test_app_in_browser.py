@@ -272,7 +272,7 @@ def test_screenshots(lab: Lab, artefacts: Path) -> None:
 def test_language_switch_to_english(lab: Lab) -> None:
     """Switching "Langue / Language" to English changes the tabs, the statements and the
     verdicts. Last: the switch rebuilds the tab's whole GUI."""
-    from app.exercise_text import load_exercise
+    from app.html.exercise_text import load_exercise
     from app.i18n import t
 
     fr, en = (load_exercise(lang).question("1a").statement_paragraphs[0] for lang in ("fr", "en"))

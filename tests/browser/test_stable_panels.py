@@ -3,7 +3,7 @@
 Were a live matrix one pixel taller at one pose than at the next (a digit's height, a minus
 sign's width), every move would lay the exercise panel out again and move its scrollbar a
 frame or two after the new numbers: one more frame drawn in software WebGL before the move
-is over (``tests/benchmarks/bench_browser.py`` names the last change of a move). So at
+is over (``benchmarks/bench_browser.py`` names the last change of a move). So at
 poses whose numbers differ in every digit and sign, each live block of parts 1 to 3 must
 have the same box, and the exercise panel the same scroll height.
 """

@@ -1,9 +1,9 @@
 """A malicious student against the real ``scara-lab --classroom`` server.
 
-Each attack is made over raw websockets speaking viser's protocol (``tests/classroom_client.py``),
-the way a script would, not through the page. Each test checks three things: the attack had
-no effect it should not have, no other tab's state changed (a *witness* tab), and the
-attacker never gained the instructor's role.
+Each attack is made over raw websockets speaking viser's protocol
+(``tests/support/classroom_client.py``), the way a script would, not through the page. Each test
+checks three things: the attack had no effect it should not have, no other tab's state changed (a
+*witness* tab), and the attacker never gained the instructor's role.
 
 The server runs with ``HTTPS_PROXY`` pointed at a local listener, so that if anything tried
 to open viser's share tunnel (an HTTPS request to its share service), the listener would see
@@ -28,7 +28,7 @@ import msgspec
 import pytest
 import websockets
 
-from tests.classroom_client import (
+from tests.support.classroom_client import (
     FOLLOW_LABELS,
     RESET_ALL_LABELS,
     REVEAL_LABELS,

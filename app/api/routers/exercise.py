@@ -8,8 +8,8 @@ from typing import Any, Literal
 
 from fastapi import APIRouter
 
-from app.exercise_text import load_errata, load_exercise, load_remarks
-from app.panels import exercise_comparisons
+from app.html.exercise_text import load_errata, load_exercise, load_remarks
+from app.values.panels import exercise_comparisons
 
 router = APIRouter(prefix="/api", tags=["exercise"])
 

@@ -9,7 +9,7 @@ from typing import Annotated
 from fastapi import APIRouter, Depends, Response
 
 from app.api.schemas import Health
-from app.readiness import WarmUp, current
+from app.server.readiness import WarmUp, current
 
 router = APIRouter(prefix="/api", tags=["health"])
 

@@ -7,8 +7,9 @@ from typing import Any
 from fastapi import APIRouter
 from fastapi.responses import JSONResponse
 
-from app.api.schemas import MAX_BATCH, PanelBatch, PanelRequest, PanelResponse
-from app.panels import numbers
+from app.api.schemas import PanelResponse
+from app.requests import MAX_BATCH, PanelBatch, PanelRequest
+from app.values.panels import numbers
 
 router = APIRouter(prefix="/api", tags=["panels"])
 

@@ -7,8 +7,8 @@ from typing import Any
 
 from fastapi import APIRouter
 
-from app import typeset
-from models.robot import JOINTS, PARAMETERS, dh_table
+from app.html import typeset
+from models.derivation.robot import JOINTS, PARAMETERS, dh_table
 
 router = APIRouter(prefix="/api", tags=["robot"])
 

@@ -7,8 +7,8 @@ from typing import Any
 from fastapi import APIRouter
 from fastapi.responses import JSONResponse
 
-from app.api.simulation_schemas import MAX_DURATION, MAX_SAMPLES, SimulateRequest
-from app.simulation import simulate as run
+from app.requests import MAX_DURATION, MAX_SAMPLES, SimulateRequest
+from app.values.simulation import simulate as run
 
 router = APIRouter(prefix="/api", tags=["simulation"])
 

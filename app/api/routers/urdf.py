@@ -9,8 +9,8 @@ from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, Response
 from pydantic import ValidationError
 
-from app.api.schemas import Params
-from models.robot import PARAMETERS
+from app.requests import Params
+from models.derivation.robot import PARAMETERS
 from models.urdf import urdf
 
 router = APIRouter(prefix="/api", tags=["robot"])

@@ -1,0 +1,210 @@
+"""HTML of the panels, from the panel values (presentation only: no algebra, no numbers
+computed). Every piece of text is escaped; MathML comes from :mod:`app.html.typeset`."""
+
+from __future__ import annotations
+
+import html
+from typing import Any
+
+from app.html.style import BAD, GOOD, TAU_COLOUR, TAU_UNITS, TERM_COLOURS, WARNING
+from app.i18n import t
+
+BOX = (
+    "margin:6px 0;padding:6px 8px;border-radius:6px;"
+    "background:#f6f8fb;border:1px solid #e1e6ee;overflow-x:auto"
+)
+MATH = "overflow-x:auto;font-size:0.92em;margin:3px 0"
+
+#: The parts of the exercise and the questions in each, in order.
+PARTS: dict[str, tuple[str, ...]] = {
+    "1": ("1a", "1b"),
+    "2": ("2a", "2b", "2c"),
+    "3": ("3a", "3b", "3c"),
+}
+
+
+def esc(value: object) -> str:
+    return html.escape(str(value), quote=True)
+
+
+def math_block(mathml: str, testid: str | None = None) -> str:
+    attr = f' data-testid="{esc(testid)}"' if testid else ""
+    return f'<div style="{MATH}"{attr}>{mathml}</div>'
+
+
+#: A row of small live blocks (2T₁…2T, the terms of τ): a grid of equal columns, whose
+#: number depends on the panel's width only, so that the digits of a pose never change
+#: how the row wraps (a flex row would: its items are as wide as their numbers).
+ROW = "display:grid;grid-template-columns:repeat(auto-fill,minmax({}em,1fr));gap:4px 14px"
+
+
+def number_row(blocks: list[str], column_em: float) -> str:
+    """``blocks`` in a row of columns at least ``column_em`` wide (the width of a block
+    with its widest numbers), wrapped as the panel's width requires."""
+    return f'<div style="{ROW.format(column_em)}">' + "".join(blocks) + "</div>"
+
+
+def heading(text: str) -> str:
+    return f'<div style="font-weight:600;margin:8px 0 2px 0">{esc(text)}</div>'
+
+
+def status_html(values: dict[str, Any], address: str = "", session: str = "") -> str:
+    """Readout of the pose (degrees, millimetres) and the status messages. ``address`` (the
+    page's address for this state, built by :func:`app.values.address.write`) and ``session`` go
+    in data attributes that the page's address script reads."""
+    r = values["readout"]
+    status = values["status"]
+    colour = {"ok": GOOD, "near": WARNING, "singular": BAD}[status["singularity_level"]]
+    rows = (
+        f'<div data-testid="readout-q" data-scara-url="{esc(address)}" '
+        f'data-scara-session="{esc(session)}">θ1 = {esc(r["theta1"])} · θ2 = {esc(r["theta2"])} · '
+        f"d3 = {esc(r['d3'])} · θ4 = {esc(r['theta4'])}</div>"
+        f'<div data-testid="readout-E">E: {esc(r["E"])} · φ = {esc(r["phi"])}</div>'
+        f'<div data-testid="singularity" data-level="{esc(status["singularity_level"])}" '
+        f'style="color:{colour};font-weight:600">|sin θ2| = '
+        f"{status['singularity_index']:.4f}</div>"
+    )
+    for m in status["messages"]:
+        c = BAD if m["level"] == "error" else WARNING
+        rows += f'<div data-testid="status-message" style="color:{c}">{esc(m["text"])}</div>'
+    return f'<div style="{BOX};font-size:0.85em">{rows}</div>'
+
+
+def bars_html(values: dict[str, Any]) -> str:
+    """τ_i and its four terms as horizontal bars (signed), with the numbers."""
+    terms = values["numbers"]["tau_terms"]
+    tau = values["numbers"]["tau"]
+    names = ("inertial", "centrifugal", "coriolis", "gravity")
+    colours = TERM_COLOURS
+    scale = max([abs(x) for n in names for x in terms[n]] + [abs(x) for x in tau] + [1e-9])
+    units = TAU_UNITS
+    rows = []
+    for i in range(4):
+        cells = []
+        for n in (*names, "tau"):
+            value = tau[i] if n == "tau" else terms[n][i]
+            width = 50 * abs(value) / scale
+            left = 50 if value >= 0 else 50 - width
+            colour = TAU_COLOUR if n == "tau" else colours[n]
+            label = f"τ{i + 1}" if n == "tau" else t(f"term_{n}", values["lang"])
+            value = 0.0 if abs(value) < 5e-4 else value
+            cells.append(
+                f'<div style="display:flex;align-items:center;height:13px;font-size:0.75em">'
+                f'<span style="width:78px">{esc(label)}</span>'
+                f'<span style="position:relative;flex:1;height:9px;background:#eef1f5">'
+                f'<span style="position:absolute;left:50%;top:-2px;height:13px;width:1px;'
+                f'background:#999"></span>'
+                f'<span style="position:absolute;left:{left:.2f}%;width:{width:.2f}%;height:9px;'
+                f'background:{colour}"></span></span>'
+                f'<span style="width:92px;text-align:right">{value:+.3f} {units[i]}</span></div>'
+            )
+        rows.append(
+            f'<div style="margin:4px 0" data-testid="tau-bars-{i + 1}">' + "".join(cells) + "</div>"
+        )
+    return f'<div style="{BOX}">' + "".join(rows) + "</div>"
+
+
+def live_html(question: str, values: dict[str, Any]) -> str:
+    """The live numbers of one question, typeset."""
+    live = values["live"]
+    blocks: list[str] = []
+    if question == "1a":
+        blocks += [
+            math_block(live["A"][2], "live-1a-A3"),
+            math_block(live["A"][3], "live-1a-A4"),
+            math_block(live["A04"], "live-1a-A04"),
+        ]
+    elif question == "1b":
+        blocks.append(math_block(live["A04"], "live-A04"))
+        blocks += [math_block(m, f"live-A{i + 1}") for i, m in enumerate(live["A"])]
+    elif question == "2a":
+        blocks += [math_block(live["omega_4"], "live-omega"), math_block(live["v_E"], "live-vE")]
+    elif question == "2b":
+        blocks.append(math_block(live["J_R0"], "live-J_R0"))
+        caption = esc(t("statics_radial", values["lang"]))
+        blocks.append(
+            f'<div style="font-size:0.85em;margin-top:4px">{caption}</div>'
+            + math_block(live["tau_radial"], "live-tau-radial")
+        )
+    elif question == "2c":
+        blocks.append(math_block(live["J_R2"], "live-J_R2"))
+        blocks.append(math_block(live["det_J_R2"], "live-det_J_R2"))
+        blocks.append(math_block(live["det_J_R0"], "live-det_J_R0"))
+    elif question == "3a":
+        row = [math_block(m, f"live-2T{i + 1}") for i, m in enumerate(live["T_bodies"])]
+        row.append(math_block(live["T"], "live-2T"))
+        blocks.append(number_row(row, column_em=7.0))
+        blocks.append(math_block(live["H"], "live-H"))
+    elif question == "3b":
+        blocks += [math_block(live["V"], "live-V"), math_block(live["G"], "live-G")]
+    elif question == "3c":
+        blocks += [
+            math_block(live["B"], "live-B"),
+            math_block(live["C"], "live-C"),
+            math_block(live["tau"], "live-tau"),
+        ]
+        row = [math_block(m, f"live-tau-{k}") for k, m in live["tau_terms"].items()]
+        blocks.append(number_row(row, column_em=8.5))
+        blocks.append(bars_html(values))
+    if not blocks:
+        return ""
+    return f'<div style="{BOX}" data-testid="live-{esc(question)}">' + "".join(blocks) + "</div>"
+
+
+#: The derived formulas shown with each question, by key of ``values["formulas"]``.
+DERIVED: dict[str, tuple[str, ...]] = {
+    "1a": (),
+    "1b": ("A", "A0"),
+    "2a": ("omega_4", "v_E"),
+    "2b": ("J_R0",),
+    "2c": ("J_R2", "det_J_R2", "det_J_R0", "singular_theta2"),
+    "3a": ("twice_T_bodies", "twice_T", "H"),
+    "3b": ("V", "G"),
+    "3c": ("tau_course_form", "B", "C", "tau"),
+}
+
+
+def derived_html(question: str, values: dict[str, Any]) -> str:
+    """The app's own derivation for one question (sympy, typeset)."""
+    formulas = values["formulas"]
+    blocks = []
+    for key in DERIVED[question]:
+        item = formulas[key]
+        items = item if isinstance(item, list) else [item]
+        for k, f in enumerate(items):
+            blocks.append(math_block(f["mathml"], f"derived-{key}-{k}"))
+    return "".join(blocks)
+
+
+def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -> str:
+    """One printed answer beside the derived result, with the verdict."""
+    testid = f"verdict-{entry['id']}"
+    if entry["matches"]:
+        verdict = (
+            f'<span data-testid="{esc(testid)}" data-verdict="match" '
+            f'style="color:{GOOD};font-weight:600">{esc(t("match", lang))}</span>'
+        )
+        body = math_block(entry["printed"]["mathml"])
+    else:
+        verdict = (
+            f'<span data-testid="{esc(testid)}" data-verdict="erratum" '
+            f'style="color:{BAD};font-weight:600">{esc(t("erratum", lang))}</span>'
+        )
+        body = (
+            f'<div style="font-size:0.8em;color:#555">{esc(t("printed", lang))}</div>'
+            + math_block(entry["printed"]["mathml"])
+            + f'<div style="font-size:0.8em;color:#555">{esc(t("derived", lang))}</div>'
+            + math_block(entry["derived"]["mathml"])
+        )
+        if entry["difference"]:
+            body += (
+                f'<div style="font-size:0.8em;color:#555">{esc(t("difference", lang))}'
+                "</div>" + math_block(entry["difference"]["mathml"])
+            )
+        if explanation:
+            body += f'<div style="font-size:0.85em;margin-top:4px">{explanation}</div>'
+    border = GOOD if entry["matches"] else BAD
+    return (
+        f'<div style="{BOX};border-left:4px solid {border}">'
+        f'<div style="font-size:0.85em">{esc(entry["label"])} — {verdict}</div>{body}</div>'
+    )

@@ -1,0 +1,119 @@
+"""Typesetting: sympy objects and numbers → LaTeX → MathML (browsers render MathML natively).
+
+No algebra here: expressions come from :mod:`models` and are only printed,
+with the course's shorthand (``c_{12}``…) from :func:`models.answers.notation.course_shorthand`.
+"""
+
+from __future__ import annotations
+
+import html
+import re
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+import sympy as sp
+from latex2mathml.converter import convert
+
+from models.answers.notation import course_shorthand
+
+
+def latex(obj: Any) -> str:
+    """LaTeX of a sympy expression or Matrix in the course's notation (bmatrix for matrices)."""
+    return sp.latex(course_shorthand(obj), mat_str="bmatrix", mat_delim="")
+
+
+@lru_cache(maxsize=4096)
+def mathml(tex: str, display: bool = True) -> str:
+    """MathML for trusted LaTeX (from sympy or the content files, never from a user)."""
+    return convert(tex, display="block" if display else "inline")
+
+
+def formula(obj: Any, lhs: str | None = None, relation: str = "=") -> dict[str, str]:
+    """``{"latex", "mathml"}`` of a symbolic result, optionally as ``lhs = …``."""
+    tex = latex(obj)
+    if lhs:
+        tex = f"{lhs} {relation} {tex}"
+    return {"latex": tex, "mathml": mathml(tex)}
+
+
+def number(x: float, digits: int = 4) -> str:
+    """A number in plain LaTeX: fixed digits, no ``-0``."""
+    if abs(x) < 0.5 * 10**-digits:
+        x = 0.0
+    return f"{x:.{digits}f}"
+
+
+def _inner(tex: str) -> str:
+    """The MathML of trusted LaTeX without its ``<math>`` wrapper (cached)."""
+    full = mathml(tex, display=False)
+    return full[full.index(">") + 1 : full.rindex("</math>")]
+
+
+_MINUS = "\u2212"
+#: The box of every live number (em): the same height and depth whatever its digits, so a
+#: slider move changes the text of a panel but not its size (the browser then lays out and
+#: paints the new digits only, and the panel's scrollbar does not move).
+NUMBER_HEIGHT_EM = 0.7
+NUMBER_DEPTH_EM = 0.05
+_PHANTOM_MINUS = f'<mphantom><mo lspace="0" rspace="0">{_MINUS}</mo></mphantom>'
+
+
+def _mn(x: float, digits: int) -> str:
+    """One live number in a box of fixed height and depth, its sign's place kept by an
+    invisible minus when it has none (so 0.5 and −0.5 are as wide)."""
+    shown = number(x, digits)
+    sign = "" if shown.startswith("-") else _PHANTOM_MINUS
+    return (
+        f'<mpadded height="{NUMBER_HEIGHT_EM}em" depth="{NUMBER_DEPTH_EM}em">'
+        f"{sign}<mn>{shown.replace('-', _MINUS)}</mn></mpadded>"
+    )
+
+
+def numeric(values: Any, lhs: str | None = None, digits: int = 4, unit: str = "") -> str:
+    """MathML of live numbers, e.g. ``{}^0A_4 = [ … ]``, written directly (no LaTeX
+    round trip: the panels redraw these on every slider move)."""
+    arr = np.asarray(values, dtype=float)
+    if arr.ndim == 0:
+        body = _mn(float(arr), digits)
+    else:
+        if arr.ndim == 1:
+            arr = arr[:, None]
+        rows = "".join(
+            "<mtr>" + "".join(f"<mtd>{_mn(float(x), digits)}</mtd>" for x in row) + "</mtr>"
+            for row in arr
+        )
+        bracket = '<mo stretchy="true">{}</mo>'
+        body = f"<mrow>{bracket.format('[')}<mtable>{rows}</mtable>{bracket.format(']')}</mrow>"
+    parts = []
+    if lhs:
+        parts.append(f"{_inner(lhs)}<mo>=</mo>")
+    parts.append(body)
+    if unit:
+        parts.append(f'<mspace width="0.4em"/><mtext>{html.escape(unit)}</mtext>')
+    return (
+        '<math xmlns="http://www.w3.org/1998/Math/MathML" display="block"><mrow>'
+        + "".join(parts)
+        + "</mrow></math>"
+    )
+
+
+def text(value: str) -> str:
+    """Escape text for HTML (anything not produced by this module)."""
+    return html.escape(value, quote=True)
+
+
+def rich_text(value: str) -> str:
+    """Trusted prose with ``$…$`` maths (from ``content/``): escaped text, inline MathML."""
+    parts = value.split("$")
+    out = []
+    for i, part in enumerate(parts):
+        if i % 2:
+            try:
+                out.append(mathml(part, display=False))
+            except Exception:  # a formula latex2mathml cannot read: show it as text
+                out.append(f"<code>{text(part)}</code>")
+        else:
+            prose = text(part).replace("\n\n", "<br><br>")
+            out.append(re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", prose))  # the text's **bold**
+    return "".join(out)

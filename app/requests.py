@@ -1,0 +1,164 @@
+"""The requests SCARA Lab takes, shared by the JSON API, the GUI and the CLI (SI units).
+
+A state for the panels (:class:`PanelRequest`), the parameter overrides (:data:`Params`) and a
+simulation (:class:`SimulateRequest`): each field is checked here once, strictly, and the API,
+the GUI's simulation inputs and ``scara-lab panels``/``simulate`` all validate with these.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal, TypeAlias
+
+from pydantic import BaseModel, ConfigDict, Field, create_model
+
+from app.values.state import StudentState
+from models.derivation.robot import PARAMETERS, Parameter
+
+#: Longest list ``POST /api/panels/batch`` accepts.
+MAX_BATCH = 10_000
+
+# Strict numbers: JSON numbers only (no "1.0" or "NaN" strings, no booleans), finite and
+# bounded so that every result stays finite.
+Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e3, le=1e3)]
+Speed = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e4, le=1e4)]
+Acceleration = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e6, le=1e6)]
+
+
+def _bounded(spec: Parameter) -> Any:
+    """The JSON number type of one parameter, with the bounds written on its Parameter."""
+    low = {"gt": spec.minimum} if spec.exclusive_minimum else {"ge": spec.minimum}
+    field = Field(strict=True, allow_inf_nan=False, le=spec.maximum, **low)  # type: ignore[call-overload]
+    return Annotated[float, field]
+
+
+def _description(spec: Parameter) -> str:
+    kind = "illustrative default" if spec.illustrative else "default"
+    return f"{spec.description}, {spec.unit} ({kind} {spec.default:g})"
+
+
+class _ParamsBase(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    def overrides(self) -> dict[str, float]:
+        return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
+#: Overrides of the model's parameters (SI); any omitted keeps its default. Built from
+#: :data:`models.derivation.robot.PARAMETERS`, so the bounds are those the evaluator applies.
+Params: TypeAlias = create_model(  # type: ignore[call-overload, valid-type]
+    "Params",
+    __base__=_ParamsBase,
+    __doc__="Overrides of the model's parameters (SI); any omitted keeps its default.",
+    **{
+        name: (_bounded(spec) | None, Field(None, description=_description(spec)))
+        for name, spec in PARAMETERS.items()
+    },
+)
+
+
+class PanelRequest(BaseModel):
+    """One state: ``q = [θ1, θ2, d3, θ4]`` in rad, rad, m, rad; rates in the same units per s."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    q: Annotated[list[Coordinate], Field(min_length=4, max_length=4)]
+    qd: Annotated[list[Speed], Field(min_length=4, max_length=4)] | None = None
+    qdd: Annotated[list[Acceleration], Field(min_length=4, max_length=4)] | None = None
+    params: Params | None = None
+
+    def to_state(self) -> StudentState:
+        zero = (0.0, 0.0, 0.0, 0.0)
+        return StudentState(
+            q=tuple(self.q),  # type: ignore[arg-type]
+            qd=tuple(self.qd) if self.qd else zero,  # type: ignore[arg-type]
+            qdd=tuple(self.qdd) if self.qdd else zero,  # type: ignore[arg-type]
+            params=self.params.overrides() if self.params else {},
+        )
+
+
+PanelBatch = Annotated[list[PanelRequest], Field(min_length=1, max_length=MAX_BATCH)]
+
+
+
+#: Longest simulated time (s) and most output samples one request may ask for.
+MAX_DURATION = 20.0
+MAX_SAMPLES = 5001
+#: Most integration steps of the fixed-step method (duration / step).
+MAX_STEPS = 100_000
+
+Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+Effort = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e4, le=1e4)]
+Vector4 = Annotated[list[Coordinate], Field(min_length=4, max_length=4)]
+Rates4 = Annotated[list[Speed], Field(min_length=4, max_length=4)]
+Vector3 = Annotated[list[Effort], Field(min_length=3, max_length=3)]
+
+
+class TorqueInput(BaseModel):
+    """A step or a pulse of effort on one joint (N·m; N on d3)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    joint: Annotated[int, Field(strict=True, ge=1, le=4)] = 1
+    profile: Literal["step", "pulse"] = "pulse"
+    amplitude: Effort = 20.0
+    start: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=MAX_DURATION)] = 0.1
+    width: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=MAX_DURATION)] = 0.2
+
+
+class ControlInput(BaseModel):
+    """The cycle tracked by PD or computed torque; gains in bandwidth (Hz) and damping."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    controller: Literal["pd", "computed_torque"] = "computed_torque"
+    bandwidth: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=50)] = 10.0
+    damping: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=10)] = 1.0
+    payload: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=20)] = 0.0
+
+
+class StaticsInput(BaseModel):
+    """The wrench E exerts, in R0: force (N) and moment (N·m)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    force: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    moment: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+
+class ResolvedRateInput(BaseModel):
+    """E's velocity command in R0: vx, vy, vz (m/s), ωz (rad/s)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    velocity: Annotated[
+        list[Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-10, le=10)]],
+        Field(min_length=4, max_length=4),
+    ] = Field(default_factory=lambda: [0.1, 0.0, 0.0, 0.0])
+
+
+class SimulateRequest(BaseModel):
+    """One simulation: the scenario, the start state, the duration and the scenario's fields."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    scenario: Literal["free", "torque", "control", "statics", "resolved_rate"]
+    q0: Vector4 = Field(default_factory=lambda: [0.3, 1.0, 0.1, 0.0])
+    qd0: Rates4 | None = None
+    duration: (
+        Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=MAX_DURATION)] | None
+    ) = Field(None, description=f"s, at most {MAX_DURATION:g} (default 2; control: a cycle)")
+    samples: Annotated[int, Field(strict=True, ge=2, le=MAX_SAMPLES)] | None = Field(
+        None, description=f"output samples on a regular grid, at most {MAX_SAMPLES}"
+    )
+    method: Literal["DOP853", "RK45", "rk4"] | None = None
+    rtol: Annotated[float, Field(strict=True, ge=1e-13, le=1e-3)] = 1e-10
+    atol: Annotated[float, Field(strict=True, ge=1e-14, le=1e-3)] = 1e-10
+    step: Annotated[float, Field(strict=True, ge=1e-4, le=0.01)] | None = Field(
+        None, description="s, the fixed step (rk4, control, resolved rate; default 0.001)"
+    )
+    stops: bool = True
+    params: Params | None = None
+    torque: TorqueInput | None = None
+    control: ControlInput | None = None
+    statics: StaticsInput | None = None
+    resolved_rate: ResolvedRateInput | None = None

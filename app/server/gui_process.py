@@ -1,0 +1,279 @@
+"""The GUI in a process of its own: viser, every tab's session and the classroom.
+
+One Python process runs Python on one core at a time (the GIL). With a class of 200, the
+relay's socket reads and writes, viser's serialising of every tab's frames and the
+follow-me broadcast all waited for each other in one process, at one full core. So
+:func:`app.server.serve.serve` runs the GUI here, in a child process, and keeps the public
+address, the websocket relay and the JSON API in the main process: two cores.
+
+The two talk over one :func:`multiprocessing.Pipe`:
+
+* the child says ``("port", n)`` once viser listens on its private loopback port, and
+  ``("ready",)`` once the panels' derivation and the list of checkable results are warm;
+* "check my answer" in a tab is sent to the main process, ``("check", id, args)``, and
+  answered ``("checked", id, outcome)``: one pool of checker processes, with one fair
+  share per tab, serves the GUI and ``POST /api/check`` alike;
+* ``("stop",)`` (or the pipe closing: the main process is gone) stops the child.
+
+If the child dies, :class:`GuiProcess` starts a new one; the open pages reconnect by
+themselves and restore their state from their address (:mod:`app.values.address`).
+
+The classroom's secrets (the key, the link's token, the relay's secret) reach the child
+through the pipe, never its command line.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import itertools
+import multiprocessing
+import os
+import signal
+import sys
+import threading
+import time
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
+from multiprocessing.connection import Connection
+from typing import Any
+
+from app.check import Checker
+
+#: Longest wait for a new GUI process to listen, in seconds.
+START_TIMEOUT_S = 120.0
+#: A GUI process that dies is restarted at most this many times a minute.
+RESTARTS_PER_MINUTE = 5
+#: Longest a tab waits for the main process's answer to a check, in seconds (the checker
+#: itself answers "busy" after 15 s in the queue and "timeout" after 1 s of work).
+CHECK_REPLY_TIMEOUT_S = 30.0
+
+
+@dataclass(frozen=True)
+class GuiConfig:
+    """What the GUI process is started with (sent through the pipe, pickled)."""
+
+    relay_secret: str
+    #: The classroom's key and the private link's token (None: no classroom).
+    classroom_key: str | None = None
+    classroom_token: str = ""
+
+
+# ---- the child ---------------------------------------------------------------------------------
+class RemoteChecker:
+    """``check_answer`` for the GUI process: each check is asked of the main process."""
+
+    def __init__(self, conn: Connection, send_lock: threading.Lock) -> None:
+        self.conn = conn
+        self.send_lock = send_lock
+        self.ids = itertools.count()
+        self.waiting: dict[int, Future[Any]] = {}
+        self.lock = threading.Lock()
+
+    def __call__(
+        self, question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
+    ) -> dict[str, Any]:
+        future: Future[Any] = Future()
+        with self.lock:
+            job = next(self.ids)
+            self.waiting[job] = future
+        try:
+            with self.send_lock:
+                self.conn.send(("check", job, (question, quantity, answer, lang, client)))
+            kind, value = future.result(timeout=CHECK_REPLY_TIMEOUT_S)
+        except (TimeoutError, OSError, ValueError):  # no answer: the tab says "busy, retry"
+            from app.check import TIMEOUT_S
+            from app.check.texts import status_message
+
+            return {
+                "status": "busy",
+                "verdict": None,
+                "message": status_message("busy", lang, TIMEOUT_S),
+                "hints": [],
+                "echo": {},
+            }
+        finally:
+            with self.lock:
+                self.waiting.pop(job, None)
+        if kind == "value_error":
+            raise ValueError(value)
+        if kind == "error":
+            raise RuntimeError(value)
+        result: dict[str, Any] = value
+        return result
+
+    def answered(self, job: int, outcome: tuple[str, Any]) -> None:
+        with self.lock:
+            future = self.waiting.get(job)
+        if future is not None and not future.done():
+            future.set_result(outcome)
+
+
+def child_main(conn: Connection, config: GuiConfig) -> None:
+    """The GUI process: viser and the sessions, until told to stop or orphaned."""
+    # Ctrl-C in the terminal reaches the whole process group: the main process decides.
+    # So does a service manager's SIGTERM; the main process stops this one through the pipe
+    # (and if the main process is killed, the pipe closes and this one stops too).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    from app.check import quantities
+    from app.classroom import Classroom
+    from app.gui.session import install
+    from app.server.memory import return_freed_memory_on_disconnect
+    from app.server.readiness import warm_panels
+    from app.server.relay import disable_share_tunnel
+    from app.server.serve import start_viser
+
+    room = (
+        Classroom(config.classroom_key, token=config.classroom_token)
+        if config.classroom_key is not None
+        else None
+    )
+    send_lock = threading.Lock()
+    checker = RemoteChecker(conn, send_lock)
+    server = start_viser()
+    disable_share_tunnel(server)
+    install(server, room, relay_secret=config.relay_secret, checker=checker)
+    return_freed_memory_on_disconnect(server)
+    with send_lock:
+        conn.send(("port", server.get_port()))
+    warm_panels()
+    for lang in ("fr", "en"):
+        quantities(lang)  # the checkable results listed in the questions (the catalogue)
+    with send_lock:
+        conn.send(("ready",))
+    try:
+        while True:
+            message = conn.recv()
+            if message[0] == "checked":
+                checker.answered(message[1], message[2])
+            elif message[0] == "stop":
+                break
+    except (EOFError, OSError):
+        pass  # the main process is gone
+    finally:
+        if room is not None:
+            room.stop()
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(Exception):
+            server.stop()
+    os._exit(0)  # viser's and the pool's threads must not hold the exit
+
+
+# ---- the main process's side ---------------------------------------------------------------------
+class GuiProcess:
+    """Starts the GUI process, answers its checks, restarts it if it dies."""
+
+    def __init__(self, config: GuiConfig, checker: Checker | None = None) -> None:
+        self.config = config
+        self._checker = checker
+        self._ctx = multiprocessing.get_context("spawn")
+        self._lock = threading.Lock()
+        self._port = 0
+        self._ready = threading.Event()
+        self._listening = threading.Event()
+        self._stopping = False
+        self._process: Any = None
+        self._conn: Connection | None = None
+        self._send_lock = threading.Lock()
+        self._checks = ThreadPoolExecutor(max_workers=16, thread_name_prefix="scara-gui-check")
+        self._restarts: list[float] = []
+        self.restarts = 0
+
+    @property
+    def port(self) -> int:
+        """viser's private port in the current GUI process (0 while none listens)."""
+        return self._port
+
+    @property
+    def pid(self) -> int | None:
+        return self._process.pid if self._process is not None else None
+
+    def start(self) -> None:
+        """Start the GUI process and wait until viser listens (RuntimeError if it cannot)."""
+        self._spawn()
+        if not self._listening.wait(START_TIMEOUT_S):
+            raise RuntimeError("the GUI process did not start")
+
+    def wait_ready(self, timeout: float | None = None) -> bool:
+        """Wait until the GUI process's panels are warm (the server's warm-up waits)."""
+        return self._ready.wait(timeout)
+
+    def stop(self) -> None:
+        self._stopping = True
+        conn, process = self._conn, self._process
+        if conn is not None:
+            with self._send_lock, contextlib.suppress(OSError, ValueError):
+                conn.send(("stop",))
+        if process is not None:
+            process.join(5.0)
+            if process.is_alive():
+                process.kill()
+                process.join(5.0)
+        self._checks.shutdown(wait=False, cancel_futures=True)
+
+    def _spawn(self) -> None:
+        parent, child = self._ctx.Pipe()
+        process = self._ctx.Process(
+            target=child_main, args=(child, self.config), name="scara-lab-gui", daemon=True
+        )
+        self._ready.clear()
+        self._listening.clear()
+        self._port = 0
+        process.start()
+        child.close()
+        with self._lock:
+            self._conn, self._process = parent, process
+        threading.Thread(
+            target=self._serve, args=(parent, process), daemon=True, name="scara-gui-pipe"
+        ).start()
+
+    def _serve(self, conn: Connection, process: Any) -> None:
+        try:
+            while True:
+                message = conn.recv()
+                if message[0] == "port":
+                    self._port = int(message[1])
+                    self._listening.set()
+                elif message[0] == "ready":
+                    self._ready.set()
+                elif message[0] == "check":
+                    self._checks.submit(self._check, conn, message[1], message[2])
+        except (EOFError, OSError):
+            pass
+        process.join(5.0)
+        if self._stopping:
+            return
+        self._port = 0
+        now = time.monotonic()
+        self._restarts = [t for t in self._restarts if now - t < 60.0] + [now]
+        if len(self._restarts) > RESTARTS_PER_MINUTE:
+            print(
+                f"scara-lab: the GUI process stopped (exit code {process.exitcode}) "
+                f"{len(self._restarts)} times in a minute; not restarting it",
+                file=sys.stderr,
+                flush=True,
+            )
+            return
+        print(
+            f"scara-lab: the GUI process stopped (exit code {process.exitcode}); "
+            "starting a new one (open pages reconnect and keep their state)",
+            file=sys.stderr,
+            flush=True,
+        )
+        self.restarts += 1
+        self._spawn()
+
+    def _check(self, conn: Connection, job: int, args: tuple[Any, ...]) -> None:
+        if self._checker is None:
+            from app.check import check_answer
+
+            self._checker = check_answer
+        outcome: tuple[str, Any]
+        try:
+            outcome = ("ok", self._checker(*args))
+        except ValueError as exc:
+            outcome = ("value_error", str(exc))
+        except Exception as exc:  # the tab shows an error; the server stays up
+            outcome = ("error", f"{type(exc).__name__}: {exc}")
+        with self._send_lock, contextlib.suppress(OSError, ValueError):
+            conn.send(("checked", job, outcome))

@@ -1,0 +1,345 @@
+"""One address for people and programs: the viser page, its websocket and the JSON API.
+
+viser serves HTTP and websockets itself, on its own thread, and cannot be mounted
+in FastAPI. So viser listens on a private loopback port and FastAPI, on the
+public address, serves viser's self-contained page at ``/``, relays the page's
+websocket to viser (subprotocols passed on), and serves the API under ``/api``.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import errno
+import io
+import os
+import signal
+import socket
+import sys
+from collections.abc import Callable, Iterator
+from functools import partial
+from importlib import resources
+from pathlib import Path
+
+import uvicorn
+import viser
+from fastapi import FastAPI, Response
+from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
+
+from app.api.main import create_app
+from app.classroom import Classroom, new_key, new_token, token_matches
+from app.server import readiness
+from app.server.gui_process import GuiConfig, GuiProcess
+from app.server.memory import return_freed_memory_on_disconnect
+from app.server.relay import (
+    INSTRUCTOR_COOKIE,
+    RelayPolicy,
+    attach_relay,
+    disable_share_tunnel,
+    origins_for,
+)
+
+#: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
+#: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
+#: kept from viser's camera controls, the address.
+PAGE_SCRIPTS = ("static/render_quality.js", "static/slider_keys.js", "static/address.js")
+
+
+def viser_client_html() -> str:
+    """viser's self-contained client page (no request leaves the server), with SCARA Lab's
+    scripts (:data:`PAGE_SCRIPTS`: ``render_quality.js``, a lighter canvas where WebGL is
+    software; ``slider_keys.js``, an arrow key on a slider does not turn the camera;
+    ``address.js``, the address follows the tab's state)."""
+    build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
+    page = build.read_text(encoding="utf-8")
+    head = page.find("</head>")
+    if head < 0:
+        return page
+    static = resources.files("app")
+    scripts = "".join(
+        "<script>\n" + static.joinpath(name).read_text("utf-8") + "\n</script>\n"
+        for name in PAGE_SCRIPTS
+    )
+    return page[:head] + scripts + page[head:]
+
+
+def start_viser() -> viser.ViserServer:
+    """A viser server on a free loopback port (its banner is swallowed: it is not the URL)."""
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    return server
+
+
+def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
+    """Serve viser's page at ``/`` and relay its websocket to ``viser_port``."""
+    page = viser_client_html()
+
+    @api.get("/", include_in_schema=False)
+    def index() -> HTMLResponse:
+        return HTMLResponse(page)
+
+    attach_relay(api, viser_port, policy)
+
+
+def attach_instructor_link(api: FastAPI, token_ok: Callable[[str], bool]) -> None:
+    """``GET /instructor?token=…``: the private link printed at start. With the right token
+    it sets an HttpOnly cookie (this browser only, until it closes) and goes to the app,
+    whose tab is then the instructor's; with any other token it is a plain 404."""
+
+    @api.get("/instructor", include_in_schema=False)
+    def instructor(token: str = "") -> Response:
+        if not token_ok(token):
+            return PlainTextResponse("Not found", status_code=404)
+        response = RedirectResponse("/", status_code=303)
+        response.set_cookie(INSTRUCTOR_COOKIE, token, httponly=True, samesite="strict", path="/")
+        response.headers["Cache-Control"] = "no-store"
+        response.headers["Referrer-Policy"] = "no-referrer"
+        return response
+
+
+def port_is_free(host: str, port: int) -> bool:
+    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
+        # As uvicorn binds: connections left in TIME_WAIT by a previous run do not count.
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            s.bind((host, port))
+        except OSError as exc:
+            if exc.errno in (errno.EADDRINUSE, errno.EACCES):
+                return False
+            raise
+    return True
+
+
+def local_hosts(host: str) -> list[str]:
+    """The names and addresses by which this server is reached when listening on ``host``."""
+    hosts = {"127.0.0.1", "localhost", "::1"}
+    if host in ("0.0.0.0", "::", ""):
+        hosts.add(socket.gethostname())
+        with contextlib.suppress(OSError):
+            hosts.add(socket.getfqdn())
+            for info in socket.getaddrinfo(socket.gethostname(), None):
+                hosts.add(str(info[4][0]))
+    else:
+        hosts.add(host)
+    return sorted(hosts)
+
+
+def build(
+    classroom: Classroom | None = None,
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    allow_origins: tuple[str, ...] = (),
+) -> tuple[FastAPI, viser.ViserServer]:
+    """The API with the viser page attached, and the running viser server with the GUI.
+
+    The websocket accepts the page's own origins (``host``'s addresses on ``port``) and
+    ``allow_origins`` (e.g. a reverse proxy's ``https://lab.example.org``)."""
+    from app.gui.session import install
+
+    server = start_viser()
+    disable_share_tunnel(server)
+    policy = RelayPolicy(
+        origins=origins_for(local_hosts(host), port, allow_origins),
+        instructor_token_ok=classroom.token_ok if classroom is not None else lambda _t: False,
+    )
+    install(server, classroom, relay_secret=policy.secret)
+    return_freed_memory_on_disconnect(server)
+    api = create_app()
+    api.state.relay = policy
+    attach_viser(api, server.get_port(), policy)
+    if classroom is not None:
+        attach_instructor_link(api, classroom.token_ok)
+    return api, server
+
+
+def build_split(
+    classroom_key: str | None = None,
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    allow_origins: tuple[str, ...] = (),
+) -> tuple[FastAPI, GuiProcess, str]:
+    """As :func:`build`, with the GUI (viser, the sessions, the classroom) in a process of
+    its own (:mod:`app.server.gui_process`); returns the API, the GUI process and the private
+    link's token. The API's warm-up waits for the GUI process's."""
+    token = new_token()
+    policy = RelayPolicy(
+        origins=origins_for(local_hosts(host), port, allow_origins),
+        instructor_token_ok=(
+            partial(token_matches, token) if classroom_key is not None else lambda _t: False
+        ),
+    )
+    gui = GuiProcess(
+        GuiConfig(relay_secret=policy.secret, classroom_key=classroom_key, classroom_token=token)
+    )
+    gui.start()
+    readiness.current().add_step("GUI process", gui.wait_ready)
+    api = create_app()
+    api.state.relay = policy
+    attach_viser(api, lambda: gui.port, policy)
+    if classroom_key is not None:
+        attach_instructor_link(api, partial(token_matches, token))
+    return api, gui, token
+
+
+def classroom_key(given: str | None, key_file: str | None = None) -> str:
+    """The instructor key: given, from ``key_file``, from $SCARA_LAB_INSTRUCTOR_KEY, or a new
+    random one. (A key given on the command line is visible to every user of the machine in
+    the process list: prefer the file or the environment variable.)"""
+    key = given
+    if key is None and key_file is not None:
+        key = Path(key_file).read_text(encoding="utf-8")
+    if key is None:
+        key = os.environ.get("SCARA_LAB_INSTRUCTOR_KEY")
+    if key is None or not key.strip():
+        return new_key()
+    return key.strip()
+
+
+def student_urls(host: str, port: int) -> list[str]:
+    """The addresses students can open (every local address when listening on all)."""
+    if host not in ("0.0.0.0", "::", ""):
+        shown = f"[{host}]" if ":" in host else host
+        return [f"http://{shown}:{port}/"]
+    addresses: set[str] = set()
+    with contextlib.suppress(OSError):
+        for info in socket.getaddrinfo(socket.gethostname(), None, socket.AF_INET):
+            addresses.add(str(info[4][0]))
+    addresses.discard("127.0.0.1")
+    return [f"http://{a}:{port}/" for a in sorted(addresses)] or [f"http://<this machine>:{port}/"]
+
+
+def serve(
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    classroom: bool = False,
+    instructor_key: str | None = None,
+    instructor_key_file: str | None = None,
+    allow_origins: tuple[str, ...] = (),
+    one_process: bool = False,
+) -> int:
+    """Run SCARA Lab until Ctrl-C or SIGTERM; exit code 0 on a clean stop.
+
+    The GUI runs in a process of its own (:mod:`app.server.gui_process`: two cores for a class),
+    unless ``one_process``."""
+    if not 0 < port < 65536:
+        print(f"scara-lab: --port must be between 1 and 65535, got {port}", file=sys.stderr)
+        return 2
+    try:
+        free = port_is_free(host, port)
+    except OSError as exc:
+        print(f"scara-lab: cannot listen on {host}:{port}: {exc.strerror}", file=sys.stderr)
+        return 2
+    if not free:
+        print(
+            f"scara-lab: port {port} on {host} is already in use; choose another with --port",
+            file=sys.stderr,
+        )
+        return 1
+    try:
+        key = classroom_key(instructor_key, instructor_key_file) if classroom else ""
+    except OSError as exc:
+        print(f"scara-lab: cannot read the instructor key file: {exc.strerror}", file=sys.stderr)
+        return 2
+    print("SCARA Lab: starting (warming up the derivation and the answer checker)…", flush=True)
+    room: Classroom | None = None
+    viser_server: viser.ViserServer | None = None
+    gui: GuiProcess | None = None
+    if one_process:
+        room = Classroom(key) if classroom else None
+        api, viser_server = build(room, host, port, allow_origins)
+        token = room.token if room is not None else ""
+    else:
+        try:
+            api, gui, token = build_split(key if classroom else None, host, port, allow_origins)
+        except RuntimeError as exc:
+            print(f"scara-lab: {exc}", file=sys.stderr)
+            return 1
+    shown = f"[{host}]" if ":" in host else host
+    if classroom:
+        urls = "  ".join(student_urls(host, port))
+        print(f"SCARA Lab classroom. Students open: {urls}", flush=True)
+        print(
+            f"Instructor link (private: it makes its tab the instructor): "
+            f"http://{shown}:{port}/instructor?token={token}",
+            flush=True,
+        )
+        print(f"Instructor key: {key}  (or type it in the app's Classroom folder)", flush=True)
+    ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
+    config = uvicorn.Config(
+        api,
+        host=host,
+        port=port,
+        log_level="warning",
+        lifespan="on",
+        ws_max_size=1 << 20,  # the page's messages are small; 1 MiB is plenty
+        ws="websockets-sansio" if _has_sansio() else "auto",
+    )
+    server = _QuietServer(config, ready_message=ready, warm_up=readiness.current())
+    try:
+        server.run()
+    finally:
+        print(f"SCARA Lab: {api.state.relay.summary()}", flush=True)
+        if room is not None:
+            room.stop()
+        if gui is not None:
+            gui.stop()
+        if viser_server is not None:
+            with contextlib.redirect_stdout(io.StringIO()):
+                viser_server.stop()
+    print("SCARA Lab stopped.", flush=True)
+    return 0
+
+
+class _QuietServer(uvicorn.Server):
+    """uvicorn's server, stopping cleanly on SIGINT/SIGTERM without re-raising them, and
+    saying it is ready only once it listens *and* ``warm_up`` is done (``/api/health`` is
+    200 from then on).
+
+    It listens at once (the app's lifespan starts the warm-up in the background), so that a
+    probe gets 503 "starting" rather than a refused connection, and a page opened early is
+    served and built as soon as the derivation is there."""
+
+    #: How often (s) the warm-up is looked at before the "running" line is printed.
+    POLL_S = 0.02
+
+    def __init__(
+        self, config: uvicorn.Config, ready_message: str, warm_up: readiness.WarmUp
+    ) -> None:
+        super().__init__(config)
+        self.ready_message = ready_message
+        self.warm_up = warm_up
+        self._announcer: asyncio.Task[None] | None = None
+
+    async def startup(self, sockets: list[socket.socket] | None = None) -> None:
+        await super().startup(sockets)
+        if self.started:
+            self._announcer = asyncio.get_running_loop().create_task(self._announce())
+
+    async def _announce(self) -> None:
+        while not self.warm_up.ready:
+            if self.should_exit:
+                return
+            await asyncio.sleep(self.POLL_S)
+        print(self.ready_message, flush=True)
+
+    @contextlib.contextmanager
+    def capture_signals(self) -> Iterator[None]:
+        def handle(signum: int, _frame: object) -> None:
+            if self.should_exit:
+                self.force_exit = True
+            self.should_exit = True
+
+        previous = {s: signal.signal(s, handle) for s in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            yield
+        finally:
+            for s, h in previous.items():
+                signal.signal(s, h)
+
+
+def _has_sansio() -> bool:
+    try:
+        import uvicorn.protocols.websockets.websockets_sansio_impl  # noqa: F401
+    except ImportError:
+        return False
+    return True

@@ -1,0 +1,159 @@
+"""The page's address as a student's state: ``/?q=30,45,100,10&qd=…&lang=en&theta3=90&tab=2``.
+
+A student can reload, bookmark or paste the address to the instructor and come back to
+the same place. Values are what a person types: degrees and millimetres (and their
+rates); the address is written with at most two decimals. Reading is forgiving and
+never fails: a value that is not a number, is missing or is out of range falls back
+to the default or to the nearest limit, and :class:`Address` lists what was corrected
+so the tab can say so. Nothing in the text is evaluated.
+"""
+
+from __future__ import annotations
+
+import math
+import urllib.parse
+from dataclasses import dataclass, field
+
+from app.values.state import ZERO4, StudentState
+from models.derivation.robot import JOINTS
+
+#: Longest address query read (a longer one is cut there).
+MAX_QUERY = 512
+#: The parts of the exercise panel, as they appear in the address (``tab=``).
+TABS: tuple[str, ...] = ("1", "2", "3", "cycle", "sim")
+#: Display ranges of q̇ and q̈ (degrees or mm per s, s²), as the sliders have them.
+ACC_RANGE = (3000.0, 3000.0, 10000.0, 6000.0)
+
+
+def to_display(joint_index: int, value_si: float) -> float:
+    """SI (rad, m) to what a person reads (degrees, millimetres)."""
+    return value_si * 1000 if JOINTS[joint_index].kind == "prismatic" else math.degrees(value_si)
+
+
+def to_si(joint_index: int, value: float) -> float:
+    return value / 1000 if JOINTS[joint_index].kind == "prismatic" else math.radians(value)
+
+
+def display_ranges() -> dict[str, tuple[tuple[float, float], ...]]:
+    """Each slider's range in display units: q within the i600's joint limits, q̇ within
+    its speed limits, q̈ within :data:`ACC_RANGE`."""
+    q = tuple(
+        (round(to_display(i, j.lower), 6), round(to_display(i, j.upper), 6))
+        for i, j in enumerate(JOINTS)
+    )
+    qd = tuple(
+        (-round(to_display(i, j.max_speed), 6), round(to_display(i, j.max_speed), 6))
+        for i, j in enumerate(JOINTS)
+    )
+    qdd = tuple((-top, top) for top in ACC_RANGE)
+    return {"q": q, "qd": qd, "qdd": qdd}
+
+
+@dataclass(frozen=True)
+class Address:
+    """A state read from an address, the open tab, and what had to be corrected."""
+
+    state: StudentState
+    tab: str = "1"
+    corrections: tuple[str, ...] = field(default=())
+
+
+def _number(text: str) -> float | None:
+    text = text.strip()
+    if not text or len(text) > 24:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+
+def _vector(name: str, text: str, corrections: list[str]) -> tuple[float, float, float, float]:
+    ranges = display_ranges()[name]
+    parts = text.split(",")
+    if len(parts) != 4:
+        corrections.append(f"{name}: 4 values expected")
+    values = []
+    for i in range(4):
+        lower, upper = ranges[i]
+        raw = parts[i] if i < len(parts) else ""
+        number = _number(raw)
+        if number is None:
+            if i < len(parts):
+                corrections.append(f"{name}[{i + 1}]: not a number")
+            number = 0.0 if lower <= 0.0 <= upper else lower
+        elif not lower <= number <= upper:
+            corrections.append(f"{name}[{i + 1}] = {number:g} outside [{lower:g}, {upper:g}]")
+            number = min(max(number, lower), upper)
+        values.append(to_si(i, number))
+    return (values[0], values[1], values[2], values[3])
+
+
+def read(query: str, base: StudentState | None = None) -> Address:
+    """The state an address's query stands for (``base`` for what it does not say).
+
+    >>> a = read("q=30,45,100,10&lang=en&tab=2")
+    >>> [round(x, 4) for x in a.state.q], a.state.lang, a.tab, a.corrections
+    ([0.5236, 0.7854, 0.1, 0.1745], 'en', '2', ())
+    >>> read("q=500,x,100").corrections
+    ('q: 4 values expected', 'q[1] = 500 outside [-105, 105]', 'q[2]: not a number')
+    """
+    state = base or StudentState()
+    corrections: list[str] = []
+    query = query[:MAX_QUERY].lstrip("?")
+    changes: dict[str, object] = {}
+    tab = "1"
+    try:
+        pairs = urllib.parse.parse_qsl(query, keep_blank_values=True, max_num_fields=16)
+    except ValueError:
+        pairs = []
+        corrections.append("address: too many fields")
+    for key, value in pairs:
+        if key in ("q", "qd", "qdd"):
+            changes[key] = _vector(key, value, corrections)
+        elif key == "lang":
+            if value in ("fr", "en"):
+                changes["lang"] = value
+            else:
+                corrections.append("lang: fr or en")
+        elif key == "theta3":
+            if value in ("0", "90"):
+                changes["theta3"] = "0" if value == "0" else "pi/2"
+            else:
+                corrections.append("theta3: 0 or 90")
+        elif key == "tab":
+            if value in TABS:
+                tab = value
+            else:
+                corrections.append(f"tab: one of {', '.join(TABS)}")
+        # Other keys (viser's own, a tracker's) are left alone.
+    return Address(state.with_(**changes), tab, tuple(corrections))
+
+
+def _fmt(values: tuple[float, ...]) -> str:
+    shown = []
+    for i, v in enumerate(values):
+        x = round(to_display(i, v), 2)
+        shown.append(f"{x:g}" if x != 0 else "0")
+    return ",".join(shown)
+
+
+def write(state: StudentState, tab: str = "1") -> str:
+    """The address query (with its ``?``) of a state and an open tab.
+
+    >>> write(StudentState(q=(0.5235987755982988, 0.0, 0.1, 0.0), lang="en"), "2")
+    '?q=30,0,100,0&lang=en&tab=2'
+    """
+    parts = [f"q={_fmt(state.q)}"]
+    if state.qd != ZERO4:
+        parts.append(f"qd={_fmt(state.qd)}")
+    if state.qdd != ZERO4:
+        parts.append(f"qdd={_fmt(state.qdd)}")
+    if state.lang != "fr":
+        parts.append(f"lang={state.lang}")
+    if state.theta3 != "0":
+        parts.append("theta3=90")
+    if tab != "1":
+        parts.append(f"tab={tab}")
+    return "?" + "&".join(parts)

@@ -1,0 +1,308 @@
+"""Panel values: one pure function from a student's state to everything a panel shows.
+
+The GUI, the JSON API and the CLI all call :func:`panel_values` (or
+:func:`numbers`, its numeric part); nothing else computes a panel value. No
+algebra here: numbers come from :func:`models.evaluate`, formulas from
+:func:`models.derive`, the printed-vs-derived verdicts from
+:mod:`models.answers.printed_answers`; this module only selects, formats and typesets.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from app.html import typeset
+from app.i18n import t
+from app.values.cache import cached
+from app.values.state import THETA3_CHOICES, StudentState
+from models import derive, evaluate
+from models.answers.printed_answers import compare_all, display_form
+from models.derivation.derive import Derivation
+from models.derivation.labels import LABELS
+from models.derivation.robot import JOINTS, PARAMETERS
+from models.derivation.symbols import C_PAIRS
+from models.numeric.evaluate import UNITS_OF_FIELDS, Evaluation
+from models.simulation.scenarios import statics
+
+#: |sin θ2| below which the GUI warns that the arm is close to its singularity.
+NEAR_SINGULAR_INDEX = 0.10
+
+#: How the course writes each part of τ = H q̈ + B [q̇_j²] + C [q̇_i q̇_j] + G.
+TERM_SYMBOLS: dict[str, str] = {
+    "inertial": r"H\,\ddot{q}",
+    "centrifugal": r"B\,[\dot{q}_j^2]",
+    "coriolis": r"C\,[\dot{q}_i\dot{q}_j]",
+    "gravity": "G",
+}
+
+#: Units of every numeric field (SI).
+UNITS: dict[str, str] = {
+    **UNITS_OF_FIELDS,
+    "tau_terms": "N·m (revolute joints), N (d3)",
+    "singular": "bool",
+    "outside_limits": "joint names",
+    "over_speed_limits": "joint names",
+}
+
+#: The left-hand side written before each derived result shown beside a printed one (the
+#: one table of labels, :mod:`models.derivation.labels`).
+DERIVED_LHS: dict[str, str] = {
+    name: LABELS[name].latex
+    for name in (
+        *("A1", "A2", "A3", "A4", "A02", "A03", "A04", "A04_at_q0", "omega_4", "v_E"),
+        *("J_vector", "J_vector_shape", "J_R2", "det_J_R2", "singular_theta2"),
+        *("2T1", "2T2", "2T3", "2T4", "2T", "H", "V", "G"),
+        *("tau1", "tau2", "tau3", "tau4", "B12", "B21", "C1_12"),
+    )
+}
+
+_LHS_A = tuple(LABELS[f"A{i}"].latex for i in range(1, 5))
+_LHS_A0 = tuple(LABELS[f"A0{i}"].latex for i in range(1, 5))
+
+
+def _theta3_value(choice: str) -> sp.Expr:
+    if choice not in THETA3_CHOICES:
+        raise ValueError(f"theta3: expected one of {', '.join(THETA3_CHOICES)}, got {choice!r}")
+    return sp.S.Zero if choice == "0" else sp.pi / 2
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    return value
+
+
+def numbers_of(result: Evaluation) -> dict[str, Any]:
+    """The fields of :func:`models.evaluate`, unchanged, as JSON-ready lists, plus units."""
+    out = {name: _jsonable(result[name]) for name in result}
+    out["units"] = UNITS
+    out["C_pairs"] = [list(p) for p in C_PAIRS]
+    return out
+
+
+def numbers(state: StudentState) -> dict[str, Any]:
+    """The numeric panel values (what ``POST /api/panels`` returns)."""
+    return numbers_of(evaluate(state.q, state.qd, state.qdd, dict(state.params) or None))
+
+
+@lru_cache(maxsize=2)
+def symbolic_formulas(theta3: str = "0") -> dict[str, Any]:
+    """Every derived formula, typeset (LaTeX and MathML), for one θ3 choice (disk-cached)."""
+    value = _theta3_value(theta3)
+    return cached(
+        f"formulas-theta3-{'0' if value == 0 else 'half-pi'}", lambda: typeset_formulas(theta3)
+    )
+
+
+def typeset_formulas(theta3: str = "0") -> dict[str, Any]:
+    """Every derived formula, typeset afresh (LaTeX and MathML), for one θ3 choice."""
+    d: Derivation = derive(_theta3_value(theta3))
+    f = typeset.formula
+    return {
+        "A": [f(a, lhs) for a, lhs in zip(d.A, _LHS_A, strict=True)],
+        "A0": [f(a, lhs) for a, lhs in zip(d.A0, _LHS_A0, strict=True)],
+        "A04": f(d.A04, _LHS_A0[3]),
+        "omega_4": f(d.omega_4, LABELS["omega_4"].latex),
+        "v_E": f(d.v_E, LABELS["v_E"].latex),
+        "J_R0": f(d.J_R0, LABELS["J_R0"].latex),
+        "J_R2": f(d.J_R2, LABELS["J_R2"].latex),
+        "det_J_R0": f(d.det_J_R0, LABELS["det_J_R0"].latex),
+        "det_J_R2": f(d.det_J_R2, LABELS["det_J_R2"].latex),
+        "singular_theta2": f(d.singular_theta2, LABELS["singular_theta2"].latex, relation=r"\in"),
+        "twice_T_bodies": [
+            f(e, LABELS[f"2T{i + 1}"].latex) for i, e in enumerate(d.twice_T_bodies)
+        ],
+        "twice_T": f(d.twice_T, LABELS["2T"].latex),
+        "H": f(d.H, LABELS["H"].latex),
+        "V": f(d.V, LABELS["V"].latex),
+        "G": f(d.G, LABELS["G"].latex),
+        "B": f(d.B, LABELS["B"].latex),
+        "C": f(d.C, LABELS["C"].latex),
+        "tau": [f(e, LABELS[f"tau{i + 1}"].latex) for i, e in enumerate(d.tau)],
+        "tau_course_form": {
+            "latex": r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G",
+            "mathml": typeset.mathml(
+                r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G"
+            ),
+        },
+    }
+
+
+@lru_cache(maxsize=1)
+def exercise_comparisons() -> list[dict[str, Any]]:
+    """Each printed answer next to the derived result, with the verdict (disk-cached)."""
+    return cached("exercise", typeset_comparisons)
+
+
+def typeset_comparisons() -> list[dict[str, Any]]:
+    """Each printed answer next to the derived result, with the verdict, typeset afresh."""
+    out = []
+    d = derive()
+    for c in compare_all():
+        a = c.answer
+        derived = display_form(d, a.quantity)
+        derived_tex = (
+            r"\left(" + ", ".join(str(x) for x in derived) + r"\right)"
+            if isinstance(derived, tuple)
+            else typeset.latex(derived)
+        )
+        lhs = DERIVED_LHS.get(a.quantity)
+        if lhs:
+            relation = r"\in" if a.kind == "zeros" else "="
+            derived_tex = f"{lhs} {relation} {derived_tex}"
+        entry: dict[str, Any] = {
+            "id": a.id,
+            "question": a.question,
+            "quantity": a.quantity,
+            "label": a.label,
+            "kind": a.kind,
+            "printed": {"latex": a.latex, "mathml": typeset.mathml(a.latex)},
+            "derived": {"latex": derived_tex, "mathml": typeset.mathml(derived_tex)},
+            "matches": c.matches,
+            "difference": None,
+            "mismatched_entries": [list(e) for e in c.mismatched_entries],
+        }
+        if not c.matches and c.difference is not None:
+            tex = typeset.latex(c.difference)
+            entry["difference"] = {"latex": tex, "mathml": typeset.mathml(tex)}
+        out.append(entry)
+    return out
+
+
+def _status(result: Evaluation, lang: str) -> dict[str, Any]:
+    index = float(result["singularity_index"])
+    if result["singular"]:
+        level = "singular"
+    elif index < NEAR_SINGULAR_INDEX:
+        level = "near"
+    else:
+        level = "ok"
+    messages = []
+    if level == "singular":
+        messages.append({"level": "error", "text": t("singular", lang)})
+    elif level == "near":
+        messages.append(
+            {"level": "warning", "text": t("near_singular", lang, index=f"{index:.3f}")}
+        )
+    if result["outside_limits"]:
+        joints = ", ".join(result["outside_limits"])
+        messages.append({"level": "warning", "text": t("outside_limits", lang, joints=joints)})
+    if result["over_speed_limits"]:
+        joints = ", ".join(result["over_speed_limits"])
+        messages.append({"level": "warning", "text": t("over_speed", lang, joints=joints)})
+    return {
+        "singular": bool(result["singular"]),
+        "singularity_index": index,
+        "singularity_level": level,
+        "outside_limits": list(result["outside_limits"]),
+        "over_speed_limits": list(result["over_speed_limits"]),
+        "messages": messages,
+    }
+
+
+def _readout(result: Evaluation, q: tuple[float, ...]) -> dict[str, str]:
+    """Values a person reads: degrees and millimetres, labelled."""
+    a04 = result["A04"]
+    out = {}
+    for joint, value in zip(JOINTS, q, strict=True):
+        if joint.kind == "revolute":
+            out[joint.name] = f"{math.degrees(value):.1f}°"
+        else:
+            out[joint.name] = f"{value * 1000:.1f} mm"
+    out["E"] = (
+        f"x = {a04[0, 3] * 1000:.1f} mm, y = {a04[1, 3] * 1000:.1f} mm, "
+        f"z = {a04[2, 3] * 1000:.1f} mm"
+    )
+    out["phi"] = f"{math.degrees(math.atan2(a04[1, 0], a04[0, 0])):.1f}°"
+    return out
+
+
+def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
+    """The live numbers of each panel, typeset."""
+    num = typeset.numeric
+    elementary = result["A"] if theta3 == "0" else result["A_theta3_half_pi"]
+    terms = result["tau_terms"]
+    return {
+        "A04": num(result["A04"], _LHS_A0[3]),
+        "A": [num(a, lhs) for a, lhs in zip(elementary, _LHS_A, strict=True)],
+        "J_R0": num(result["J_R0"], r"{}^{0}J"),
+        "J_R2": num(result["J_R2"], r"{}^{2}J"),
+        "det_J_R0": num(result["det_J_R0"], r"\det({}^{0}J)", digits=5, unit="m²"),
+        "det_J_R2": num(result["det_J_R2"], r"\det({}^{2}J)", digits=5, unit="m²"),
+        "v_E": num(result["v_E"], r"\vec{V}_E", unit="m/s"),
+        "omega_4": num(result["omega_4"], r"\vec{\omega}_{4/0}", unit="rad/s"),
+        "T_bodies": [
+            num(2 * x, f"2T_{{{i + 1}}}", digits=4, unit="J")
+            for i, x in enumerate(result["T_bodies"])
+        ],
+        "T": num(2 * result["T"], "2T", digits=4, unit="J"),
+        "H": num(result["H"], "H"),
+        "V": num(result["V"], "V", unit="J"),
+        "G": num(result["G"], "G"),
+        "B": num(result["B"], "B"),
+        "C": num(result["C"], "C"),
+        "tau": num(result["tau"], r"\tau"),
+        "tau_terms": {name: num(v, TERM_SYMBOLS[name]) for name, v in terms.items()},
+    }
+
+
+def panel_values(state: StudentState) -> dict[str, Any]:
+    """Everything the panels show for one student's state (see :func:`compute_panel_values`).
+
+    Equal states share one cached result (an instructor's pose broadcast to a class
+    is computed once); the result must not be modified.
+    """
+    return _cached_panel_values(state)
+
+
+@lru_cache(maxsize=256)
+def _cached_panel_values(state: StudentState) -> dict[str, Any]:
+    return compute_panel_values(state)
+
+
+def compute_panel_values(state: StudentState) -> dict[str, Any]:
+    """Everything the panels show for one student's state, as plain data.
+
+    Keys: ``numbers`` (the JSON API's fields), ``status`` (singularity, limits,
+    localized messages), ``readout`` (degrees and millimetres), ``live`` (the
+    numbers typeset as MathML), ``formulas`` (the derivation typeset, for the
+    state's θ3), ``exercise`` (printed vs derived, with verdicts), ``lang``,
+    ``theta3``, ``illustrative`` (the notice and the parameter names it covers).
+
+    Raises ValueError (naming the field) for a bad state.
+    """
+    t("match", state.lang)  # validates the language
+    _theta3_value(state.theta3)
+    params = dict(state.params) or None
+    result = evaluate(state.q, state.qd, state.qdd, params)
+    live = _live_mathml(result, state.theta3)
+    # Statics beside question 2's Jacobian: τ = ⁰Jᵀ F for a 1 N radial force at E (zero
+    # at θ2 = 0, where E cannot move radially).
+    live["tau_radial"] = typeset.numeric(
+        statics(state.q, params=params)["tau_radial"], r"{}^{0}J^{T}\,F_{\rho}"
+    )
+    return {
+        "numbers": numbers_of(result),
+        "status": _status(result, state.lang),
+        "readout": _readout(result, state.q),
+        "live": live,
+        "formulas": symbolic_formulas(state.theta3),
+        "exercise": exercise_comparisons(),
+        "lang": state.lang,
+        "theta3": state.theta3,
+        "illustrative": {
+            "notice": t("illustrative", state.lang),
+            "parameters": [p.name for p in PARAMETERS.values() if p.illustrative],
+        },
+    }

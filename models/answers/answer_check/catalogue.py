@@ -1,0 +1,207 @@
+"""The catalogue of checkable results: every result a student can check, by id.
+
+:func:`catalogue` lists them with the question each answers and the derived expression
+from :func:`models.derivation.derive.derive` (θ3 = 0, as printed). Matrix and vector ids use
+**0-based** ``[row, column]`` indices, like sympy; labels (from :mod:`models.derivation.labels`)
+use the course's 1-based indices:
+
+* ``1b``: ``A04[i,j]`` (the 16 entries of ⁰A₄);
+* ``2a``: ``omega_4[k]`` and ``v_E[k]`` (components on x₀, y₀, z₀ for k = 0, 1, 2);
+* ``2c``: ``det_J_R2`` (det ²J, the course's) and ``det_J_R0`` (det ⁰J = −det ²J);
+* ``3a``: ``2T1`` … ``2T4``, ``2T``, ``H[i,j]``;
+* ``3b``: ``G[i]`` (``G[2]`` is G₃ = −m₃g) and ``V`` (accepted up to a constant);
+* ``3c``: ``B[i,j]`` (coefficient of q̇ⱼ² in τᵢ), ``C[i,k]`` (coefficient of the
+  product q̇ₐq̇_b in τᵢ, where (a, b) = :data:`models.derivation.symbols.C_PAIRS` [k], 1-based:
+  k = 0…5 ↔ 12, 13, 14, 23, 24, 34; so ``C[0,0]`` is the course's C₁₁₂), and
+  ``tau1`` … ``tau4`` (which may use the course's names ``H11`` … ``H44`` of 3a, ``B12``,
+  ``C112`` and ``G3`` of 3c, as the printed answer does).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import sympy as sp
+
+from models.derivation import symbols as s
+from models.derivation.derive import derive
+from models.derivation.labels import LABELS, Label, entry
+
+#: The questions that ask for results, in the exercise's order.
+QUESTIONS: tuple[str, ...] = ("1b", "2a", "2c", "3a", "3b", "3c")
+
+
+@dataclass(frozen=True)
+class Confusion:
+    """A known mix-up: an answer equal to ``expr`` gets the hint ``code`` naming ``label``."""
+
+    code: str
+    expr: sp.Expr
+    label: Label
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """One checkable result.
+
+    ``label``/``latex``: its name, plain Unicode and LaTeX; ``expr``: the derived
+    expression. ``simplest`` marks results the question asks in their simplest form (1b,
+    2a), ``up_to_constant`` the potential (any term independent of q is accepted),
+    ``velocity_product`` the product of joint velocities a B or C entry multiplies in τ,
+    ``names`` the course's names the answer may use (τ: ``H11``, ``B12``, ``C112``,
+    ``G3``…), ``confusions`` the known mix-ups with another result (det ⁰J for det ²J).
+    """
+
+    id: str
+    question: str
+    label: str
+    latex: str
+    expr: sp.Expr
+    simplest: bool = False
+    up_to_constant: bool = False
+    velocity_product: sp.Expr | None = None
+    names: Mapping[str, sp.Expr] | None = None
+    confusions: tuple[Confusion, ...] = ()
+
+
+def _quantity(qid: str, question: str, label: Label, expr: sp.Expr, **kw: object) -> Quantity:
+    return Quantity(qid, question, label.text, label.latex, expr, **kw)  # type: ignore[arg-type]
+
+
+def course_names() -> dict[str, sp.Expr]:
+    """The names of the course's terms, flattened as the reader reads them: ``H11`` … ``H44``,
+    ``B11`` … ``B44``, ``C112`` … (C_{i,ab}), ``G1`` … ``G4``."""
+    d = derive()
+    names: dict[str, sp.Expr] = {}
+    for i in range(4):
+        for j in range(4):
+            names[f"H{i + 1}{j + 1}"] = d.H[i, j]
+            names[f"B{i + 1}{j + 1}"] = d.B[i, j]
+        for k, (a, b) in enumerate(s.C_PAIRS):
+            names[f"C{i + 1}{a}{b}"] = d.C[i, k]
+        names[f"G{i + 1}"] = d.G[i]
+    return names
+
+
+def course_name_symbols() -> dict[str, sp.Symbol]:
+    """The same names as :func:`course_names`, each as a symbol printed as the course writes
+    it (``H_{11}``, ``C_{1,12}``): to show an answer as it was written."""
+    names: dict[str, sp.Symbol] = {}
+    for i in range(4):
+        for j in range(4):
+            names[f"H{i + 1}{j + 1}"] = sp.Symbol(entry("H", i, j).latex)
+            names[f"B{i + 1}{j + 1}"] = sp.Symbol(entry("B", i, j).latex)
+        for k, (a, b) in enumerate(s.C_PAIRS):
+            names[f"C{i + 1}{a}{b}"] = sp.Symbol(entry("C", i, k).latex)
+        names[f"G{i + 1}"] = sp.Symbol(entry("G", i).latex)
+    return names
+
+
+_CATALOGUE: dict[str, Quantity] = {}
+_LOCK = threading.Lock()
+
+
+def catalogue() -> dict[str, Quantity]:
+    """Every checkable result by id, in the exercise's order (see the module's docstring).
+
+    Built once per process (the derivation takes seconds), or given by :func:`install`.
+    """
+    with _LOCK:
+        if not _CATALOGUE:
+            _CATALOGUE.update(_build())
+    return _CATALOGUE
+
+
+def install(entries: Mapping[str, Quantity]) -> None:
+    """Use ``entries``, built by another process, as the catalogue (a check worker)."""
+    with _LOCK:
+        _CATALOGUE.clear()
+        _CATALOGUE.update(entries)
+
+
+def _build() -> dict[str, Quantity]:
+    d = derive()
+    out: list[Quantity] = []
+    for i in range(4):
+        for j in range(4):
+            out.append(
+                _quantity(f"A04[{i},{j}]", "1b", entry("A04", i, j), d.A04[i, j], simplest=True)
+            )
+    for name in ("omega_4", "v_E"):
+        vector = getattr(d, name)
+        for k in range(3):
+            out.append(_quantity(f"{name}[{k}]", "2a", entry(name, k), vector[k], simplest=True))
+    det_r2, det_r0 = LABELS["det_J_R2"], LABELS["det_J_R0"]
+    out.append(
+        _quantity(
+            "det_J_R2",
+            "2c",
+            det_r2,
+            d.det_J_R2,
+            confusions=(Confusion("other_frame", d.det_J_R0, det_r0),),
+        )
+    )
+    out.append(
+        _quantity(
+            "det_J_R0",
+            "2c",
+            det_r0,
+            d.det_J_R0,
+            confusions=(Confusion("other_frame", d.det_J_R2, det_r2),),
+        )
+    )
+    for i in range(4):
+        out.append(_quantity(f"2T{i + 1}", "3a", LABELS[f"2T{i + 1}"], d.twice_T_bodies[i]))
+    out.append(_quantity("2T", "3a", LABELS["2T"], d.twice_T))
+    for i in range(4):
+        for j in range(4):
+            out.append(_quantity(f"H[{i},{j}]", "3a", entry("H", i, j), d.H[i, j]))
+    for i in range(4):
+        out.append(_quantity(f"G[{i}]", "3b", entry("G", i), d.G[i]))
+    out.append(_quantity("V", "3b", LABELS["V"], d.V, up_to_constant=True))
+    for i in range(4):
+        for j in range(4):
+            out.append(
+                _quantity(
+                    f"B[{i},{j}]",
+                    "3c",
+                    entry("B", i, j),
+                    d.B[i, j],
+                    velocity_product=s.qd[j] ** 2,
+                )
+            )
+    for i in range(4):
+        for k, (a, b) in enumerate(s.C_PAIRS):
+            out.append(
+                _quantity(
+                    f"C[{i},{k}]",
+                    "3c",
+                    entry("C", i, k),
+                    d.C[i, k],
+                    velocity_product=s.qd[a - 1] * s.qd[b - 1],
+                )
+            )
+    names = course_names()
+    for i in range(4):
+        out.append(_quantity(f"tau{i + 1}", "3c", LABELS[f"tau{i + 1}"], d.tau[i], names=names))
+    return {q.id: q for q in out}
+
+
+def quantities_by_question() -> dict[str, list[Quantity]]:
+    """The catalogue grouped by question id, in :data:`QUESTIONS` order."""
+    grouped: dict[str, list[Quantity]] = {q: [] for q in QUESTIONS}
+    for quantity in catalogue().values():
+        grouped[quantity.question].append(quantity)
+    return grouped
+
+
+def siblings(quantity: Quantity) -> list[Quantity]:
+    """The other results of the same question whose expression differs and is not 0 (an
+    answer equal to one of them was meant for it)."""
+    return [
+        q
+        for q in quantities_by_question()[quantity.question]
+        if q.id != quantity.id and q.expr != 0 and q.expr != quantity.expr
+    ]

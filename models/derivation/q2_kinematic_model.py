@@ -1,0 +1,48 @@
+"""Question 2: the direct kinematic model.
+
+2(a) the angular velocity ω₄/₀ and the velocity of E, both expressed in R0;
+2(b) the Jacobian ``X = J q̇`` (rows vx, vy, vz, ωx, ωy, ωz; columns θ1, θ2, d3, θ4);
+2(c) the Jacobian projected in R0 and in R2, the determinant of the reduced
+4×4 (rows vx, vy, vz, ωz) in each frame, and the singular set.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from models.derivation import symbols as s
+
+#: Rows of the 6×4 Jacobian kept in the reduced square Jacobian: vx, vy, vz, ωz.
+REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
+
+
+def angular_velocity(rotation: sp.Matrix) -> sp.Matrix:
+    """ω such that ``Ṙ Rᵀ = [ω]×``, expressed in R0, shape (3, 1)."""
+    w = sp.simplify(s.time_derivative(rotation) * rotation.T)
+    return sp.Matrix([w[2, 1], w[0, 2], w[1, 0]])
+
+
+def velocity(position: sp.Matrix) -> sp.Matrix:
+    """Time derivative of a position of ``q``, shape (3, 1)."""
+    return sp.simplify(s.time_derivative(position))
+
+
+def jacobian_in_r0(v_e: sp.Matrix, omega: sp.Matrix) -> sp.Matrix:
+    """The Jacobian at E in R0, shape (6, 4): ``[V_E; ω] = J q̇``."""
+    return sp.Matrix.vstack(v_e.jacobian(s.qd), omega.jacobian(s.qd))
+
+
+def project(jacobian: sp.Matrix, rotation: sp.Matrix) -> sp.Matrix:
+    """Express a (6, n) Jacobian given in R0 in the frame of rotation ``⁰R_k``."""
+    rt = rotation.T
+    return sp.simplify(sp.Matrix.vstack(rt * jacobian[:3, :], rt * jacobian[3:, :]))
+
+
+def reduced(jacobian: sp.Matrix) -> sp.Matrix:
+    """The square Jacobian of the rows vx, vy, vz, ωz, shape (4, 4)."""
+    return jacobian.extract(list(REDUCED_ROWS), list(range(4)))
+
+
+def singular_set(determinant: sp.Expr) -> sp.Set:
+    """Values of θ2 in [-π, π] where the determinant vanishes."""
+    return sp.solveset(determinant, s.theta2, sp.Interval(-sp.pi, sp.pi))

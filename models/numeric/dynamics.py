@@ -1,0 +1,129 @@
+"""Forward dynamics: the joint accelerations that given efforts produce, from the derivation.
+
+``forward_dynamics(q, qd, tau)`` solves ``H q̈ = τ − B [q̇²] − C [q̇ᵢq̇ⱼ] − G`` with the
+code :mod:`models.numeric.codegen` generates from :mod:`models.numeric.dynamics_layout`
+(an LDLᵀ solve of the derived H, positive pivots), so no formula is written here. Units are SI.
+Inputs are checked as :func:`models.evaluate` checks them (same ``ValueError`` texts).
+
+Joint stops (:func:`constrained_accelerations`, :func:`inelastic_impact`) hold the
+joints of a *locked* set at rest: the stop supplies whatever generalised force
+keeps them there, and an impact on a stop is perfectly plastic.
+
+Examples
+--------
+>>> import numpy as np
+>>> qdd = forward_dynamics([0.3, 1.0, 0.1, 0.0], [0, 0, 0, 0], [0, 0, 0, 0])
+>>> round(float(qdd[2]), 6)  # the quill falls freely: d̈3 = +g (d3 grows downwards)
+9.81
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from models.numeric import _generated_dynamics as gen
+from models.numeric.evaluate import _matrix, _param_values, _vector
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def _q(value: Any) -> tuple[float, float, float, float]:
+    if value is None:
+        raise ValueError("q: required, 4 numbers [θ1, θ2, d3, θ4]")
+    return _vector(value, "q")
+
+
+def forward_dynamics(
+    q: Sequence[float] | npt.ArrayLike,
+    qd: Sequence[float] | npt.ArrayLike | None,
+    tau: Sequence[float] | npt.ArrayLike | None,
+    params: Mapping[str, float] | None = None,
+) -> FloatArray:
+    """q̈ (shape (4,), SI) under the efforts ``tau`` at the state (q, q̇).
+
+    ``qd`` and ``tau`` default to zero. Raises ``ValueError`` naming the argument for
+    a wrong shape, a non-number, NaN or inf, or a parameter out of its bounds.
+    """
+    qv = _q(q)
+    args = (*qv, *_vector(qd, "qd"), *_vector(tau, "tau"), *_param_values(params))
+    return np.array(gen.forward(*args))
+
+
+def forward_dynamics_batch(
+    Q: npt.ArrayLike,
+    Qd: npt.ArrayLike | None,
+    Tau: npt.ArrayLike | None,
+    params: Mapping[str, float] | None = None,
+) -> FloatArray:
+    """q̈ over N states: ``Q``, ``Qd``, ``Tau`` of shape (N, 4) → (N, 4). No Python loop."""
+    q_arr = _matrix(Q, "Q", None)
+    n = q_arr.shape[0]
+    qd_arr = _matrix(Qd, "Qd", n)
+    tau_arr = _matrix(Tau, "Tau", n)
+    p = _param_values(params)
+    out = np.empty((4, n))
+    gen.forward_batch(*q_arr.T, *qd_arr.T, *tau_arr.T, *p, out)
+    return np.ascontiguousarray(out.T)
+
+
+def mass_and_bias(
+    q: Sequence[float] | npt.ArrayLike,
+    qd: Sequence[float] | npt.ArrayLike | None = None,
+    params: Mapping[str, float] | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """(H (4, 4), b (4,)) with ``b = B [q̇²] + C [q̇ᵢq̇ⱼ] + G``, so that ``τ = H q̈ + b``."""
+    flat = gen.mass_and_bias(*_q(q), *_vector(qd, "qd"), *_param_values(params))
+    return np.array(flat[:16]).reshape(4, 4), np.array(flat[16:])
+
+
+def mass_and_bias_batch(
+    Q: npt.ArrayLike, Qd: npt.ArrayLike | None = None, params: Mapping[str, float] | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """(H (N, 4, 4), b (N, 4)) over N states. No Python loop."""
+    q_arr = _matrix(Q, "Q", None)
+    n = q_arr.shape[0]
+    qd_arr = _matrix(Qd, "Qd", n)
+    out = np.empty((20, n))
+    gen.mass_and_bias_batch(*q_arr.T, *qd_arr.T, *_param_values(params), out)
+    return np.moveaxis(out[:16].reshape(4, 4, n), -1, 0), np.ascontiguousarray(out[16:].T)
+
+
+def constrained_accelerations(
+    h: FloatArray, b: FloatArray, tau: FloatArray, locked: Collection[int]
+) -> tuple[FloatArray, FloatArray]:
+    """(q̈, λ) with the joints of ``locked`` held at rest by their stops.
+
+    The free joints f obey ``H_ff q̈_f = (τ − b)_f`` (the locked ones have q̈ = 0);
+    ``λ = H q̈ + b − τ`` is the generalised force of the stops (zero on free joints).
+    """
+    rhs = tau - b
+    qdd = np.zeros(4)
+    free = [j for j in range(4) if j not in locked]
+    if free:
+        qdd[free] = np.linalg.solve(h[np.ix_(free, free)], rhs[free])
+    reaction = h @ qdd - rhs
+    reaction[free] = 0.0
+    return qdd, reaction
+
+
+def inelastic_impact(h: FloatArray, qd: FloatArray, locked: Collection[int]) -> FloatArray:
+    """q̇ just after a perfectly plastic impact that stops the joints of ``locked``.
+
+    The stops give an impulse ``p`` along the locked joints only, ``H Δq̇ = E p``, with
+    ``q̇⁺_L = 0``: ``Δq̇ = H⁻¹E (Eᵀ H⁻¹ E)⁻¹ (−q̇⁻_L)``. The other joints keep the
+    momentum the coupling (H₁₂, H₁₄…) leaves them; the kinetic energy lost is
+    ``½ q̇⁻ᵀ H q̇⁻ − ½ q̇⁺ᵀ H q̇⁺ ≥ 0``.
+    """
+    cols = sorted(locked)
+    if not cols:
+        return qd.copy()
+    m = np.linalg.inv(h)
+    m_ll = m[np.ix_(cols, cols)]
+    impulse = np.linalg.solve(m_ll, -qd[cols])
+    out = qd + m[:, cols] @ impulse
+    out[cols] = 0.0
+    return out

@@ -1,0 +1,334 @@
+"""Numbers for one configuration or many: :func:`evaluate` and :func:`evaluate_batch`.
+
+Both read the evaluator generated from the derivation (:mod:`models.numeric.codegen`),
+so no formula is written here. Units are SI: rad, m, kg, s.
+
+Examples
+--------
+>>> r = evaluate([0.0, 0.0, 0.0, 0.0])
+>>> r["A04"][:3, 3].round(3).tolist()
+[0.6, 0.0, -0.02]
+>>> bool(r["singular"])
+True
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping, Sequence
+from numbers import Real
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from models.derivation.robot import DEFAULT_PARAMS, JOINTS, PARAMETERS
+from models.numeric import _generated_evaluator as gen
+
+#: |sin θ2| (the reduced Jacobian's |det| / (a1 a2)) at or below which a pose is singular.
+SINGULAR_TOLERANCE = 1e-9
+
+#: The unit of each numeric field (SI), as the layout of the derivation states it.
+UNITS_OF_FIELDS: dict[str, str] = dict(getattr(gen, "UNITS", {}))  # {} only while regenerating
+
+#: The four parts of τ, as the course names them.
+TAU_TERMS: tuple[str, ...] = ("inertial", "centrifugal", "coriolis", "gravity")
+
+_LAYOUT: dict[str, tuple[int, tuple[int, ...]]] = {n: (o, sh) for n, o, sh in gen.LAYOUT}
+_PARAM_NAMES: tuple[str, ...] = tuple(PARAMETERS)
+_DEFAULT_PARAM_VALUES: tuple[float, ...] = tuple(DEFAULT_PARAMS[n] for n in _PARAM_NAMES)
+_ZEROS = (0.0, 0.0, 0.0, 0.0)
+_CHUNK = 8192  # configurations per call of the generated batch code
+_FAST_SEQUENCES = (list, tuple)
+_NAMES: tuple[str, ...] = (
+    *(n for n in _LAYOUT if not n.startswith("tau_")),
+    "tau_terms",
+    "singular",
+    "outside_limits",
+    "over_speed_limits",
+)
+
+
+def _vector(value: Any, name: str) -> tuple[float, float, float, float]:
+    """Four finite reals, or ValueError naming the argument."""
+    if value is None:
+        return _ZEROS
+    if type(value) in _FAST_SEQUENCES and len(value) == 4:
+        a, b, c, d = value
+        if type(a) is float and type(b) is float and type(c) is float and type(d) is float:
+            if math.isfinite(a + b + c + d):
+                return a, b, c, d
+    try:
+        a, b, c, d = value
+    except (TypeError, ValueError):
+        shape = getattr(value, "shape", None)
+        raise ValueError(
+            f"{name}: expected 4 numbers [θ1, θ2, d3, θ4], got "
+            f"{'shape ' + str(shape) if shape is not None else type(value).__name__}"
+        ) from None
+    out = []
+    for x in (a, b, c, d):
+        if isinstance(x, bool) or not isinstance(x, Real):
+            raise ValueError(f"{name}: expected numbers, got {type(x).__name__}")
+        f = float(x)
+        if not math.isfinite(f):
+            raise ValueError(f"{name}: every entry must be finite, got {f}")
+        out.append(f)
+    return out[0], out[1], out[2], out[3]
+
+
+def _check_param(name: str, value: Any) -> float:
+    """The value as a float within the parameter's bounds
+    (:class:`models.derivation.robot.Parameter`)."""
+    spec = PARAMETERS.get(name)
+    if spec is None:
+        raise ValueError(f"params: unknown parameter {name!r}; known: {', '.join(_PARAM_NAMES)}")
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise ValueError(f"params.{name}: expected a number, got {type(value).__name__}")
+    f = float(value)
+    if not math.isfinite(f):
+        raise ValueError(f"params.{name}: must be finite, got {f}")
+    low, high, unit = spec.minimum, spec.maximum, spec.unit
+    if spec.exclusive_minimum and f <= low:
+        word = "positive" if low == 0 else f"above {low:g} {unit}"
+        raise ValueError(f"params.{name}: must be {word}, got {f:g} {unit}")
+    if low == -high and abs(f) > high:
+        raise ValueError(f"params.{name}: at most {high:g} {unit} in size, got {f:g}")
+    if f < low:
+        if low == 0:
+            raise ValueError(f"params.{name}: must be zero or positive, got {f:g} {unit}")
+        raise ValueError(f"params.{name}: at least {low:g} {unit}, got {f:g}")
+    if f > high:
+        raise ValueError(f"params.{name}: at most {high:g} {unit}, got {f:g}")
+    return f
+
+
+def resolve_params(params: Mapping[str, Any] | None) -> dict[str, float]:
+    """The defaults of :data:`models.derivation.robot.DEFAULT_PARAMS` overridden by ``params``."""
+    if params is None:
+        return dict(DEFAULT_PARAMS)
+    if not isinstance(params, Mapping):
+        raise ValueError(
+            f"params: expected a mapping of names to numbers, got {type(params).__name__}"
+        )
+    out = dict(DEFAULT_PARAMS)
+    for name, value in params.items():
+        out[str(name)] = _check_param(str(name), value)
+    return out
+
+
+#: Parameter dicts already validated: ``tuple(params.items())`` → the values in
+#: :data:`_PARAM_NAMES` order. A hit skips the validation, the cost of which was 4× that
+#: of the evaluation itself. Booleans compare equal to 0 and 1, so a hit is taken only
+#: when no value is a bool (those are refused by the validation).
+_VALIDATED: dict[tuple[tuple[Any, Any], ...], tuple[float, ...]] = {}
+_VALIDATED_MAX = 512
+
+
+def _param_values(params: Mapping[str, Any] | None) -> tuple[float, ...]:
+    if params is None:
+        return _DEFAULT_PARAM_VALUES
+    if type(params) is dict:
+        try:
+            key = tuple(params.items())
+            hit = _VALIDATED.get(key)
+        except TypeError:  # an unhashable value: the validation says what is wrong
+            hit = key = None
+        if hit is not None and bool not in map(type, params.values()):
+            return hit
+    else:
+        key = None
+    resolved = resolve_params(params)
+    values = tuple(resolved[n] for n in _PARAM_NAMES)
+    if key is not None:
+        if len(_VALIDATED) >= _VALIDATED_MAX:
+            _VALIDATED.clear()
+        _VALIDATED[key] = values
+    return values
+
+
+def joints_outside_limits(q: Sequence[float]) -> list[str]:
+    """Names of the joints whose value lies outside the Cobra i600's range."""
+    return [j.name for j, x in zip(JOINTS, q, strict=True) if not j.lower <= x <= j.upper]
+
+
+def joints_over_speed(qd: Sequence[float]) -> list[str]:
+    """Names of the joints whose speed exceeds the Cobra i600's maximum."""
+    return [j.name for j, x in zip(JOINTS, qd, strict=True) if abs(x) > j.max_speed]
+
+
+def joint_names(mask: Sequence[bool] | npt.NDArray[np.bool_]) -> list[str]:
+    """The names of the joints flagged in one row of a (N, 4) mask of :func:`evaluate_batch`."""
+    return [j.name for j, flagged in zip(JOINTS, mask, strict=True) if flagged]
+
+
+class Evaluation(Mapping[str, Any]):
+    """Every quantity of one configuration, by name (SI units).
+
+    The numbers are all computed when the object is made; each field becomes
+    a numpy array the first time it is read. Keys: ``A04`` (4, 4), ``A`` (4, 4, 4)
+    the elementary ``^{i-1}A_i``,
+    ``J_R0``/``J_R2`` (6, 4), ``det_J_R0``, ``det_J_R2``, ``singularity_index``
+    (|sin θ2|), ``singular``, ``v_E`` (3,), ``omega_4`` (3,), ``T``, ``T_bodies``
+    (4,), ``V``, ``H`` (4, 4), ``B`` (4, 4), ``C`` (4, 6), ``G`` (4,), ``tau`` (4,),
+    ``tau_terms`` (a dict of ``inertial``, ``centrifugal``, ``coriolis``,
+    ``gravity``, each (4,)), ``power`` (4,) the joint powers τ_i q̇_i,
+    ``outside_limits`` and ``over_speed_limits`` (joint names).
+    """
+
+    __slots__ = ("_cache", "_full", "_q", "_qd", "_variable")
+
+    def __init__(
+        self, variable: tuple[float, ...], q: tuple[float, ...], qd: tuple[float, ...]
+    ) -> None:
+        self._variable = variable
+        self._full: list[float] | None = None
+        self._q = q
+        self._qd = qd
+        self._cache: dict[str, Any] = {}
+
+    def _flat(self) -> list[float]:
+        """All outputs in the generated layout: the constants with the computed values."""
+        if self._full is None:
+            full = list(gen.CONSTANTS)
+            for position, value in zip(gen.VARIABLE, self._variable, strict=True):
+                full[position] = value
+            self._full = full
+        return self._full
+
+    def __getitem__(self, name: str) -> Any:
+        try:
+            return self._cache[name]
+        except KeyError:
+            pass
+        value: Any
+        if name in _LAYOUT:
+            offset, shape = _LAYOUT[name]
+            size = math.prod(shape)
+            if shape:
+                value = np.array(self._flat()[offset : offset + size], dtype=float)
+                value = value.reshape(shape)
+            else:
+                value = float(self._flat()[offset])
+        elif name == "tau_terms":
+            value = {t: self[f"tau_{t}"] for t in TAU_TERMS[:3]}
+            value["gravity"] = self["G"]
+        elif name == "singular":
+            value = self["singularity_index"] <= SINGULAR_TOLERANCE
+        elif name == "outside_limits":
+            value = joints_outside_limits(self._q)
+        elif name == "over_speed_limits":
+            value = joints_over_speed(self._qd)
+        else:
+            raise KeyError(name)
+        self._cache[name] = value
+        return value
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(_NAMES)
+
+    def __len__(self) -> int:
+        return len(_NAMES)
+
+    def __repr__(self) -> str:
+        return f"Evaluation(q={list(self._q)})"
+
+
+def evaluate(
+    q: Sequence[float] | npt.ArrayLike,
+    qd: Sequence[float] | npt.ArrayLike | None = None,
+    qdd: Sequence[float] | npt.ArrayLike | None = None,
+    params: Mapping[str, float] | None = None,
+) -> Evaluation:
+    """Every quantity of the exercise at one state.
+
+    Parameters
+    ----------
+    q : [θ1, θ2, d3, θ4] in rad, rad, m, rad.
+    qd, qdd : joint velocities and accelerations (SI); zero when omitted.
+    params : any of a1, a2, d4, m1, m2, m3, lG1, lG2, I4, g overriding
+        :data:`models.derivation.robot.DEFAULT_PARAMS`.
+
+    Raises
+    ------
+    ValueError
+        naming the argument, for a wrong shape, a non-number, NaN or inf, an
+        unknown parameter, or a non-positive length or mass. Joint values outside
+        the i600's limits are computed and listed in ``outside_limits``.
+    """
+    qv = _vector(q, "q") if q is not None else _vector_missing()
+    qdv = _vector(qd, "qd")
+    qddv = _vector(qdd, "qdd")
+    flat = gen.scalar(*qv, *qdv, *qddv, *_param_values(params))
+    return Evaluation(flat, qv, qdv)
+
+
+def _vector_missing() -> tuple[float, float, float, float]:
+    raise ValueError("q: required, 4 numbers [θ1, θ2, d3, θ4]")
+
+
+def _matrix(value: Any, name: str, n: int | None) -> npt.NDArray[np.float64]:
+    if value is None:
+        if n is None:
+            raise ValueError(f"{name}: required, shape (N, 4)")
+        return np.zeros((n, 4))
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name}: expected an array of shape (N, 4): {exc}") from None
+    if arr.dtype == bool or not (
+        np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)
+    ):
+        raise ValueError(f"{name}: expected numbers, got dtype {arr.dtype}")
+    arr = arr.astype(float, copy=False)
+    if arr.ndim != 2 or arr.shape[1] != 4:
+        raise ValueError(f"{name}: expected shape (N, 4), got {arr.shape}")
+    if n is not None and arr.shape[0] != n:
+        raise ValueError(f"{name}: expected {n} rows like Q, got {arr.shape[0]}")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name}: every entry must be finite")
+    return arr
+
+
+def evaluate_batch(
+    Q: npt.ArrayLike,
+    Qd: npt.ArrayLike | None = None,
+    Qdd: npt.ArrayLike | None = None,
+    params: Mapping[str, float] | None = None,
+) -> dict[str, Any]:
+    """The fields of :func:`evaluate` over N configurations, leading axis N.
+
+    ``Q``, ``Qd``, ``Qdd`` have shape (N, 4); ``params`` is shared by all N.
+    The result's arrays have shape (N, …): ``A04`` (N, 4, 4), ``tau`` (N, 4)…;
+    ``singular`` is a bool array (N,); ``outside_limits`` and
+    ``over_speed_limits`` are bool arrays (N, 4), column j for the joint
+    ``models.derivation.symbols.JOINT_NAMES[j]`` (:func:`joint_names` turns a row into the
+    names :func:`evaluate` gives). No Python loop runs over the configurations.
+    """
+    q_arr = _matrix(Q, "Q", None)
+    n = q_arr.shape[0]
+    qd_arr = _matrix(Qd, "Qd", n)
+    qdd_arr = _matrix(Qdd, "Qdd", n)
+    p = _param_values(params)
+    # One block per field, shape (size, N), so that each row the generated code
+    # writes is contiguous and each block is an allocation of its own.
+    blocks = {name: np.zeros((math.prod(shape), n)) for name, (_, shape) in _LAYOUT.items()}
+    rows = [row for block in blocks.values() for row in block]
+    inputs = np.ascontiguousarray(np.concatenate([q_arr, qd_arr, qdd_arr], axis=1).T)
+    # In chunks, so that the generated code's temporaries stay in the processor's cache.
+    for start in range(0, n, _CHUNK):
+        stop = min(n, start + _CHUNK)
+        gen.batch(*inputs[:, start:stop], *p, [row[start:stop] for row in rows])
+    result: dict[str, Any] = {}
+    for name, (_, shape) in _LAYOUT.items():
+        block = blocks[name]
+        result[name] = np.moveaxis(block.reshape(*shape, n), -1, 0) if shape else block[0]
+    result["tau_terms"] = {t: result.pop(f"tau_{t}") for t in TAU_TERMS[:3]}
+    result["tau_terms"]["gravity"] = result["G"]
+    result["singular"] = result["singularity_index"] <= SINGULAR_TOLERANCE
+    lower = np.array([j.lower for j in JOINTS])
+    upper = np.array([j.upper for j in JOINTS])
+    speed = np.array([j.max_speed for j in JOINTS])
+    result["outside_limits"] = (q_arr < lower) | (q_arr > upper)
+    result["over_speed_limits"] = np.abs(qd_arr) > speed
+    return result
