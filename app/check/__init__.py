@@ -10,7 +10,6 @@ and shared fairly.
 """
 
 from app.check.answer import (
-    CHECK_JOB,
     MAX_LENGTH,
     Checker,
     check_answer,
@@ -30,6 +29,7 @@ from app.check.pool import (
 )
 from app.check.render import plain
 from app.check.texts import hint_texts
+from app.check.worker import CHECK_JOB
 
 __all__ = [
     "CHECK_JOB",

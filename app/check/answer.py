@@ -16,16 +16,14 @@ from typing import Any
 
 from app.check import texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
+from app.check.worker import CHECK_JOB
 from app.html import typeset
-from app.i18n import LANGUAGES
+from content import require_lang
 from models.answers import answer_check as ac
 from models.answers import notation
 
 #: Longest answer read, in characters.
 MAX_LENGTH = notation.MAX_LENGTH
-#: The worker job :func:`check_answer` runs (tests swap in ``"spin"``, a job that never ends).
-CHECK_JOB = "check"
-
 
 def quantity_or_error(question: str | None, quantity: str) -> ac.Quantity:
     """The catalogue entry of ``quantity`` (checked against ``question``), else ValueError."""
@@ -75,8 +73,7 @@ def check_answer(
     English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
     quantity, a question that does not match, or a language that is not "fr" or "en".
     """
-    if lang not in LANGUAGES:
-        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
+    require_lang(lang)
     entry = quantity_or_error(question, quantity)
     if not isinstance(answer, str):
         raise ValueError("answer: expected text")
@@ -151,8 +148,7 @@ def check_answer(
 
 def quantities(lang: str = "fr") -> dict[str, Any]:
     """The checkable quantities per question, with their labels, and the notation's help."""
-    if lang not in LANGUAGES:
-        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
+    require_lang(lang)
     help_ = texts.notation_help(lang)
     return {
         "lang": lang,

@@ -32,7 +32,7 @@ import time
 from collections import deque
 from typing import Any
 
-from app.check.worker import worker_main
+from app.check.worker import CHECK_JOB, worker_main
 from models.answers import answer_check as ac
 
 #: Time limit of one check (parse, compare, typeset), in seconds, enforced by killing the worker.
@@ -363,8 +363,6 @@ def pool() -> CheckPool:
 def warm_up_now() -> None:
     """Derive the results, start every worker and run one check through the pool, before
     returning (the server's warm-up, :mod:`app.server.readiness`); RuntimeError if it fails."""
-    from app.check.answer import CHECK_JOB
-
     _POOL.prepare()
     _catalogue_payload()
     if not _POOL.wait_ready():

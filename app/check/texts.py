@@ -11,11 +11,10 @@ from __future__ import annotations
 
 import html
 import string
-import tomllib
 from functools import lru_cache
-from importlib import resources
 from typing import Any
 
+from content import load
 from models.answers.notation_errors import texts as notation_texts
 
 #: A value to put in a template: plain text, and MathML for the HTML version if it has one.
@@ -25,8 +24,7 @@ Item = dict[str, str]
 @lru_cache(maxsize=1)
 def hint_texts() -> dict[str, Any]:
     """``content/check_hints.toml``: statuses, hints, joins and the panel's words, fr and en."""
-    text = resources.files("content").joinpath("check_hints.toml").read_text("utf-8")
-    return tomllib.loads(text)
+    return load("check_hints.toml")
 
 
 def template(section: str, key: str, lang: str) -> str:

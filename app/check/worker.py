@@ -80,7 +80,11 @@ def job_ping(*_args: Any) -> dict[str, Any]:
     return {"status": "pong", "pid": os.getpid()}
 
 
-JOBS = {"check": job_check, "spin": job_spin, "sleep": job_sleep, "ping": job_ping}
+#: The job :func:`app.check.answer.check_answer` runs (tests swap in ``"spin"``, a job that never
+#: ends).
+CHECK_JOB = "check"
+
+JOBS = {CHECK_JOB: job_check, "spin": job_spin, "sleep": job_sleep, "ping": job_ping}
 
 
 def _limit_memory() -> None:

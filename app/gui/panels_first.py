@@ -19,30 +19,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import Any
 
 import viser
+
+from app.viser_internals import sender_has_taken_all
 
 #: Longest wait (s) for viser's sender to take the panels' messages.
 WAIT_S = 0.004
 _POLL_S = 0.0002
-
-
-def _taken(client: viser.ClientHandle) -> Callable[[], bool] | None:
-    """A test "has viser's sender taken every message queued so far for this tab?", or
-    None if this viser's outgoing buffer is not what this module knows (viser 1.1.1:
-    ``AsyncMessageBuffer`` with ``message_counter`` and ``generator_cursors``)."""
-    connection: Any = getattr(client, "_websock_connection", None)
-    get_buffer = getattr(connection, "get_message_buffer", None)
-    if get_buffer is None:
-        return None
-    buffer = get_buffer()
-    cursors = getattr(buffer, "generator_cursors", None)
-    if not isinstance(cursors, dict) or not hasattr(buffer, "message_counter"):
-        return None
-    last = int(buffer.message_counter) - 1
-    client_id = client.client_id
-    return lambda: int(cursors.get(client_id, last)) >= last
 
 
 def panels_then_scene(
@@ -57,7 +41,7 @@ def panels_then_scene(
     with client.atomic():
         write_panels()
     client.flush()
-    taken = _taken(client)
+    taken = sender_has_taken_all(client)
     deadline = time.monotonic() + WAIT_S
     while time.monotonic() < deadline and not (taken is not None and taken()):
         time.sleep(_POLL_S)

@@ -28,6 +28,7 @@ import viser
 from app.check import Checker, check_answer
 from app.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
+from app.gui.connection import Facts, close_connection, facts_of
 from app.gui.exercise_panel import ExercisePanel
 from app.gui.guard import clamp
 from app.gui.motion_panel import MotionControls
@@ -45,10 +46,10 @@ from app.gui.stage import Stage
 from app.html import render
 from app.i18n import t
 from app.instructor.key_page import key_link_html
-from app.server.relay import Facts, close_connection, facts_of
 from app.values import address
 from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.values.state import StudentState
+from app.viser_internals import event_loop
 from models.derivation.robot import JOINTS, PARAMETERS
 from models.numeric.evaluate import resolve_params
 
@@ -710,7 +711,7 @@ def install(
     gone: set[int] = set()
     lock = threading.Lock()
     server.gui.configure_theme(show_share_button=False)
-    loop = server._event_loop  # type: ignore[attr-defined]
+    loop = event_loop(server)
     stage = Stage(server.scene, _geometry, loop) if classroom is not None else None
     if classroom is not None and stage is not None:
         classroom.stage = stage

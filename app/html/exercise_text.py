@@ -21,14 +21,13 @@ True
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib import resources
 from typing import Any
 
+from content import LANGUAGES, load, require_lang
+
 #: The languages the exercise is written in.
-LANGUAGES: tuple[str, ...] = ("fr", "en")
 
 #: Layout tokens that are not answer ids (see :attr:`Question.layout`).
 LAYOUT_BLOCKS: tuple[str, ...] = ("text", "dh_table", "nb", "details")
@@ -197,7 +196,7 @@ class Erratum:
 
     def text(self, lang: str) -> str:
         """The explanation in ``lang`` (``"fr"`` or ``"en"``)."""
-        return getattr(self, _check_lang(lang))
+        return getattr(self, require_lang(lang))
 
 
 @dataclass(frozen=True)
@@ -211,23 +210,11 @@ class Remark:
 
     def text(self, lang: str) -> str:
         """The remark in ``lang`` (``"fr"`` or ``"en"``)."""
-        return getattr(self, _check_lang(lang))
-
-
-def _check_lang(lang: str) -> str:
-    if lang not in LANGUAGES:
-        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r}")
-    return lang
+        return getattr(self, require_lang(lang))
 
 
 def _paragraphs(text: str) -> tuple[str, ...]:
     return tuple(p.strip() for p in text.split("\n\n") if p.strip())
-
-
-@lru_cache(maxsize=4)
-def _read(name: str) -> dict[str, Any]:
-    text = resources.files("content").joinpath(name).read_text("utf-8")
-    return tomllib.loads(text)
 
 
 def _dh_table(data: dict[str, Any]) -> DHTable:
@@ -291,7 +278,7 @@ def load_exercise(lang: str) -> Exercise:
     ValueError
         If ``lang`` is not one of :data:`LANGUAGES`, or the file is not in ``lang``.
     """
-    data = _read(f"exercise.{_check_lang(lang)}.toml")
+    data = load(f"exercise.{require_lang(lang)}.toml")
     if data["lang"] != lang:
         raise ValueError(f"exercise.{lang}.toml declares lang = {data['lang']!r}")
     return Exercise(
@@ -322,7 +309,7 @@ def load_errata() -> tuple[Erratum, ...]:
         One per printed answer that :func:`models.answers.printed_answers.errata` rejects.
     """
     return tuple(
-        Erratum(id=e["id"], fr=e["fr"], en=e["en"]) for e in _read("errata.toml")["erratum"]
+        Erratum(id=e["id"], fr=e["fr"], en=e["en"]) for e in load("errata.toml")["erratum"]
     )
 
 
@@ -339,5 +326,5 @@ def load_remarks() -> tuple[Remark, ...]:
     """The remarks of ``content/errata.toml`` (notes that are not errata), in file order."""
     return tuple(
         Remark(id=r["id"], question=r["question"], fr=r["fr"], en=r["en"])
-        for r in _read("errata.toml")["remark"]
+        for r in load("errata.toml")["remark"]
     )

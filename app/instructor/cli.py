@@ -15,6 +15,8 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from content import DEFAULT_LANG, LANGUAGES
+
 if TYPE_CHECKING:
     from app.instructor.grading import SheetFile
 
@@ -42,7 +44,7 @@ def add_commands(sub: Any) -> None:
         help="folder of the details files, one per student (default ./grading)",
     )
     grade.add_argument(
-        "--lang", choices=("fr", "en"), help="language of the verdicts (default: each sheet's)"
+        "--lang", choices=LANGUAGES, help="language of the verdicts (default: each sheet's)"
     )
     grade.add_argument(
         "--marking",
@@ -52,7 +54,9 @@ def add_commands(sub: Any) -> None:
     key = sub.add_parser(
         "key", help="the printable corrected key, one HTML page on standard output"
     )
-    key.add_argument("--lang", choices=("fr", "en"), default="fr", help="language (default fr)")
+    key.add_argument(
+        "--lang", choices=LANGUAGES, default=DEFAULT_LANG, help="language (default fr)"
+    )
     urdf = sub.add_parser("urdf", help="the robot as a URDF on standard output")
     urdf.add_argument(
         "--param",

@@ -26,6 +26,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from app.i18n import t
 from app.instructor.marking import MarkingRule, load_marking_rule, mark
+from content import Lang
 
 #: Most answers one sheet may hold (the catalogue has 94 results).
 MAX_ANSWERS = 300
@@ -66,7 +67,7 @@ class Sheet(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     answers: Annotated[list[AnswerIn], Field(max_length=MAX_ANSWERS)]
-    lang: Literal["fr", "en"] = "fr"
+    lang: Lang = "fr"
     by_hand: dict[str, ByHand] = Field(
         default_factory=dict,
         description='points given by hand, by question, e.g. {"1a": 2.5} (see the marking rule)',

@@ -19,9 +19,10 @@ import tomllib
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 from typing import Any
+
+from content import load
 
 
 @dataclass(frozen=True)
@@ -126,8 +127,7 @@ def parse_marking_rule(data: dict[str, Any], source: str) -> MarkingRule:
 @lru_cache(maxsize=1)
 def load_marking_rule() -> MarkingRule:
     """The marking rule of ``content/marking.toml``."""
-    text = resources.files("content").joinpath("marking.toml").read_text("utf-8")
-    return parse_marking_rule(tomllib.loads(text), "content/marking.toml")
+    return parse_marking_rule(load("marking.toml"), "content/marking.toml")
 
 
 def read_marking_rule(path: Path) -> MarkingRule:

@@ -39,6 +39,7 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from app.check import Checker
+from content import LANGUAGES
 
 #: Longest wait for a new GUI process to listen, in seconds.
 START_TIMEOUT_S = 120.0
@@ -122,7 +123,7 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
     from app.server.memory import return_freed_memory_on_disconnect
     from app.server.readiness import warm_panels
     from app.server.relay import disable_share_tunnel
-    from app.server.serve import start_viser
+    from app.server.viser_server import start_viser
 
     room = (
         Classroom(config.classroom_key, token=config.classroom_token)
@@ -138,7 +139,7 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
     with send_lock:
         conn.send(("port", server.get_port()))
     warm_panels()
-    for lang in ("fr", "en"):
+    for lang in LANGUAGES:
         quantities(lang)  # the checkable results listed in the questions (the catalogue)
     with send_lock:
         conn.send(("ready",))

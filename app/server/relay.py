@@ -23,8 +23,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import functools
-import hmac
 import math
 import secrets
 import sys
@@ -39,6 +37,17 @@ import viser
 import websockets
 from fastapi import FastAPI, WebSocket, WebSocketDisconnect
 
+from app.gui.connection import INSTRUCTOR_HEADER, PEER_HEADER, RELAY_HEADER
+from app.viser_internals import (
+    CameraMessage,
+    GizmoUpdate,
+    GuiUpdate,
+    decode_head,
+    decode_page,
+    message_type_names,
+    unregister_handlers,
+)
+
 #: What viser's own page (viser/client/src) sends in SCARA Lab: the camera (the first
 #: one makes viser build the tab), GUI values and button clicks, the gizmo at E.
 ALLOWED_MESSAGES: frozenset[str] = frozenset(
@@ -51,94 +60,7 @@ ALLOWED_MESSAGES: frozenset[str] = frozenset(
     }
 )
 
-#: Headers of the relay's upstream connection (read by :func:`facts_of`).
-RELAY_HEADER = "X-Scara-Relay"
-PEER_HEADER = "X-Scara-Peer"
-INSTRUCTOR_HEADER = "X-Scara-Instructor"
-#: The cookie the private instructor link sets (HttpOnly: the page cannot read it).
 INSTRUCTOR_COOKIE = "scara_lab_instructor"
-
-
-# The messages the page sends, field by field as viser's ``_messages.py`` declares them,
-# decoded strictly: a missing field, a wrong type or an extra field is not passed on
-# (viser's own decoding would raise, and end the tab's connection with a traceback).
-class _Camera(
-    msgspec.Struct, tag_field="type", tag="ViewerCameraMessage", forbid_unknown_fields=True
-):
-    wxyz: tuple[float, float, float, float]
-    position: tuple[float, float, float]
-    fov: float
-    near: float
-    far: float
-    image_height: int
-    image_width: int
-    look_at: tuple[float, float, float]
-    up_direction: tuple[float, float, float]
-
-
-class _GuiUpdate(
-    msgspec.Struct, tag_field="type", tag="GuiUpdateMessage", forbid_unknown_fields=True
-):
-    uuid: str
-    updates: dict[str, Any]
-
-
-class _GizmoUpdate(
-    msgspec.Struct,
-    tag_field="type",
-    tag="TransformControlsUpdateMessage",
-    forbid_unknown_fields=True,
-):
-    name: str
-    wxyz: tuple[float, float, float, float]
-    position: tuple[float, float, float]
-    owner: str = ""
-
-
-class _GizmoStart(
-    msgspec.Struct,
-    tag_field="type",
-    tag="TransformControlsDragStartMessage",
-    forbid_unknown_fields=True,
-):
-    name: str
-    owner: str = ""
-
-
-class _GizmoEnd(
-    msgspec.Struct,
-    tag_field="type",
-    tag="TransformControlsDragEndMessage",
-    forbid_unknown_fields=True,
-):
-    name: str
-    owner: str = ""
-
-
-class _Head(msgspec.Struct):
-    """Just the type of a client message (other fields are skipped)."""
-
-    type: str = ""
-
-
-_PageMessage = _Camera | _GuiUpdate | _GizmoUpdate | _GizmoStart | _GizmoEnd
-_decode_head = msgspec.msgpack.Decoder(_Head).decode
-_decode_page = msgspec.msgpack.Decoder(_PageMessage).decode
-
-
-@functools.cache
-def _viser_message_names() -> frozenset[str]:
-    """The names of viser's message types (a dropped one is counted under its name)."""
-    from viser.infra._messages import Message
-
-    names: set[str] = set()
-    stack = [Message]
-    while stack:
-        cls = stack.pop()
-        for sub in cls.__subclasses__():
-            names.add(sub.__name__)
-            stack.append(sub)
-    return frozenset(names)
 
 
 def _scalar_or_vector(value: Any) -> bool:
@@ -160,25 +82,25 @@ def judge(data: bytes | str | None) -> str | None:
     if not isinstance(data, bytes):
         return "text frame"
     try:
-        kind = _decode_head(data).type
+        kind = decode_head(data).type
     except (msgspec.DecodeError, msgspec.ValidationError):
         return "not a viser message"
     if kind not in ALLOWED_MESSAGES:
-        return kind if kind in _viser_message_names() else "unknown message type"
+        return kind if kind in message_type_names() else "unknown message type"
     try:
-        message = _decode_page(data)
+        message = decode_page(data)
     except (msgspec.DecodeError, msgspec.ValidationError):
         return f"malformed {kind}"
-    if isinstance(message, _GuiUpdate):
+    if isinstance(message, GuiUpdate):
         if set(message.updates) != {"value"}:
             return "GuiUpdateMessage other than a value"
         if not _scalar_or_vector(message.updates["value"]):
             return "GuiUpdateMessage with a structured value"
-    elif isinstance(message, _Camera):
+    elif isinstance(message, CameraMessage):
         numbers = (*message.wxyz, *message.position, *message.look_at, *message.up_direction)
         if not _finite(*numbers, message.fov, message.near, message.far):
             return "ViewerCameraMessage with a value that is not finite"
-    elif isinstance(message, _GizmoUpdate) and not _finite(*message.wxyz, *message.position):
+    elif isinstance(message, GizmoUpdate) and not _finite(*message.wxyz, *message.position):
         return "TransformControlsUpdateMessage with a value that is not finite"
     return None
 
@@ -322,52 +244,10 @@ def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: Rela
                 await ws.close()
 
 
-# ---- what the app learns of a tab ----------------------------------------------------------------
-@dataclass(frozen=True)
-class Facts:
-    """What the relay said of a viser client's connection."""
-
-    relayed: bool
-    peer: str = ""
-    instructor: bool = False
-
-
-def facts_of(server: viser.ViserServer, client_id: int, secret: str | None) -> Facts:
-    """The relay's headers on ``client_id``'s connection (viser keeps the websockets
-    connection of each live client; its handshake request carries them)."""
-    if secret is None:  # no relay in front (tests that build viser alone)
-        return Facts(relayed=True)
-    connection = server._websock_server._live_connections.get(client_id)  # type: ignore[attr-defined]
-    request = getattr(connection, "request", None)
-    if request is None:
-        return Facts(relayed=False)
-    given = str(request.headers.get(RELAY_HEADER, ""))
-    if not hmac.compare_digest(given.encode(), secret.encode()):
-        return Facts(relayed=False)
-    return Facts(
-        relayed=True,
-        peer=str(request.headers.get(PEER_HEADER, ""))[:64],
-        instructor=request.headers.get(INSTRUCTOR_HEADER) == "1",
-    )
-
-
-def close_connection(server: viser.ViserServer, client_id: int) -> None:
-    """Close a viser client's websocket (a connection that did not come through the relay)."""
-    connection = server._websock_server._live_connections.get(client_id)  # type: ignore[attr-defined]
-    loop = server._event_loop  # type: ignore[attr-defined]
-    if connection is not None and loop is not None:
-        asyncio.run_coroutine_threadsafe(connection.close(1008, "not through the relay"), loop)
-
-
 def disable_share_tunnel(server: viser.ViserServer) -> None:
     """Make viser's share tunnel impossible: no handler for its request messages, and the
     method that opens it refuses. (Hiding the share button only hides the button.)"""
-    from viser import _messages
-
-    infra = server._websock_server  # type: ignore[attr-defined]
-    for message_cls in (_messages.ShareUrlRequest, _messages.ShareUrlDisconnect):
-        if message_cls in infra._incoming_handlers:
-            infra.unregister_handler(message_cls)
+    unregister_handlers(server, ("ShareUrlRequest", "ShareUrlDisconnect"))
 
     def refuse(*_args: object, **_kwargs: object) -> None:
         return None

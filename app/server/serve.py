@@ -38,6 +38,7 @@ from app.server.relay import (
     disable_share_tunnel,
     origins_for,
 )
+from app.server.viser_server import start_viser
 
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
 #: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
@@ -61,13 +62,6 @@ def viser_client_html() -> str:
         for name in PAGE_SCRIPTS
     )
     return page[:head] + scripts + page[head:]
-
-
-def start_viser() -> viser.ViserServer:
-    """A viser server on a free loopback port (its banner is swallowed: it is not the URL)."""
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    return server
 
 
 def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:

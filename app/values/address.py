@@ -15,6 +15,7 @@ import urllib.parse
 from dataclasses import dataclass, field
 
 from app.values.state import ZERO4, StudentState
+from content import LANGUAGES
 from models.derivation.robot import JOINTS
 
 #: Longest address query read (a longer one is cut there).
@@ -113,7 +114,7 @@ def read(query: str, base: StudentState | None = None) -> Address:
         if key in ("q", "qd", "qdd"):
             changes[key] = _vector(key, value, corrections)
         elif key == "lang":
-            if value in ("fr", "en"):
+            if value in LANGUAGES:
                 changes["lang"] = value
             else:
                 corrections.append("lang: fr or en")

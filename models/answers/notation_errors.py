@@ -10,20 +10,18 @@ reads a message to find out what went wrong: code reads ``kind``.
 from __future__ import annotations
 
 import string
-import tomllib
 from functools import lru_cache
-from importlib import resources
 from typing import Any
 
+from content import load, require_lang
+
 #: The languages of the texts.
-LANGUAGES: tuple[str, ...] = ("fr", "en")
 
 
 @lru_cache(maxsize=1)
 def texts() -> dict[str, Any]:
     """``content/notation.toml``: the help of the notation and the sentence of each error kind."""
-    text = resources.files("content").joinpath("notation.toml").read_text("utf-8")
-    return tomllib.loads(text)
+    return load("notation.toml")
 
 
 def error_kinds() -> tuple[str, ...]:
@@ -65,6 +63,4 @@ class NotationError(ValueError):
 
     def message(self, lang: str = "en") -> str:
         """The sentence a student reads, in ``lang`` (plain text, not escaped)."""
-        if lang not in LANGUAGES:
-            raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
-        return fill(self.template(lang), self.data)
+        return fill(self.template(require_lang(lang)), self.data)

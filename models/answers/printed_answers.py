@@ -10,14 +10,13 @@ errata is whatever this comparison finds; nobody types it.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib import resources
 from typing import Any
 
 import sympy as sp
 
+from content import load
 from models.answers.notation import parse
 from models.derivation import symbols as s
 from models.derivation.derive import Derivation, derive
@@ -57,8 +56,7 @@ class Comparison:
 @lru_cache(maxsize=1)
 def printed_answers() -> tuple[PrintedAnswer, ...]:
     """Every printed answer of ``content/printed_answers.toml``, in the exercise's order."""
-    text = resources.files("content").joinpath("printed_answers.toml").read_text("utf-8")
-    data = tomllib.loads(text)
+    data = load("printed_answers.toml")
     out = []
     for item in data["answer"]:
         known = {"id", "question", "quantity", "label", "kind", "latex", "printed"}

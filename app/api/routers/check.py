@@ -9,6 +9,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
 from app import check
+from content import Lang
 
 _QUESTION = Literal["1b", "2a", "2c", "3a", "3b", "3c"]
 
@@ -47,7 +48,7 @@ class CheckRequest(BaseModel):
         'characters, e.g. "a1*c1 + a2*c12", "2a1 s2 (m2 lG2 + m3 a2)", '
         r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"'
     )
-    lang: Literal["fr", "en"] = "fr"
+    lang: Lang = "fr"
 
 
 class Hint(BaseModel):
@@ -114,6 +115,6 @@ def check_answer(request: CheckRequest, http: Request) -> Any:
 
 
 @router.get("/check/quantities")
-def check_quantities(lang: Annotated[Literal["fr", "en"], Query()] = "fr") -> dict[str, Any]:
+def check_quantities(lang: Annotated[Lang, Query()] = "fr") -> dict[str, Any]:
     """The checkable quantities of each question, with their labels, and the notation's help."""
     return check.quantities(lang)

@@ -4,18 +4,19 @@ derived result and the verdict, the errata explained."""
 from __future__ import annotations
 
 from dataclasses import asdict
-from typing import Any, Literal
+from typing import Any
 
 from fastapi import APIRouter
 
 from app.html.exercise_text import load_errata, load_exercise, load_remarks
 from app.values.panels import exercise_comparisons
+from content import Lang
 
 router = APIRouter(prefix="/api", tags=["exercise"])
 
 
 @router.get("/exercise")
-def exercise(lang: Literal["fr", "en"] = "fr") -> dict[str, Any]:
+def exercise(lang: Lang = "fr") -> dict[str, Any]:
     """Each question (text as printed, in French, or in English), its printed answers
     (LaTeX as printed, MathML), the derived results (sympy) and the comparisons; for each
     erratum, the explanation; and the remarks."""

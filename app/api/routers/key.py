@@ -3,18 +3,17 @@
 
 from __future__ import annotations
 
-from typing import Literal
-
 from fastapi import APIRouter
 from fastapi.responses import HTMLResponse
 
 from app.instructor.key_page import key_html
+from content import Lang
 
 router = APIRouter(tags=["key"])
 
 
 @router.get("/key", response_class=HTMLResponse)
-def key(lang: Literal["fr", "en"] = "fr") -> HTMLResponse:
+def key(lang: Lang = "fr") -> HTMLResponse:
     """The corrected key of the exercise in French or English: one self-contained HTML page
     (styles and maths font included) with a print stylesheet for A4."""
     return HTMLResponse(key_html(lang))
