@@ -38,7 +38,7 @@ from scipy.integrate import solve_ivp  # noqa: E402
 from benchmarks.machine import cpu_model, usable_cores  # noqa: E402
 from models.numeric import _generated_dynamics as gen  # noqa: E402
 from models.numeric.dynamics import forward_dynamics  # noqa: E402
-from models.numeric.evaluate import _param_values  # noqa: E402
+from models.numeric.validate import param_values  # noqa: E402
 from models.simulation import scenarios  # noqa: E402
 from models.simulation.integrators import _rk4_step  # noqa: E402
 from tests.support.pinocchio_model import build_model  # noqa: E402
@@ -81,7 +81,7 @@ def main() -> None:
         print(f"{k:>14}: {v}")
     results["machine"] = machine
 
-    p = _param_values(None)
+    p = param_values(None)
     model, _ = build_model()
     data = model.createData()
     zeros = np.zeros(4)

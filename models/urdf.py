@@ -50,7 +50,7 @@ import numpy.typing as npt
 
 from models.derivation.robot import JOINTS, PARAMETERS, dh_table
 from models.derivation.symbols import JOINT_NAMES
-from models.numeric.evaluate import resolve_params
+from models.numeric.validate import resolve_params
 
 #: The robot's name in the URDF.
 ROBOT_NAME = "cobra_i600_exercise"

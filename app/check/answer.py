@@ -25,6 +25,7 @@ from models.answers import notation
 #: Longest answer read, in characters.
 MAX_LENGTH = notation.MAX_LENGTH
 
+
 def quantity_or_error(question: str | None, quantity: str) -> ac.Quantity:
     """The catalogue entry of ``quantity`` (checked against ``question``), else ValueError."""
     entry = ac.catalogue().get(quantity)

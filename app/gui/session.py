@@ -51,7 +51,7 @@ from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.values.state import StudentState
 from app.viser_internals import event_loop
 from models.derivation.robot import JOINTS, PARAMETERS
-from models.numeric.evaluate import resolve_params
+from models.numeric.validate import resolve_params
 
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.

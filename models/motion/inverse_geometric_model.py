@@ -26,7 +26,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from models.derivation.robot import JOINTS
-from models.numeric.evaluate import joints_outside_limits, resolve_params
+from models.numeric.evaluate import joints_outside_limits
+from models.numeric.validate import resolve_params
 
 ELBOWS: tuple[str, ...] = ("right", "left")
 

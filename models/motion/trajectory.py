@@ -58,7 +58,8 @@ import numpy.typing as npt
 
 from models.derivation.robot import JOINTS
 from models.motion.inverse_geometric_model import ELBOWS, inverse_geometric_model
-from models.numeric.evaluate import Evaluation, evaluate, evaluate_batch, resolve_params
+from models.numeric.evaluate import Evaluation, evaluate, evaluate_batch
+from models.numeric.validate import resolve_params
 
 FloatArray = npt.NDArray[np.float64]
 

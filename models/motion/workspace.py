@@ -38,7 +38,8 @@ import numpy.typing as npt
 
 from models.derivation.robot import JOINTS
 from models.motion.inverse_geometric_model import ELBOWS
-from models.numeric.evaluate import evaluate_batch, resolve_params
+from models.numeric.evaluate import evaluate_batch
+from models.numeric.validate import resolve_params
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]

@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from models.numeric import _generated_dynamics as gen
-from models.numeric.evaluate import _matrix, _param_values, _vector
+from models.numeric.validate import matrix_n4, param_values, vector4
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -34,7 +34,7 @@ FloatArray = npt.NDArray[np.float64]
 def _q(value: Any) -> tuple[float, float, float, float]:
     if value is None:
         raise ValueError("q: required, 4 numbers [θ1, θ2, d3, θ4]")
-    return _vector(value, "q")
+    return vector4(value, "q")
 
 
 def forward_dynamics(
@@ -49,7 +49,7 @@ def forward_dynamics(
     a wrong shape, a non-number, NaN or inf, or a parameter out of its bounds.
     """
     qv = _q(q)
-    args = (*qv, *_vector(qd, "qd"), *_vector(tau, "tau"), *_param_values(params))
+    args = (*qv, *vector4(qd, "qd"), *vector4(tau, "tau"), *param_values(params))
     return np.array(gen.forward(*args))
 
 
@@ -60,11 +60,11 @@ def forward_dynamics_batch(
     params: Mapping[str, float] | None = None,
 ) -> FloatArray:
     """q̈ over N states: ``Q``, ``Qd``, ``Tau`` of shape (N, 4) → (N, 4). No Python loop."""
-    q_arr = _matrix(Q, "Q", None)
+    q_arr = matrix_n4(Q, "Q", None)
     n = q_arr.shape[0]
-    qd_arr = _matrix(Qd, "Qd", n)
-    tau_arr = _matrix(Tau, "Tau", n)
-    p = _param_values(params)
+    qd_arr = matrix_n4(Qd, "Qd", n)
+    tau_arr = matrix_n4(Tau, "Tau", n)
+    p = param_values(params)
     out = np.empty((4, n))
     gen.forward_batch(*q_arr.T, *qd_arr.T, *tau_arr.T, *p, out)
     return np.ascontiguousarray(out.T)
@@ -76,7 +76,7 @@ def mass_and_bias(
     params: Mapping[str, float] | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """(H (4, 4), b (4,)) with ``b = B [q̇²] + C [q̇ᵢq̇ⱼ] + G``, so that ``τ = H q̈ + b``."""
-    flat = gen.mass_and_bias(*_q(q), *_vector(qd, "qd"), *_param_values(params))
+    flat = gen.mass_and_bias(*_q(q), *vector4(qd, "qd"), *param_values(params))
     return np.array(flat[:16]).reshape(4, 4), np.array(flat[16:])
 
 
@@ -84,11 +84,11 @@ def mass_and_bias_batch(
     Q: npt.ArrayLike, Qd: npt.ArrayLike | None = None, params: Mapping[str, float] | None = None
 ) -> tuple[FloatArray, FloatArray]:
     """(H (N, 4, 4), b (N, 4)) over N states. No Python loop."""
-    q_arr = _matrix(Q, "Q", None)
+    q_arr = matrix_n4(Q, "Q", None)
     n = q_arr.shape[0]
-    qd_arr = _matrix(Qd, "Qd", n)
+    qd_arr = matrix_n4(Qd, "Qd", n)
     out = np.empty((20, n))
-    gen.mass_and_bias_batch(*q_arr.T, *qd_arr.T, *_param_values(params), out)
+    gen.mass_and_bias_batch(*q_arr.T, *qd_arr.T, *param_values(params), out)
     return np.moveaxis(out[:16].reshape(4, 4, n), -1, 0), np.ascontiguousarray(out[16:].T)
 
 

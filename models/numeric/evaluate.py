@@ -16,14 +16,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Mapping, Sequence
-from numbers import Real
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from models.derivation.robot import DEFAULT_PARAMS, JOINTS, PARAMETERS
+from models.derivation.robot import JOINTS
 from models.numeric import _generated_evaluator as gen
+from models.numeric.validate import matrix_n4, missing, param_values, vector4
 
 #: |sin θ2| (the reduced Jacobian's |det| / (a1 a2)) at or below which a pose is singular.
 SINGULAR_TOLERANCE = 1e-9
@@ -35,11 +35,7 @@ UNITS_OF_FIELDS: dict[str, str] = dict(getattr(gen, "UNITS", {}))  # {} only whi
 TAU_TERMS: tuple[str, ...] = ("inertial", "centrifugal", "coriolis", "gravity")
 
 _LAYOUT: dict[str, tuple[int, tuple[int, ...]]] = {n: (o, sh) for n, o, sh in gen.LAYOUT}
-_PARAM_NAMES: tuple[str, ...] = tuple(PARAMETERS)
-_DEFAULT_PARAM_VALUES: tuple[float, ...] = tuple(DEFAULT_PARAMS[n] for n in _PARAM_NAMES)
-_ZEROS = (0.0, 0.0, 0.0, 0.0)
 _CHUNK = 8192  # configurations per call of the generated batch code
-_FAST_SEQUENCES = (list, tuple)
 _NAMES: tuple[str, ...] = (
     *(n for n in _LAYOUT if not n.startswith("tau_")),
     "tau_terms",
@@ -47,104 +43,6 @@ _NAMES: tuple[str, ...] = (
     "outside_limits",
     "over_speed_limits",
 )
-
-
-def _vector(value: Any, name: str) -> tuple[float, float, float, float]:
-    """Four finite reals, or ValueError naming the argument."""
-    if value is None:
-        return _ZEROS
-    if type(value) in _FAST_SEQUENCES and len(value) == 4:
-        a, b, c, d = value
-        if type(a) is float and type(b) is float and type(c) is float and type(d) is float:
-            if math.isfinite(a + b + c + d):
-                return a, b, c, d
-    try:
-        a, b, c, d = value
-    except (TypeError, ValueError):
-        shape = getattr(value, "shape", None)
-        raise ValueError(
-            f"{name}: expected 4 numbers [θ1, θ2, d3, θ4], got "
-            f"{'shape ' + str(shape) if shape is not None else type(value).__name__}"
-        ) from None
-    out = []
-    for x in (a, b, c, d):
-        if isinstance(x, bool) or not isinstance(x, Real):
-            raise ValueError(f"{name}: expected numbers, got {type(x).__name__}")
-        f = float(x)
-        if not math.isfinite(f):
-            raise ValueError(f"{name}: every entry must be finite, got {f}")
-        out.append(f)
-    return out[0], out[1], out[2], out[3]
-
-
-def _check_param(name: str, value: Any) -> float:
-    """The value as a float within the parameter's bounds
-    (:class:`models.derivation.robot.Parameter`)."""
-    spec = PARAMETERS.get(name)
-    if spec is None:
-        raise ValueError(f"params: unknown parameter {name!r}; known: {', '.join(_PARAM_NAMES)}")
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"params.{name}: expected a number, got {type(value).__name__}")
-    f = float(value)
-    if not math.isfinite(f):
-        raise ValueError(f"params.{name}: must be finite, got {f}")
-    low, high, unit = spec.minimum, spec.maximum, spec.unit
-    if spec.exclusive_minimum and f <= low:
-        word = "positive" if low == 0 else f"above {low:g} {unit}"
-        raise ValueError(f"params.{name}: must be {word}, got {f:g} {unit}")
-    if low == -high and abs(f) > high:
-        raise ValueError(f"params.{name}: at most {high:g} {unit} in size, got {f:g}")
-    if f < low:
-        if low == 0:
-            raise ValueError(f"params.{name}: must be zero or positive, got {f:g} {unit}")
-        raise ValueError(f"params.{name}: at least {low:g} {unit}, got {f:g}")
-    if f > high:
-        raise ValueError(f"params.{name}: at most {high:g} {unit}, got {f:g}")
-    return f
-
-
-def resolve_params(params: Mapping[str, Any] | None) -> dict[str, float]:
-    """The defaults of :data:`models.derivation.robot.DEFAULT_PARAMS` overridden by ``params``."""
-    if params is None:
-        return dict(DEFAULT_PARAMS)
-    if not isinstance(params, Mapping):
-        raise ValueError(
-            f"params: expected a mapping of names to numbers, got {type(params).__name__}"
-        )
-    out = dict(DEFAULT_PARAMS)
-    for name, value in params.items():
-        out[str(name)] = _check_param(str(name), value)
-    return out
-
-
-#: Parameter dicts already validated: ``tuple(params.items())`` → the values in
-#: :data:`_PARAM_NAMES` order. A hit skips the validation, the cost of which was 4× that
-#: of the evaluation itself. Booleans compare equal to 0 and 1, so a hit is taken only
-#: when no value is a bool (those are refused by the validation).
-_VALIDATED: dict[tuple[tuple[Any, Any], ...], tuple[float, ...]] = {}
-_VALIDATED_MAX = 512
-
-
-def _param_values(params: Mapping[str, Any] | None) -> tuple[float, ...]:
-    if params is None:
-        return _DEFAULT_PARAM_VALUES
-    if type(params) is dict:
-        try:
-            key = tuple(params.items())
-            hit = _VALIDATED.get(key)
-        except TypeError:  # an unhashable value: the validation says what is wrong
-            hit = key = None
-        if hit is not None and bool not in map(type, params.values()):
-            return hit
-    else:
-        key = None
-    resolved = resolve_params(params)
-    values = tuple(resolved[n] for n in _PARAM_NAMES)
-    if key is not None:
-        if len(_VALIDATED) >= _VALIDATED_MAX:
-            _VALIDATED.clear()
-        _VALIDATED[key] = values
-    return values
 
 
 def joints_outside_limits(q: Sequence[float]) -> list[str]:
@@ -256,38 +154,11 @@ def evaluate(
         unknown parameter, or a non-positive length or mass. Joint values outside
         the i600's limits are computed and listed in ``outside_limits``.
     """
-    qv = _vector(q, "q") if q is not None else _vector_missing()
-    qdv = _vector(qd, "qd")
-    qddv = _vector(qdd, "qdd")
-    flat = gen.scalar(*qv, *qdv, *qddv, *_param_values(params))
+    qv = vector4(q, "q") if q is not None else missing("q")
+    qdv = vector4(qd, "qd")
+    qddv = vector4(qdd, "qdd")
+    flat = gen.scalar(*qv, *qdv, *qddv, *param_values(params))
     return Evaluation(flat, qv, qdv)
-
-
-def _vector_missing() -> tuple[float, float, float, float]:
-    raise ValueError("q: required, 4 numbers [θ1, θ2, d3, θ4]")
-
-
-def _matrix(value: Any, name: str, n: int | None) -> npt.NDArray[np.float64]:
-    if value is None:
-        if n is None:
-            raise ValueError(f"{name}: required, shape (N, 4)")
-        return np.zeros((n, 4))
-    try:
-        arr = np.asarray(value)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name}: expected an array of shape (N, 4): {exc}") from None
-    if arr.dtype == bool or not (
-        np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)
-    ):
-        raise ValueError(f"{name}: expected numbers, got dtype {arr.dtype}")
-    arr = arr.astype(float, copy=False)
-    if arr.ndim != 2 or arr.shape[1] != 4:
-        raise ValueError(f"{name}: expected shape (N, 4), got {arr.shape}")
-    if n is not None and arr.shape[0] != n:
-        raise ValueError(f"{name}: expected {n} rows like Q, got {arr.shape[0]}")
-    if not np.isfinite(arr).all():
-        raise ValueError(f"{name}: every entry must be finite")
-    return arr
 
 
 def evaluate_batch(
@@ -305,11 +176,11 @@ def evaluate_batch(
     ``models.derivation.symbols.JOINT_NAMES[j]`` (:func:`joint_names` turns a row into the
     names :func:`evaluate` gives). No Python loop runs over the configurations.
     """
-    q_arr = _matrix(Q, "Q", None)
+    q_arr = matrix_n4(Q, "Q", None)
     n = q_arr.shape[0]
-    qd_arr = _matrix(Qd, "Qd", n)
-    qdd_arr = _matrix(Qdd, "Qdd", n)
-    p = _param_values(params)
+    qd_arr = matrix_n4(Qd, "Qd", n)
+    qdd_arr = matrix_n4(Qdd, "Qdd", n)
+    p = param_values(params)
     # One block per field, shape (size, N), so that each row the generated code
     # writes is contiguous and each block is an allocation of its own.
     blocks = {name: np.zeros((math.prod(shape), n)) for name, (_, shape) in _LAYOUT.items()}

@@ -27,7 +27,8 @@ import numpy.typing as npt
 from models.derivation.robot import JOINTS, PARAMETERS
 from models.motion.trajectory import plan_pick_and_place
 from models.numeric import _generated_dynamics as gen
-from models.numeric.evaluate import _param_values, _vector, evaluate, evaluate_batch, resolve_params
+from models.numeric.evaluate import evaluate, evaluate_batch
+from models.numeric.validate import param_values, resolve_params, vector4
 from models.simulation.integrators import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULT_STEP, Run, integrate
 
 FloatArray = npt.NDArray[np.float64]
@@ -94,8 +95,8 @@ def free(
     """τ = 0 from (q0, q̇0): the arm coasts, the quill falls to its stop under gravity.
 
     Without a stop reached, T + V is conserved to the integrator's accuracy."""
-    qv, qdv = _vector(q0, "q0"), _vector(qd0, "qd0")
-    p = _param_values(params)
+    qv, qdv = vector4(q0, "q0"), vector4(qd0, "qd0")
+    p = param_values(params)
     run = integrate(
         lambda t, q, qd: (0.0, 0.0, 0.0, 0.0),
         qv,
@@ -158,11 +159,11 @@ def torque(
     law, breaks = torque_profile(j, profile, float(amplitude), float(start), float(width))
     run = integrate(
         law,
-        _vector(q0, "q0"),
-        _vector(qd0, "qd0"),
+        vector4(q0, "q0"),
+        vector4(qd0, "qd0"),
         duration,
         _grid(duration, samples),
-        _param_values(params),
+        param_values(params),
         method,
         rtol,
         atol,
@@ -315,7 +316,7 @@ def statics(
     produces no moment about z4: the links carry it, the motors don't. By duality it
     is the direction in which E cannot move (Jᵀ F = 0 exactly for F ⟂ image of J).
     """
-    qv = _vector(q0, "q0")
+    qv = vector4(q0, "q0")
     f = _vector3(force, "statics.force")
     m = _vector3(moment, "statics.moment")
     r = evaluate(qv, params=params)
@@ -381,8 +382,8 @@ def resolved_rate(
     reaching its range stops the motion there (``stopped_by``). q̈ is the derivative of
     the sampled q̇; τ = H q̈ + B [q̇²] + C [q̇ᵢq̇ⱼ] + G the efforts this motion needs.
     """
-    qv = np.array(_vector(q0, "q0"))
-    v = np.array(_vector(velocity, "resolved_rate.velocity"))
+    qv = np.array(vector4(q0, "q0"))
+    v = np.array(vector4(velocity, "resolved_rate.velocity"))
     if not (math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration: expected a positive time (s), got {duration!r}")
     n = _grid(duration, samples)
@@ -390,7 +391,7 @@ def resolved_rate(
         raise ValueError("q0: outside the i600's joint ranges")
     stopped: dict[str, Any] | None = None
 
-    p = _param_values(params)
+    p = param_values(params)
     vl = v.tolist()
     top = _MAX_SPEED.tolist()
 

@@ -127,11 +127,11 @@ def test_an_inelastic_impact_stops_the_joint_conserves_the_other_momenta_and_los
 def test_generated_joint_rates_solve_the_reduced_jacobian(q, v) -> None:
     """q̇ = adj(J) V / det J (generated) equals a numerical solve of J q̇ = V, rows vx vy vz ωz."""
     from models.numeric import _generated_dynamics as gen
-    from models.numeric.evaluate import _param_values
+    from models.numeric.validate import param_values
 
     jac = np.asarray(evaluate(q)["J_R0"])[[0, 1, 2, 5], :]
     if abs(np.linalg.det(jac)) < 1e-4:
         return  # near θ2 = 0 both sides blow up; the saturation tests cover it
     expected = np.linalg.solve(jac, v)
-    got = np.array(gen.joint_rates(*q, *v, *_param_values(None)))
+    got = np.array(gen.joint_rates(*q, *v, *param_values(None)))
     np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9)
