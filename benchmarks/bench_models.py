@@ -3,7 +3,8 @@
 Prints readable lines, then one JSON line with every number. Measures, from one run:
 
 * the machine (CPU model, cores, Python and library versions, OPENBLAS_CORETYPE if set);
-* one ``models.evaluate(q, qd, qdd)``, and evaluate plus reading every field (fields are lazy);
+* one ``models.evaluate(q, qd, qdd)`` with lists of floats and with numpy arrays, and evaluate
+  plus reading every field (fields are lazy);
 * ``models.evaluate_batch`` over 100,000 configurations, per configuration (cold and median);
 * pinocchio's forwardKinematics + updateFramePlacements + computeFrameJacobian + crba + rnea on
   the same state, with the model of ``tests/support/pinocchio_model.py`` (the one the tests check);
@@ -128,6 +129,16 @@ def main() -> None:
     results["evaluate"] = ev
     results["evaluate_read_all"] = ev_read
 
+    # numpy arrays, as pinocchio takes them (and as a user holding arrays calls it).
+    aq, aqd, aqdd = (np.array(x) for x in (q, qd, qdd))
+    models.evaluate(aq, aqd, aqdd)
+    ev_arrays = per_call(lambda: models.evaluate(aq, aqd, aqdd))
+    print(
+        f"evaluate with numpy arrays (4,): median {ev_arrays['median_s'] * 1e6:.2f} µs/call "
+        f"(min {ev_arrays['min_s'] * 1e6:.2f})"
+    )
+    results["evaluate_arrays"] = ev_arrays
+
     # A full parameter dict (every parameter given, as the API and the GUI pass them).
     params = {name: value * 1.05 for name, value in DEFAULT_PARAMS.items()}
     models.evaluate(q, qd, qdd, params)
@@ -227,6 +238,12 @@ def main() -> None:
         f"evaluate / pinocchio: {ratio_eval:.2f}x (target ≤ {TARGET_EVALUATE_VS_PIN}x: "
         f"{'met' if met_eval else 'NOT met'})"
     )
+    ratio_arrays = ev_arrays["median_s"] / pin_all["median_s"]
+    met_arrays = ratio_arrays <= TARGET_EVALUATE_VS_PIN
+    print(
+        f"evaluate with numpy arrays / pinocchio: {ratio_arrays:.2f}x (target ≤ "
+        f"{TARGET_EVALUATE_VS_PIN}x: {'met' if met_arrays else 'NOT met'})"
+    )
     print(f"evaluate + read all / pinocchio: {ratio_read:.2f}x (no target)")
     ratio_params = ev_params["median_s"] / pin_all["median_s"]
     ratio_params_new = ev_params_new["median_s"] / pin_all["median_s"]
@@ -253,6 +270,8 @@ def main() -> None:
         "target_evaluate_vs_pinocchio": TARGET_EVALUATE_VS_PIN,
         "target_batch_vs_pinocchio": TARGET_BATCH_VS_PIN,
         "evaluate_target_met": met_eval,
+        "evaluate_arrays_vs_pinocchio": ratio_arrays,
+        "evaluate_arrays_target_met": met_arrays,
         "evaluate_params_vs_pinocchio": ratio_params,
         "evaluate_params_unseen_vs_pinocchio": ratio_params_new,
         "batch_params_per_config_vs_pinocchio": ratio_batch_params,

@@ -14,9 +14,10 @@ import viser
 import viser.transforms as vtf
 
 from app.gui.guard import clamp, finite, one_of
-from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TAU_UNITS, TERM_COLOURS
+from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
 from app.i18n import table
 from app.values.motion import cycle_state, cycle_values, gizmo_target, workspace_values
+from app.values.units import JOINT_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
@@ -116,7 +117,7 @@ class MotionControls:
 
         text = w["cycle_time"].format(t=data["cycle_time"])
         gui.add_html(f'<div style="font-size:0.85em">{text}</div>')
-        names = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
+        names = JOINT_LABELS
         for title, values in (("q(t)", data["q_display"]), ("q̇(t)", data["qd_display"])):
             plot(
                 title,
@@ -127,16 +128,11 @@ class MotionControls:
                 2.2,
             )
         terms = data["tau_terms"]
-        for j, unit in enumerate(TAU_UNITS):
-            curves = [(f"τ{j + 1} ({unit})", TAU_COLOUR, data["tau"][:, j])]
+        for j, label in enumerate(TAU_LABELS):
+            curves = [(label, TAU_COLOUR, data["tau"][:, j])]
             curves += [
-                (label, TERM_COLOURS[name], terms[name][:, j])
-                for label, name in (
-                    ("H q̈", "inertial"),
-                    ("B [q̇²]", "centrifugal"),
-                    ("C [q̇q̇]", "coriolis"),
-                    ("G", "gravity"),
-                )
+                (symbol, TERM_COLOURS[name], terms[name][:, j])
+                for name, symbol in TAU_TERM_SYMBOLS.items()
             ]
             plot(f"τ{j + 1}(t)", curves, 2.2)
         plot("det J(t)", [("det ²J (m²)", BAD, data["det_J_R2"])], 2.6)

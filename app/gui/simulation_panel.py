@@ -19,6 +19,7 @@ from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
 from app.i18n import t
 from app.requests import SimulateRequest
 from app.values.simulation import simulate
+from app.values.units import DISPLAY_FACTORS, JOINT_LABELS, TAU_TERM_SYMBOLS
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
@@ -26,10 +27,10 @@ if TYPE_CHECKING:
 _SCENARIOS = ("free", "torque", "control", "statics", "resolved_rate")
 _JOINTS = ("θ1", "θ2", "d3", "θ4")
 _COLOURS = JOINT_COLOURS
-_TERMS = (("H q̈", "inertial"), ("B [q̇²]", "centrifugal"), ("C [q̇q̇]", "coriolis"), ("G", "gravity"))
+_TERMS = tuple((symbol, name) for name, symbol in TAU_TERM_SYMBOLS.items())
 _TERM_COLOURS = TERM_COLOURS
 #: SI → display (°, °, mm, °) for each joint.
-_DISPLAY = np.array([180 / math.pi, 180 / math.pi, 1000.0, 180 / math.pi])
+_DISPLAY = DISPLAY_FACTORS
 _FPS = 30.0
 _JOG = 0.5  # s
 _FORCE_SCALE = 0.005  # m of arrow per N
@@ -275,7 +276,7 @@ class SimulationControls:
 
         q = np.asarray(r["q"]) * _DISPLAY
         qd = np.asarray(r["qd"]) * _DISPLAY
-        labels = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
+        labels = JOINT_LABELS
         plot(
             "q(t)", [(n, c, q[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))]
         )

@@ -6,8 +6,10 @@ from __future__ import annotations
 import html
 from typing import Any
 
-from app.html.style import BAD, GOOD, TAU_COLOUR, TAU_UNITS, TERM_COLOURS, WARNING
+from app.html.style import BAD, GOOD, TAU_COLOUR, TERM_COLOURS, WARNING
 from app.i18n import t
+from app.values.units import TAU_UNITS
+from models.numeric.evaluate import TAU_TERMS
 
 BOX = (
     "margin:6px 0;padding:6px 8px;border-radius:6px;"
@@ -74,7 +76,7 @@ def bars_html(values: dict[str, Any]) -> str:
     """τ_i and its four terms as horizontal bars (signed), with the numbers."""
     terms = values["numbers"]["tau_terms"]
     tau = values["numbers"]["tau"]
-    names = ("inertial", "centrifugal", "coriolis", "gravity")
+    names = TAU_TERMS
     colours = TERM_COLOURS
     scale = max([abs(x) for n in names for x in terms[n]] + [abs(x) for x in tau] + [1e-9])
     units = TAU_UNITS

@@ -1,5 +1,5 @@
-"""Colours and display units of the panels and plots, in one place (a term of τ has the
-same colour in the τ bars, the cycle's plots and the simulation's)."""
+"""Colours of the panels and plots, in one place (a term of τ has the same colour in the τ
+bars, the cycle's plots and the simulation's). Display units are in :mod:`app.values.units`."""
 
 from __future__ import annotations
 
@@ -18,5 +18,3 @@ GOOD = "#1e7a46"
 WARNING = "#b36b00"
 BAD = "#c62828"
 NEUTRAL = "#3b6fb6"
-#: Units of τ's entries, joint by joint (d3 is prismatic: a force).
-TAU_UNITS: tuple[str, ...] = ("N·m", "N·m", "N", "N·m")

@@ -15,6 +15,7 @@ import urllib.parse
 from dataclasses import dataclass, field
 
 from app.values.state import ZERO4, StudentState
+from app.values.units import to_display, to_si
 from content import LANGUAGES
 from models.derivation.robot import JOINTS
 
@@ -24,15 +25,6 @@ MAX_QUERY = 512
 TABS: tuple[str, ...] = ("1", "2", "3", "cycle", "sim")
 #: Display ranges of q̇ and q̈ (degrees or mm per s, s²), as the sliders have them.
 ACC_RANGE = (3000.0, 3000.0, 10000.0, 6000.0)
-
-
-def to_display(joint_index: int, value_si: float) -> float:
-    """SI (rad, m) to what a person reads (degrees, millimetres)."""
-    return value_si * 1000 if JOINTS[joint_index].kind == "prismatic" else math.degrees(value_si)
-
-
-def to_si(joint_index: int, value: float) -> float:
-    return value / 1000 if JOINTS[joint_index].kind == "prismatic" else math.radians(value)
 
 
 def display_ranges() -> dict[str, tuple[tuple[float, float], ...]]:

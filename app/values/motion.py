@@ -7,13 +7,13 @@ model, ``workspace_grid``, the planned cycle evaluated by one ``evaluate_batch``
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
+from app.values.units import DISPLAY_FACTORS
 from models.motion.inverse_geometric_model import inverse_geometric_model
 from models.motion.trajectory import Trajectory, plan_pick_and_place
 from models.motion.workspace import workspace_boundary, workspace_grid
@@ -79,14 +79,13 @@ def cycle_values(params: Mapping[str, float] | None = None) -> dict[str, Any]:
     items = tuple(sorted((params or {}).items()))
     trajectory = _planned(items)
     data = trajectory.evaluate(dict(items) or None)
-    deg = np.array([180 / math.pi, 180 / math.pi, 1000.0, 180 / math.pi])
     return {
         "trajectory": trajectory,
         "t": data.t,
         "cycle_time": data.cycle_time,
         "boundaries": data.boundaries,
-        "q_display": data.q * deg,  # °, °, mm, °
-        "qd_display": data.qd * deg,  # °/s, °/s, mm/s, °/s
+        "q_display": data.q * DISPLAY_FACTORS,  # °, °, mm, °
+        "qd_display": data.qd * DISPLAY_FACTORS,  # °/s, °/s, mm/s, °/s
         "tau": data.tau,
         "tau_terms": data.tau_terms,
         "det_J_R2": data.det_J_R2,

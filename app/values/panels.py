@@ -20,6 +20,7 @@ from app.html import typeset
 from app.i18n import t
 from app.values.cache import cached
 from app.values.state import THETA3_CHOICES, StudentState
+from app.values.units import joint_text
 from models import derive, evaluate
 from models.answers.printed_answers import compare_all, display_form
 from models.derivation.derive import Derivation
@@ -215,16 +216,13 @@ def _readout(result: Evaluation, q: tuple[float, ...]) -> dict[str, str]:
     """Values a person reads: degrees and millimetres, labelled."""
     a04 = result["A04"]
     out = {}
-    for joint, value in zip(JOINTS, q, strict=True):
-        if joint.kind == "revolute":
-            out[joint.name] = f"{math.degrees(value):.1f}°"
-        else:
-            out[joint.name] = f"{value * 1000:.1f} mm"
+    for i, (joint, value) in enumerate(zip(JOINTS, q, strict=True)):
+        out[joint.name] = joint_text(i, value)
     out["E"] = (
         f"x = {a04[0, 3] * 1000:.1f} mm, y = {a04[1, 3] * 1000:.1f} mm, "
         f"z = {a04[2, 3] * 1000:.1f} mm"
     )
-    out["phi"] = f"{math.degrees(math.atan2(a04[1, 0], a04[0, 0])):.1f}°"
+    out["phi"] = f"{round(math.degrees(math.atan2(a04[1, 0], a04[0, 0])), 1) + 0.0:.1f}°"
     return out
 
 
