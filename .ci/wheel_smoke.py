@@ -108,7 +108,7 @@ def main() -> int:
             sim = {"scenario": "free", "duration": 0.2, "samples": 21}
             code, body = request(base + "/api/simulate", sim)
             check("a simulation", code == 200 and len(json.loads(body)["t"]) == 21, body[:300])
-            code, body = request(base + "/api/urdf")
+            code, body = request(base + "/api/robot/urdf")
             check("the URDF", code == 200 and b"<robot" in body, body[:200])
             code, body = request(base + "/")
             check("the page", code == 200 and b"<script" in body and b"viser" in body, body[:200])

@@ -331,7 +331,7 @@ class Classroom:
     def _yield_to_explorers(self, until: float) -> None:
         """Wait while students' own moves are refreshed, until ``until`` at most."""
         with self._calm:
-            left = until - time.monotonic()
+            left = until - self.clock()
             if self._exploring and left > 0:
                 self._calm.wait_for(lambda: self._exploring == 0, left)
 
@@ -389,7 +389,7 @@ class Classroom:
                 continue
             source, q, qd, qdd = pending
             last_source = source
-            started = time.monotonic()
+            started = self.clock()
             followers = self._followers(source)
             tabs = len(self.members)
             plan = round_plan(tabs, len(followers), slowdown)
@@ -421,8 +421,8 @@ class Classroom:
                 except Exception:  # no loop to ask (stopping): keep the plan
                     pass
             self.slowdown = slowdown
-            last_round = time.monotonic()
-            time.sleep(max(0.0, plan.period - (time.monotonic() - started)))
+            last_round = self.clock()
+            time.sleep(max(0.0, plan.period - (self.clock() - started)))
 
     def stop(self) -> None:
         with self._wake:

@@ -86,7 +86,7 @@ class MotionControls:
                 lambda e: self.play() if e.target.value == w["play"] else self.pause()
             )
             h["speed"] = gui.add_dropdown(w["speed"], tuple(_SPEEDS), initial_value="×0.25")
-            cycle = cycle_values(dict(self.session.state.params) or None)
+            cycle = cycle_values(self.session.state.overrides())
             h["time"] = gui.add_slider(
                 w["time"], 0.0, round(cycle["cycle_time"], 3), 0.001, round(self.t, 3)
             )
@@ -101,7 +101,7 @@ class MotionControls:
     def build_plots(self, gui: viser.GuiApi) -> None:
         """The cycle's plots, in the exercise panel's "Cycle" part (built when opened)."""
         w = self.words()
-        data = cycle_values(dict(self.session.state.params) or None)
+        data = cycle_values(self.session.state.overrides())
         t = np.asarray(data["t"], dtype=float)
         colours = JOINT_COLOURS
 
@@ -170,7 +170,7 @@ class MotionControls:
         x_axis = rotation.as_matrix()[:, 0]
         phi = math.atan2(float(x_axis[1]), float(x_axis[0]))
         elbow = one_of(self.h["elbow"].value, ("right", "left"), "right") if self.h else "right"
-        result = gizmo_target(x, y, z, phi, elbow, dict(self.session.state.params) or None)
+        result = gizmo_target(x, y, z, phi, elbow, self.session.state.overrides())
         if result["ok"]:
             self.session.set_pose(tuple(result["q"]))
         else:
@@ -204,7 +204,7 @@ class MotionControls:
         if key == self._workspace_key:
             return
         self._workspace_key = key
-        ws = workspace_values(z, dict(state.params) or None)
+        ws = workspace_values(z, state.overrides())
         if len(ws["points"]):
             self.cloud.points = ws["points"].astype(np.float32)
             self.cloud.colors = ws["colours"]
@@ -226,7 +226,7 @@ class MotionControls:
     def _scrubbed(self) -> None:
         """The time slider moved (its value checked: the browser's word is not trusted)."""
         handle = self.h["time"]
-        top = float(cycle_values(dict(self.session.state.params) or None)["cycle_time"])
+        top = float(cycle_values(self.session.state.overrides())["cycle_time"])
         checked = clamp(handle.value, 0.0, top, self.t)
         if checked.changed:
             self._quiet_time = True
@@ -241,7 +241,7 @@ class MotionControls:
         self._go_to(t)
 
     def _go_to(self, t: float) -> None:
-        q, qd, qdd = cycle_state(dict(self.session.state.params) or None, t)
+        q, qd, qdd = cycle_state(self.session.state.overrides(), t)
         self.session.set_pose(tuple(q), tuple(qd), tuple(qdd))
 
     def _run(self) -> None:
@@ -250,7 +250,7 @@ class MotionControls:
         while self.playing:
             now = time.monotonic()
             speed = _SPEEDS.get(str(self.h["speed"].value), 0.25) if self.h else 0.25
-            cycle = cycle_values(dict(self.session.state.params) or None)["cycle_time"]
+            cycle = cycle_values(self.session.state.overrides())["cycle_time"]
             self.t = (self.t + (now - last) * speed) % cycle
             last = now
             try:

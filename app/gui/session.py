@@ -5,21 +5,23 @@ Each tab gets a :class:`Session` built in ``on_client_connect`` with the tab's o
 read their handles, update the state, call :func:`app.values.panels.panel_values` and
 write the handles: nothing more.
 
-A tab is kept light: only the open part of the exercise is built and written
-(:mod:`app.gui.exercise_panel`), a handle is written only when its content changed,
-the scene sends only the nodes that moved, and moves that arrive faster than the tab
-can be refreshed are merged (the latest pose wins; none is queued). A student who
-follows the instructor sees the classroom's one shared arm (:mod:`app.gui.stage`),
-drawn once for the whole class, and only their readout and sliders are written.
+The pieces, each in a module of its own: the control panel's handles
+(:mod:`app.gui.controls`), moves merged while a refresh runs (:mod:`app.gui.moves`),
+follow-me (:mod:`app.gui.follow_me`), writes that callbacks must ignore
+(:mod:`app.gui.quiet`), the exercise's parts (:mod:`app.gui.exercise_panel`) and the scene
+(:mod:`app.gui.scene`).
+
+A tab is kept light: only the open part of the exercise is built and written, a handle is
+written only when its content changed, the scene sends only the nodes that moved, and moves
+that arrive faster than the tab can be refreshed are merged (the latest pose wins; none is
+queued).
 """
 
 from __future__ import annotations
 
 import contextlib
-import math
 import threading
 import time
-from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -29,10 +31,22 @@ from app.check import Checker, check_answer
 from app.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
 from app.gui.connection import Facts, close_connection, facts_of
+from app.gui.controls import (
+    EXERCISE_PANEL_WIDTH,
+    GROUPS,
+    PRESETS,
+    Controls,
+    Extras,
+    Layout,
+    build_controls,
+)
 from app.gui.exercise_panel import ExercisePanel
+from app.gui.follow_me import FollowMe
 from app.gui.guard import clamp
 from app.gui.motion_panel import MotionControls
+from app.gui.moves import MoveCoalescer
 from app.gui.panels_first import panels_then_scene
+from app.gui.quiet import Quiet
 from app.gui.scene import (
     ArmScene,
     SceneGeometry,
@@ -45,47 +59,12 @@ from app.gui.simulation_panel import SimulationControls
 from app.gui.stage import Stage
 from app.html import render
 from app.i18n import t
-from app.instructor.key_page import key_link_html
 from app.values import address
 from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.values.state import StudentState
+from app.values.units import to_display, to_si
 from app.viser_internals import event_loop
-from models.derivation.robot import JOINTS, PARAMETERS
 from models.numeric.validate import resolve_params
-
-#: Width (px) of the browser's canvas at connection below which the exercise goes into the
-#: one control panel (phones, tablets), instead of a wide panel of its own on the right.
-WIDE_LAYOUT_MIN_WIDTH = 1280
-#: Below this width (px) the page is a phone's: viser's own bottom sheet holds both panels.
-PHONE_LAYOUT_MAX_WIDTH = 700
-EXERCISE_PANEL_WIDTH = 640
-CONTROL_PANEL_WIDTH = 330
-#: The label of the hidden text input by which the page tells its address (address.js).
-ADDRESS_CHANNEL = "scara-lab-address"
-
-#: Named poses (SI): the exercise's check, the reachable singularity, a typical pick.
-PRESETS: dict[str, tuple[float, float, float, float]] = {
-    "q = 0": (0.0, 0.0, 0.0, 0.0),
-    "θ2 = 0 (singular)": (math.radians(30), 0.0, 0.100, 0.0),
-    "pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
-}
-
-_JOINT_LABELS = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
-_SPEED_LABELS = ("θ̇1 (°/s)", "θ̇2 (°/s)", "ḋ3 (mm/s)", "θ̇4 (°/s)")
-_ACC_LABELS = ("θ̈1 (°/s²)", "θ̈2 (°/s²)", "d̈3 (mm/s²)", "θ̈4 (°/s²)")
-# Parameters as people type them: lengths in mm, the rest SI.
-_PARAM_DISPLAY: dict[str, tuple[str, float]] = {
-    "m1": ("m1 (kg)", 1.0),
-    "m2": ("m2 (kg)", 1.0),
-    "m3": ("m3 (kg)", 1.0),
-    "lG1": ("lG1 (mm)", 1000.0),
-    "lG2": ("lG2 (mm)", 1000.0),
-    "I4": ("I4 (kg·m²)", 1.0),
-    "g": ("g (m/s²)", 1.0),
-}
-
-_to_display = address.to_display
-_to_si = address.to_si
 
 
 @lru_cache(maxsize=256)
@@ -95,20 +74,6 @@ def _geometry(state: StudentState) -> SceneGeometry:
     return scene_geometry(
         values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX, state.lang
     )
-
-
-@dataclass
-class Handles:
-    """The GUI handles of one tab's control panel."""
-
-    status: viser.GuiHtmlHandle | None = None
-    q: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
-    qd: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
-    qdd: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
-    params: dict[str, viser.GuiNumberHandle[float]] = field(default_factory=dict)
-    frames: list[viser.GuiCheckboxHandle] = field(default_factory=list)
-    student_mode: viser.GuiCheckboxHandle | None = None
-    panel: viser.PanelHandle | None = None
 
 
 class Session:
@@ -138,21 +103,14 @@ class Session:
         self.frames_visible = [True] * 5
         self.lock = threading.RLock()
         self.ranges = address.display_ranges()
-        self._quiet = False
-        self._live_stale = False
-        #: A pose received while following that the readout and sliders do not show yet.
-        self._follow_stale = False
-        #: The value last written into each slider, by (q|qd|qdd, index): a slider that
-        #: still shows it was not moved by the student.
-        self._written: dict[tuple[str, int], float] = {}
-        # Moves merged while a refresh runs (the latest wins): see _schedule.
-        self._merge_lock = threading.Lock()
-        self._refreshing = False
-        self._dirty: set[str] = set()
-        width = int(client.camera.image_width or 0)
-        self.wide = width >= WIDE_LAYOUT_MIN_WIDTH
-        self.phone = 0 < width < PHONE_LAYOUT_MAX_WIDTH
-        self.handles = Handles()
+        self.quiet = Quiet()
+        #: The live matrices were not written with the last pose (a follower's, between
+        #: its turns): :meth:`FollowMe.flush` writes them.
+        self.live_stale = False
+        self.follow_me = FollowMe(self)
+        self.moves = MoveCoalescer(self._apply_moves)
+        self.layout = Layout.for_width(int(client.camera.image_width or 0))
+        self.controls = Controls()
         self.arm: ArmScene | None = build_scene(client.scene)
         self.on_stage = False
         self.motion = MotionControls(self)
@@ -167,7 +125,7 @@ class Session:
             self.build_gui()
             self.refresh(static=True)
 
-    # ---- what the exercise panel reads (app.gui.exercise_panel.Tab) ----------------------
+    # ---- what the panels read (app.gui.tab.Tab) -------------------------------------------
     @property
     def lang(self) -> str:
         return self.state.lang
@@ -176,9 +134,21 @@ class Session:
     def revealed(self) -> frozenset[str]:
         return self.state.revealed
 
+    @property
+    def wide(self) -> bool:
+        return self.layout.wide
+
+    @property
+    def phone(self) -> bool:
+        return self.layout.phone
+
     def values(self) -> dict[str, Any]:
         """The panel values of the current state."""
         return panel_values(self.state)
+
+    def geometry(self) -> SceneGeometry:
+        """The scene of the current state."""
+        return _geometry(self.state)
 
     # ---- building -------------------------------------------------------------------------
     def _new_exercise_panel(self) -> ExercisePanel:
@@ -186,196 +156,60 @@ class Session:
         return ExercisePanel(self, builders, self.state.theta3)
 
     def build_gui(self) -> None:
-        gui = self.client.gui
-        lang = self.state.lang
-        h = Handles()
-        gui.configure_theme(
-            show_share_button=False, control_width="medium", brand_color=(38, 110, 190)
+        extras = Extras(
+            classroom=self.classroom_controls.build if self.classroom_controls else None,
+            motion=self.motion.build_controls,
+            exercise=lambda gui: self.exercise.build(gui, self.exercise.open),
         )
-        if not self.phone:  # a phone keeps viser's own layout: a bottom sheet
-            gui.main_panel.dock_left()
-            gui.main_panel.set_width(CONTROL_PANEL_WIDTH)
-        gui.add_markdown("**SCARA Lab** — Adept Cobra i600")
-        if self.classroom_controls is not None:
-            self.classroom_controls.build()
-        language = gui.add_dropdown(
-            "Langue / Language",
-            ("Français", "English"),
-            initial_value="Français" if lang == "fr" else "English",
+        self.controls = build_controls(
+            self.client.gui,
+            self.state,
+            self,
+            self.ranges,
+            self.layout,
+            student_mode=self.student_mode,
+            frames_visible=self.frames_visible,
+            extras=extras,
         )
-        language.on_update(
-            lambda _: self.set_language("fr" if language.value == "Français" else "en")
-        )
-        h.status = gui.add_html("")
-        with gui.add_folder("q  (θ1, θ2, d3, θ4)"):
-            for i, label in enumerate(_JOINT_LABELS):
-                lo, hi = self.ranges["q"][i]
-                step = 1.0 if JOINTS[i].kind == "prismatic" else 0.5
-                s = gui.add_slider(
-                    label, min=lo, max=hi, step=step, initial_value=_to_display(i, self.state.q[i])
-                )
-                s.on_update(self._joint_callback("q"))
-                h.q.append(s)
-        h.qd = self._rate_sliders(gui, "q̇", "qd", _SPEED_LABELS, expand=True)
-        h.qdd = self._rate_sliders(gui, "q̈", "qdd", _ACC_LABELS, expand=False)
-        self.motion.build_controls(gui)
-        presets = gui.add_button_group("Poses", tuple(PRESETS))
-        presets.on_click(lambda event: self._preset(event.target.value))
-        reset = gui.add_button(t("reset", lang))
-        reset.on_click(lambda _: self.reset())
-        with gui.add_folder("Options", expand_by_default=False):
-            student_mode = gui.add_checkbox(
-                t("student_mode", lang), self.student_mode, hint=t("student_mode_hint", lang)
-            )
-            student_mode.on_update(lambda _: self.set_student_mode(bool(student_mode.value)))
-            h.student_mode = student_mode
-            gui.add_html(key_link_html(lang))  # the printable corrected key
-            for i in range(5):
-                cb = gui.add_checkbox(f"R{i}", self.frames_visible[i])
-                cb.on_update(self._frame_callback(i, cb))
-                h.frames.append(cb)
-        with gui.add_folder(t("masses_folder", lang), expand_by_default=False):
-            gui.add_markdown(t("illustrative", lang))
-            resolved = resolve_params(dict(self.state.params) or None)
-            for name, (label, factor) in _PARAM_DISPLAY.items():
-                spec = PARAMETERS[name]
-                num = gui.add_number(
-                    label,
-                    initial_value=round(resolved[name] * factor, 6),
-                    min=spec.minimum * factor,
-                    max=spec.maximum * factor,
-                    step=0.001,
-                    hint=spec.description,
-                )
-                num.on_update(self._param_callback(name, factor, num))
-                h.params[name] = num
-        channel = gui.add_text(ADDRESS_CHANNEL, "")
-        channel.on_update(lambda _: self._address_told(channel.value))
-        # The exercise, part by part, in a panel of its own: on a wide screen a wide column
-        # on the right; on a tablet below the controls in the one left column (the scene
-        # keeps most of the screen); a phone shows both as sections of its bottom sheet.
-        h.panel = gui.add_panel()
-        with h.panel.add_tab(t("exercise_panel", lang)):
-            self.exercise.build(gui, self.exercise.open)
-        if self.wide:
-            h.panel.dock_right()
-            h.panel.set_width(EXERCISE_PANEL_WIDTH)
-        elif not self.phone:
-            h.panel.dock_below(gui.main_panel)
-        else:
-            h.panel.expand()  # its section of the bottom sheet, open
-        self.handles = h
-        self._written = {
-            (name, i): handle.value
-            for name in ("q", "qd", "qdd")
-            for i, handle in enumerate(getattr(h, name))
-        }
+        self.follow_me.remember_sliders()
 
-    def _rate_sliders(
-        self,
-        gui: viser.GuiApi,
-        title: str,
-        which: str,
-        labels: tuple[str, ...],
-        expand: bool,
-    ) -> list[viser.GuiSliderHandle[float]]:
-        """A folder of four symmetric sliders (display units) for q̇ or q̈."""
-        handles = []
-        with gui.add_folder(title, expand_by_default=expand):
-            for i, label in enumerate(labels):
-                lo, hi = self.ranges[which][i]
-                s = gui.add_slider(
-                    label,
-                    min=lo,
-                    max=hi,
-                    step=hi / 200,
-                    initial_value=_to_display(i, getattr(self.state, which)[i]),
-                )
-                s.on_update(self._joint_callback(which))
-                handles.append(s)
-        return handles
+    # ---- callbacks: read handles, update state, refresh (app.gui.controls.ControlEvents) --
+    def slider_moved(self, group: str) -> None:
+        """A slider of ``group`` moved (merged with the moves that arrive meanwhile)."""
+        if not self.quiet:
+            self.moves.moved(group)
 
-    # ---- callbacks: read handles, update state, refresh -----------------------------------
-    def _joint_callback(self, which: str) -> Any:
-        def callback(_: Any) -> None:
-            if not self._quiet:
-                self._schedule(which)
-
-        return callback
-
-    def _schedule(self, which: str) -> None:
-        """A slider of ``which`` moved. One thread at a time refreshes this tab; a move that
-        arrives meanwhile is merged into the next refresh (the sliders' latest values), so
-        moves never queue up behind a slow refresh."""
-        with self._merge_lock:
-            self._dirty.add(which)
-            if self._refreshing:
-                return
-            self._refreshing = True
+    def _apply_moves(self, groups: set[str]) -> None:
         room = self.classroom
-        try:
-            while True:
-                with self._merge_lock:
-                    dirty, self._dirty = self._dirty, set()
-                    if not dirty:
-                        self._refreshing = False
-                        return
-                with room.exploring() if room is not None else contextlib.nullcontext(), self.lock:
-                    changes = {name: self._read_sliders(name) for name in sorted(dirty)}
-                    changed = {k: v for k, v in changes.items() if v != getattr(self.state, k)}
-                    if not changed:
-                        continue
-                    self.state = self.state.with_(**changed)
-                    self._catch_up_sliders()
-                    self.refresh(panels_first=True)
-                    self._moved_by_user()
-        except BaseException:
-            with self._merge_lock:
-                self._refreshing = False
-            raise
+        with room.exploring() if room is not None else contextlib.nullcontext(), self.lock:
+            changes = {group: self._read_sliders(group) for group in sorted(groups)}
+            changed = {k: v for k, v in changes.items() if v != getattr(self.state, k)}
+            if not changed:
+                return
+            self.state = self.state.with_(**changed)
+            self.follow_me.catch_up_sliders()
+            self.refresh(panels_first=True)
+            self.follow_me.moved_by_user()
 
-    def _read_sliders(self, which: str) -> tuple[float, ...]:
-        """The four sliders of ``which`` (q, qd or qdd) in SI, each checked against its
+    def _read_sliders(self, group: str) -> tuple[float, ...]:
+        """The four sliders of ``group`` (q, qd or qdd) in SI, each checked against its
         range; a bad value is put back in the slider and the tab is told."""
-        handles = getattr(self.handles, which)
-        current = getattr(self.state, which)
+        current = getattr(self.state, group)
         values = []
-        for k, handle in enumerate(handles):
-            if self._follow_stale and handle.value == self._written.get((which, k)):
+        for k, handle in enumerate(self.controls.sliders(group)):
+            if self.follow_me.untouched_while_behind(group, k, handle.value):
                 # Not moved by the student, and behind the pose received since: that pose
-                # (and the slider is brought up to it, see _catch_up_sliders).
+                # (and the slider is brought up to it, see FollowMe.catch_up_sliders).
                 values.append(current[k])
                 continue
-            lower, upper = self.ranges[which][k]
-            checked = clamp(handle.value, lower, upper, _to_display(k, current[k]))
+            lower, upper = self.ranges[group][k]
+            checked = clamp(handle.value, lower, upper, to_display(k, current[k]))
             if checked.changed:
-                self._quiet = True
-                try:
+                with self.quiet():
                     handle.value = checked.value
-                finally:
-                    self._quiet = False
                 self._notify_clamped(str(handle.label), lower, upper, checked.value)
-            values.append(_to_si(k, checked.value))
+            values.append(to_si(k, checked.value))
         return tuple(values)
-
-    def _catch_up_sliders(self) -> None:
-        """The student moved while following: the sliders they did not touch, still at an
-        earlier pose of the instructor, are put at the pose they now start from."""
-        if not self._follow_stale:
-            return
-        s = self.state
-        self._quiet = True
-        try:
-            for which in ("q", "qd", "qdd"):
-                values = getattr(s, which)
-                for k, handle in enumerate(getattr(self.handles, which)):
-                    if handle.value == self._written.get((which, k)):
-                        shown = round(_to_display(k, values[k]), 6)
-                        handle.value = shown
-                        self._written[(which, k)] = shown
-        finally:
-            self._quiet = False
-        self._follow_stale = False
 
     def _notify_clamped(self, control: str, lower: float, upper: float, value: float) -> None:
         lang = self.state.lang
@@ -393,46 +227,39 @@ class Session:
             auto_close_seconds=5.0,
         )
 
-    def _param_callback(self, name: str, factor: float, handle: Any) -> Any:
-        def callback(_: Any) -> None:
-            if self._quiet:
-                return
-            with self.lock:
-                params = dict(self.state.params)
-                params[name] = float(handle.value) / factor
-                try:
-                    resolve_params(params)
-                except ValueError as exc:
-                    self.client.add_notification(
-                        t("value_refused", self.state.lang),
-                        str(exc),
-                        color="red",
-                        auto_close_seconds=6.0,
-                    )
-                    previous = resolve_params(dict(self.state.params) or None)[name]
-                    self._quiet = True
+    def param_changed(self, name: str, factor: float, handle: Any) -> None:
+        if self.quiet:
+            return
+        with self.lock:
+            params = dict(self.state.params)
+            params[name] = float(handle.value) / factor
+            try:
+                resolve_params(params)
+            except ValueError as exc:
+                self.client.add_notification(
+                    t("value_refused", self.state.lang),
+                    str(exc),
+                    color="red",
+                    auto_close_seconds=6.0,
+                )
+                previous = resolve_params(self.state.overrides())[name]
+                with self.quiet():
                     handle.value = round(previous * factor, 6)
-                    self._quiet = False
-                    return
-                self.state = self.state.with_(params=params)
-                self.refresh()
+                return
+            self.state = self.state.with_(params=params)
+            self.refresh()
 
-        return callback
+    def frame_toggled(self, index: int, visible: bool) -> None:
+        self.frames_visible[index] = visible
+        if self.arm is not None:
+            show_frames(self.arm, self.frames_visible)
 
-    def _frame_callback(self, i: int, handle: viser.GuiCheckboxHandle) -> Any:
-        def callback(_: Any) -> None:
-            self.frames_visible[i] = bool(handle.value)
-            if self.arm is not None:
-                show_frames(self.arm, self.frames_visible)
-
-        return callback
-
-    def _preset(self, name: object) -> None:
+    def preset(self, name: object) -> None:
         pose = PRESETS.get(name) if isinstance(name, str) else None
         if pose is not None:
             self.set_pose(pose)
 
-    def _address_told(self, text: object) -> None:
+    def address_told(self, text: object) -> None:
         """The page told its address (a reload, a bookmark, a reconnection): start there."""
         if not isinstance(text, str) or not text:
             return
@@ -466,8 +293,8 @@ class Session:
         qdd: tuple[float, ...] | None = None,
     ) -> None:
         """Move to a pose chosen in this tab (a preset, the gizmo, the cycle)."""
-        self._apply_pose(q, qd, qdd)
-        self._moved_by_user()
+        self.apply_pose(q, qd, qdd)
+        self.follow_me.moved_by_user()
 
     def _write_sliders(
         self,
@@ -477,22 +304,19 @@ class Session:
     ) -> dict[str, tuple[float, ...]]:
         """Write the sliders that differ (without their callbacks); the changes, by name."""
         changes: dict[str, tuple[float, ...]] = {}
-        self._quiet = True
-        try:
-            for name, values in (("q", q), ("qd", qd), ("qdd", qdd)):
+        with self.quiet():
+            for group, values in zip(GROUPS, (q, qd, qdd), strict=True):
                 if values is None:
                     continue
-                for i, handle in enumerate(getattr(self.handles, name)):
-                    shown = round(_to_display(i, values[i]), 6)
+                for i, handle in enumerate(self.controls.sliders(group)):
+                    shown = round(to_display(i, values[i]), 6)
                     if handle.value != shown:
                         handle.value = shown
-                    self._written[(name, i)] = shown
-                changes[name] = tuple(values)
-        finally:
-            self._quiet = False
+                    self.follow_me.written[(group, i)] = shown
+                changes[group] = tuple(values)
         return changes
 
-    def _apply_pose(
+    def apply_pose(
         self,
         q: tuple[float, ...],
         qd: tuple[float, ...] | None = None,
@@ -516,22 +340,9 @@ class Session:
         with self.lock:
             self._write_status(self.values())
 
-    # ---- classroom --------------------------------------------------------------------------
-    def _moved_by_user(self) -> None:
-        """The user moved: the instructor broadcasts; a following student leaves."""
-        if self.classroom is None:
-            return
-        if self.classroom.is_instructor(self):
-            s = self.state
-            self.classroom.instructor_moved(self, s.q, s.qd, s.qdd)
-        elif self.classroom.follow and self.following:
-            self.classroom.set_following(self, False)
-
+    # ---- classroom (app.classroom.Member), by follow-me ---------------------------------------
     def broadcast_pose(self) -> None:
-        """Send this (instructor's) tab's pose to the followers now (follow-me just began)."""
-        if self.classroom is not None and self.classroom.is_instructor(self):
-            s = self.state
-            self.classroom.instructor_moved(self, s.q, s.qd, s.qdd)
+        self.follow_me.broadcast_pose()
 
     def receive_pose(
         self,
@@ -541,72 +352,16 @@ class Session:
         readout: bool = True,
         live: bool = True,
     ) -> None:
-        """The instructor's pose, for a following student. The arm is the class's shared
-        one; the classroom says whether this pose is also written into the sliders and the
-        readout (``readout``) and the live matrices (``live``): in a large class, each
-        follower's are written every few poses, in turn (:mod:`app.classroom`). What is not
-        written is kept, and written when the instructor pauses (:meth:`flush`)."""
-        with self.lock:
-            if not readout:
-                self.state = self.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
-                self._follow_stale = True
-                return
-            self._apply_pose(q, qd, qdd, live=live)
-            self._follow_stale = False
+        self.follow_me.receive_pose(q, qd, qdd, readout=readout, live=live)
 
     def flush(self) -> None:
-        """Write what the last poses left behind: the sliders, the readout, the live
-        panels."""
-        with self.lock:
-            if self._follow_stale:
-                s = self.state
-                self._apply_pose(s.q, s.qd, s.qdd)
-                self._follow_stale = False
-            elif self._live_stale:
-                self.refresh()
+        self.follow_me.flush()
 
     def reveal(self, question: str) -> None:
         self.reveal_here(question)
 
     def classroom_changed(self) -> None:
-        with self.lock:
-            if self.classroom_controls is not None:
-                self.classroom_controls.update()
-            on_stage = self._should_use_stage()
-            if not on_stage and self._follow_stale:  # no longer following: show the last pose
-                self.flush()
-            self._use_stage(on_stage)
-
-    def _should_use_stage(self) -> bool:
-        room = self.classroom
-        return (
-            self.stage is not None
-            and room is not None
-            and room.follow
-            and self.following
-            and not room.is_instructor(self)
-        )
-
-    def _use_stage(self, on: bool) -> None:
-        """Show the class's shared arm (following) or this tab's own (exploring)."""
-        if on == self.on_stage:
-            return
-        self.on_stage = on
-        if on:
-            if self.arm is not None:  # this tab's variant goes: the shared one shows through
-                self.arm.frames[0].remove()
-                for node in (
-                    self.arm.velocity,
-                    self.arm.omega,
-                    self.arm.ellipse,
-                    self.arm.singular_label,
-                ):
-                    node.remove()
-                self.arm = None
-        else:
-            self.arm = build_scene(self.client.scene)
-            show_frames(self.arm, self.frames_visible)
-            apply_scene(self.arm, _geometry(self.state))
+        self.follow_me.classroom_changed()
 
     def reset(self) -> None:
         with self.lock:
@@ -646,7 +401,7 @@ class Session:
         self.refresh(static=True)
         # The browser docks the new panel in the removed one's place and keeps that
         # column's width: size it again once the browser has docked it.
-        panel = self.handles.panel
+        panel = self.controls.panel
         if panel is not None and self.wide:
             timer = threading.Timer(0.5, lambda: panel.set_width(EXERCISE_PANEL_WIDTH))
             timer.daemon = True
@@ -654,7 +409,7 @@ class Session:
 
     # ---- the one place the panels are written -------------------------------------------
     def _write_status(self, values: dict[str, Any]) -> None:
-        status = self.handles.status
+        status = self.controls.status
         if status is not None:
             status.content = render.status_html(
                 values,
@@ -675,7 +430,7 @@ class Session:
 
         def panels() -> None:
             self._write_status(values)
-            self._live_stale = not write_live
+            self.live_stale = not write_live
             self.exercise.write(values, live=write_live, answers=static)
 
         def scene() -> None:

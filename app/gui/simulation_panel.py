@@ -143,7 +143,7 @@ class SimulationControls:
             "scenario": scenario,
             "q0": list(state.q),
             "qd0": list(state.qd) if scenario in ("free", "torque") else None,
-            "params": dict(state.params) or None,
+            "params": state.overrides(),
             "stops": bool(h["stops"].value),
         }
         if scenario != "statics":

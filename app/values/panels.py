@@ -94,7 +94,7 @@ def numbers_of(result: Evaluation) -> dict[str, Any]:
 
 def numbers(state: StudentState) -> dict[str, Any]:
     """The numeric panel values (what ``POST /api/panels`` returns)."""
-    return numbers_of(evaluate(state.q, state.qd, state.qdd, dict(state.params) or None))
+    return numbers_of(evaluate(state.q, state.qd, state.qdd, state.overrides()))
 
 
 @lru_cache(maxsize=2)
@@ -282,7 +282,7 @@ def compute_panel_values(state: StudentState) -> dict[str, Any]:
     """
     t("match", state.lang)  # validates the language
     _theta3_value(state.theta3)
-    params = dict(state.params) or None
+    params = state.overrides()
     result = evaluate(state.q, state.qd, state.qdd, params)
     live = _live_mathml(result, state.theta3)
     # Statics beside question 2's Jacobian: τ = ⁰Jᵀ F for a 1 N radial force at E (zero

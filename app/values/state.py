@@ -31,6 +31,10 @@ class StudentState:
         for name in ("q", "qd", "qdd"):
             object.__setattr__(self, name, tuple(getattr(self, name)))
 
+    def overrides(self) -> dict[str, float] | None:
+        """The parameter overrides as the models take them: a dict, or None for none."""
+        return dict(self.params) or None  # type: ignore[arg-type]
+
     def with_(self, **changes: object) -> StudentState:
         """A copy with some fields changed."""
         return replace(self, **changes)  # type: ignore[arg-type]

@@ -518,20 +518,35 @@ def test_many_concurrent_requests_with_timeouts(client: TestClient) -> None:
 
 
 def test_a_real_slow_comparison_is_stopped(client: TestClient) -> None:
-    """An answer whose check is genuinely long answers within the bound, not after."""
-    text = "(a1+a2+d4+m1+m2+m3+lG1+lG2+I4+g)**6*(c1+s1+c2+s2+c4+s4)**6 - a1*c1"
+    """An answer whose check is genuinely long (a product of three 10th powers, far beyond a
+    second of algebra on any machine) is stopped at the limit and says so."""
+    text = (
+        "(a1+a2+d4+m1+m2+m3+lG1+lG2+I4+g)**10*(c1+s1+c2+s2+c4+s4)**10"
+        "*(c12+s12+c124+s124)**10 - a1*c1"
+    )
     body = ask(client, "A04[0,3]", text, "en")
-    assert body["status"] in ("checked", "timeout")
-    if body["status"] == "timeout":
-        assert "1 s limit" in body["message"]
+    assert body["status"] == "timeout"
+    assert body["verdict"] is None
+    assert "1 s limit" in body["message"]
 
 
-def test_report_timings() -> None:
-    """Median and max time per check over this module (printed with -s)."""
-    assert TIMINGS
-    median, worst = statistics.median(TIMINGS), max(TIMINGS)
-    print(f"\nchecks: {len(TIMINGS)}, median {median * 1000:.0f} ms, max {worst * 1000:.0f} ms")
-    assert worst < BOUND_S
+def test_report_timings(client: TestClient) -> None:
+    """Median and max time of a fixed set of checks through the API (printed with -s),
+    each answered with its verdict."""
+    answers = [
+        ("A04[0,3]", "a1*c1 + a2*c12", "right"),
+        ("A04[0,3]", "a1*c1 + a2*c2", "wrong"),
+        ("tau1", "H11*th1dd", "wrong"),
+        ("det_J_R2", "a1*a2*s2", "right"),
+    ]
+    timings = []
+    for quantity, text, verdict in answers * 3:
+        started = time.perf_counter()
+        body = ask(client, quantity, text, "en")
+        timings.append(time.perf_counter() - started)
+        assert (body["status"], body["verdict"]) == ("checked", verdict), (quantity, text)
+    median, worst = statistics.median(timings), max(timings)
+    print(f"\nchecks: {len(timings)}, median {median * 1000:.0f} ms, max {worst * 1000:.0f} ms")
 
 
 def test_json_roundtrip_of_response(client: TestClient) -> None:

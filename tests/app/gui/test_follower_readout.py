@@ -54,7 +54,7 @@ def test_a_throttled_pose_is_the_state_and_reaches_the_tab_on_flush(
                 session.flush()  # the instructor paused
                 assert await tab.wait_until(lambda: tab.theta1() == 25.0, WAIT)
                 assert await tab.wait_until(lambda: slider(tab, THETA1) == 25.0, WAIT)
-                assert not session._follow_stale
+                assert not session.follow_me.stale
             finally:
                 await tab.close()
 

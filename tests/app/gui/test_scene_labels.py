@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 from PIL import ImageFont
 
+from app.gui.controls import CONTROL_PANEL_WIDTH, EXERCISE_PANEL_WIDTH, PRESETS
 from app.gui.scene import LabelSpec, placed_labels, scene_geometry
-from app.gui.session import CONTROL_PANEL_WIDTH, EXERCISE_PANEL_WIDTH, PRESETS
 from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.values.state import THETA3_CHOICES, StudentState
 

@@ -84,10 +84,12 @@ def test_check_my_answer_in_a_tab_is_answered_by_the_servers_checker(lab: LabSer
                     return None
                 return content.split(marker, 1)[1].split('"', 1)[0]
 
-            for typed, verdicts in (("0", ("right", "wrong")), ("((", ("invalid",))):
+            # The first folder checks 1(b)'s first result, ⁰A₄[0,0] = cos(θ1 + θ2 + θ4) with
+            # θ3 = 0: "0" is wrong, "((" cannot be read.
+            for typed, expected in (("0", "wrong"), ("((", "invalid")):
                 await tab.set_value(answer, typed)
                 await tab.click(button)
-                shown = await tab.wait_until(lambda v=verdicts: verdict() in v, WAIT)
+                shown = await tab.wait_until(lambda e=expected: verdict() == e, WAIT)
                 assert shown, (typed, tab.gui[out].get("content"))
         finally:
             await tab.close()

@@ -3,6 +3,8 @@ refuses and why (kind codes, columns), and its bounds against hostile input."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 import sympy as sp
 
@@ -265,11 +267,19 @@ def test_refusals_say_what_and_where(text: str, expected: str, data: dict[str, o
     assert str(error) == en
 
 
-def test_every_kind_has_a_sentence_with_an_example_or_a_fix() -> None:
+def test_every_kind_has_a_whole_sentence_in_each_language_with_the_same_placeholders() -> None:
+    """Each kind reads as a sentence in French and in English (a capital or a quoted name
+    first, a full stop last), the two differ, and both fill the same placeholders: a French
+    sentence cannot drop the column the English one points at."""
+    placeholder = re.compile(r"(?<!\{)\{(\w+)\}(?!\})")
     for kind_ in error_kinds():
         table = texts()["error"][kind_]
-        for lang in ("fr", "en"):
-            assert len(table[lang]) > 25, kind_
+        fr, en = table["fr"], table["en"]
+        assert fr != en, kind_
+        for text in (fr, en):
+            assert text[0].isupper() or text[0] in "«“{\\", (kind_, text)
+            assert text.rstrip().endswith((".", "?", ")")), (kind_, text)
+        assert set(placeholder.findall(fr)) == set(placeholder.findall(en)), kind_
 
 
 def test_resolve_is_the_name_scheme() -> None:

@@ -1,0 +1,246 @@
+"""A tab's control panel: the handles (:class:`Controls`) and the one function that builds
+them (:func:`build_controls`), as viser's examples build a robot's sliders.
+
+The panel only builds and wires: each control calls a method of :class:`ControlEvents`
+(the tab), which reads the handles, updates the state and refreshes.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import viser
+
+from app.i18n import t
+from app.instructor.key_page import key_link_html
+from app.values.state import StudentState
+from app.values.units import ACC_LABELS, JOINT_LABELS, SPEED_LABELS, to_display
+from models.derivation.robot import JOINTS, PARAMETERS
+from models.numeric.validate import resolve_params
+
+#: Width (px) of the browser's canvas at connection below which the exercise goes into the
+#: one control panel (phones, tablets), instead of a wide panel of its own on the right.
+WIDE_LAYOUT_MIN_WIDTH = 1280
+#: Below this width (px) the page is a phone's: viser's own bottom sheet holds both panels.
+PHONE_LAYOUT_MAX_WIDTH = 700
+EXERCISE_PANEL_WIDTH = 640
+CONTROL_PANEL_WIDTH = 330
+#: The label of the hidden text input by which the page tells its address (address.js).
+ADDRESS_CHANNEL = "scara-lab-address"
+#: The three groups of joint sliders, as the state names them.
+GROUPS: tuple[str, ...] = ("q", "qd", "qdd")
+
+#: Named poses (SI): the exercise's check, the reachable singularity, a typical pick.
+PRESETS: dict[str, tuple[float, float, float, float]] = {
+    "q = 0": (0.0, 0.0, 0.0, 0.0),
+    "θ2 = 0 (singular)": (math.radians(30), 0.0, 0.100, 0.0),
+    "pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
+}
+
+#: Parameters as people type them: lengths in mm, the rest SI (label, factor from SI).
+PARAM_DISPLAY: dict[str, tuple[str, float]] = {
+    "m1": ("m1 (kg)", 1.0),
+    "m2": ("m2 (kg)", 1.0),
+    "m3": ("m3 (kg)", 1.0),
+    "lG1": ("lG1 (mm)", 1000.0),
+    "lG2": ("lG2 (mm)", 1000.0),
+    "I4": ("I4 (kg·m²)", 1.0),
+    "g": ("g (m/s²)", 1.0),
+}
+
+
+@dataclass
+class Layout:
+    """Where the panels go, from the width of the browser's canvas at connection."""
+
+    wide: bool
+    phone: bool
+
+    @classmethod
+    def for_width(cls, width: int) -> Layout:
+        return cls(wide=width >= WIDE_LAYOUT_MIN_WIDTH, phone=0 < width < PHONE_LAYOUT_MAX_WIDTH)
+
+
+@dataclass
+class Controls:
+    """The handles of one tab's control panel."""
+
+    status: viser.GuiHtmlHandle | None = None
+    q: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
+    qd: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
+    qdd: list[viser.GuiSliderHandle[float]] = field(default_factory=list)
+    params: dict[str, viser.GuiNumberHandle[float]] = field(default_factory=dict)
+    frames: list[viser.GuiCheckboxHandle] = field(default_factory=list)
+    student_mode: viser.GuiCheckboxHandle | None = None
+    panel: viser.PanelHandle | None = None
+
+    def sliders(self, group: str) -> list[Any]:
+        """The four sliders of ``group`` (``"q"``, ``"qd"`` or ``"qdd"``). Typed ``Any``:
+        viser 1.1.1's slider props declare ``value`` read-only to a type checker, though the
+        handle's setter writes it."""
+        handles: list[Any] = getattr(self, group)
+        return handles
+
+
+class ControlEvents(Protocol):
+    """What the control panel calls: the tab's reactions to its controls."""
+
+    def set_language(self, lang: str) -> None: ...
+    def slider_moved(self, group: str) -> None: ...
+    def param_changed(self, name: str, factor: float, handle: Any) -> None: ...
+    def frame_toggled(self, index: int, visible: bool) -> None: ...
+    def preset(self, name: object) -> None: ...
+    def reset(self) -> None: ...
+    def set_student_mode(self, on: bool) -> None: ...
+    def address_told(self, text: object) -> None: ...
+
+
+@dataclass
+class Extras:
+    """The parts of the control panel other panels build, in their places."""
+
+    classroom: Callable[[], None] | None = None
+    motion: Callable[[viser.GuiApi], None] | None = None
+    exercise: Callable[[viser.GuiApi], None] | None = None
+
+
+def build_controls(
+    gui: viser.GuiApi,
+    state: StudentState,
+    events: ControlEvents,
+    ranges: dict[str, tuple[tuple[float, float], ...]],
+    layout: Layout,
+    *,
+    student_mode: bool = False,
+    frames_visible: list[bool] | None = None,
+    extras: Extras | None = None,
+) -> Controls:
+    """Build a tab's control panel in ``gui`` (values from ``state``, display units) and
+    wire each control to ``events``."""
+    lang = state.lang
+    extras = extras or Extras()
+    frames_visible = frames_visible or [True] * 5
+    c = Controls()
+    gui.configure_theme(show_share_button=False, control_width="medium", brand_color=(38, 110, 190))
+    if not layout.phone:  # a phone keeps viser's own layout: a bottom sheet
+        gui.main_panel.dock_left()
+        gui.main_panel.set_width(CONTROL_PANEL_WIDTH)
+    gui.add_markdown("**SCARA Lab** — Adept Cobra i600")
+    if extras.classroom is not None:
+        extras.classroom()
+    language = gui.add_dropdown(
+        "Langue / Language",
+        ("Français", "English"),
+        initial_value="Français" if lang == "fr" else "English",
+    )
+    language.on_update(
+        lambda _: events.set_language("fr" if language.value == "Français" else "en")
+    )
+    c.status = gui.add_html("")
+    with gui.add_folder("q  (θ1, θ2, d3, θ4)"):
+        for i, label in enumerate(JOINT_LABELS):
+            lo, hi = ranges["q"][i]
+            step = 1.0 if JOINTS[i].kind == "prismatic" else 0.5
+            s = gui.add_slider(
+                label, min=lo, max=hi, step=step, initial_value=to_display(i, state.q[i])
+            )
+            s.on_update(lambda _: events.slider_moved("q"))
+            c.q.append(s)
+    c.qd = _rate_sliders(gui, state, events, ranges, "q̇", "qd", SPEED_LABELS, expand=True)
+    c.qdd = _rate_sliders(gui, state, events, ranges, "q̈", "qdd", ACC_LABELS, expand=False)
+    if extras.motion is not None:
+        extras.motion(gui)
+    presets = gui.add_button_group("Poses", tuple(PRESETS))
+    presets.on_click(lambda event: events.preset(event.target.value))
+    reset = gui.add_button(t("reset", lang))
+    reset.on_click(lambda _: events.reset())
+    with gui.add_folder("Options", expand_by_default=False):
+        mode = gui.add_checkbox(
+            t("student_mode", lang), student_mode, hint=t("student_mode_hint", lang)
+        )
+        mode.on_update(lambda _: events.set_student_mode(bool(mode.value)))
+        c.student_mode = mode
+        gui.add_html(key_link_html(lang))  # the printable corrected key
+        for i in range(5):
+            c.frames.append(_frame_checkbox(gui, events, i, frames_visible[i]))
+    with gui.add_folder(t("masses_folder", lang), expand_by_default=False):
+        gui.add_markdown(t("illustrative", lang))
+        resolved = resolve_params(state.overrides())
+        for name, (label, factor) in PARAM_DISPLAY.items():
+            c.params[name] = _param_number(gui, events, name, label, factor, resolved[name])
+    channel = gui.add_text(ADDRESS_CHANNEL, "")
+    channel.on_update(lambda _: events.address_told(channel.value))
+    # The exercise, part by part, in a panel of its own: on a wide screen a wide column
+    # on the right; on a tablet below the controls in the one left column (the scene
+    # keeps most of the screen); a phone shows both as sections of its bottom sheet.
+    c.panel = gui.add_panel()
+    with c.panel.add_tab(t("exercise_panel", lang)):
+        if extras.exercise is not None:
+            extras.exercise(gui)
+    if layout.wide:
+        c.panel.dock_right()
+        c.panel.set_width(EXERCISE_PANEL_WIDTH)
+    elif not layout.phone:
+        c.panel.dock_below(gui.main_panel)
+    else:
+        c.panel.expand()  # its section of the bottom sheet, open
+    return c
+
+
+def _rate_sliders(
+    gui: viser.GuiApi,
+    state: StudentState,
+    events: ControlEvents,
+    ranges: dict[str, tuple[tuple[float, float], ...]],
+    title: str,
+    group: str,
+    labels: tuple[str, ...],
+    expand: bool,
+) -> list[viser.GuiSliderHandle[float]]:
+    """A folder of four symmetric sliders (display units) for q̇ or q̈."""
+    handles = []
+    with gui.add_folder(title, expand_by_default=expand):
+        for i, label in enumerate(labels):
+            lo, hi = ranges[group][i]
+            s = gui.add_slider(
+                label,
+                min=lo,
+                max=hi,
+                step=hi / 200,
+                initial_value=to_display(i, getattr(state, group)[i]),
+            )
+            s.on_update(lambda _: events.slider_moved(group))
+            handles.append(s)
+    return handles
+
+
+def _frame_checkbox(
+    gui: viser.GuiApi, events: ControlEvents, index: int, visible: bool
+) -> viser.GuiCheckboxHandle:
+    box = gui.add_checkbox(f"R{index}", visible)
+    box.on_update(lambda _: events.frame_toggled(index, bool(box.value)))
+    return box
+
+
+def _param_number(
+    gui: viser.GuiApi,
+    events: ControlEvents,
+    name: str,
+    label: str,
+    factor: float,
+    value_si: float,
+) -> viser.GuiNumberHandle[float]:
+    spec = PARAMETERS[name]
+    number = gui.add_number(
+        label,
+        initial_value=round(value_si * factor, 6),
+        min=spec.minimum * factor,
+        max=spec.maximum * factor,
+        step=0.001,
+        hint=spec.description,
+    )
+    number.on_update(lambda _: events.param_changed(name, factor, number))
+    return number
