@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 from app.check import quantities
 from app.check.texts import words
 from app.html.render import BOX, esc
-from app.html.style import BAD, GOOD, WARNING
+from app.html.style import BAD, GOOD, MUTED, WARNING
 
 if TYPE_CHECKING:
     import viser
@@ -35,7 +35,7 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     echo = result.get("echo") or {}
     if echo.get("mathml"):
         parts.append(
-            f'<div style="font-size:0.85em;color:#555">{esc(w["understood"])}</div>'
+            f'<div style="font-size:0.85em;color:{MUTED}">{esc(w["understood"])}</div>'
             f'<div data-testid="check-echo" style="overflow-x:auto">{echo["mathml"]}</div>'
         )
     return f'<div style="{BOX}">' + "".join(parts) + "</div>"
@@ -63,7 +63,7 @@ class CheckControls:
             button = gui.add_button(w["check"])
             out = gui.add_html("")
             gui.add_html(
-                '<div data-testid="check-notation" style="font-size:0.8em;color:#555">'
+                f'<div data-testid="check-notation" style="font-size:0.8em;color:{MUTED}">'
                 f"{esc(listing['notation'])}</div>"
             )
 

@@ -21,6 +21,10 @@ from app.html import render
 from app.html.texts import answer_html, question_texts, words
 from app.i18n import t
 from app.values.address import TABS
+from app.values.state import THETA3_LABELS
+
+#: The θ3 dropdown's labels back to the state's choices.
+_THETA3_BY_LABEL: dict[str, str] = {label: c for c, label in THETA3_LABELS.items()}
 
 
 class Tab(Protocol):
@@ -113,11 +117,11 @@ class ExercisePanel:
         live = gui.add_html("")
         if qid == "1a":
             theta3 = gui.add_dropdown(
-                "θ3 (NB)", ("0", "π/2"), initial_value="0" if self.theta3 == "0" else "π/2"
+                "θ3 (NB)",
+                tuple(THETA3_LABELS.values()),
+                initial_value=THETA3_LABELS[self.theta3],
             )
-            theta3.on_update(
-                lambda _: self.tab.set_theta3("pi/2" if theta3.value == "π/2" else "0")
-            )
+            theta3.on_update(lambda _: self.tab.set_theta3(_THETA3_BY_LABEL.get(theta3.value, "0")))
         reveal = gui.add_button(t("show_answer", lang, question=qid), visible=False)
         reveal.on_click(lambda _: self.tab.reveal_here(qid))
         CheckControls(self.tab).build(gui, qid)  # type: ignore[arg-type]

@@ -14,7 +14,7 @@ import viser
 import viser.transforms as vtf
 
 from app.gui.guard import clamp, finite, one_of
-from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
+from app.html.style import AXIS, BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
 from app.i18n import table
 from app.values.motion import cycle_state, cycle_values, gizmo_target, workspace_values
 from app.values.units import JOINT_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
@@ -106,7 +106,7 @@ class MotionControls:
         colours = JOINT_COLOURS
 
         def plot(title: str, curves: list[tuple[str, str, np.ndarray]], aspect: float) -> None:
-            series = (_series("t (s)", "#000"), *(_series(n, c) for n, c, _ in curves))
+            series = (_series("t (s)", AXIS), *(_series(n, c) for n, c, _ in curves))
             gui.add_uplot(
                 (t, *(np.asarray(y, dtype=float) for _, _, y in curves)),
                 series,

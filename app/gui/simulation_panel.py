@@ -15,11 +15,20 @@ import viser
 from pydantic import ValidationError
 
 from app.html import render
-from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
+from app.html.style import (
+    AXIS,
+    BAD,
+    BAR_TRACK,
+    ENERGY_COLOURS,
+    JOINT_COLOURS,
+    NEUTRAL,
+    TAU_COLOUR,
+    TERM_COLOURS,
+)
 from app.i18n import t
 from app.requests import SimulateRequest
 from app.values.simulation import simulate
-from app.values.units import DISPLAY_FACTORS, JOINT_LABELS, TAU_TERM_SYMBOLS
+from app.values.units import DISPLAY_FACTORS, JOINT_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
@@ -263,7 +272,7 @@ class SimulationControls:
 
         def plot(title: str, curves: list[tuple[str, str, Any]]) -> None:
             series = (
-                viser.uplot.Series(label="t (s)", stroke="#000"),
+                viser.uplot.Series(label="t (s)", stroke=AXIS),
                 *(viser.uplot.Series(label=n, stroke=c) for n, c, _ in curves),
             )
             data = (tt, *(np.asarray(y, dtype=float) for _, _, y in curves))
@@ -298,14 +307,13 @@ class SimulationControls:
             )
         tau = np.asarray(r["tau"])
         terms = {k: np.asarray(v) for k, v in r["tau_terms"].items()}
-        for j, unit in enumerate(("N·m", "N·m", "N", "N·m")):
-            curves = [(f"τ{j + 1} ({unit})", TAU_COLOUR, tau[:, j])]
+        for j, label in enumerate(TAU_LABELS):
+            curves = [(label, TAU_COLOUR, tau[:, j])]
             curves += [(label, _TERM_COLOURS[name], terms[name][:, j]) for label, name in _TERMS]
             plot(f"τ{j + 1}(t)", curves)
         T, V = np.asarray(r["T"]), np.asarray(r["V"])
-        plot(
-            "T, V, T + V (J)", [("T", "#3b6fb6", T), ("V", "#2e8b57", V), ("T + V", "#222", T + V)]
-        )
+        energies = {"T": T, "V": V, "T + V": T + V}
+        plot("T, V, T + V (J)", [(n, ENERGY_COLOURS[n], e) for n, e in energies.items()])
 
     def _draw_arrow(self) -> None:
         if not self.h:
@@ -338,7 +346,7 @@ class SimulationControls:
             cells.append(
                 f'<div style="display:flex;align-items:center;height:14px;font-size:0.75em">'
                 f'<span style="width:30px">{name}</span>'
-                f'<span style="flex:1;height:9px;background:#eef1f5">'
+                f'<span style="flex:1;height:9px;background:{BAR_TRACK}">'
                 f'<span data-testid="speed-bar-{name}" data-at-limit="{str(red).lower()}" '
                 f'style="display:block;width:{min(x, 1.0) * 100:.1f}%;height:9px;'
                 f'background:{colour}"></span></span>'

@@ -6,14 +6,25 @@ from __future__ import annotations
 import html
 from typing import Any
 
-from app.html.style import BAD, GOOD, TAU_COLOUR, TERM_COLOURS, WARNING
+from app.html.style import (
+    BAD,
+    BAR_TRACK,
+    BOX_BACKGROUND,
+    BOX_BORDER,
+    GOOD,
+    MUTED,
+    TAU_COLOUR,
+    TERM_COLOURS,
+    WARNING,
+    ZERO_LINE,
+)
 from app.i18n import t
 from app.values.units import TAU_UNITS
 from models.numeric.evaluate import TAU_TERMS
 
 BOX = (
     "margin:6px 0;padding:6px 8px;border-radius:6px;"
-    "background:#f6f8fb;border:1px solid #e1e6ee;overflow-x:auto"
+    f"background:{BOX_BACKGROUND};border:1px solid {BOX_BORDER};overflow-x:auto"
 )
 MATH = "overflow-x:auto;font-size:0.92em;margin:3px 0"
 
@@ -93,9 +104,9 @@ def bars_html(values: dict[str, Any]) -> str:
             cells.append(
                 f'<div style="display:flex;align-items:center;height:13px;font-size:0.75em">'
                 f'<span style="width:78px">{esc(label)}</span>'
-                f'<span style="position:relative;flex:1;height:9px;background:#eef1f5">'
+                f'<span style="position:relative;flex:1;height:9px;background:{BAR_TRACK}">'
                 f'<span style="position:absolute;left:50%;top:-2px;height:13px;width:1px;'
-                f'background:#999"></span>'
+                f'background:{ZERO_LINE}"></span>'
                 f'<span style="position:absolute;left:{left:.2f}%;width:{width:.2f}%;height:9px;'
                 f'background:{colour}"></span></span>'
                 f'<span style="width:92px;text-align:right">{value:+.3f} {units[i]}</span></div>'
@@ -193,14 +204,14 @@ def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -
             f'style="color:{BAD};font-weight:600">{esc(t("erratum", lang))}</span>'
         )
         body = (
-            f'<div style="font-size:0.8em;color:#555">{esc(t("printed", lang))}</div>'
+            f'<div style="font-size:0.8em;color:{MUTED}">{esc(t("printed", lang))}</div>'
             + math_block(entry["printed"]["mathml"])
-            + f'<div style="font-size:0.8em;color:#555">{esc(t("derived", lang))}</div>'
+            + f'<div style="font-size:0.8em;color:{MUTED}">{esc(t("derived", lang))}</div>'
             + math_block(entry["derived"]["mathml"])
         )
         if entry["difference"]:
             body += (
-                f'<div style="font-size:0.8em;color:#555">{esc(t("difference", lang))}'
+                f'<div style="font-size:0.8em;color:{MUTED}">{esc(t("difference", lang))}'
                 "</div>" + math_block(entry["difference"]["mathml"])
             )
         if explanation:

@@ -18,3 +18,15 @@ GOOD = "#1e7a46"
 WARNING = "#b36b00"
 BAD = "#c62828"
 NEUTRAL = "#3b6fb6"
+#: Secondary text (a caption, a unit), the time axis of plots, the zero line of a bar.
+MUTED = "#555555"
+AXIS = "#000000"
+ZERO_LINE = "#999999"
+#: The boxes of the panels, and the track of a bar.
+BOX_BACKGROUND = "#f6f8fb"
+BOX_BORDER = "#e1e6ee"
+BAR_TRACK = "#eef1f5"
+#: A remark's margin (the explanations beside the exercise).
+REMARK_MARGIN = WARNING
+#: The energies of a simulation: T, V and T + V.
+ENERGY_COLOURS: dict[str, str] = {"T": NEUTRAL, "V": "#2e8b57", "T + V": TAU_COLOUR}

@@ -11,6 +11,7 @@ from typing import Any
 
 from app.html.exercise_text import Question, load_erratum, load_exercise, load_remarks
 from app.html.render import BOX, comparison_html, derived_html, esc
+from app.html.style import MUTED, REMARK_MARGIN
 from app.html.typeset import rich_text
 from app.i18n import table
 
@@ -49,7 +50,7 @@ def question_texts(lang: str) -> dict[str, str]:
         html += (
             f'<div style="font-weight:600;margin-top:10px" data-testid="question-{q.id}">'
             f'{w["question"]} {q.id[0]}({q.id[1]}) <span style="font-weight:400;'
-            f'color:#666">({q.points} {unit})</span></div>'
+            f'color:{MUTED}">({q.points} {unit})</span></div>'
         )
         html += "".join(_p(x) for x in q.statement_paragraphs)
         out[q.id] = f'<div style="padding-right:14px">{html}</div>'
@@ -134,7 +135,7 @@ def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
     for remark in load_remarks():
         if remark.question == qid:
             blocks.append(
-                f'<div style="{BOX};border-left:4px solid #b36b00;font-size:0.9em">'
+                f'<div style="{BOX};border-left:4px solid {REMARK_MARGIN};font-size:0.9em">'
                 f"<b>{esc(w['remark'])}.</b> {rich_text(remark.text(lang))}</div>"
             )
     return '<div style="padding-right:14px">' + "".join(blocks) + "</div>"

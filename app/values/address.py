@@ -14,7 +14,7 @@ import math
 import urllib.parse
 from dataclasses import dataclass, field
 
-from app.values.state import ZERO4, StudentState
+from app.values.state import THETA3_CHOICES, THETA3_DEGREES, ZERO4, StudentState
 from app.values.units import to_display, to_si
 from content import LANGUAGES
 from models.derivation.robot import JOINTS
@@ -111,10 +111,11 @@ def read(query: str, base: StudentState | None = None) -> Address:
             else:
                 corrections.append("lang: fr or en")
         elif key == "theta3":
-            if value in ("0", "90"):
-                changes["theta3"] = "0" if value == "0" else "pi/2"
+            by_degrees = {deg: choice for choice, deg in THETA3_DEGREES.items()}
+            if value in by_degrees:
+                changes["theta3"] = by_degrees[value]
             else:
-                corrections.append("theta3: 0 or 90")
+                corrections.append("theta3: " + " or ".join(THETA3_DEGREES.values()))
         elif key == "tab":
             if value in TABS:
                 tab = value
@@ -145,8 +146,8 @@ def write(state: StudentState, tab: str = "1") -> str:
         parts.append(f"qdd={_fmt(state.qdd)}")
     if state.lang != "fr":
         parts.append(f"lang={state.lang}")
-    if state.theta3 != "0":
-        parts.append("theta3=90")
+    if state.theta3 != THETA3_CHOICES[0]:
+        parts.append(f"theta3={THETA3_DEGREES[state.theta3]}")
     if tab != "1":
         parts.append(f"tab={tab}")
     return "?" + "&".join(parts)

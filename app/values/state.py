@@ -9,6 +9,9 @@ ZERO4: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
 #: The two choices of the constant DH angle θ3 the exercise's NB discusses.
 THETA3_CHOICES: tuple[str, ...] = ("0", "pi/2")
+#: Each choice as the exercise prints it (the NB), and in degrees as the address writes it.
+THETA3_LABELS: dict[str, str] = {"0": "0", "pi/2": "π/2"}
+THETA3_DEGREES: dict[str, str] = {"0": "0", "pi/2": "90"}
 
 
 @dataclass(frozen=True)

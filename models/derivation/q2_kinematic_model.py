@@ -11,9 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from models.derivation import symbols as s
-
-#: Rows of the 6×4 Jacobian kept in the reduced square Jacobian: vx, vy, vz, ωz.
-REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
+from models.derivation.robot import REDUCED_ROWS
 
 
 def angular_velocity(rotation: sp.Matrix) -> sp.Matrix:

@@ -15,6 +15,9 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
+import numpy.typing as npt
+
 if TYPE_CHECKING:  # sympy is imported only by the symbolic parts (dh_table, .symbol)
     import sympy as sp
 
@@ -105,6 +108,18 @@ JOINTS: tuple[Joint, ...] = (
         "rad",
     ),
 )
+
+#: The rows of a 6-row Jacobian a SCARA controls, (vx, vy, vz, ωz): its 4×4 reduced
+#: Jacobian, whose determinant says where the arm is singular.
+REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
+
+#: The joint limits and top speeds as arrays in the order of q (SI), for vectorised checks.
+#: Read-only: they are :data:`JOINTS`, written once.
+LOWER: npt.NDArray[np.float64] = np.array([j.lower for j in JOINTS])
+UPPER: npt.NDArray[np.float64] = np.array([j.upper for j in JOINTS])
+MAX_SPEED: npt.NDArray[np.float64] = np.array([j.max_speed for j in JOINTS])
+for _array in (LOWER, UPPER, MAX_SPEED):
+    _array.setflags(write=False)
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,7 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from models.derivation.robot import JOINTS
+from models.derivation.robot import JOINTS, LOWER, UPPER
 from models.motion.inverse_geometric_model import ELBOWS
 from models.numeric.evaluate import evaluate_batch
 from models.numeric.validate import resolve_params
@@ -48,8 +48,7 @@ BoolArray = npt.NDArray[np.bool_]
 REACH_TOLERANCE = 1e-12
 
 _Array = TypeVar("_Array", bound=npt.NDArray[Any])
-_LOWER = np.array([j.lower for j in JOINTS])
-_UPPER = np.array([j.upper for j in JOINTS])
+_LOWER, _UPPER = LOWER, UPPER
 _TWO_PI = 2.0 * math.pi
 
 

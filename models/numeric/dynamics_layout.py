@@ -17,6 +17,7 @@ import sympy as sp
 
 from models.derivation import symbols as s
 from models.derivation.derive import Derivation
+from models.derivation.robot import REDUCED_ROWS
 
 #: The joint efforts τ1…τ4 (N·m, N·m, N, N·m), arguments of the forward dynamics.
 TAU = sp.Matrix(sp.symbols("tau_1:5", real=True))
@@ -35,7 +36,6 @@ def joint_accelerations(d: Derivation) -> sp.Matrix:
 #: A velocity command of E in R0: vx, vy, vz (m/s), ωz (rad/s), the rows the reduced J keeps.
 V_COMMAND = sp.Matrix(sp.symbols("v_x v_y v_z omega_z", real=True))
 #: The rows of ⁰J (vx, vy, vz, ωx, ωy, ωz) that the reduced Jacobian keeps.
-REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
 
 
 def joint_rates(d: Derivation) -> sp.Matrix:

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from models.derivation.robot import JOINTS
+from models.derivation.robot import JOINTS, LOWER, MAX_SPEED, UPPER
 from models.numeric import _generated_evaluator as gen
 from models.numeric.validate import matrix_n4, missing, param_values, vector4
 
@@ -197,9 +197,8 @@ def evaluate_batch(
     result["tau_terms"] = {t: result.pop(f"tau_{t}") for t in TAU_TERMS[:3]}
     result["tau_terms"]["gravity"] = result["G"]
     result["singular"] = result["singularity_index"] <= SINGULAR_TOLERANCE
-    lower = np.array([j.lower for j in JOINTS])
-    upper = np.array([j.upper for j in JOINTS])
-    speed = np.array([j.max_speed for j in JOINTS])
+    lower, upper = LOWER, UPPER
+    speed = MAX_SPEED
     result["outside_limits"] = (q_arr < lower) | (q_arr > upper)
     result["over_speed_limits"] = np.abs(qd_arr) > speed
     return result

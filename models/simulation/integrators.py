@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from models.derivation.robot import JOINTS
+from models.derivation.robot import JOINTS, LOWER, UPPER
 from models.numeric import _generated_dynamics as gen
 from models.numeric.dynamics import constrained_accelerations, inelastic_impact
 
@@ -55,8 +55,7 @@ _CONTACT_TOLERANCE = 1e-9
 #: Rounding allowed on a stop's push or a free joint's acceleration when sorting the stops.
 _LCP_SLACK = 1e-9
 
-_LOWER = np.array([j.lower for j in JOINTS])
-_UPPER = np.array([j.upper for j in JOINTS])
+_LOWER, _UPPER = LOWER, UPPER
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from models.derivation.robot import JOINTS, PARAMETERS
+from models.derivation.robot import JOINTS, LOWER, MAX_SPEED, PARAMETERS, REDUCED_ROWS, UPPER
 from models.motion.trajectory import plan_pick_and_place
 from models.numeric import _generated_dynamics as gen
 from models.numeric.evaluate import evaluate, evaluate_batch
@@ -37,10 +37,7 @@ SCENARIOS: tuple[str, ...] = ("free", "torque", "control", "statics", "resolved_
 CONTROLLERS: tuple[str, ...] = ("pd", "computed_torque")
 PROFILES: tuple[str, ...] = ("step", "pulse")
 #: The rows of J (R0) that the reduced Jacobian keeps: vx, vy, vz, ωz.
-REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
-_MAX_SPEED = np.array([j.max_speed for j in JOINTS])
-_LOWER = np.array([j.lower for j in JOINTS])
-_UPPER = np.array([j.upper for j in JOINTS])
+_MAX_SPEED, _LOWER, _UPPER = MAX_SPEED, LOWER, UPPER
 
 
 def _joint(value: Any, field: str) -> int:
