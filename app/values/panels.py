@@ -62,6 +62,8 @@ DERIVED_LHS: dict[str, str] = {
     )
 }
 
+#: The left-hand side of every result, in LaTeX (the live numbers are labelled with these).
+_LHS: dict[str, str] = {name: label.latex for name, label in LABELS.items()}
 _LHS_A = tuple(LABELS[f"A{i}"].latex for i in range(1, 5))
 _LHS_A0 = tuple(LABELS[f"A0{i}"].latex for i in range(1, 5))
 
@@ -234,23 +236,23 @@ def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
     return {
         "A04": num(result["A04"], _LHS_A0[3]),
         "A": [num(a, lhs) for a, lhs in zip(elementary, _LHS_A, strict=True)],
-        "J_R0": num(result["J_R0"], r"{}^{0}J"),
-        "J_R2": num(result["J_R2"], r"{}^{2}J"),
-        "det_J_R0": num(result["det_J_R0"], r"\det({}^{0}J)", digits=5, unit="m²"),
-        "det_J_R2": num(result["det_J_R2"], r"\det({}^{2}J)", digits=5, unit="m²"),
-        "v_E": num(result["v_E"], r"\vec{V}_E", unit="m/s"),
-        "omega_4": num(result["omega_4"], r"\vec{\omega}_{4/0}", unit="rad/s"),
+        "J_R0": num(result["J_R0"], _LHS["J_R0"]),
+        "J_R2": num(result["J_R2"], _LHS["J_R2"]),
+        "det_J_R0": num(result["det_J_R0"], _LHS["det_J_R0"], digits=5, unit="m²"),
+        "det_J_R2": num(result["det_J_R2"], _LHS["det_J_R2"], digits=5, unit="m²"),
+        "v_E": num(result["v_E"], _LHS["v_E"], unit="m/s"),
+        "omega_4": num(result["omega_4"], _LHS["omega_4"], unit="rad/s"),
         "T_bodies": [
-            num(2 * x, f"2T_{{{i + 1}}}", digits=4, unit="J")
+            num(2 * x, _LHS[f"2T{i + 1}"], digits=4, unit="J")
             for i, x in enumerate(result["T_bodies"])
         ],
-        "T": num(2 * result["T"], "2T", digits=4, unit="J"),
-        "H": num(result["H"], "H"),
-        "V": num(result["V"], "V", unit="J"),
-        "G": num(result["G"], "G"),
-        "B": num(result["B"], "B"),
-        "C": num(result["C"], "C"),
-        "tau": num(result["tau"], r"\tau"),
+        "T": num(2 * result["T"], _LHS["2T"], digits=4, unit="J"),
+        "H": num(result["H"], _LHS["H"]),
+        "V": num(result["V"], _LHS["V"], unit="J"),
+        "G": num(result["G"], _LHS["G"]),
+        "B": num(result["B"], _LHS["B"]),
+        "C": num(result["C"], _LHS["C"]),
+        "tau": num(result["tau"], _LHS["tau"]),
         "tau_terms": {name: num(v, TERM_SYMBOLS[name]) for name, v in terms.items()},
     }
 
