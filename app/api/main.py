@@ -97,7 +97,7 @@ def create_app() -> FastAPI:
     routers = (panels, robot, exercise, health, check, simulate)
     for r in (m.router for m in routers):
         api.include_router(r)
-    for r in (urdf.router, grade.router, key.router):  # the instructor's toolkit (issue 15)
+    for r in (urdf.router, grade.router, key.router):  # the instructor's toolkit
         api.include_router(r)
     api.add_exception_handler(ValueError, _value_error)
     api.add_exception_handler(RequestValidationError, _validation_error)

@@ -1,17 +1,16 @@
 """Ready means ready: what the server warms up before it says it is running.
 
-The first request after a cold start used to wait seconds: the answer checker derives
-its catalogue (sympy, about 3 s) and starts its worker processes; the panels load the
-typeset derivation and typeset their labels. :class:`WarmUp` runs those steps once, in
-a background thread, while uvicorn already listens: ``GET /api/health`` answers 503
-``{"status": "starting"}`` meanwhile (a probe can tell "starting" from "down"), and
-200 ``{"status": "ok"}`` once every step is done; the "running" line is printed then.
-A step that fails is reported on standard error and tried again after
-:attr:`WarmUp.RETRY_AFTER_S`, health staying 503.
+Without a warm-up, the first request after a cold start would wait seconds: the answer
+checker derives its catalogue (sympy, about 3 s) and starts its worker processes; the panels
+load the typeset derivation and typeset their labels. :class:`WarmUp` runs those steps once,
+in a background thread, while uvicorn already listens: ``GET /api/health`` answers 503
+``{"status": "starting"}`` meanwhile (a probe can tell "starting" from "down"), and 200
+``{"status": "ok"}`` once every step is done; the "running" line is printed then. A step
+that fails is reported on standard error and tried again after :attr:`WarmUp.RETRY_AFTER_S`,
+health staying 503.
 
-The process-wide instance is :func:`current`, also the dependency of ``/api/health``
-(tests override it through ``dependency_overrides``).
-"""
+The process-wide instance is :func:`current`, also the dependency of ``/api/health`` (tests
+override it through ``dependency_overrides``)."""
 
 from __future__ import annotations
 

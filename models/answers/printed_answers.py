@@ -17,6 +17,7 @@ from typing import Any
 import sympy as sp
 
 from content import load
+from models.answers.answer_check.exact import is_identically_zero
 from models.answers.notation import parse
 from models.derivation import symbols as s
 from models.derivation.derive import Derivation, derive
@@ -129,11 +130,6 @@ def display_form(d: Derivation, quantity: str) -> Any:
     return derived_quantity(d, quantity)
 
 
-def _is_zero(e: sp.Expr) -> bool:
-    e = sp.expand(sp.expand_trig(e))
-    return e == 0 or sp.simplify(e) == 0
-
-
 def _tidy(e: sp.Expr) -> sp.Expr:
     """A difference written term by term in the joint velocities and accelerations."""
     e = sp.expand(sp.expand_trig(e))
@@ -205,11 +201,13 @@ def compare(answer: PrintedAnswer, d: Derivation | None = None) -> Comparison:
         printed_m = sp.Matrix(printed)
         if printed_m.shape != derived.shape:
             return Comparison(answer, printed, derived, False, None, ())
-        diff = (printed_m - derived).applyfunc(lambda e: sp.S.Zero if _is_zero(e) else _tidy(e))
+        diff = (printed_m - derived).applyfunc(
+            lambda e: sp.S.Zero if is_identically_zero(e) else _tidy(e)
+        )
         bad = tuple((i, j) for i in range(diff.rows) for j in range(diff.cols) if diff[i, j] != 0)
         return Comparison(answer, printed, derived, not bad, diff, bad)
     diff = printed - derived
-    matches = _is_zero(diff)
+    matches = is_identically_zero(diff)
     return Comparison(answer, printed, derived, matches, sp.S.Zero if matches else _tidy(diff), ())
 
 
