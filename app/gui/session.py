@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import contextlib
 import threading
-import time
-from functools import lru_cache
 from typing import Any
 
 import viser
@@ -30,7 +28,7 @@ import viser
 from app.check import Checker, check_answer
 from app.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
-from app.gui.connection import Facts, close_connection, facts_of
+from app.gui.connection import Facts
 from app.gui.controls import (
     EXERCISE_PANEL_WIDTH,
     GROUPS,
@@ -52,28 +50,18 @@ from app.gui.scene import (
     SceneGeometry,
     apply_scene,
     build_scene,
-    scene_geometry,
     show_frames,
 )
+from app.gui.scene_cache import scene_of
 from app.gui.simulation_panel import SimulationControls
 from app.gui.stage import Stage
 from app.html import render
 from app.i18n import t
 from app.values import address
-from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
+from app.values.panels import panel_values
 from app.values.state import StudentState
 from app.values.units import to_display, to_si
-from app.viser_internals import event_loop
 from models.numeric.validate import resolve_params
-
-
-@lru_cache(maxsize=256)
-def _geometry(state: StudentState) -> SceneGeometry:
-    """The scene of a state, computed once for every tab that shows it."""
-    values = panel_values(state)
-    return scene_geometry(
-        values["numbers"], values["status"], state.theta3, state.q, NEAR_SINGULAR_INDEX, state.lang
-    )
 
 
 class Session:
@@ -148,7 +136,7 @@ class Session:
 
     def geometry(self) -> SceneGeometry:
         """The scene of the current state."""
-        return _geometry(self.state)
+        return scene_of(self.state)
 
     # ---- building -------------------------------------------------------------------------
     def _new_exercise_panel(self) -> ExercisePanel:
@@ -437,7 +425,7 @@ class Session:
             self.motion.snap_gizmo()
             self.motion.update_workspace()
             if self.arm is not None:
-                apply_scene(self.arm, _geometry(self.state))
+                apply_scene(self.arm, scene_of(self.state))
 
         if panels_first:
             panels_then_scene(self.client, panels, scene)
@@ -445,56 +433,3 @@ class Session:
             with self.client.atomic():
                 panels()
                 scene()
-
-
-def install(
-    server: viser.ViserServer,
-    classroom: Classroom | None = None,
-    relay_secret: str | None = None,
-    checker: Checker = check_answer,
-) -> dict[int, Session]:
-    """Give every browser tab that connects its own :class:`Session` (in ``classroom``).
-
-    With ``relay_secret``, a connection that did not come through the relay (someone on
-    this machine talking to viser's private port) is closed, and a tab whose handshake
-    carried the private instructor link's cookie is the instructor at once.
-
-    viser runs the connect and disconnect callbacks as separate jobs, so a tab that
-    closes while its session is being built may be "disconnected" before it has joined:
-    it is remembered as gone and never joins."""
-    sessions: dict[int, Session] = {}
-    gone: set[int] = set()
-    lock = threading.Lock()
-    server.gui.configure_theme(show_share_button=False)
-    loop = event_loop(server)
-    stage = Stage(server.scene, _geometry, loop) if classroom is not None else None
-    if classroom is not None and stage is not None:
-        classroom.stage = stage
-    boot_id = f"{time.time_ns():x}"
-
-    @server.on_client_connect
-    def _(client: viser.ClientHandle) -> None:
-        facts = facts_of(server, client.client_id, relay_secret)
-        if not facts.relayed:
-            close_connection(server, client.client_id)
-            return
-        session = Session(client, classroom, facts, stage, boot_id, checker)
-        with lock:
-            if client.client_id in gone:
-                gone.discard(client.client_id)
-                return
-            sessions[client.client_id] = session
-            if classroom is not None:
-                classroom.join(session)
-                if facts.instructor:
-                    classroom.grant(session)
-
-    @server.on_client_disconnect
-    def _(client: viser.ClientHandle) -> None:
-        with lock:
-            if sessions.pop(client.client_id, None) is None:
-                gone.add(client.client_id)
-            if classroom is not None:
-                classroom.leave(client.client_id)
-
-    return sessions

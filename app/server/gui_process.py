@@ -119,7 +119,7 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     from app.check import quantities
     from app.classroom import Classroom
-    from app.gui.session import install
+    from app.gui.tabs import install
     from app.server.memory import return_freed_memory_on_disconnect
     from app.server.readiness import warm_panels
     from app.server.relay import disable_share_tunnel

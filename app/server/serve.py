@@ -128,7 +128,7 @@ def build(
 
     The websocket accepts the page's own origins (``host``'s addresses on ``port``) and
     ``allow_origins`` (e.g. a reverse proxy's ``https://lab.example.org``)."""
-    from app.gui.session import install
+    from app.gui.tabs import install
 
     server = start_viser()
     disable_share_tunnel(server)
