@@ -23,15 +23,9 @@ outside the 400 mm of the chord at its middle, and only θ1 and θ4 (which holds
 move. Each p(s) is monotonic, so every joint stays between its two waypoint values,
 inside its range.
 
-Durations: p' peaks at 15/8 and |p''| at 10/√3, so a segment of duration D moving
-joint j by Δj has peak speed 15/8 |Δj| / D and peak acceleration (10/√3) |Δj| / D².
-D is the smallest value keeping every joint within :data:`LIMIT_FRACTION` (95 %) of
-its top speed (:data:`models.derivation.robot.JOINTS`) and of its top acceleration
-(:data:`MAX_ACCELERATION`). The i600 publishes no joint accelerations, so those are
-this module's choice: each joint reaches its top speed in :data:`ACCELERATION_TIME`
-= 0.1 s (J1 3860 °/s², J2 7200 °/s², J3 11 m/s², J4 12000 °/s²). Stopping at every
-waypoint makes the cycle (0.983 s by default) slower than the blended "arch" motion
-of a real controller.
+Durations: each segment is the shortest quintic within 95 % of every joint's top speed and
+acceleration (:mod:`models.motion.quintic`); stopping at each waypoint is slower than a
+real controller's blended "arch".
 
 :meth:`Trajectory.evaluate` sends all samples to :func:`models.evaluate_batch` in
 one call; :meth:`Trajectory.state_at` gives the exact state at any time (scrubbing).
@@ -56,33 +50,18 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from models.derivation.robot import JOINTS
-from models.motion.inverse_geometric_model import ELBOWS, inverse_geometric_model
+from models.motion.adept_cycle import ACROSS, DIRECTION, LIFT, PICK, Waypoint, cycle_waypoints
+from models.motion.quintic import (
+    LIMIT_FRACTION,
+    MAX_ACCELERATION,
+    MAX_SPEED,
+    quintic,
+    quintic_duration,
+)
 from models.numeric.evaluate import Evaluation, evaluate, evaluate_batch
 from models.numeric.validate import resolve_params
 
 FloatArray = npt.NDArray[np.float64]
-
-#: Default pick point P (m, in R0): in front of the robot, 400 mm out, 152.5 mm to the right.
-PICK: tuple[float, float, float] = (0.400, -0.1525, -0.170)
-#: Default lift (m) and crossing (m) of the Adept cycle, and its direction in R0's xy.
-LIFT = 0.025
-ACROSS = 0.305
-DIRECTION: tuple[float, float] = (0.0, 1.0)
-
-#: Time (s) in which each joint could reach its top speed: sets :data:`MAX_ACCELERATION`.
-ACCELERATION_TIME = 0.1
-#: Top joint speeds (rad/s, rad/s, m/s, rad/s) of the i600, from
-#: :data:`models.derivation.robot.JOINTS`.
-MAX_SPEED: tuple[float, ...] = tuple(j.max_speed for j in JOINTS)
-#: Top joint accelerations (rad/s², rad/s², m/s², rad/s²): this module's choice, v_max / 0.1 s.
-MAX_ACCELERATION: tuple[float, ...] = tuple(v / ACCELERATION_TIME for v in MAX_SPEED)
-#: The fraction of each speed and acceleration limit a segment may use at its peak.
-LIMIT_FRACTION = 0.95
-
-#: Peak of p'(s) and of |p''(s)| for the quintic p(s) = 10 s³ - 15 s⁴ + 6 s⁵.
-QUINTIC_PEAK_SPEED = 15.0 / 8.0
-QUINTIC_PEAK_ACCELERATION = 10.0 / math.sqrt(3.0)
 
 _Array = TypeVar("_Array", bound=npt.NDArray[Any])
 
@@ -90,55 +69,6 @@ _Array = TypeVar("_Array", bound=npt.NDArray[Any])
 def _frozen(array: _Array) -> _Array:
     array.setflags(write=False)
     return array
-
-
-def _quintic(s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """p(s), p'(s), p''(s) of the rest-to-rest quintic, for s in [0, 1]."""
-    s2 = s * s
-    p = s2 * s * (10.0 + s * (-15.0 + 6.0 * s))
-    dp = 30.0 * s2 * (1.0 - s) ** 2
-    ddp = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
-    return p, dp, ddp
-
-
-def quintic_duration(
-    dq: npt.ArrayLike,
-    max_speed: npt.ArrayLike = MAX_SPEED,
-    max_acceleration: npt.ArrayLike = MAX_ACCELERATION,
-    fraction: float = LIMIT_FRACTION,
-) -> float:
-    """The shortest duration (s) of a rest-to-rest quintic moving the joints by ``dq``.
-
-    Parameters
-    ----------
-    dq : array_like, shape (4,)
-        Joint displacements (rad, rad, m, rad).
-    max_speed, max_acceleration : array_like, shape (4,)
-        Limits (SI); the peaks stay at or below ``fraction`` of them.
-    fraction : float
-        In (0, 1].
-
-    Returns
-    -------
-    float
-        max over joints of 15/8 |Δ| / (f v) and √((10/√3) |Δ| / (f a)); 0 if dq = 0.
-    """
-    d = np.abs(np.asarray(dq, dtype=float))
-    v = fraction * np.asarray(max_speed, dtype=float)
-    a = fraction * np.asarray(max_acceleration, dtype=float)
-    by_speed = QUINTIC_PEAK_SPEED * d / v
-    by_acceleration = np.sqrt(QUINTIC_PEAK_ACCELERATION * d / a)
-    return float(max(by_speed.max(), by_acceleration.max()))
-
-
-@dataclass(frozen=True, eq=False)
-class Waypoint:
-    """A pose of the cycle: E's position (m), gripper angle (rad), and its joint values."""
-
-    name: str
-    position: tuple[float, float, float]
-    phi: float
-    q: tuple[float, float, float, float]
 
 
 @dataclass(frozen=True, eq=False)
@@ -163,7 +93,7 @@ class Segment:
     def state(self, s: npt.ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """q, q̇, q̈ at the normalised times ``s`` (shape S, in [0, 1]), each (*S, 4)."""
         sv = np.asarray(s, dtype=float)
-        p, dp, ddp = _quintic(sv)
+        p, dp, ddp = quintic(sv)
         dq = self.dq
         q0 = np.asarray(self.start.q)
         d = self.duration
@@ -351,71 +281,6 @@ def sample_cycle(
             s = np.clip((tv[mask] - seg.t0) / seg.duration, 0.0, 1.0)
             q[mask], qd[mask], qdd[mask] = seg.state(s)
     return q, qd, qdd
-
-
-def _unwrap_theta4(theta4: float, previous: float) -> float:
-    """θ4 + 2πk nearest ``previous`` within J4's range (θ4 itself if none is nearer)."""
-    j4 = JOINTS[3]
-    best = theta4
-    for k in (-2, -1, 1, 2):
-        cand = theta4 + 2 * math.pi * k
-        if j4.lower <= cand <= j4.upper and abs(cand - previous) < abs(best - previous):
-            best = cand
-    return best
-
-
-def cycle_waypoints(
-    pick: Sequence[float] = PICK,
-    lift: float = LIFT,
-    across: float = ACROSS,
-    direction: Sequence[float] = DIRECTION,
-    phi: float = 0.0,
-    elbow: str = "right",
-    params: Mapping[str, float] | None = None,
-) -> tuple[Waypoint, ...]:
-    """The seven poses of the Adept cycle and their joint values (one elbow throughout).
-
-    P, P + lift, Q + lift, Q, Q + lift, P + lift, P, with Q = P + across · direction
-    (``direction`` is normalised). Raises ValueError, with the inverse geometric
-    model's reason, if a pose is out of reach or outside the chosen elbow's limits.
-    """
-    if elbow not in ELBOWS:
-        raise ValueError(f"elbow: expected one of {ELBOWS}, got {elbow!r}")
-    if not (math.isfinite(lift) and lift > 0):
-        raise ValueError(f"lift: expected a positive distance (m), got {lift!r}")
-    if not (math.isfinite(across) and across > 0):
-        raise ValueError(f"across: expected a positive distance (m), got {across!r}")
-    px, py, pz = (float(v) for v in pick)
-    dx, dy = (float(v) for v in direction)
-    norm = math.hypot(dx, dy)
-    if not (math.isfinite(norm) and norm > 0):
-        raise ValueError(f"direction: expected a non-zero horizontal vector, got {direction!r}")
-    qx, qy = px + across * dx / norm, py + across * dy / norm
-    up = pz + lift
-    poses = (
-        ("pick", (px, py, pz)),
-        ("above pick", (px, py, up)),
-        ("above place", (qx, qy, up)),
-        ("place", (qx, qy, pz)),
-        ("above place", (qx, qy, up)),
-        ("above pick", (px, py, up)),
-        ("pick", (px, py, pz)),
-    )
-    out: list[Waypoint] = []
-    for name, pos in poses:
-        result = inverse_geometric_model(*pos, phi, params)
-        sol = result.solution(elbow)
-        if sol is None or not sol.within_limits:
-            if sol is None:
-                why = str(result.reason)
-            else:
-                why = f"the {elbow} elbow is outside joint limits: {', '.join(sol.outside_limits)}"
-            raise ValueError(f"{name} at ({pos[0]:.4f}, {pos[1]:.4f}, {pos[2]:.4f}) m: {why}")
-        q = list(sol.q)
-        if out:
-            q[3] = _unwrap_theta4(q[3], out[-1].q[3])
-        out.append(Waypoint(name, pos, float(phi), (q[0], q[1], q[2], q[3])))
-    return tuple(out)
 
 
 _SEGMENT_NAMES = (

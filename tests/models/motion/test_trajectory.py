@@ -10,17 +10,9 @@ import pytest
 import models.motion.trajectory as trajectory_module
 from models import evaluate, evaluate_batch
 from models.derivation.robot import DEFAULT_PARAMS, JOINTS
-from models.motion.trajectory import (
-    ACROSS,
-    LIFT,
-    LIMIT_FRACTION,
-    MAX_ACCELERATION,
-    MAX_SPEED,
-    PICK,
-    plan_pick_and_place,
-    quintic_duration,
-    sample_cycle,
-)
+from models.motion.adept_cycle import ACROSS, LIFT, PICK
+from models.motion.quintic import LIMIT_FRACTION, MAX_ACCELERATION, MAX_SPEED, quintic_duration
+from models.motion.trajectory import plan_pick_and_place, sample_cycle
 
 LOWER = np.array([j.lower for j in JOINTS])
 UPPER = np.array([j.upper for j in JOINTS])
