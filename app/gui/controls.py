@@ -157,6 +157,23 @@ def build_controls(
     presets.on_click(lambda event: events.preset(event.target.value))
     reset = gui.add_button(t("reset", lang))
     reset.on_click(lambda _: events.reset())
+    _options_folder(gui, lang, events, c, student_mode, frames_visible)
+    _masses_folder(gui, state, events, c)
+    channel = gui.add_text(ADDRESS_CHANNEL, "")
+    channel.on_update(lambda _: events.address_told(channel.value))
+    c.panel = _exercise_panel(gui, lang, layout, extras.exercise)
+    return c
+
+
+def _options_folder(
+    gui: viser.GuiApi,
+    lang: str,
+    events: ControlEvents,
+    c: Controls,
+    student_mode: bool,
+    frames_visible: list[bool],
+) -> None:
+    """Student mode, the printable key's link and the frames shown."""
     with gui.add_folder("Options", expand_by_default=False):
         mode = gui.add_checkbox(
             t("student_mode", lang), student_mode, hint=t("student_mode_hint", lang)
@@ -166,28 +183,40 @@ def build_controls(
         gui.add_html(key_link_html(lang))  # the printable corrected key
         for i in range(5):
             c.frames.append(_frame_checkbox(gui, events, i, frames_visible[i]))
-    with gui.add_folder(t("masses_folder", lang), expand_by_default=False):
-        gui.add_markdown(t("illustrative", lang))
+
+
+def _masses_folder(
+    gui: viser.GuiApi, state: StudentState, events: ControlEvents, c: Controls
+) -> None:
+    """The (illustrative) mass model, in the units people type."""
+    with gui.add_folder(t("masses_folder", state.lang), expand_by_default=False):
+        gui.add_markdown(t("illustrative", state.lang))
         resolved = resolve_params(state.overrides())
         for name, (label, factor) in PARAM_DISPLAY.items():
             c.params[name] = _param_number(gui, events, name, label, factor, resolved[name])
-    channel = gui.add_text(ADDRESS_CHANNEL, "")
-    channel.on_update(lambda _: events.address_told(channel.value))
-    # The exercise, part by part, in a panel of its own: on a wide screen a wide column
-    # on the right; on a tablet below the controls in the one left column (the scene
-    # keeps most of the screen); a phone shows both as sections of its bottom sheet.
-    c.panel = gui.add_panel()
-    with c.panel.add_tab(t("exercise_panel", lang)):
-        if extras.exercise is not None:
-            extras.exercise(gui)
+
+
+def _exercise_panel(
+    gui: viser.GuiApi,
+    lang: str,
+    layout: Layout,
+    build: Callable[[viser.GuiApi], None] | None,
+) -> viser.PanelHandle:
+    """The exercise in a panel of its own: a wide column on the right of a wide screen;
+    below the controls on a tablet (the scene keeps most of the screen); a section of the
+    bottom sheet, open, on a phone."""
+    panel = gui.add_panel()
+    with panel.add_tab(t("exercise_panel", lang)):
+        if build is not None:
+            build(gui)
     if layout.wide:
-        c.panel.dock_right()
-        c.panel.set_width(EXERCISE_PANEL_WIDTH)
+        panel.dock_right()
+        panel.set_width(EXERCISE_PANEL_WIDTH)
     elif not layout.phone:
-        c.panel.dock_below(gui.main_panel)
+        panel.dock_below(gui.main_panel)
     else:
-        c.panel.expand()  # its section of the bottom sheet, open
-    return c
+        panel.expand()
+    return panel
 
 
 def _rate_sliders(

@@ -324,6 +324,45 @@ def _planar(theta1: FloatArray, theta2: FloatArray, a1: float, a2: float, z: flo
     return out
 
 
+def _sector_outline(
+    z: float,
+    a1: float,
+    a2: float,
+    range1: tuple[float, float],
+    range2: tuple[float, float],
+    n: int,
+) -> FloatArray | None:
+    """The outline of both elbows together when the region is a simple sector (θ2's range
+    symmetric about 0, the two elbows' sectors overlapping without wrapping), else None."""
+    lo1, hi1 = range1
+    lo2, hi2 = range2
+    u_max = min(hi2, -lo2)
+    u = np.linspace(0.0, u_max, n)
+    beta = np.arctan2(a2 * np.sin(u), a1 + a2 * np.cos(u))
+    span = hi1 - lo1
+    simple = (
+        math.isclose(hi2, -lo2)
+        and lo2 < 0.0 < hi2
+        and bool(np.all(2 * beta <= span))
+        and bool(np.all(span + 2 * beta < 2 * math.pi))
+    )
+    if simple:
+        # r and α = polar angle; the right elbow has α = θ1 + β, the left α = θ1 - β.
+        r = np.sqrt(a1 * a1 + a2 * a2 + 2 * a1 * a2 * np.cos(u))
+        alpha_hi = hi1 + beta  # the right elbow at θ1max
+        alpha_lo = lo1 - beta  # the left elbow at θ1min
+        inner = np.linspace(alpha_hi[-1], alpha_lo[-1], n)
+        outer = np.linspace(lo1, hi1, n)
+        alpha = np.concatenate([outer, alpha_hi[1:], inner[1:], alpha_lo[::-1][1:]])
+        radius = np.concatenate([np.full(n, r[0]), r[1:], np.full(n - 1, r[-1]), r[::-1][1:]])
+        return _frozen(
+            np.column_stack(
+                [radius * np.cos(alpha), radius * np.sin(alpha), np.full_like(alpha, z)]
+            )
+        )
+    return None
+
+
 def workspace_boundary(
     z: float, params: Mapping[str, float] | None = None, n: int = 128
 ) -> WorkspaceBoundary:
@@ -366,31 +405,7 @@ def workspace_boundary(
     singular_arc = None
     if lo2 <= 0.0 <= hi2:
         singular_arc = _frozen(_planar(np.linspace(lo1, hi1, n), np.zeros(n), a1, a2, z))
-    outline = None
-    u_max = min(hi2, -lo2)
-    u = np.linspace(0.0, u_max, n)
-    beta = np.arctan2(a2 * np.sin(u), a1 + a2 * np.cos(u))
-    span = hi1 - lo1
-    simple = (
-        math.isclose(hi2, -lo2)
-        and lo2 < 0.0 < hi2
-        and bool(np.all(2 * beta <= span))
-        and bool(np.all(span + 2 * beta < 2 * math.pi))
-    )
-    if simple:
-        # r and α = polar angle; the right elbow has α = θ1 + β, the left α = θ1 - β.
-        r = np.sqrt(a1 * a1 + a2 * a2 + 2 * a1 * a2 * np.cos(u))
-        alpha_hi = hi1 + beta  # the right elbow at θ1max
-        alpha_lo = lo1 - beta  # the left elbow at θ1min
-        inner = np.linspace(alpha_hi[-1], alpha_lo[-1], n)
-        outer = np.linspace(lo1, hi1, n)
-        alpha = np.concatenate([outer, alpha_hi[1:], inner[1:], alpha_lo[::-1][1:]])
-        radius = np.concatenate([np.full(n, r[0]), r[1:], np.full(n - 1, r[-1]), r[::-1][1:]])
-        outline = _frozen(
-            np.column_stack(
-                [radius * np.cos(alpha), radius * np.sin(alpha), np.full_like(alpha, z)]
-            )
-        )
-    else:
+    outline = _sector_outline(z, a1, a2, (lo1, hi1), (lo2, hi2), n)
+    if outline is None:
         reason = "the region is not a simple sector: draw each elbow's outline"
     return WorkspaceBoundary(z, outline, elbows, singular_arc, reason)
