@@ -94,7 +94,8 @@ def test_the_import_scan_sees_lazy_imports() -> None:
 
 # ---- the import graph of app/ and models/ -----------------------------------------------------
 def _graph() -> dict[str, set[str]]:
-    """Each module of app/, models/ and content/ → the modules it imports (lazy ones too)."""
+    """Each module of app/, models/ and content/ → the modules it imports (lazy ones too;
+    not those under ``if TYPE_CHECKING:``, which run only in the type checker)."""
     files = {}
     for top in ("app", "models", "content"):
         for path in (ROOT / top).rglob("*.py"):
@@ -104,7 +105,11 @@ def _graph() -> dict[str, set[str]]:
     graph: dict[str, set[str]] = {}
     for name, path in files.items():
         found: set[str] = set()
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):  # imports for the type checker only are no arrow
+            if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+                node.body = []
+        for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
                 for alias in node.names:
                     full = f"{node.module}.{alias.name}"
