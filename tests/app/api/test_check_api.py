@@ -518,12 +518,11 @@ def test_many_concurrent_requests_with_timeouts(client: TestClient) -> None:
 
 
 def test_a_real_slow_comparison_is_stopped(client: TestClient) -> None:
-    """An answer whose check is genuinely long (a product of three 10th powers, far beyond a
-    second of algebra on any machine) is stopped at the limit and says so."""
-    text = (
-        "(a1+a2+d4+m1+m2+m3+lG1+lG2+I4+g)**10*(c1+s1+c2+s2+c4+s4)**10"
-        "*(c12+s12+c124+s124)**10 - a1*c1"
-    )
+    """An answer whose check is genuinely long is stopped at the limit and says so. It
+    equals the right ⁰A₄[0,3] (the added term is ((s²+c²)(s²+c²))¹⁰ − 1 = 0), so no numeric
+    probe can reject it: only the exact proof can decide, and it must expand a trigonometric
+    polynomial of degree 60 in six sines and cosines, far beyond a second on any machine."""
+    text = "a1*c1 + a2*c12 + ((s124^2 + c124^2)*(s12^2 + c12^2))^10 - 1"
     body = ask(client, "A04[0,3]", text, "en")
     assert body["status"] == "timeout"
     assert body["verdict"] is None
