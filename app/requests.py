@@ -13,6 +13,18 @@ from pydantic import BaseModel, ConfigDict, Field, create_model
 
 from app.values.state import StudentState
 from models.derivation.robot import PARAMETERS, Parameter
+from models.simulation.inputs import (
+    CONTROL,
+    CONTROLLERS,
+    DEFAULT_DURATION,
+    DEFAULT_Q0,
+    PROFILES,
+    RESOLVED_RATE,
+    SCENARIOS,
+    STATICS,
+    TORQUE,
+)
+from models.simulation.integrators import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULT_STEP, METHODS
 
 #: Longest list ``POST /api/panels/batch`` accepts.
 MAX_BATCH = 10_000
@@ -91,28 +103,49 @@ Vector4 = Annotated[list[Coordinate], Field(min_length=4, max_length=4)]
 Rates4 = Annotated[list[Speed], Field(min_length=4, max_length=4)]
 Vector3 = Annotated[list[Effort], Field(min_length=3, max_length=3)]
 
+# The names and defaults are the model's (models.simulation.inputs), written there once.
+ScenarioName = Literal[SCENARIOS]  # type: ignore[valid-type]
+ControllerName = Literal[CONTROLLERS]  # type: ignore[valid-type]
+ProfileName = Literal[PROFILES]  # type: ignore[valid-type]
+MethodName = Literal[METHODS]  # type: ignore[valid-type]
+
 
 class TorqueInput(BaseModel):
     """A step or a pulse of effort on one joint (N·m; N on d3)."""
 
     model_config = ConfigDict(extra="forbid")
 
-    joint: Annotated[int, Field(strict=True, ge=1, le=4)] = 1
-    profile: Literal["step", "pulse"] = "pulse"
-    amplitude: Effort = 20.0
-    start: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=MAX_DURATION)] = 0.1
-    width: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=MAX_DURATION)] = 0.2
+    joint: Annotated[int, Field(strict=True, ge=1, le=4)] = TORQUE.joint
+    profile: ProfileName = TORQUE.profile
+    amplitude: Effort = TORQUE.amplitude
+    start: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=MAX_DURATION)] = (
+        TORQUE.start
+    )
+    width: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=MAX_DURATION)] = (
+        TORQUE.width
+    )
 
 
 class ControlInput(BaseModel):
-    """The cycle tracked by PD or computed torque; gains in bandwidth (Hz) and damping."""
+    """The cycle tracked by PD (with or without gravity compensation) or computed torque;
+    gains in bandwidth (Hz) and damping."""
 
     model_config = ConfigDict(extra="forbid")
 
-    controller: Literal["pd", "computed_torque"] = "computed_torque"
-    bandwidth: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=50)] = 10.0
-    damping: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=10)] = 1.0
-    payload: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=20)] = 0.0
+    controller: ControllerName = Field(
+        CONTROL.controller,
+        description="computed_torque; pd (no gravity compensation: d3 sags by about g/Kp); "
+        "pd_gravity (PD plus the model's gravity)",
+    )
+    bandwidth: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=50)] = (
+        CONTROL.bandwidth
+    )
+    damping: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=10)] = (
+        CONTROL.damping
+    )
+    payload: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=20)] = (
+        CONTROL.payload
+    )
 
 
 class StaticsInput(BaseModel):
@@ -120,8 +153,8 @@ class StaticsInput(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    force: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    moment: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    force: Vector3 = Field(default_factory=lambda: list(STATICS.force))
+    moment: Vector3 = Field(default_factory=lambda: list(STATICS.moment))
 
 
 class ResolvedRateInput(BaseModel):
@@ -132,7 +165,7 @@ class ResolvedRateInput(BaseModel):
     velocity: Annotated[
         list[Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-10, le=10)]],
         Field(min_length=4, max_length=4),
-    ] = Field(default_factory=lambda: [0.1, 0.0, 0.0, 0.0])
+    ] = Field(default_factory=lambda: list(RESOLVED_RATE.velocity))
 
 
 class SimulateRequest(BaseModel):
@@ -140,20 +173,24 @@ class SimulateRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    scenario: Literal["free", "torque", "control", "statics", "resolved_rate"]
-    q0: Vector4 = Field(default_factory=lambda: [0.3, 1.0, 0.1, 0.0])
+    scenario: ScenarioName
+    q0: Vector4 = Field(default_factory=lambda: list(DEFAULT_Q0))
     qd0: Rates4 | None = None
     duration: (
         Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=MAX_DURATION)] | None
-    ) = Field(None, description=f"s, at most {MAX_DURATION:g} (default 2; control: a cycle)")
+    ) = Field(
+        None,
+        description=f"s, at most {MAX_DURATION:g} (default {DEFAULT_DURATION:g}; control: a cycle)",
+    )
     samples: Annotated[int, Field(strict=True, ge=2, le=MAX_SAMPLES)] | None = Field(
         None, description=f"output samples on a regular grid, at most {MAX_SAMPLES}"
     )
-    method: Literal["DOP853", "RK45", "rk4"] | None = None
-    rtol: Annotated[float, Field(strict=True, ge=1e-13, le=1e-3)] = 1e-10
-    atol: Annotated[float, Field(strict=True, ge=1e-14, le=1e-3)] = 1e-10
+    method: MethodName | None = None
+    rtol: Annotated[float, Field(strict=True, ge=1e-13, le=1e-3)] = DEFAULT_RTOL
+    atol: Annotated[float, Field(strict=True, ge=1e-14, le=1e-3)] = DEFAULT_ATOL
     step: Annotated[float, Field(strict=True, ge=1e-4, le=0.01)] | None = Field(
-        None, description="s, the fixed step (rk4, control, resolved rate; default 0.001)"
+        None,
+        description=f"s, the fixed step (rk4, control, resolved rate; default {DEFAULT_STEP:g})",
     )
     stops: bool = True
     params: Params | None = None

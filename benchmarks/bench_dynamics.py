@@ -5,12 +5,12 @@ Prints readable lines, then one JSON line. Measures, in one run:
 * one ``models.numeric.dynamics.forward_dynamics`` call and the generated ``forward`` it wraps,
   against one ``pinocchio.aba`` (model of ``tests/support/pinocchio_model.py``);
 * **1 s of simulated motion at 1 kHz** (RK4, 1,000 steps, 4,000 right-hand sides, τ = 0,
-  no stops): the same Python loop (``models.simulation.integrators._rk4_step``) driven once by the
+  no stops): the same Python loop (``models.simulation.rk4.rk4_step``) driven once by the
   generated forward dynamics and once by ``pinocchio.aba``; the ratio against the target ≤ 3×;
 * the same second through scipy's ``solve_ivp`` (DOP853, rtol = atol = 1e-10) both ways;
 * **a 10 s simulation** through ``models.simulation.scenarios`` at the default settings (free motion
   with stops, DOP853; the cycle tracked by computed torque, RK4 at 1 kHz with its error
-  estimate), wall time against the target < 1 s.
+  estimate from reruns at 2 ms and 4 ms), wall time against the target < 1 s.
 
 Not collected by pytest (outside its ``testpaths``).
 """
@@ -40,7 +40,8 @@ from models.numeric import _generated_dynamics as gen  # noqa: E402
 from models.numeric.dynamics import forward_dynamics  # noqa: E402
 from models.numeric.validate import param_values  # noqa: E402
 from models.simulation import scenarios  # noqa: E402
-from models.simulation.integrators import _rk4_step  # noqa: E402
+from models.simulation.integrators import Options  # noqa: E402
+from models.simulation.rk4 import rk4_step as _rk4_step  # noqa: E402
 from tests.support.pinocchio_model import build_model  # noqa: E402
 
 TARGET_LOOP_VS_PIN = 3.0
@@ -156,7 +157,7 @@ def main() -> None:
             Q0, [1.5, -2.0, 0.2, 3.0], 10.0
         ),
         "free, no stop reached, g = 0, DOP853": lambda: scenarios.free(
-            Q0, QD0, 10.0, params={"g": 0.0}, stops=False
+            Q0, QD0, 10.0, Options(params={"g": 0.0}, stops=False)
         ),
         "control, computed torque, RK4 1 kHz + error estimate": lambda: scenarios.control(10.0),
         "resolved rate, RK4 1 kHz": lambda: scenarios.resolved_rate(

@@ -22,6 +22,7 @@ from app.html.style import (
     ENERGY_COLOURS,
     JOINT_COLOURS,
     NEUTRAL,
+    STOP_COLOUR,
     TAU_COLOUR,
     TERM_COLOURS,
 )
@@ -29,11 +30,21 @@ from app.i18n import t
 from app.requests import SimulateRequest
 from app.values.simulation import simulate
 from app.values.units import DISPLAY_FACTORS, JOINT_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
+from models.simulation.budget import DEFAULT_CPU_SECONDS
+from models.simulation.inputs import (
+    CONTROL,
+    CONTROLLERS,
+    DEFAULT_DURATION,
+    PROFILES,
+    RESOLVED_RATE,
+    SCENARIOS,
+    TORQUE,
+)
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
 
-_SCENARIOS = ("free", "torque", "control", "statics", "resolved_rate")
+_SCENARIOS = SCENARIOS
 _JOINTS = ("θ1", "θ2", "d3", "θ4")
 _COLOURS = JOINT_COLOURS
 _TERMS = tuple((symbol, name) for name, symbol in TAU_TERM_SYMBOLS.items())
@@ -92,22 +103,43 @@ class SimulationControls:
         names = tuple(self.w(f"sim_{s}") for s in _SCENARIOS)
         h["scenario"] = gui.add_dropdown(self.w("sim_scenario"), names, initial_value=names[0])
         h["scenario"].on_update(lambda _: self._show_inputs())
-        h["duration"] = gui.add_number(self.w("sim_duration"), 2.0, min=0.01, max=20.0, step=0.1)
+        h["duration"] = gui.add_number(
+            self.w("sim_duration"), DEFAULT_DURATION, min=0.01, max=20.0, step=0.1
+        )
         h["stops"] = gui.add_checkbox(self.w("sim_stops"), True)
-        h["joint"] = gui.add_dropdown(self.w("sim_joint"), _JOINTS, initial_value="θ1")
-        h["profile"] = gui.add_dropdown(self.w("sim_profile"), ("pulse", "step"))
-        h["amplitude"] = gui.add_number(self.w("sim_amplitude"), 20.0, min=-1e4, max=1e4)
-        h["start"] = gui.add_number(self.w("sim_start"), 0.1, min=0.0, max=20.0, step=0.01)
-        h["width"] = gui.add_number(self.w("sim_width"), 0.2, min=0.001, max=20.0, step=0.01)
-        h["controller"] = gui.add_dropdown(self.w("sim_controller"), ("computed_torque", "pd"))
-        h["bandwidth"] = gui.add_number(self.w("sim_bandwidth"), 10.0, min=0.1, max=50.0)
-        h["damping"] = gui.add_number(self.w("sim_damping"), 1.0, min=0.1, max=10.0, step=0.05)
-        h["payload"] = gui.add_number(self.w("sim_payload"), 0.0, min=0.0, max=20.0, step=0.5)
+        h["joint"] = gui.add_dropdown(
+            self.w("sim_joint"), _JOINTS, initial_value=_JOINTS[TORQUE.joint - 1]
+        )
+        h["profile"] = gui.add_dropdown(
+            self.w("sim_profile"), PROFILES, initial_value=TORQUE.profile
+        )
+        h["amplitude"] = gui.add_number(
+            self.w("sim_amplitude"), TORQUE.amplitude, min=-1e4, max=1e4
+        )
+        h["start"] = gui.add_number(self.w("sim_start"), TORQUE.start, min=0.0, max=20.0, step=0.01)
+        h["width"] = gui.add_number(
+            self.w("sim_width"), TORQUE.width, min=0.001, max=20.0, step=0.01
+        )
+        h["controller"] = gui.add_dropdown(
+            self.w("sim_controller"), CONTROLLERS, initial_value=CONTROL.controller
+        )
+        h["bandwidth"] = gui.add_number(
+            self.w("sim_bandwidth"), CONTROL.bandwidth, min=0.1, max=50.0
+        )
+        h["damping"] = gui.add_number(
+            self.w("sim_damping"), CONTROL.damping, min=0.1, max=10.0, step=0.05
+        )
+        h["payload"] = gui.add_number(
+            self.w("sim_payload"), CONTROL.payload, min=0.0, max=20.0, step=0.5
+        )
         h["force"] = gui.add_vector3(self.w("sim_force"), (20.0, 0.0, 0.0), step=1.0)
         h["moment"] = gui.add_vector3(self.w("sim_moment"), (0.0, 0.0, 0.0), step=0.1)
         h["force"].on_update(lambda _: self._draw_arrow())
-        h["velocity"] = gui.add_vector3(self.w("sim_velocity"), (100.0, 0.0, 0.0), step=10.0)
-        h["omega"] = gui.add_number(self.w("sim_omega"), 0.0, min=-500.0, max=500.0)
+        vx, vy, vz, wz = RESOLVED_RATE.velocity
+        h["velocity"] = gui.add_vector3(
+            self.w("sim_velocity"), (vx * 1000, vy * 1000, vz * 1000), step=10.0
+        )
+        h["omega"] = gui.add_number(self.w("sim_omega"), math.degrees(wz), min=-500.0, max=500.0)
         h["jog"] = gui.add_button_group(self.w("sim_jog"), ("+x", "−x", "+y", "−y", "+z", "−z"))
         h["jog"].on_click(lambda e: self._jog(str(e.target.value)))
         h["run"] = gui.add_button(self.w("sim_run"))
@@ -205,8 +237,36 @@ class SimulationControls:
         self._write_report(result)
         self._draw_plots(result)
         self.scrub(0.0)
+        stopped = self.stopped_text(result)
+        if stopped is not None:
+            self.session.client.add_notification(
+                self.w("sim_stopped"), stopped, color="yellow", auto_close_seconds=12.0
+            )
         if velocity is not None or result["scenario"] == "resolved_rate":
             self.play()
+
+    def stopped_text(self, r: dict[str, Any]) -> str | None:
+        """What the tab says when the run did not complete (None when it did)."""
+        report = r["integration"]
+        step, longest = report.get("step"), report.get("stable_step")
+        beyond = bool(step and longest and step > longest)
+        if report.get("completed", True) or not report.get("stopped"):
+            if not beyond:
+                return None
+            return self.w(
+                "sim_stopped_unstable", h=f"{step * 1000:.3g}", hs=f"{longest * 1000:.3g}"
+            )
+        reason = report["stopped"]["reason"]
+        if reason == "diverged" and beyond:
+            return self.w(
+                "sim_stopped_unstable", h=f"{step * 1000:.3g}", hs=f"{longest * 1000:.3g}"
+            )
+        return self.w(
+            f"sim_stopped_{reason}",
+            t=f"{report['t_reached']:.3f}",
+            duration=f"{float(r['t'][-1]) if r['t'] else 0.0:.3f}",
+            cpu=f"{r.get('budget', {}).get('cpu_seconds', DEFAULT_CPU_SECONDS):g}",
+        )
 
     def _refused(self, message: str) -> None:
         self.session.client.add_notification(
@@ -232,14 +292,11 @@ class SimulationControls:
                 lines.append(self.w("sim_radial", tau=_fmt(r["tau_radial"], 6)))
         elif r["scenario"] == "resolved_rate":
             step = f"{integration['method']}, {integration['step'] * 1000:g} ms"
-            lines.append(self.w("sim_report_rate", method=step))
+            lam = f"{integration['damping_max'] * 1000:g}"
+            lines.append(self.w("sim_report_rate", method=step, lam=lam))
         else:
-            error = integration.get("error_estimate")
-            if error is None and integration.get("rtol") is not None:
-                error = f"rtol {integration['rtol']:g}, atol {integration['atol']:g}"
-            elif error is not None:
-                error = f"{error:.1e}"
-            lost = r.get("energy_lost", [0.0])[-1]
+            error = self._error_text(integration)
+            lost = r["energy_lost"][-1] if r.get("energy_lost") else 0.0
             lines.append(
                 self.w(
                     "sim_report",
@@ -250,6 +307,8 @@ class SimulationControls:
                 )
             )
         if r["scenario"] == "control":
+            offset = f"{r['static_offset'][2] * 1000:+.2f}"
+            lines.append(self.w(f"sim_law_{r['controller']}", offset=offset))
             worst = np.asarray(r["tracking_error_max"]) * _DISPLAY
             text = ", ".join(
                 f"{n} {v:.3g} {'mm' if n == 'd3' else '°'}"
@@ -260,6 +319,19 @@ class SimulationControls:
         self.h[
             "report"
         ].content = f'<div data-testid="sim-report" style="font-size:0.85em">{body}</div>'
+
+    def _error_text(self, integration: dict[str, Any]) -> str:
+        """The error estimate and how it was obtained (rk4), or the tolerances (adaptive)."""
+        error = integration.get("error_estimate")
+        if integration.get("rtol") is not None and integration.get("method") != "rk4":
+            return f"rtol {integration['rtol']:g}, atol {integration['atol']:g}"
+        if error is None:
+            return self.w("sim_error_unavailable")
+        if integration.get("error_order") is not None:
+            return self.w(
+                "sim_error_order", error=f"{error:.1e}", order=f"{integration['error_order']:.2f}"
+            )
+        return self.w("sim_error_as_is", error=f"{error:.1e}")
 
     def _draw_plots(self, r: dict[str, Any]) -> None:
         gui = self.session.client.gui
@@ -307,9 +379,11 @@ class SimulationControls:
             )
         tau = np.asarray(r["tau"])
         terms = {k: np.asarray(v) for k, v in r["tau_terms"].items()}
+        stop = -np.asarray(r.get("tau_stop") or np.zeros_like(tau))
         for j, label in enumerate(TAU_LABELS):
             curves = [(label, TAU_COLOUR, tau[:, j])]
             curves += [(label, _TERM_COLOURS[name], terms[name][:, j]) for label, name in _TERMS]
+            curves.append(("−λ", STOP_COLOUR, stop[:, j]))
             plot(f"τ{j + 1}(t)", curves)
         T, V = np.asarray(r["T"]), np.asarray(r["V"])
         energies = {"T": T, "V": V, "T + V": T + V}
@@ -332,13 +406,15 @@ class SimulationControls:
         if r is None:
             return
         terms = {n: np.asarray(v)[k].tolist() for n, v in r["tau_terms"].items()}
-        values = {"numbers": {"tau_terms": terms, "tau": r["tau"][k]}, "lang": self.lang()}
+        stop = r["tau_stop"][k] if r.get("tau_stop") else [0.0, 0.0, 0.0, 0.0]
+        numbers = {"tau_terms": terms, "tau": r["tau"][k], "tau_stop": stop}
+        values = {"numbers": numbers, "lang": self.lang()}
         html = render.bars_html(values).replace('data-testid="tau-bars-', 'data-testid="sim-bars-')
         if r["scenario"] == "resolved_rate":
-            html += self._speed_bars(np.asarray(r["speed_ratio"][k]))
+            html += self._speed_bars(np.asarray(r["speed_ratio"][k]), k)
         self.h["bars"].content = html
 
-    def _speed_bars(self, ratio: np.ndarray) -> str:
+    def _speed_bars(self, ratio: np.ndarray, k: int) -> str:
         cells = []
         for name, x in zip(_JOINTS, ratio, strict=True):
             red = x >= 0.999
@@ -353,12 +429,13 @@ class SimulationControls:
                 f'<span style="width:50px;text-align:right">{x * 100:.0f} %</span></div>'
             )
         r = self.result or {}
-        k_joint = next((s for s in reversed(r.get("saturating", [])) if s), None)
-        if k_joint is not None:
-            v = np.asarray(r["v_achieved"][-1]) * np.array([1000, 1000, 1000, 180 / math.pi])
-            note = self.w(
-                "sim_saturation", joint=k_joint, scale=f"{r['scale'][-1]:.3f}", v=_fmt(v, 1)
-            )
+        v = np.asarray(r["v_achieved"][k]) * np.array([1000, 1000, 1000, 180 / math.pi])
+        joint = r["saturating"][k] if r.get("saturating") else None
+        lam = float(r["damping"][k]) if r.get("damping") else 0.0
+        if lam > 0:
+            note = self.w("sim_singular_damped", lam=f"{lam * 1000:.1f}", v=_fmt(v, 1))
+        elif joint is not None:
+            note = self.w("sim_saturation", joint=joint, scale=f"{r['scale'][k]:.3f}", v=_fmt(v, 1))
         else:
             note = self.w("sim_no_saturation")
         return (

@@ -13,6 +13,7 @@ from app.html.style import (
     BOX_BORDER,
     GOOD,
     MUTED,
+    STOP_COLOUR,
     TAU_COLOUR,
     TERM_COLOURS,
     WARNING,
@@ -84,11 +85,18 @@ def status_html(values: dict[str, Any], address: str = "", session: str = "") ->
 
 
 def bars_html(values: dict[str, Any]) -> str:
-    """τ_i and its four terms as horizontal bars (signed), with the numbers."""
-    terms = values["numbers"]["tau_terms"]
+    """τ_i and its four terms as horizontal bars (signed), with the numbers.
+
+    With ``numbers["tau_stop"]`` (the stops' reaction λ of a simulation), a fifth bar
+    "stop −λ", so that the bars add up to τ also where a joint rests on its stop."""
+    terms = dict(values["numbers"]["tau_terms"])
     tau = values["numbers"]["tau"]
-    names = TAU_TERMS
-    colours = TERM_COLOURS
+    names: tuple[str, ...] = tuple(TAU_TERMS)
+    colours = dict(TERM_COLOURS)
+    if values["numbers"].get("tau_stop") is not None:
+        terms["stop"] = [-x for x in values["numbers"]["tau_stop"]]
+        colours["stop"] = STOP_COLOUR
+        names = (*names, "stop")
     scale = max([abs(x) for n in names for x in terms[n]] + [abs(x) for x in tau] + [1e-9])
     units = TAU_UNITS
     rows = []
@@ -102,7 +110,8 @@ def bars_html(values: dict[str, Any]) -> str:
             label = f"τ{i + 1}" if n == "tau" else t(f"term_{n}", values["lang"])
             value = 0.0 if abs(value) < 5e-4 else value
             cells.append(
-                f'<div style="display:flex;align-items:center;height:13px;font-size:0.75em">'
+                f'<div data-term="{n}" data-value="{value:.6g}" '
+                f'style="display:flex;align-items:center;height:13px;font-size:0.75em">'
                 f'<span style="width:78px">{esc(label)}</span>'
                 f'<span style="position:relative;flex:1;height:9px;background:{BAR_TRACK}">'
                 f'<span style="position:absolute;left:50%;top:-2px;height:13px;width:1px;'

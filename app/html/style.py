@@ -11,6 +11,8 @@ TERM_COLOURS: dict[str, str] = {
     "gravity": "#2e8b57",
 }
 TAU_COLOUR = "#222222"
+#: The stops' reaction, the fifth term of τ when a joint rests on its stop.
+STOP_COLOUR = "#c0392b"
 #: One colour per joint θ1, θ2, d3, θ4 in plots of q, q̇, powers.
 JOINT_COLOURS: tuple[str, ...] = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad")
 #: Verdicts and levels.

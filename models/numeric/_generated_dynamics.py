@@ -5,6 +5,7 @@
 * ``forward(q0..q3, qd0..qd3, tau0..tau3, a1, ..., g)``: q̈ = H⁻¹ (τ − bias), 4 floats;
 * ``joint_rates(q0..q3, v0..v3, a1, ..., g)``: q̇ = J⁻¹ V for the reduced ⁰J (rows vx, vy,
   vz, ωz), 4 floats (ZeroDivisionError at the singularity θ2 = 0);
+* ``reduced_jacobian(q0..q3, a1, ..., g)``: that reduced ⁰J row by row, 16 floats;
 * ``mass_and_bias_batch``, ``forward_batch``, ``joint_rates_batch`` (``..., out``): the same
   over arrays, filling the rows of ``out`` (shape (20, N), (4, N) and (4, N)).
 """
@@ -166,4 +167,51 @@ def joint_rates_batch(q0, q1, q2, q3, v0, v1, v2, v3, a1, a2, d4, m1, m2, m3, lG
     out[1][:] = -x4*(v0*(x1 + x5) + v1*(x2 + x6))
     out[2][:] = -v2
     out[3][:] = -x4*(-a1*a2*v3*x3 - v0*x5 - v1*x6)
+    return out
+
+
+def reduced_jacobian(q0, q1, q2, q3, a1, a2, d4, m1, m2, m3, lG1, lG2, I4, g):
+    x0 = q0 + q1
+    x1 = a2*math.sin(x0)
+    x2 = a2*math.cos(x0)
+    return (
+        -a1*math.sin(q0) - x1,
+        -x1,
+        0,
+        0,
+        a1*math.cos(q0) + x2,
+        x2,
+        0,
+        0,
+        0,
+        0,
+        -1,
+        0,
+        1,
+        1,
+        0,
+        1,
+    )
+
+
+def reduced_jacobian_batch(q0, q1, q2, q3, a1, a2, d4, m1, m2, m3, lG1, lG2, I4, g, out):
+    x0 = q0 + q1
+    x1 = a2*numpy.sin(x0)
+    x2 = a2*numpy.cos(x0)
+    out[0][:] = -a1*numpy.sin(q0) - x1
+    out[1][:] = -x1
+    out[2][:] = 0
+    out[3][:] = 0
+    out[4][:] = a1*numpy.cos(q0) + x2
+    out[5][:] = x2
+    out[6][:] = 0
+    out[7][:] = 0
+    out[8][:] = 0
+    out[9][:] = 0
+    out[10][:] = -1
+    out[11][:] = 0
+    out[12][:] = 1
+    out[13][:] = 1
+    out[14][:] = 0
+    out[15][:] = 1
     return out

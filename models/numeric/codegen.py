@@ -114,6 +114,7 @@ DYNAMICS_HEADER = '''\
 * ``forward(q0..q3, qd0..qd3, tau0..tau3, a1, ..., g)``: q̈ = H⁻¹ (τ − bias), 4 floats;
 * ``joint_rates(q0..q3, v0..v3, a1, ..., g)``: q̇ = J⁻¹ V for the reduced ⁰J (rows vx, vy,
   vz, ωz), 4 floats (ZeroDivisionError at the singularity θ2 = 0);
+* ``reduced_jacobian(q0..q3, a1, ..., g)``: that reduced ⁰J row by row, 16 floats;
 * ``mass_and_bias_batch``, ``forward_batch``, ``joint_rates_batch`` (``..., out``): the same
   over arrays, filling the rows of ``out`` (shape (20, N), (4, N) and (4, N)).
 """
@@ -156,6 +157,9 @@ def generate_dynamics_source() -> str:
     lines += _function_pair("mass_and_bias", dl.MASS_AND_BIAS_ARGUMENTS, [*d.H, *dl.bias(d)])
     lines += _function_pair("forward", dl.FORWARD_ARGUMENTS, list(dl.joint_accelerations(d)))
     lines += _function_pair("joint_rates", dl.JOINT_RATES_ARGUMENTS, list(dl.joint_rates(d)))
+    lines += _function_pair(
+        "reduced_jacobian", dl.REDUCED_JACOBIAN_ARGUMENTS, dl.reduced_jacobian(d)
+    )
     return "\n".join(lines) + "\n"
 
 

@@ -48,6 +48,17 @@ def joint_rates(d: Derivation) -> sp.Matrix:
     return (adjugate * V_COMMAND) / d.det_J_R0
 
 
+def reduced_jacobian(d: Derivation) -> list[sp.Expr]:
+    """The reduced ⁰J (rows vx, vy, vz, ωz; columns θ1, θ2, d3, θ4), row by row (16)."""
+    return list(d.J_R0.extract(list(REDUCED_ROWS), list(range(4))))
+
+
+#: Arguments of the generated ``reduced_jacobian``: q, then the parameters.
+REDUCED_JACOBIAN_ARGUMENTS: tuple[tuple[str, sp.Symbol], ...] = (
+    *((f"q{i}", x) for i, x in enumerate(s.q)),
+    *((name, sym) for name, sym in s.PARAMETERS.items()),
+)
+
 #: Arguments of the generated ``mass_and_bias``: q, q̇, then the parameters.
 MASS_AND_BIAS_ARGUMENTS: tuple[tuple[str, sp.Symbol], ...] = (
     *((f"q{i}", x) for i, x in enumerate(s.q)),

@@ -51,5 +51,30 @@ def test_a_free_motion_is_run_played_and_scrubbed_in_the_scene(lab: Lab) -> None
     expect(report).to_contain_text("1 contact(s)")
     lab.set("t simulé (s)", 1.0)  # scrub: the arm in the scene and the readout follow
     lab.wait_readout(*readout_parts((0.0, 60.0, 210.0, 0.0)))
-    expect(lab.page.get_by_test_id("sim-bars-3")).to_contain_text("τ3")
+    bars = lab.page.get_by_test_id("sim-bars-3")
+    expect(bars).to_contain_text("τ3")
+    # The quill rests on its stop: the fifth bar, the stop's reaction, makes the bars add
+    # up to τ3 = 0 (G3 = −m3 g, −λ = +m3 g).
+    expect(bars).to_contain_text("butée −λ")
+    values = {
+        name: float(bars.locator(f"[data-term={name}]").get_attribute("data-value") or "nan")
+        for name in ("inertial", "centrifugal", "coriolis", "gravity", "stop", "tau")
+    }
+    assert values["tau"] == 0.0
+    assert values["stop"] == -values["gravity"] > 20.0
+    assert abs(sum(v for k, v in values.items() if k != "tau") - values["tau"]) < 2e-3
+    assert not lab.errors, lab.errors
+
+
+def test_pd_says_whether_it_compensates_gravity(lab: Lab) -> None:
+    set_pose(lab, (0.0, 60.0, 50.0, 0.0))
+    choose(lab, "Scénario", "commande du cycle")
+    choose(lab, "Commande", "pd")
+    run(lab)
+    report = lab.page.get_by_test_id("sim-report")
+    expect(report).to_contain_text("sans compensation de la pesanteur", timeout=60_000)
+    expect(report).to_contain_text("l'erreur de d3 se fixe à -2.48 mm")
+    choose(lab, "Commande", "pd_gravity")
+    run(lab)
+    expect(report).to_contain_text("avec compensation de la pesanteur", timeout=60_000)
     assert not lab.errors, lab.errors
