@@ -109,3 +109,19 @@ def test_resolved_rate_away_from_singularity_follows_the_command() -> None:
     e0 = np.asarray(evaluate(out["q"][0].tolist())["A04"])[:3, 3]
     e1 = np.asarray(evaluate(out["q"][-1].tolist())["A04"])[:3, 3]
     np.testing.assert_allclose(e1 - e0, [0.0, 0.025, -0.01], atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("q0", "v"),
+    [
+        ([0.5, 0.05, 0.05, 0.0], (0.2, 0.0, 0.0, 0.0)),
+        ([0.0, -0.2, 0.1, 0.0], (-0.1, 0.1, 0.0, 0.3)),
+    ],
+)
+def test_near_the_singularity_the_reported_e_velocity_is_the_real_one(q0, v) -> None:
+    """The command's direction is not kept there, and the report says what happens."""
+    out = sc.resolved_rate(q0, velocity=v, duration=0.5, samples=1001)
+    t, e = out["t"], _e(out["q"])
+    central = (e[2:] - e[:-2]) / (t[2:, None] - t[:-2, None])
+    np.testing.assert_allclose(central, out["v_achieved"][1:-1, :3], atol=2e-4)
+    assert np.any(out["damping"] > 0)
