@@ -5,8 +5,8 @@ with its plots. Values come from :mod:`app.values.motion`; this module only draw
 from __future__ import annotations
 
 import math
-import threading
 import time
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -14,10 +14,13 @@ import viser
 import viser.transforms as vtf
 
 from app.gui.guard import clamp, finite, one_of
-from app.html.style import AXIS, BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
+from app.gui.player import Player
+from app.gui.plots import Curve, per_joint, time_plot
+from app.gui.quiet import Quiet
+from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
 from app.i18n import table
 from app.values.motion import cycle_state, cycle_values, gizmo_target, workspace_values
-from app.values.units import JOINT_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
+from app.values.units import JOINT_LABELS, SPEED_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
@@ -25,12 +28,7 @@ if TYPE_CHECKING:
 _WORDS = "motion"  # interface strings: content/ui.toml, keys motion_*
 
 
-def _series(label: str, colour: str) -> viser.uplot.Series:
-    return viser.uplot.Series(label=label, stroke=colour)
-
-
 _SPEEDS = {"×0.1": 0.1, "×0.25": 0.25, "×1": 1.0}
-_FPS = 30.0
 
 
 class MotionControls:
@@ -39,11 +37,18 @@ class MotionControls:
     def __init__(self, session: Tab) -> None:
         self.session = session
         self.h: dict[str, Any] = {}
-        self.playing = False
-        self.t = 0.0
-        self._player: threading.Thread | None = None
         self._dragging = False
-        self._quiet_time = False
+        self.quiet = Quiet()
+        self._cycle_times: dict[tuple[tuple[str, float], ...], float] = {}
+        self.player = Player(
+            "cycle",
+            duration=self.cycle_time,
+            show=self._go_to,
+            write_time=self._write_time,
+            speed=self._speed,
+            loop=True,
+            quiet=self.quiet,
+        )
         self._last_notice = 0.0
         scene = session.client.scene
         self.gizmo = scene.add_transform_controls(
@@ -83,19 +88,18 @@ class MotionControls:
             gui.add_markdown(w["cycle"])
             h["play"] = gui.add_button_group("", (w["play"], w["pause"]))
             h["play"].on_click(
-                lambda e: self.play() if e.target.value == w["play"] else self.pause()
+                lambda e: self.player.play() if e.target.value == w["play"] else self.player.pause()
             )
             h["speed"] = gui.add_dropdown(w["speed"], tuple(_SPEEDS), initial_value="×0.25")
-            cycle = cycle_values(self.session.state.overrides())
+            top = self.cycle_time()
             h["time"] = gui.add_slider(
-                w["time"], 0.0, round(cycle["cycle_time"], 3), 0.001, round(self.t, 3)
+                w["time"], 0.0, round(top, 3), 0.001, round(self.player.t, 3)
             )
-            h["time"].on_update(lambda _: None if self._quiet_time else self._scrubbed())
+            h["time"].on_update(lambda _: None if self.quiet else self._scrubbed())
             h["cycle_time"] = gui.add_html(
                 f'<div data-testid="cycle-time" style="font-size:0.85em">'
-                f"{w['cycle_time'].format(t=cycle['cycle_time'])}</div>"
+                f"{w['cycle_time'].format(t=top)}</div>"
             )
-        self._quiet_time = False
         self.h = h
 
     def build_plots(self, gui: viser.GuiApi) -> None:
@@ -105,28 +109,14 @@ class MotionControls:
         t = np.asarray(data["t"], dtype=float)
         colours = JOINT_COLOURS
 
-        def plot(title: str, curves: list[tuple[str, str, np.ndarray]], aspect: float) -> None:
-            series = (_series("t (s)", AXIS), *(_series(n, c) for n, c, _ in curves))
-            gui.add_uplot(
-                (t, *(np.asarray(y, dtype=float) for _, _, y in curves)),
-                series,
-                title=title,
-                scales={"x": {"time": False}},
-                aspect=aspect,
-            )
+        def plot(title: str, curves: Sequence[Curve], aspect: float) -> None:
+            time_plot(gui, t, title, curves, aspect)
 
         text = w["cycle_time"].format(t=data["cycle_time"])
         gui.add_html(f'<div style="font-size:0.85em">{text}</div>')
         names = JOINT_LABELS
-        for title, values in (("q(t)", data["q_display"]), ("q̇(t)", data["qd_display"])):
-            plot(
-                title,
-                [
-                    (n, c, values[:, j])
-                    for j, (n, c) in enumerate(zip(names, colours, strict=False))
-                ],
-                2.2,
-            )
+        plot("q(t)", per_joint(names, colours, data["q_display"]), 2.2)
+        plot("q̇(t)", per_joint(SPEED_LABELS, colours, data["qd_display"]), 2.2)
         terms = data["tau_terms"]
         for j, label in enumerate(TAU_LABELS):
             curves = [(label, TAU_COLOUR, data["tau"][:, j])]
@@ -213,53 +203,45 @@ class MotionControls:
             self.outline.points = np.stack([outline[:-1], outline[1:]], axis=1).astype(np.float32)
 
     # ---- the cycle --------------------------------------------------------------------------
+    def cycle_time(self) -> float:
+        """The cycle's duration (s) with the tab's parameters (computed once per parameters:
+        the player asks it every frame)."""
+        key = self.session.state.params
+        if key not in self._cycle_times:
+            overrides = self.session.state.overrides()
+            self._cycle_times[key] = float(cycle_values(overrides)["cycle_time"])  # type: ignore[index]
+        return self._cycle_times[key]  # type: ignore[index]
+
     def play(self) -> None:
-        if self.playing:
-            return
-        self.playing = True
-        self._player = threading.Thread(target=self._run, daemon=True, name="scara-lab-cycle")
-        self._player.start()
+        self.player.play()
 
     def pause(self) -> None:
-        self.playing = False
+        self.player.pause()
+
+    @property
+    def playing(self) -> bool:
+        return self.player.playing
+
+    def _speed(self) -> float:
+        return _SPEEDS.get(str(self.h["speed"].value), 0.25) if self.h else 0.25
+
+    def _write_time(self, t: float) -> None:
+        if self.h:
+            self.h["time"].value = round(t, 3)
 
     def _scrubbed(self) -> None:
         """The time slider moved (its value checked: the browser's word is not trusted)."""
         handle = self.h["time"]
-        top = float(cycle_values(self.session.state.overrides())["cycle_time"])
-        checked = clamp(handle.value, 0.0, top, self.t)
+        checked = clamp(handle.value, 0.0, self.cycle_time(), self.player.t)
         if checked.changed:
-            self._quiet_time = True
-            try:
+            with self.quiet():
                 handle.value = round(checked.value, 3)
-            finally:
-                self._quiet_time = False
         self.scrub(checked.value)
 
     def scrub(self, t: float) -> None:
-        self.t = t
+        self.player.t = t
         self._go_to(t)
 
     def _go_to(self, t: float) -> None:
         q, qd, qdd = cycle_state(self.session.state.overrides(), t)
         self.session.set_pose(tuple(q), tuple(qd), tuple(qdd))
-
-    def _run(self) -> None:
-        period = 1.0 / _FPS
-        last = time.monotonic()
-        while self.playing:
-            now = time.monotonic()
-            speed = _SPEEDS.get(str(self.h["speed"].value), 0.25) if self.h else 0.25
-            cycle = cycle_values(self.session.state.overrides())["cycle_time"]
-            self.t = (self.t + (now - last) * speed) % cycle
-            last = now
-            try:
-                self._go_to(self.t)
-                if self.h:
-                    self._quiet_time = True
-                    self.h["time"].value = round(self.t, 3)
-                    self._quiet_time = False
-            except Exception:  # the tab closed while playing
-                self.playing = False
-                return
-            time.sleep(max(0.0, period - (time.monotonic() - now)))

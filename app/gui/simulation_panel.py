@@ -5,8 +5,7 @@ play, pause and scrub the motion, with its plots. Values come from :mod:`app.val
 from __future__ import annotations
 
 import math
-import threading
-import time
+from collections.abc import Sequence
 from html import escape
 from typing import TYPE_CHECKING, Any
 
@@ -14,9 +13,12 @@ import numpy as np
 import viser
 from pydantic import ValidationError
 
+from app.gui.guard import clamp
+from app.gui.player import Player
+from app.gui.plots import Curve, per_joint, time_plot
+from app.gui.quiet import Quiet
 from app.html import render
 from app.html.style import (
-    AXIS,
     BAD,
     BAR_TRACK,
     ENERGY_COLOURS,
@@ -29,7 +31,13 @@ from app.html.style import (
 from app.i18n import t
 from app.requests import SimulateRequest
 from app.values.simulation import simulate
-from app.values.units import DISPLAY_FACTORS, JOINT_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
+from app.values.units import (
+    DISPLAY_FACTORS,
+    JOINT_LABELS,
+    SPEED_LABELS,
+    TAU_LABELS,
+    TAU_TERM_SYMBOLS,
+)
 from models.simulation.budget import DEFAULT_CPU_SECONDS
 from models.simulation.inputs import (
     CONTROL,
@@ -51,7 +59,8 @@ _TERMS = tuple((symbol, name) for name, symbol in TAU_TERM_SYMBOLS.items())
 _TERM_COLOURS = TERM_COLOURS
 #: SI → display (°, °, mm, °) for each joint.
 _DISPLAY = DISPLAY_FACTORS
-_FPS = 30.0
+#: Seconds of motion per second of playback (slowed, so that a student can follow it).
+PLAY_SPEED = 0.25
 _JOG = 0.5  # s
 _FORCE_SCALE = 0.005  # m of arrow per N
 
@@ -76,9 +85,16 @@ class SimulationControls:
         self.h: dict[str, Any] = {}
         self.plots: list[Any] = []
         self.result: dict[str, Any] | None = None
-        self.playing = False
-        self.t = 0.0
-        self._quiet = False
+        self.quiet = Quiet()
+        self.player = Player(
+            "simulation",
+            duration=lambda: float(self.result["t"][-1]) if self.result is not None else None,
+            show=self.scrub,
+            write_time=self._write_time,
+            speed=lambda: PLAY_SPEED,
+            loop=False,
+            quiet=self.quiet,
+        )
         self.arrow = session.client.scene.add_arrows(
             "/simulation_force",
             points=np.zeros((1, 2, 3), np.float32),
@@ -148,7 +164,7 @@ class SimulationControls:
         h["play"] = gui.add_button_group("×0.25", (play, self.w("sim_pause")))
         h["play"].on_click(lambda e: self.play() if e.target.value == play else self.pause())
         h["time"] = gui.add_slider(self.w("sim_time"), 0.0, 1.0, 0.001, 0.0)
-        h["time"].on_update(lambda _: None if self._quiet else self.scrub(float(h["time"].value)))
+        h["time"].on_update(lambda _: None if self.quiet else self._scrubbed())
         h["report"] = gui.add_html('<div data-testid="sim-report"></div>')
         h["bars"] = gui.add_html("")
         h["plots"] = gui.add_folder(self.w("sim_plots"), expand_by_default=True)
@@ -230,13 +246,11 @@ class SimulationControls:
             return
         self.result = result
         duration = float(result["t"][-1])
-        self._quiet = True
-        self.h["time"].max = max(duration, 0.001)
-        self.h["time"].value = 0.0
-        self._quiet = False
+        with self.quiet():
+            self.h["time"].max = max(duration, 0.001)
         self._write_report(result)
         self._draw_plots(result)
-        self.scrub(0.0)
+        self.player.seek(0.0)
         stopped = self.stopped_text(result)
         if stopped is not None:
             self.session.client.add_notification(
@@ -342,41 +356,21 @@ class SimulationControls:
         if len(tt) < 2:
             return
 
-        def plot(title: str, curves: list[tuple[str, str, Any]]) -> None:
-            series = (
-                viser.uplot.Series(label="t (s)", stroke=AXIS),
-                *(viser.uplot.Series(label=n, stroke=c) for n, c, _ in curves),
-            )
-            data = (tt, *(np.asarray(y, dtype=float) for _, _, y in curves))
+        def plot(title: str, curves: Sequence[Curve]) -> None:
             with self.h["plots"]:
-                self.plots.append(
-                    gui.add_uplot(
-                        data, series, title=title, scales={"x": {"time": False}}, aspect=2.2
-                    )
-                )
+                self.plots.append(time_plot(gui, tt, title, curves))
 
         q = np.asarray(r["q"]) * _DISPLAY
         qd = np.asarray(r["qd"]) * _DISPLAY
         labels = JOINT_LABELS
-        plot(
-            "q(t)", [(n, c, q[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))]
-        )
-        plot(
-            "q̇(t)",
-            [(n, c, qd[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))],
-        )
+        plot("q(t)", per_joint(labels, _COLOURS, q))
+        plot("q̇(t)", per_joint(SPEED_LABELS, _COLOURS, qd))
         if r["scenario"] == "control":
             e = np.asarray(r["tracking_error"]) * _DISPLAY
             plot("e = q_d − q", _per_joint(labels, e))
         if r["scenario"] == "resolved_rate":
             ratio = np.asarray(r["speed_ratio"])
-            plot(
-                "|q̇| / q̇max",
-                [
-                    (n, c, ratio[:, j])
-                    for j, (n, c) in enumerate(zip(_JOINTS, _COLOURS, strict=True))
-                ],
-            )
+            plot("|q̇| / q̇max", per_joint(_JOINTS, _COLOURS, ratio))
         tau = np.asarray(r["tau"])
         terms = {k: np.asarray(v) for k, v in r["tau_terms"].items()}
         stop = -np.asarray(r.get("tau_stop") or np.zeros_like(tau))
@@ -451,37 +445,35 @@ class SimulationControls:
             return
         tt = r["t"]
         k = int(np.clip(np.searchsorted(tt, t), 0, len(tt) - 1))
-        self.t = float(tt[k])
         self.session.set_pose(tuple(r["q"][k]), tuple(r["qd"][k]), tuple(r["qdd"][k]))
         self._bars(k)
         self._draw_arrow()
 
     def play(self) -> None:
-        if self.playing or self.result is None:
-            return
-        self.playing = True
-        threading.Thread(target=self._run, daemon=True, name="scara-lab-simulation").start()
+        self.player.play()
 
     def pause(self) -> None:
-        self.playing = False
+        self.player.pause()
 
-    def _run(self) -> None:
-        period = 1.0 / _FPS
-        last = time.monotonic()
-        while self.playing and self.result is not None:
-            now = time.monotonic()
-            end = float(self.result["t"][-1])
-            self.t = min(end, self.t + (now - last) * 0.25)
-            last = now
-            try:
-                self.scrub(self.t)
-                self._quiet = True
-                self.h["time"].value = round(self.t, 3)
-                self._quiet = False
-            except Exception:  # the tab closed while playing
-                self.playing = False
-                return
-            if self.t >= end:
-                self.playing = False
-                return
-            time.sleep(max(0.0, period - (time.monotonic() - now)))
+    @property
+    def playing(self) -> bool:
+        return self.player.playing
+
+    @property
+    def t(self) -> float:
+        return self.player.t
+
+    def _scrubbed(self) -> None:
+        """The time slider moved (its value checked: the browser's word is not trusted)."""
+        if self.result is None:
+            return
+        handle = self.h["time"]
+        checked = clamp(handle.value, 0.0, float(self.result["t"][-1]), self.player.t)
+        if checked.changed:
+            with self.quiet():
+                handle.value = round(checked.value, 3)
+        self.player.t = checked.value
+        self.scrub(checked.value)
+
+    def _write_time(self, t: float) -> None:
+        self.h["time"].value = round(t, 3)

@@ -1,0 +1,84 @@
+"""Playing a motion in time: one loop for the cycle and for a simulation's result.
+
+A :class:`Player` advances its time at ``speed()`` seconds of motion per second, shows each
+frame (``show(t)``) and writes the time slider, at most :data:`FPS` frames a second, in a
+thread of its own. At the end it loops (the cycle) or stops (a simulation); Play pressed at
+the end starts again from the beginning. The time slider's own callback must ignore the
+player's writes: they are made inside ``quiet()``.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+
+from app.gui.quiet import Quiet
+
+#: Frames shown per second while playing.
+FPS = 30.0
+
+
+class Player:
+    """Play, pause and seek one timeline (see the module's docstring)."""
+
+    def __init__(
+        self,
+        name: str,
+        duration: Callable[[], float | None],
+        show: Callable[[float], None],
+        write_time: Callable[[float], None],
+        speed: Callable[[], float],
+        loop: bool,
+        quiet: Quiet,
+    ) -> None:
+        self.name = name
+        self._duration = duration
+        self._show = show
+        self._write_time = write_time
+        self._speed = speed
+        self.loop = loop
+        self.quiet = quiet
+        self.t = 0.0
+        self.playing = False
+
+    def play(self) -> None:
+        """Start playing (from the beginning if the time is at the end); no-op if playing."""
+        end = self._duration()
+        if self.playing or end is None:
+            return
+        if not self.loop and self.t >= end:
+            self.t = 0.0
+        self.playing = True
+        threading.Thread(target=self._run, daemon=True, name=f"scara-lab-{self.name}").start()
+
+    def pause(self) -> None:
+        self.playing = False
+
+    def seek(self, t: float) -> None:
+        """Show the time ``t`` (s), and write it into the time slider."""
+        self.t = t
+        self._show(t)
+        with self.quiet():
+            self._write_time(t)
+
+    def _run(self) -> None:
+        period = 1.0 / FPS
+        last = time.monotonic()
+        while self.playing:
+            now = time.monotonic()
+            end = self._duration()
+            if end is None or end <= 0:
+                break
+            t = self.t + (now - last) * self._speed()
+            last = now
+            at_end = not self.loop and t >= end
+            t = t % end if self.loop else min(t, end)
+            try:
+                self.seek(t)
+            except Exception:  # the tab closed while playing
+                break
+            if at_end:
+                break
+            time.sleep(max(0.0, period - (time.monotonic() - now)))
+        self.playing = False
