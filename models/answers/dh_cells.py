@@ -102,7 +102,9 @@ def _read_cell(text: Any, row: int, column: str) -> tuple[sp.Expr, frozenset[str
     except NotationError as exc:
         raise DHCellError("notation", row, column, notation_error=exc) from None
     except (RecursionError, MemoryError, OverflowError):
-        raise DHCellError("too_long", row, column, length=len(text), limit=MAX_CELL_LENGTH)
+        raise DHCellError(
+            "too_long", row, column, length=len(text), limit=MAX_CELL_LENGTH
+        ) from None
     value = reading.value
     if isinstance(value, sp.MatrixBase):
         raise DHCellError("matrix", row, column)

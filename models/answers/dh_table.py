@@ -4,7 +4,8 @@ The criterion is the model's own, never a list of accepted tables:
 
 * A table is judged against the Cobra's geometry, which comes from :mod:`models`: the joint
   axes and E as functions of q, from the exercise's DH product
-  (:func:`models.derivation.robot.dh_table`, :func:`models.derivation.q1_geometric_model.dh_transform`).
+  (:func:`models.derivation.robot.dh_table`,
+  :func:`models.derivation.q1_geometric_model.dh_transform`).
 * The student's frames R1′…R4′ are computed from their table with the same DH product and
   the safe reader of :mod:`models.answers.dh_cells` (the answer box's notation; never
   ``eval`` or ``sympify`` of user text), and evaluated at random joint values q.
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
@@ -276,7 +278,7 @@ def _angle_text(angle: float) -> str:
     """An angle as a multiple of π/2 when it is one, else in degrees."""
     k = angle / (math.pi / 2)
     if abs(k - round(k)) < 1e-9:
-        return ("0", "π/2", "π", "−π/2")[int(round(k)) % 4]
+        return ("0", "π/2", "π", "−π/2")[round(k) % 4]
     return f"{math.degrees(angle):.1f}°"
 
 
@@ -284,59 +286,71 @@ def _up_down(v: _ARRAY) -> str:
     return "up" if v[2] > 0 else "down"
 
 
-def _geometric_problem(table: StudentTable, f: _ARRAY, g: _ARRAY) -> Problem | None:
-    """Walk the frames in the figure's convention; the first one that leaves the arm."""
-    z = [f[:, i, :3, 2] for i in range(4)]
-    o = [f[:, i, :3, 3] for i in range(4)]
-    gz = [g[:, i, :3, 2] for i in range(4)]
-    go = [g[:, i, :3, 3] for i in range(4)]
+def _geometric_problems(
+    table: StudentTable, frames_with: Callable[[tuple[int, ...]], _ARRAY], g: _ARRAY
+) -> list[Problem]:
+    """Walk the frames against the figure's convention.
+
+    A variable that counts the other way than the figure's is reported (row α when its
+    axis is flipped, else its own cell), and the walk goes on with that variable read with
+    its sign (``frames_with(signs)``), until the first frame whose z axis leaves its joint's
+    axis or the first length that is off.
+    """
+    found: list[Problem] = []
     coefficient = []
     for j in range(4):
         c = _coefficient(table, j)
-        coefficient.append(int(c) if not c.free_symbols and abs(c) == 1 else 0)
+        coefficient.append(int(c) if not c.free_symbols and abs(c) == 1 else 1)
+    signs = [1, 1, 1, 1]
+    flips = [False]  # whether z0, z1… point the other way than the figure's
     if coefficient[0] == -1:
-        return Problem(1, "theta", "sense_variable", {"joint": "θ1"})
+        found.append(Problem(1, "theta", "sense_variable", {"joint": "θ1"}))
+        signs[0] = -1
+    gz = [g[:, i, :3, 2] for i in range(4)]
+    go = [g[:, i, :3, 3] for i in range(4)]
     for i in range(4):
         row = i + 1
-        off_axis = _cross_norm(z[i], gz[i]).max()
+        f = frames_with(tuple(signs))
+        z = f[:, i, :3, 2]
+        o = f[:, i, :3, 3]
+        off_axis = _cross_norm(z, gz[i]).max()
         if off_axis > TOLERANCE:
             angle = math.degrees(math.asin(min(1.0, float(off_axis))))
             rule = "z4_gripper" if i == 3 else "axis_direction"
-            return Problem(row, "alpha", rule, {"frame": str(row), "angle": f"{angle:.1f}°"})
-        flipped = float(np.einsum("ni,ni->n", z[i], gz[i])[0]) < 0
-        if i < 3 and coefficient[i + 1]:
-            sense = coefficient[i + 1] * (-1 if flipped else 1)
-            if sense < 0:
-                data = {"frame": str(row), "joint": _NAMES[i + 1], "next": str(row + 1)}
-                if flipped:
-                    data["student"] = _up_down(z[i][0])
-                    data["figure"] = _up_down(gz[i][0])
-                    return Problem(row, "alpha", "sense_axis", data)
-                return Problem(row + 1, JOINT_COLUMN[i + 1], "sense_variable", data)
+            return [*found, Problem(row, "alpha", rule, {"angle": f"{angle:.1f}°"})]
+        flipped = float(np.dot(z[0], gz[i][0])) < 0
+        if i < 3 and coefficient[i + 1] * (-1 if flipped else 1) < 0:
+            data = {"joint": _NAMES[i + 1]}
+            if flipped and not flips[-1]:  # this row's α turned z the other way
+                data |= {"student": _up_down(z[0]), "figure": _up_down(gz[i][0])}
+                found.append(Problem(row, "alpha", "sense_axis", data))
+            elif not flipped:
+                found.append(Problem(row + 1, JOINT_COLUMN[i + 1], "sense_variable", data))
+            signs[i + 1] = -1
+        flips.append(flipped)
         if i in (0, 2):
-            distance = float(_cross_norm(o[i] - go[i], gz[i]).max())
+            distance = float(_cross_norm(o - go[i], gz[i]).max())
             if distance > TOLERANCE_M:
                 column = "a"
                 if i == 0:
-                    radius = np.linalg.norm(o[0][:, :2], axis=-1)
+                    radius = np.linalg.norm(o[:, :2], axis=-1)
                     if np.abs(radius - DEFAULT_PARAMS["a1"]).max() < TOLERANCE_M:
                         column = "theta"
-                data = {"frame": str(row), "joint": str(row + 1), "distance": _mm(distance)}
-                return Problem(row, column, "axis_position", data)
+                data = {"joint": str(row + 1), "distance": _mm(distance)}
+                return [*found, Problem(row, column, "axis_position", data)]
         if i == 3:
-            gap = o[3] - go[3]
+            gap = o - go[3]
             across = float(np.linalg.norm(gap[:, :2], axis=-1).max())
             if across > TOLERANCE_M:
-                return Problem(4, "a", "origin_beside_E", {"distance": _mm(across)})
-            height = float(gap[0, 2])
+                return [*found, Problem(4, "a", "origin_beside_E", {"distance": _mm(across)})]
             if np.abs(gap[:, 2]).max() > TOLERANCE_M:
-                where = "above" if height > 0 else "below"
-                data = {"distance": _mm(abs(height)), "where": where}
-                return Problem(4, "d", "origin_E", data)
+                height = float(gap[0, 2])
+                data = {"distance": _mm(abs(height)), "where": "above" if height > 0 else "below"}
+                return [*found, Problem(4, "d", "origin_E", data)]
             delta = _signed_angle(g[:, 3, :3, 0], f[:, 3, :3, 0], gz[3])
             if np.abs(_wrap(delta - delta[:1])).max() > TOLERANCE:
-                return Problem(4, "theta", "sense_variable", {"joint": "θ4"})
-    return None
+                return [*found, Problem(4, "theta", "sense_variable", {"joint": "θ4"})]
+    return found
 
 
 def _choices(table: StudentTable, f: _ARRAY, g: _ARRAY, signs: tuple[int, ...]) -> list[Choice]:
@@ -351,7 +365,11 @@ def _choices(table: StudentTable, f: _ARRAY, g: _ARRAY, signs: tuple[int, ...]) 
             out.append(
                 Choice(
                     "z_direction",
-                    {"frame": str(i + 1), "joint": _NAMES[i + 1], "student": _up_down(f[0, i, :3, 2])},
+                    {
+                        "frame": str(i + 1),
+                        "joint": _NAMES[i + 1],
+                        "student": _up_down(f[0, i, :3, 2]),
+                    },
                 )
             )
     if float(np.dot(f[0, 3, :3, 2], g[0, 3, :3, 2])) < 0:
@@ -372,7 +390,9 @@ def _choices(table: StudentTable, f: _ARRAY, g: _ARRAY, signs: tuple[int, ...]) 
         delta = _signed_angle(g[:, i, :3, 0], f[:, i, :3, 0], g[:, i, :3, 2])
         steady = np.abs(_wrap(delta - delta[:1])).max() < TOLERANCE
         if steady and abs(float(_wrap(delta[0]))) > TOLERANCE:
-            out.append(Choice("x_axis", {"frame": str(i + 1), "angle": _angle_text(float(delta[0]))}))
+            out.append(
+                Choice("x_axis", {"frame": str(i + 1), "angle": _angle_text(float(delta[0]))})
+            )
     delta4 = _signed_angle(g[:, 3, :3, 0], f[:, 3, :3, 0], g[:, 3, :3, 2])
     if abs(float(_wrap(delta4[0]))) > TOLERANCE:
         out.append(Choice("theta4_zero", {"angle": _angle_text(float(delta4[0]))}))
@@ -425,13 +445,19 @@ def judge(table: StudentTable) -> DHVerdict:
             notes=table.notes,
         )
     problems = dict(variable)
+
+    def frames_with(sign: tuple[int, ...]) -> _ARRAY:
+        return f_all[conventions.index((sign, (0.0, 0.0, 0.0, 0.0)))]
+
     with np.errstate(all="ignore"):
-        geometric = _geometric_problem(table, f_all[0], g)
-    if geometric is None and not problems:
-        geometric = Problem(4, None, "frames_off")
-    # Frames after a misplaced variable inherit its error: only an earlier row is reported.
-    if geometric is not None and geometric.row < min(problems, default=5):
-        problems[geometric.row] = geometric
+        geometric = _geometric_problems(table, frames_with, g)
+    if not geometric and not problems:
+        geometric = [Problem(4, None, "frames_off")]
+    # Frames after a misplaced variable inherit its error: only earlier rows are reported.
+    first = min(problems, default=5)
+    for problem in geometric:
+        if problem.row < first and problem.row not in problems:
+            problems[problem.row] = problem
     return DHVerdict(
         verdict="wrong",
         convention=None,
