@@ -14,7 +14,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from app.check import texts
+from app.check import dh, texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
 from app.check.worker import CHECK_JOB
 from app.html import typeset
@@ -59,7 +59,7 @@ Checker = Callable[..., dict[str, Any]]
 
 
 def check_answer(
-    question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
+    question: str, quantity: str, answer: Any, lang: str = "fr", client: str | None = None
 ) -> dict[str, Any]:
     """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
 
@@ -73,7 +73,14 @@ def check_answer(
     student's text HTML-escaped), ``error`` (for "invalid": ``kind`` and ``message``, the
     English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
     quantity, a question that does not match, or a language that is not "fr" or "en".
+
+    The quantity "dh_table" (question 1a) takes a table, not a formula: it is answered by
+    :func:`app.check.dh.check_dh_table` (frames at q = 0).
     """
+    if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
+        if question not in (None, dh.QUESTION):
+            raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
+        return dh.check_dh_table(answer, lang, None, client)
     require_lang(lang)
     entry = quantity_or_error(question, quantity)
     if not isinstance(answer, str):
@@ -157,10 +164,13 @@ def quantities(lang: str = "fr") -> dict[str, Any]:
         "notation_rules": help_["rules"],
         "limits": _limits(),
         "questions": [
-            {
-                "id": question,
-                "quantities": [{"id": q.id, "label": label(q)} for q in items],
-            }
-            for question, items in ac.quantities_by_question().items()
+            {"id": dh.QUESTION, "quantities": [{"id": dh.QUANTITY, "label": dh.label(lang)}]},
+            *(
+                {
+                    "id": question,
+                    "quantities": [{"id": q.id, "label": label(q)} for q in items],
+                }
+                for question, items in ac.quantities_by_question().items()
+            ),
         ],
     }

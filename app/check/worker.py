@@ -1,6 +1,7 @@
 """A check worker process: load the catalogue, then run jobs from a pipe until it closes.
 
-The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe), and for
+The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe),
+``dh_table`` (a DH table of 1(a), :mod:`app.check.dh_job`), and for
 the tests of the pool ``spin`` (a comparison that never ends and ignores SIGTERM),
 ``sleep`` (a slow check that ends) and ``ping``.
 """
@@ -10,12 +11,14 @@ from __future__ import annotations
 import os
 import signal
 import time
+from collections.abc import Callable
 from multiprocessing.connection import Connection
 from typing import Any
 
 from app.check import render
+from app.check.dh_job import job_dh_table
 from models.answers import answer_check as ac
-from models.answers import notation
+from models.answers import dh_table, notation
 from models.answers.notation import NotationError
 
 #: Memory a worker may allocate beyond what it holds when it starts, in bytes.
@@ -84,7 +87,13 @@ def job_ping(*_args: Any) -> dict[str, Any]:
 #: ends).
 CHECK_JOB = "check"
 
-JOBS = {CHECK_JOB: job_check, "spin": job_spin, "sleep": job_sleep, "ping": job_ping}
+JOBS: dict[str, Callable[..., dict[str, Any]]] = {
+    CHECK_JOB: job_check,
+    "dh_table": job_dh_table,
+    "spin": job_spin,
+    "sleep": job_sleep,
+    "ping": job_ping,
+}
 
 
 def _limit_memory() -> None:
@@ -107,6 +116,7 @@ def worker_main(conn: Connection, catalogue: dict[str, ac.Quantity]) -> None:
     """A worker: load the catalogue, say "ready", then run jobs until the pipe closes."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the server's business
     ac.install(catalogue)  # derived once, in the server
+    dh_table.warm_up()
     _limit_memory()
     conn.send("ready")
     while True:

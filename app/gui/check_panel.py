@@ -51,7 +51,8 @@ class CheckControls:
         lang = self.session.state.lang
         listing = quantities(lang)
         catalogue = {q["id"]: q["quantities"] for q in listing["questions"]}
-        items = catalogue.get(question)
+        # The DH table of 1(a) has its own editor (app.gui.dh_table_panel).
+        items = [it for it in catalogue.get(question, []) if it["id"] != "dh_table"]
         if not items:
             return
         w = words(lang)

@@ -210,7 +210,7 @@ def run_grade(args: argparse.Namespace) -> int:
     elapsed = time.perf_counter() - started
     print(
         f"scara-lab: graded {len(sheets)} sheets, {len(answers)} answers "
-        f"({len({(a.question, a.quantity, a.answer, lang) for a, lang in answers})} distinct "
+        f"({len({(a.question, a.quantity, a.key(), lang) for a, lang in answers})} distinct "
         f"checks) in {elapsed:.1f} s; details in {args.details}/",
         file=sys.stderr,
     )

@@ -39,7 +39,19 @@ PARALLEL_CHECKS = 4
 Verdict = Literal["right", "wrong", "invalid", "unknown", "unchecked"]
 VERDICTS: tuple[str, ...] = ("right", "wrong", "invalid", "unknown", "unchecked")
 
-Checker = Callable[[str, str, str, str], dict[str, Any]]
+Checker = Callable[[str, str, Any, str], dict[str, Any]]
+
+
+#: A DH table as a sheet gives it: rows of strings (its check says when it is not 4 × 4).
+DHTableIn = Annotated[
+    list[
+        Annotated[
+            list[Annotated[str, Field(max_length=MAX_ANSWER_CHARS, strict=True)]],
+            Field(max_length=10),
+        ]
+    ],
+    Field(max_length=10),
+]
 
 
 class AnswerIn(BaseModel):
@@ -48,14 +60,28 @@ class AnswerIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     question: Annotated[str, Field(min_length=1, max_length=10, strict=True)] = Field(
-        description='"1b", "2a", "2c", "3a", "3b" or "3c"'
+        description='"1a", "1b", "2a", "2c", "3a", "3b" or "3c"'
     )
     quantity: Annotated[str, Field(min_length=1, max_length=40, strict=True)] = Field(
         description='the result, e.g. "A04[0,3]" (see GET /api/check/quantities)'
     )
-    answer: Annotated[str, Field(max_length=MAX_ANSWER_CHARS, strict=True)] = Field(
-        description='the formula in plain notation, e.g. "a1*c1 + a2*c12"'
+    answer: Annotated[str, Field(max_length=MAX_ANSWER_CHARS, strict=True)] | DHTableIn = Field(
+        description='the formula in plain notation, e.g. "a1*c1 + a2*c12"; for "dh_table" '
+        '(1a), the table: 4 rows of 4 strings α, a, θ, d (mm), e.g. [["0", "a1", "θ1", "0"], …]'
     )
+
+    def key(self) -> str:
+        """The answer as one string (a table as JSON), to tell equal answers apart."""
+        if isinstance(self.answer, str):
+            return self.answer
+        return json.dumps(self.answer, ensure_ascii=False)
+
+    def shown(self) -> str:
+        """The answer as text (a table's rows separated by " | "), HTML-escaped."""
+        if isinstance(self.answer, str):
+            return html.escape(self.answer, quote=True)
+        rows = (" ; ".join(row) for row in self.answer)
+        return html.escape(" | ".join(rows), quote=True)
 
 
 ByHand = Annotated[float, Field(ge=0, le=100, allow_inf_nan=False)]
@@ -142,6 +168,7 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker) -> dict[str, Any]:
         verdict = "unchecked"
     return {
         "verdict": verdict,
+        "convention": r.get("convention") if verdict == "right" else None,
         "status": status,
         "message": _plain(str(r.get("message", ""))),
         "hint": r.get("hint"),
@@ -162,7 +189,7 @@ class CheckCache:
         self._lock = threading.Lock()
 
     def _key(self, a: AnswerIn, lang: str) -> tuple[str, str, str, str]:
-        return (a.question, a.quantity, a.answer, lang)
+        return (a.question, a.quantity, a.key(), lang)
 
     def run(
         self,
@@ -213,8 +240,9 @@ def graded(sheet: Sheet, cache: CheckCache, rule: MarkingRule | None = None) -> 
                 "question": a.question,
                 "quantity": a.quantity,
                 "label": r["label"],
-                "answer": html.escape(a.answer, quote=True),
+                "answer": a.shown(),
                 **{k: r[k] for k in ("verdict", "status", "message", "hint", "hints")},
+                "convention": r.get("convention"),
             }
         )
     marks = mark(items, dict(sheet.by_hand), rule)

@@ -27,10 +27,13 @@ from content import load
 
 @dataclass(frozen=True)
 class MarkedResult:
-    """A result that earns ``weight`` shares when any of its ``quantities`` is answered right."""
+    """A result that earns ``weight`` shares when any of its ``quantities`` is answered right;
+    ``other_convention`` of them (0 to 1) for an answer right in another convention (the DH
+    table of 1(a))."""
 
     quantities: tuple[str, ...]
     weight: Fraction
+    other_convention: Fraction = Fraction(1)
 
 
 @dataclass(frozen=True)
@@ -94,12 +97,19 @@ def _fraction(value: Any, where: str) -> Fraction:
 def _result(item: Any, where: str) -> MarkedResult:
     if isinstance(item, str):
         return MarkedResult((item,), Fraction(1))
-    if isinstance(item, dict) and set(item) <= {"any_of", "weight"} and "any_of" in item:
+    keys = {"any_of", "weight", "other_convention"}
+    if isinstance(item, dict) and set(item) <= keys and "any_of" in item:
         ids = item["any_of"]
         if not isinstance(ids, list) or not ids or not all(isinstance(x, str) for x in ids):
             raise ValueError(f"{where}.any_of: expected a list of quantity ids")
-        return MarkedResult(tuple(ids), _fraction(item.get("weight", 1), f"{where}.weight"))
-    raise ValueError(f"{where}: expected a quantity id or {{ any_of = [...], weight = w }}")
+        other = _fraction(item.get("other_convention", 1), f"{where}.other_convention")
+        if other > 1:
+            raise ValueError(f"{where}.other_convention: a share from 0 to 1, got {other}")
+        return MarkedResult(tuple(ids), _fraction(item.get("weight", 1), f"{where}.weight"), other)
+    raise ValueError(
+        f"{where}: expected a quantity id or "
+        "{ any_of = [...], weight = w[, other_convention = s] }"
+    )
 
 
 def parse_marking_rule(data: dict[str, Any], source: str) -> MarkingRule:
@@ -144,7 +154,9 @@ def mark(
 ) -> dict[str, Any]:
     """Points of one sheet from its checked ``items`` (in the sheet's order).
 
-    Each item needs ``question``, ``quantity`` and ``verdict``; this sets its ``counted``
+    Each item needs ``question``, ``quantity`` and ``verdict`` (and ``convention``, "other"
+    for a DH table right in another convention, which earns the result's
+    ``other_convention`` share); this sets its ``counted``
     (False when a later answer to the same quantity supersedes it), ``marked`` (the rule
     marks its quantity) and ``points`` (what it earned). ``by_hand`` gives the instructor's
     points by question (each at most the question's ``by_hand``; ValueError otherwise).
@@ -178,9 +190,15 @@ def mark(
         for result in q.results:
             hits = [right[x] for x in result.quantities if x in right]
             if hits:
-                share = q.share(result)
+
+                def factor(k: int, result: MarkedResult = result) -> Fraction:
+                    other = items[k].get("convention") == "other"
+                    return result.other_convention if other else Fraction(1)
+
+                best = max(hits, key=lambda k: (factor(k), -k))
+                share = q.share(result) * factor(best)
                 earned += share
-                first = items[min(hits)]
+                first = items[best]
                 first["points"] = _number(Fraction(str(first["points"])) + share)
         points[q.id] = _number(earned)
         total += earned

@@ -72,7 +72,7 @@ class RemoteChecker:
         self.lock = threading.Lock()
 
     def __call__(
-        self, question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
+        self, question: str, quantity: str, answer: Any, lang: str = "fr", client: str | None = None
     ) -> dict[str, Any]:
         future: Future[Any] = Future()
         with self.lock:

@@ -33,6 +33,7 @@ __all__ = [
     "DHCellError",
     "StudentTable",
     "cell_text",
+    "check_shape",
     "read_table",
 ]
 
@@ -122,6 +123,22 @@ def _read_cell(text: Any, row: int, column: str) -> tuple[sp.Expr, frozenset[str
     return sp.expand(value.xreplace(in_mm) * _MM), reading.notes
 
 
+def check_shape(answer: Any) -> None:
+    """Refuse, without reading a cell, what is not 4 rows of 4 strings of at most
+    :data:`MAX_CELL_LENGTH` characters (:class:`DHCellError`); cheap, for a caller that hands
+    the table to a worker afterwards."""
+    if not isinstance(answer, (list, tuple)) or len(answer) != 4:
+        raise DHCellError("shape", count=len(answer) if isinstance(answer, (list, tuple)) else 0)
+    for i, row in enumerate(answer, start=1):
+        if not isinstance(row, (list, tuple)) or len(row) != 4:
+            raise DHCellError("row_shape", i)
+        for column, cell in zip(COLUMNS, row, strict=True):
+            if not isinstance(cell, str):
+                raise DHCellError("not_text", i, column)
+            if len(cell) > MAX_CELL_LENGTH:
+                raise DHCellError("too_long", i, column, length=len(cell), limit=MAX_CELL_LENGTH)
+
+
 def read_table(answer: Any) -> StudentTable:
     """Read a table given as 4 rows of 4 strings (α, a, θ, d), else :class:`DHCellError`.
 
@@ -130,16 +147,10 @@ def read_table(answer: Any) -> StudentTable:
     >>> t.rows[1].a, t.rows[3].d
     (11/40, -1/50)
     """
-    if not isinstance(answer, (list, tuple)) or len(answer) != 4:
-        raise DHCellError("shape", count=len(answer) if isinstance(answer, (list, tuple)) else 0)
+    check_shape(answer)
     rows: list[DHRow] = []
     notes: set[str] = set()
     for i, row in enumerate(answer, start=1):
-        if not isinstance(row, (list, tuple)) or len(row) != 4:
-            raise DHCellError("row_shape", i)
-        for column, cell in zip(COLUMNS, row, strict=True):
-            if not isinstance(cell, str):
-                raise DHCellError("not_text", i, column)
         values = []
         for column, cell in zip(COLUMNS, row, strict=True):
             value, cell_notes = _read_cell(cell, i, column)

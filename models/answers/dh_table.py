@@ -60,6 +60,7 @@ __all__ = [
     "judge",
     "printed_cells",
     "student_frames",
+    "warm_up",
 ]
 
 #: The column of each joint's variable: θ for the revolute joints, d for the prismatic one.
@@ -190,6 +191,12 @@ def _conventions() -> tuple[tuple[tuple[int, ...], tuple[float, ...]], ...]:
     # The figure's own first, then by how many variables differ.
     out.sort(key=lambda sc: sum(x < 0 for x in sc[0]) + sum(c != 0 for c in sc[1]))
     return tuple(out)
+
+
+def warm_up() -> None:
+    """Build the numeric DH product and the figure's frames at the samples (about 0.4 s),
+    so that the first check does not pay for them."""
+    _figure_at_samples()
 
 
 def _cross_norm(u: _ARRAY, v: _ARRAY) -> _ARRAY:

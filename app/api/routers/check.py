@@ -9,17 +9,19 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
 from app import check
+from app.check import dh
 from content import Lang
 
-_QUESTION = Literal["1b", "2a", "2c", "3a", "3b", "3c"]
+_QUESTION = Literal["1a", "1b", "2a", "2c", "3a", "3b", "3c"]
 
 
 router = APIRouter(prefix="/api", tags=["check"])
 
 
-def _bounded(answer: str) -> str:
-    """An answer of at most ``check.MAX_LENGTH`` characters, else a 422 with a sentence."""
-    if len(answer) > check.MAX_LENGTH:
+def _bounded(answer: str | list[Any]) -> str | list[Any]:
+    """An answer of at most ``check.MAX_LENGTH`` characters, else a 422 with a sentence (a
+    DH table, a list, is judged cell by cell by its check)."""
+    if isinstance(answer, str) and len(answer) > check.MAX_LENGTH:
         raise PydanticCustomError(
             "string_too_long",
             "answer: too long ({length} characters); at most {limit} are read. Shorten it, "
@@ -34,21 +36,29 @@ class CheckRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    question: _QUESTION = Field(description="the question: 1b, 2a, 2c, 3a, 3b or 3c")
+    question: _QUESTION = Field(description="the question: 1a, 1b, 2a, 2c, 3a, 3b or 3c")
     quantity: Annotated[str, Field(min_length=1, max_length=40)] = Field(
-        description='the result checked, e.g. "A04[0,3]", "2T3", "C[0,0]" '
+        description='the result checked, e.g. "A04[0,3]", "2T3", "C[0,0]", "dh_table" '
         "(see GET /api/check/quantities)"
     )
     answer: Annotated[
-        str,
-        Field(strict=True, json_schema_extra={"maxLength": check.MAX_LENGTH}),
+        str | list[Any],
+        Field(json_schema_extra={"maxLength": check.MAX_LENGTH}),
         AfterValidator(_bounded),
     ] = Field(
         description=f"the formula in the course's notation, at most {check.MAX_LENGTH} "
         'characters, e.g. "a1*c1 + a2*c12", "2a1 s2 (m2 lG2 + m3 a2)", '
-        r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"'
+        r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"; for "dh_table" (question 1a), '
+        "the table: 4 rows of 4 strings α, a, θ, d (lengths in mm), e.g. "
+        '[["0", "a1", "θ1", "0"], ["π", "a2", "θ2", "0"], ["π", "0", "0", "d3"], '
+        '["π", "0", "θ4", "d4"]]'
     )
     lang: Lang = "fr"
+    q: list[float] | None = Field(
+        default=None,
+        description='for "dh_table": the joint values [θ1, θ2, d3, θ4] (rad, rad, m, rad) '
+        "at which the student's frames are given (default 0)",
+    )
 
 
 class Hint(BaseModel):
@@ -98,7 +108,58 @@ class CheckResponse(BaseModel):
     limits: Limits
 
 
-@router.post("/check", response_model=CheckResponse)
+class DHProblem(BaseModel):
+    row: int = Field(description="1 to 4")
+    column: Literal["alpha", "a", "theta", "d"] | None
+    rule: str = Field(description="the rule broken (a key of [rule.*] in content/dh_table.toml)")
+    message: str = Field(description="the sentence, HTML-escaped")
+
+
+class DHChoice(BaseModel):
+    code: str = Field(description="the free choice (a key of [choice.*] in content/dh_table.toml)")
+    message: str = Field(description="the sentence, HTML-escaped")
+
+
+class DHError(BaseModel):
+    kind: str
+    row: int | None
+    column: Literal["alpha", "a", "theta", "d"] | None
+    message: str = Field(description="the reason as a sentence (English), HTML-escaped")
+
+
+class DHEcho(BaseModel):
+    cells: list[list[str]] | None = Field(description="the cells as typed, HTML-escaped")
+
+
+class DHCheckResponse(BaseModel):
+    """The check of a DH table (quantity "dh_table" of question 1a)."""
+
+    question: Literal["1a"]
+    quantity: Literal["dh_table"]
+    label: Label
+    lang: str
+    status: Literal["checked", "invalid", "timeout", "busy", "error"]
+    verdict: Literal["right", "wrong"] | None
+    convention: Literal["figure", "other"] | None = Field(
+        description='"figure": the figure\'s variables; "other": a valid DH table whose '
+        "variables differ (the message says how); None when wrong or not checked"
+    )
+    choices: list[DHChoice]
+    problems: list[DHProblem]
+    frames: list[list[list[float]]] | None = Field(
+        description="the student's frames R1′…R4′ in R0 at q, 4×4 each (m)"
+    )
+    q: list[float]
+    message: str
+    hint: str | None
+    hints: list[Hint]
+    echo: DHEcho
+    error: DHError | None
+    elapsed_ms: float
+    limits: Limits
+
+
+@router.post("/check", response_model=DHCheckResponse | CheckResponse)
 def check_answer(request: CheckRequest, http: Request) -> Any:
     """Right or wrong, with a hint when the mistake is recognised, and the answer typeset.
 
@@ -107,8 +168,19 @@ def check_answer(request: CheckRequest, http: Request) -> Any:
     ``limits.per_client`` checks running or waiting; one more gets ``status`` "busy" at
     once. An unreadable formula gives ``status`` "invalid" with the reason; an unknown
     quantity, or one of another question, gives 422.
+
+    The quantity "dh_table" (question 1a) takes a table, 4 rows of 4 strings, and answers
+    ``convention``, ``choices``, ``problems`` and the student's ``frames`` at ``q``; a row
+    that is not 4 strings, or a cell that cannot be read, gets ``status`` "invalid" with a
+    sentence naming the row and the column.
     """
     address = http.client.host if http.client else "unknown"
+    if request.quantity == dh.QUANTITY or request.question == dh.QUESTION:
+        if (request.question, request.quantity) != (dh.QUESTION, dh.QUANTITY):
+            raise ValueError('quantity: question 1a has one quantity, "dh_table"')
+        return dh.check_dh_table(request.answer, request.lang, request.q, client=f"api:{address}")
+    if not isinstance(request.answer, str):
+        raise ValueError("answer: expected text (a formula in the course's notation)")
     return check.check_answer(
         request.question, request.quantity, request.answer, request.lang, client=f"api:{address}"
     )

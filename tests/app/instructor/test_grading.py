@@ -20,11 +20,13 @@ from app.cli import main
 from app.html.exercise_text import load_exercise
 from app.instructor.grading import AnswerIn, Sheet, grade, read_sheet
 from app.instructor.marking import load_marking_rule, mark, parse_marking_rule
+from models.answers.dh_table import printed_cells
 from tests.support.grading_sheets import right_answers
 
 EXAMPLE = Path(str(resources.files("content").joinpath("answer_sheet.example.toml")))
 #: The verdicts the example's comments announce, in its order.
 EXAMPLE_VERDICTS = [
+    "right",  # the DH table, in another convention
     "right",
     "right",
     "wrong",
@@ -99,9 +101,10 @@ def test_the_last_answer_to_a_result_counts_and_nothing_is_negative() -> None:
         ("3c", "B[2,2]", "right"),  # not in the rule: no points
         ("3c", "D[0,0]", "unknown"),
     )
-    marks = mark(got, {"2c": 1, "1a": 3}, rule)
-    assert [i["counted"] for i in got] == [False, True, True, True, True, True]
-    assert [i["marked"] for i in got] == [True, True, True, True, False, False]
+    got.append({"question": "1a", "quantity": "dh_table", "verdict": "right"})
+    marks = mark(got, {"2c": 1}, rule)
+    assert [i["counted"] for i in got] == [False, True, True, True, True, True, True]
+    assert [i["marked"] for i in got] == [True, True, True, True, False, False, True]
     assert marks["points"] == {
         "1a": 3,
         "1b": 0,
@@ -113,7 +116,41 @@ def test_the_last_answer_to_a_result_counts_and_nothing_is_negative() -> None:
         "3c": 0,
     }
     assert marks["total"] == 4.2
-    assert marks["by_hand"] == {"1a": 3, "2b": 0, "2c": 1}
+    assert marks["by_hand"] == {"2b": 0, "2c": 1}
+
+
+def test_a_dh_table_in_another_convention_earns_the_rules_share() -> None:
+    rule = load_marking_rule()
+    other = [{"question": "1a", "quantity": "dh_table", "verdict": "right", "convention": "other"}]
+    assert mark(other, {}, rule)["points"]["1a"] == 1.5
+    both = [*other, {"question": "1a", "quantity": "dh_table", "verdict": "wrong"}]
+    assert mark(both, {}, rule)["points"]["1a"] == 0  # the last answer counts
+    mine = parse_marking_rule(
+        {
+            "question": [
+                {
+                    "id": "1a",
+                    "points": 3,
+                    "results": [{"any_of": ["dh_table"], "other_convention": 1}],
+                }
+            ]
+        },
+        "r",
+    )
+    assert mark([dict(other[0])], {}, mine)["points"]["1a"] == 3
+    with pytest.raises(ValueError, match="other_convention: a share from 0 to 1"):
+        parse_marking_rule(
+            {
+                "question": [
+                    {
+                        "id": "1a",
+                        "points": 3,
+                        "results": [{"any_of": ["dh_table"], "other_convention": 2}],
+                    }
+                ]
+            },
+            "r",
+        )
 
 
 def test_points_by_hand_beyond_the_rule_are_refused() -> None:
@@ -172,11 +209,12 @@ def example_sheet() -> dict[str, Any]:
 def test_the_example_sheet_gets_the_verdicts_its_comments_announce() -> None:
     result = grade(read_sheet(EXAMPLE).sheet)
     assert [i["verdict"] for i in result["items"]] == EXAMPLE_VERDICTS
-    # 1a 2.5 by hand; 1b 2 of 12 entries of 2 points; 2a 1 of 6 components of 1 point (the
-    # first v_E[2] is superseded); 2b 1 by hand; 2c det J (1) + 0.5 by hand; 3a 2T4 = 1 of
-    # 10 shares of 4 points; 3b G3 = 1 of 5 shares of 1 point; 3c τ3 = 1 of 7 of 2 points.
+    # 1a a DH table in another convention, 1.5; 1b 2 of 12 entries of 2 points; 2a 1 of 6
+    # components of 1 point (the first v_E[2] is superseded); 2b 1 by hand; 2c det J (1)
+    # + 0.5 by hand; 3a 2T4 = 1 of 10 shares of 4 points; 3b G3 = 1 of 5 shares of 1 point;
+    # 3c τ3 = 1 of 7 of 2 points.
     expected = {
-        "1a": 2.5,
+        "1a": 1.5,
         "1b": round(2 * 2 / 12, 3),
         "2a": round(1 / 6, 3),
         "2b": 1,
@@ -186,18 +224,17 @@ def test_the_example_sheet_gets_the_verdicts_its_comments_announce() -> None:
         "3c": round(2 / 7, 3),
     }
     assert result["points"] == expected
-    total = 2.5 + 2 * 2 / 12 + 1 / 6 + 1 + 1.5 + 0.4 + 0.2 + 2 / 7
+    total = 1.5 + 2 * 2 / 12 + 1 / 6 + 1 + 1.5 + 0.4 + 0.2 + 2 / 7
     assert result["total"] == round(total, 3) and result["out_of"] == 16
 
 
 def test_a_sheet_with_every_result_right_and_full_marks_by_hand_gets_16() -> None:
-    answers = [
+    answers: list[dict[str, Any]] = [
         {"question": question, "quantity": quantity, "answer": text}
         for quantity, (question, text) in right_answers().items()
     ]
-    sheet = Sheet.model_validate(
-        {"answers": answers, "by_hand": {"1a": 3, "2b": 1, "2c": 1}, "lang": "en"}
-    )
+    answers.append({"question": "1a", "quantity": "dh_table", "answer": printed_cells()})
+    sheet = Sheet.model_validate({"answers": answers, "by_hand": {"2b": 1, "2c": 1}, "lang": "en"})
     result = grade(sheet)
     wrong = [(i["quantity"], i["verdict"]) for i in result["items"] if i["verdict"] != "right"]
     assert wrong == []
@@ -241,7 +278,8 @@ def test_api_refuses_malformed_sheets_naming_the_field(
     r = client.post("/api/grade", json=body)
     assert r.status_code == 422, r.text
     got = r.json()["detail"][0]["loc"]
-    assert got == (loc or ["body", "answers", 0, "answer"])
+    # an answer is text or a table: its loc names the answer, then the kind expected
+    assert got[: len(loc or got[:4])] == (loc or ["body", "answers", 0, "answer"])
 
 
 def test_cli_grades_a_class_with_csv_and_details(
@@ -282,13 +320,13 @@ def test_cli_grades_a_class_with_csv_and_details(
     assert f"scara-lab: {broken}: answers: " in err
     lines = out.splitlines()
     assert lines[0].split() == ["student", "1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c", "total"]
-    assert lines[1].startswith("Camille Martin") and lines[1].endswith("6.386/16")
+    assert lines[1].startswith("Camille Martin") and lines[1].endswith("5.386/16")
     assert lines[2].split() == ["Dominique", "0", "0", "0", "0", "1", "0", "0", "0", "1/16"]
     rows = list(csv.DictReader(marks.open(encoding="utf-8")))
     assert [r["student"] for r in rows] == ["Camille Martin", "Dominique"]
-    assert rows[0]["total"] == "6.386" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
+    assert rows[0]["total"] == "5.386" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
     text = (details / "camille.md").read_text("utf-8")
     assert text.startswith("# Marks of Camille Martin\n")
-    assert "| 8 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
+    assert "| 9 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
     assert "Superseded by a later answer" in text
     assert sorted(p.name for p in details.iterdir()) == ["camille.md", "dominique.md"]
