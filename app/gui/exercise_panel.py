@@ -75,7 +75,8 @@ class ExercisePanel:
         theta3: str,
     ) -> None:
         self.tab = tab
-        #: How the parts that are not questions are built ("cycle", "sim").
+        #: How the parts that are not questions are built ("cycle", "sim"), and the DH
+        #: table editor of 1(a) ("dh_table").
         self.builders = builders
         self.theta3 = theta3
         self.open = "1"
@@ -115,6 +116,8 @@ class ExercisePanel:
         lang = self.tab.lang
         gui.add_html(question_texts(lang).get(qid, render.heading(qid)))
         live = gui.add_html("")
+        if qid == "1a" and "dh_table" in self.builders:
+            self.builders["dh_table"](gui)  # the student's own DH table
         if qid == "1a":
             theta3 = gui.add_dropdown(
                 "θ3 (NB)",

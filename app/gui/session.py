@@ -38,6 +38,7 @@ from app.gui.controls import (
     Layout,
     build_controls,
 )
+from app.gui.dh_table_panel import DHTablePanel
 from app.gui.exercise_panel import ExercisePanel
 from app.gui.follow_me import FollowMe
 from app.gui.guard import clamp
@@ -103,6 +104,7 @@ class Session:
         self.on_stage = False
         self.motion = MotionControls(self)
         self.simulation = SimulationControls(self)
+        self.dh_table = DHTablePanel(self)
         self.exercise = self._new_exercise_panel()
         client.camera.position = (0.55, -1.05, 0.45)
         client.camera.look_at = (0.3, 0.0, -0.12)
@@ -140,7 +142,11 @@ class Session:
 
     # ---- building -------------------------------------------------------------------------
     def _new_exercise_panel(self) -> ExercisePanel:
-        builders = {"cycle": self.motion.build_plots, "sim": self.simulation.build}
+        builders = {
+            "cycle": self.motion.build_plots,
+            "sim": self.simulation.build,
+            "dh_table": self.dh_table.build,
+        }
         return ExercisePanel(self, builders, self.state.theta3)
 
     def build_gui(self) -> None:
@@ -271,6 +277,7 @@ class Session:
             self._write_sliders(self.state.q, self.state.qd, self.state.qdd)
             self.exercise.mark_stale()
             self.exercise.show(read.tab, notify=False)
+            self.dh_table.load(read.dh)
             self.refresh(static=True)
 
     # ---- actions ----------------------------------------------------------------------------
@@ -356,6 +363,7 @@ class Session:
             lang = self.state.lang
             self.state = StudentState(lang=lang)
             self.student_mode = False
+            self.dh_table.clear()
             self.rebuild()
 
     def set_language(self, lang: str) -> None:
@@ -364,6 +372,11 @@ class Session:
                 return
             self.state = self.state.with_(lang=lang)
             self.rebuild()
+
+    def dh_changed(self) -> None:
+        """The DH table changed: the address follows."""
+        with self.lock:
+            self._write_status(self.values())
 
     def set_theta3(self, theta3: str) -> None:
         with self.lock:
@@ -401,7 +414,7 @@ class Session:
         if status is not None:
             status.content = render.status_html(
                 values,
-                address=address.write(self.state, self.exercise.open),
+                address=address.write(self.state, self.exercise.open, tuple(self.dh_table.cells)),
                 session=self.session_id,
             )
 
@@ -426,6 +439,7 @@ class Session:
             self.motion.update_workspace()
             if self.arm is not None:
                 apply_scene(self.arm, scene_of(self.state))
+            self.dh_table.pose_changed()
 
         if panels_first:
             panels_then_scene(self.client, panels, scene)

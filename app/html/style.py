@@ -32,3 +32,11 @@ BAR_TRACK = "#eef1f5"
 REMARK_MARGIN = WARNING
 #: The energies of a simulation: T, V and T + V.
 ENERGY_COLOURS: dict[str, str] = {"T": NEUTRAL, "V": "#2e8b57", "T + V": TAU_COLOUR}
+#: The ghost frames R1′…R4′ of the student's DH table (RGB): paler x, y, z than the arm's
+#: own frames, and the colour of an axis that breaks a rule of the DH convention.
+GHOST_AXIS_RGB: tuple[tuple[int, int, int], ...] = (
+    (235, 140, 140),
+    (140, 205, 140),
+    (140, 160, 235),
+)
+GHOST_BROKEN_RGB: tuple[int, int, int] = (255, 120, 0)

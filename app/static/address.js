@@ -58,7 +58,7 @@
       session = id;
       const query = withoutQuality(window.location.search);
       if (query.length > 1 && query !== url) {
-        send(input, query.slice(0, 512));
+        send(input, query.slice(0, 2048));
         waitUntil = performance.now() + 3000;
         stale = url;
         return;

@@ -1,11 +1,14 @@
-"""The page's address as a student's state: ``/?q=30,45,100,10&qd=…&lang=en&theta3=90&tab=2``.
+"""The page's address as a student's state: ``/?q=30,45,100,10&qd=…&lang=en&theta3=90&tab=2``,
+and the DH table the student typed in question 1(a): ``dh=0|a1|θ1|0|π|a2|…`` (16 cells).
 
 A student can reload, bookmark or paste the address to the instructor and come back to
 the same place. Values are what a person types: degrees and millimetres (and their
 rates); the address is written with at most two decimals. Reading is forgiving and
 never fails: a value that is not a number, is missing or is out of range falls back
 to the default or to the nearest limit, and :class:`Address` lists what was corrected
-so the tab can say so. Nothing in the text is evaluated.
+so the tab can say so. Nothing in the text is evaluated: the DH table's cells are kept as
+text (at most 16, each cut to :data:`DH_CELL_MAX` characters), read later by the table's
+own safe reader.
 """
 
 from __future__ import annotations
@@ -19,8 +22,12 @@ from app.values.units import to_display, to_si
 from content import LANGUAGES
 from models.derivation.robot import JOINTS
 
-#: Longest address query read (a longer one is cut there).
-MAX_QUERY = 512
+#: Longest address query read (a longer one is cut there): room for a DH table's 16 cells.
+MAX_QUERY = 2048
+#: The DH table's cells in the address (``dh=``), row by row, separated by this.
+DH_SEPARATOR = "|"
+#: Longest DH cell kept from an address (the table's reader reads no more).
+DH_CELL_MAX = 60
 #: The parts of the exercise panel, as they appear in the address (``tab=``).
 TABS: tuple[str, ...] = ("1", "2", "3", "cycle", "sim")
 #: Display ranges of q̇ and q̈ (degrees or mm per s, s²), as the sliders have them.
@@ -49,6 +56,8 @@ class Address:
     state: StudentState
     tab: str = "1"
     corrections: tuple[str, ...] = field(default=())
+    #: The DH table's 16 cells (α1, a1, θ1, d1, α2…), as text; None when not given.
+    dh: tuple[str, ...] | None = None
 
 
 def _number(text: str) -> float | None:
@@ -97,6 +106,7 @@ def read(query: str, base: StudentState | None = None) -> Address:
     query = query[:MAX_QUERY].lstrip("?")
     changes: dict[str, object] = {}
     tab = "1"
+    dh: tuple[str, ...] | None = None
     try:
         pairs = urllib.parse.parse_qsl(query, keep_blank_values=True, max_num_fields=16)
     except ValueError:
@@ -116,13 +126,35 @@ def read(query: str, base: StudentState | None = None) -> Address:
                 changes["theta3"] = by_degrees[value]
             else:
                 corrections.append("theta3: " + " or ".join(THETA3_DEGREES.values()))
+        elif key == "dh":
+            dh = _dh_cells(value, corrections)
         elif key == "tab":
             if value in TABS:
                 tab = value
             else:
                 corrections.append(f"tab: one of {', '.join(TABS)}")
         # Other keys (viser's own, a tracker's) are left alone.
-    return Address(state.with_(**changes), tab, tuple(corrections))
+    return Address(state.with_(**changes), tab, tuple(corrections), dh)
+
+
+def _dh_cells(text: str, corrections: list[str]) -> tuple[str, ...]:
+    """The 16 cells of ``dh=``: padded or cut to 16, each cut to :data:`DH_CELL_MAX`.
+
+    >>> corrections = []
+    >>> _dh_cells("0|a1|θ1", corrections)[:4], corrections
+    (('0', 'a1', 'θ1', ''), ['dh: 16 cells expected, 3 given'])
+    """
+    cells = text.split(DH_SEPARATOR)
+    if len(cells) != 16:
+        corrections.append(f"dh: 16 cells expected, {len(cells)} given")
+    cells = (cells + [""] * 16)[:16]
+    out = []
+    for k, cell in enumerate(cells):
+        printable = "".join(c for c in cell if c.isprintable())
+        if len(printable) > DH_CELL_MAX or printable != cell:
+            corrections.append(f"dh[{k + 1}]: cut to {DH_CELL_MAX} printable characters")
+        out.append(printable[:DH_CELL_MAX])
+    return tuple(out)
 
 
 def _fmt(values: tuple[float, ...]) -> str:
@@ -133,8 +165,8 @@ def _fmt(values: tuple[float, ...]) -> str:
     return ",".join(shown)
 
 
-def write(state: StudentState, tab: str = "1") -> str:
-    """The address query (with its ``?``) of a state and an open tab.
+def write(state: StudentState, tab: str = "1", dh: tuple[str, ...] | None = None) -> str:
+    """The address query (with its ``?``) of a state, an open tab and a DH table's cells.
 
     >>> write(StudentState(q=(0.5235987755982988, 0.0, 0.1, 0.0), lang="en"), "2")
     '?q=30,0,100,0&lang=en&tab=2'
@@ -150,4 +182,7 @@ def write(state: StudentState, tab: str = "1") -> str:
         parts.append(f"theta3={THETA3_DEGREES[state.theta3]}")
     if tab != "1":
         parts.append(f"tab={tab}")
+    if dh and any(cell.strip() for cell in dh):
+        cells = (c.replace(DH_SEPARATOR, "")[:DH_CELL_MAX] for c in dh)
+        parts.append("dh=" + urllib.parse.quote(DH_SEPARATOR.join(cells), safe=""))
     return "?" + "&".join(parts)

@@ -129,7 +129,9 @@ def _dh_numeric() -> Any:
     return sp.lambdify((alpha, a, theta, d), dh_transform(DHRow(alpha, a, theta, d)).tolist())
 
 
+@lru_cache(maxsize=512)
 def _cell_function(expr: sp.Expr) -> Any:
+    """A cell as a numeric function of q (cached: a tab redraws its table at every move)."""
     return sp.lambdify(JOINT_SYMBOLS, expr.xreplace(_parameters()), "numpy")
 
 
