@@ -22,7 +22,7 @@ GHOST_NAMES: tuple[str, ...] = tuple(f"/dh_ghost/R{i}" for i in range(1, 5))
 #: Length of a ghost axis (m): longer than the arm's frames (0.09 m), so that it shows.
 AXIS_LENGTH = 0.12
 #: Thickness of a ghost axis (m).
-AXIS_THICKNESS = 0.0025
+AXIS_THICKNESS = 0.004
 _AXES = "xyz"
 
 

@@ -27,6 +27,8 @@ from app.html.texts import answer_html, question_texts
 from app.html.typeset import rich_text
 from app.i18n import t
 from app.values.panels import exercise_comparisons, symbolic_formulas
+from models.answers import dh_texts
+from models.answers.dh_table import printed_cells
 
 #: Where the Latin Modern Math font is looked for (``$SCARA_LAB_MATH_FONT`` first).
 MATH_FONT_PATHS: tuple[str, ...] = (
@@ -125,6 +127,27 @@ def _errata_list(lang: str) -> str:
     return f'<h2>{html.escape(heading)}</h2><ul class="errata">{"".join(items)}</ul>'
 
 
+def _dh_choices(lang: str) -> str:
+    """Question 1(a)'s printed table as typed in the app, and the DH convention's free
+    choices the table's check accepts (``content/dh_table.toml``)."""
+    key = dh_texts.texts()["key"][lang]
+    cells = printed_cells()
+    rows = "".join(
+        "<tr>" + "".join(f"<td><code>{html.escape(c)}</code></td>" for c in row) + "</tr>"
+        for row in cells
+    )
+    head = "".join(f"<th>{h}</th>" for h in ("α", "a (mm)", "θ", "d (mm)"))
+    items = "".join(f"<li>{html.escape(c)}</li>" for c in key["choices"])
+    return (
+        f'<div class="dh-choices" data-testid="key-dh-choices">'
+        f"<h3>{html.escape(key['title'])}</h3>"
+        f"<p>{html.escape(key['typed'])}</p>"
+        f'<table class="dh-typed"><tr>{head}</tr>{rows}</table>'
+        f"<p>{html.escape(key['choices_title'])}</p><ul>{items}</ul>"
+        f"<p>{html.escape(key['other'])}</p></div>"
+    )
+
+
 @lru_cache(maxsize=2)
 def key_html(lang: str) -> str:
     """The whole corrected key in ``lang`` ("fr" or "en"), one self-contained HTML page."""
@@ -136,7 +159,8 @@ def key_html(lang: str) -> str:
     intro = "".join(f"<p>{rich_text(p)}</p>" for p in exercise.introduction)
     sections = "".join(
         f'<section class="question" data-question="{q.id}">'
-        f"{statements[q.id]}{answer_html(q.id, lang, values)}</section>"
+        f"{statements[q.id]}{answer_html(q.id, lang, values)}"
+        f"{_dh_choices(lang) if q.id == '1a' else ''}</section>"
         for q in exercise.questions
     )
     font_note = "" if math_font_path() else f"<!-- {html.escape(t('key_font_missing', lang))} -->"

@@ -70,3 +70,17 @@ def test_options_link_opens_the_key_in_the_tab_language() -> None:
     link = key_link_html("en")
     assert 'href="/key?lang=en"' in link and 'target="_blank"' in link
     assert "Printable key" in link and "Corrigé imprimable" in key_link_html("fr")
+
+
+@pytest.mark.parametrize("lang", ["fr", "en"])
+def test_key_page_shows_the_printed_table_as_typed_and_every_free_choice(lang: str) -> None:
+    from models.answers import dh_texts
+    from models.answers.dh_table import check, printed_cells
+
+    page = key_html(lang)
+    block = page.split('data-testid="key-dh-choices"', 1)[1].split("</div>", 1)[0]
+    typed = re.findall(r"<code>([^<]*)</code>", block)
+    table = [[html.unescape(c) for c in typed[4 * r : 4 * r + 4]] for r in range(4)]
+    assert table == printed_cells() and check(table).convention == "figure"
+    # one item per free choice the check can name
+    assert block.count("<li>") == len(dh_texts.texts()["choice"]) == 7

@@ -63,7 +63,7 @@ def test_any_text_opens_the_app(query: str) -> None:
 
 def test_unknown_keys_are_left_alone_and_long_queries_cut() -> None:
     assert read("utm_source=mail&q=1,0,0,0").corrections == ()
-    assert len(("q=" + "1," * 1000)[:MAX_QUERY]) == MAX_QUERY
+    assert len(("q=" + "1," * 2000)[:MAX_QUERY]) == MAX_QUERY
 
 
 def test_write_is_short_and_says_only_what_differs() -> None:
@@ -89,3 +89,42 @@ def test_write_then_read_is_the_same_place(shown: tuple[float, ...], tab: str, l
     again = read(write(a.state, a.tab))
     assert again.state == a.state or again.state.q == pytest.approx(a.state.q, abs=1e-6)
     assert again.tab == tab and again.state.lang == lang
+
+
+# -- the DH table of 1(a): dh=, 16 cells as text -------------------------------------------
+
+
+def test_a_dh_table_goes_into_the_address_and_back() -> None:
+    from models.answers.dh_table import printed_cells
+
+    cells = tuple(c for row in printed_cells() for c in row)
+    query = write(StudentState(), dh=cells)
+    assert query.startswith("?q=0,0,0,0&dh=0%7Ca1%7C%CE%B81%7C0%7C%CF%80")
+    back = read(query)
+    assert back.dh == cells and back.corrections == ()
+    assert len(query) < MAX_QUERY
+    assert write(StudentState(), dh=("",) * 16) == "?q=0,0,0,0"  # an empty table: no dh=
+
+
+@pytest.mark.parametrize(
+    ("value", "correction"),
+    [
+        ("0|a1|θ1", "dh: 16 cells expected, 3 given"),
+        ("|" * 30, "dh: 16 cells expected, 31 given"),
+        ("x" * 200 + "|" * 15, "dh[1]: cut to 60 printable characters"),
+        ("__import__('os')" + "|" * 15, None),
+        ("a\x00b\nc" + "|" * 15, "dh[1]: cut to 60 printable characters"),
+    ],
+)
+def test_a_hostile_dh_is_read_as_cells_cut_with_a_notice(
+    value: str, correction: str | None
+) -> None:
+    import urllib.parse
+
+    a = read("dh=" + urllib.parse.quote(value))
+    assert a.dh is not None and len(a.dh) == 16
+    assert all(len(c) <= 60 and c.isprintable() for c in a.dh)
+    if correction is None:
+        assert a.corrections == () and a.dh[0] == "__import__('os')"  # kept as text, never run
+    else:
+        assert correction in a.corrections
