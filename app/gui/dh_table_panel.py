@@ -13,6 +13,7 @@ escaped from the checker, or is escaped here.
 
 from __future__ import annotations
 
+import threading
 from typing import TYPE_CHECKING, Any, Protocol, cast
 
 import numpy as np
@@ -97,6 +98,10 @@ class DHTablePanel:
         self.broken: list[str | None] = [None] * 4
         self.ghosts = GhostFrames(tab.client.scene).build()
         self._quiet = False
+        self._judge_lock = threading.Lock()
+        self._draw_lock = threading.Lock()
+        self._judge_wanted = False
+        self._judging = False
 
     # ---- building -------------------------------------------------------------------------
     def build(self, gui: viser.GuiApi) -> None:
@@ -176,29 +181,53 @@ class DHTablePanel:
         self.pose_changed()
 
     def pose_changed(self) -> None:
-        """Draw the ghost frames at the tab's pose (after a move, or an edit)."""
-        if self.table is None:
-            self.ghosts.show(None, self.broken)
-            return
-        frames = student_frames(self.table, self.tab.state.q)
-        if not np.isfinite(frames).all():
-            self.ghosts.show(None, self.broken)
-            return
-        self.ghosts.show(list(frames), self.broken)
+        """Draw the ghost frames at the tab's pose (after a move, an edit, or a check)."""
+        with self._draw_lock:  # a move and the judging thread may both draw
+            table = self.table
+            frames = None if table is None else student_frames(table, self.tab.state.q)
+            if frames is not None and not np.isfinite(frames).all():
+                frames = None
+            self.ghosts.show(None if frames is None else list(frames), self.broken)
 
     # ---- checking -------------------------------------------------------------------------
     def _ask(self) -> dict[str, Any]:
+        return self._ask_about(self.rows())
+
+    def _ask_about(self, rows: list[list[str]]) -> dict[str, Any]:
         client = f"tab:{self.tab.client.client_id}"
-        return self.tab.checker("1a", "dh_table", self.rows(), self.tab.state.lang, client=client)
+        return self.tab.checker("1a", "dh_table", rows, self.tab.state.lang, client=client)
 
     def _judge_quietly(self) -> None:
-        """While typing: only colour the axis that breaks a rule (no verdict shown)."""
+        """While typing: colour the axis that breaks a rule (no verdict shown).
+
+        The check runs in a thread of this tab's own, one at a time, on the latest cells
+        (edits made meanwhile are merged): a viser callback never waits for the check
+        pool, whose callback threads every tab shares."""
         if self.table is None:
             return
-        result = self._ask()
-        if result.get("status") == "checked":
-            self.broken = broken_axes(result.get("problems") or [])
-            self.pose_changed()
+        with self._judge_lock:
+            self._judge_wanted = True
+            if self._judging:
+                return
+            self._judging = True
+        threading.Thread(target=self._judge_loop, daemon=True, name="scara-dh-judge").start()
+
+    def _judge_loop(self) -> None:
+        while True:
+            with self._judge_lock:
+                if not self._judge_wanted or self.table is None:
+                    self._judging = False
+                    return
+                self._judge_wanted = False
+                rows = self.rows()
+            try:
+                result = self._ask_about(rows)
+            except (ValueError, RuntimeError):  # the checker refused: nothing to colour
+                continue
+            with self._judge_lock:
+                if rows == self.rows() and result.get("status") == "checked":
+                    self.broken = broken_axes(result.get("problems") or [])
+                    self.pose_changed()
 
     def check(self) -> None:
         """ "Check my table": the verdict, the problems and the free choices."""
