@@ -22,7 +22,7 @@ import viser
 from app.check import Checker
 from app.gui.ghost_frames import GhostFrames, broken_axes
 from app.html.render import BOX, esc
-from app.html.style import BAD, GOOD, WARNING
+from app.html.style import BAD, GOOD, MUTED, WARNING
 from app.i18n import t
 from models.answers import dh_texts
 from models.answers.dh_cells import COLUMNS, MAX_CELL_LENGTH, DHCellError, StudentTable, read_table
@@ -77,7 +77,7 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     for c in result.get("choices") or []:
         parts.append(
             f'<div data-testid="dh-choice" data-code="{esc(c["code"])}" '
-            f'style="font-size:0.9em;color:#555">{c["message"]}</div>'
+            f'style="font-size:0.9em;color:{MUTED}">{c["message"]}</div>'
         )
     if result.get("status") not in ("checked", None):
         for hint in result.get("hints") or []:
@@ -110,7 +110,7 @@ class DHTablePanel:
         self.inputs = []
         with gui.add_folder(t("dh_title", lang), expand_by_default=True):
             gui.add_html(
-                '<div data-testid="dh-help" style="font-size:0.85em;color:#555">'
+                f'<div data-testid="dh-help" style="font-size:0.85em;color:{MUTED}">'
                 f"{esc(t('dh_help', lang))}</div>"
             )
             for row in range(1, 5):
