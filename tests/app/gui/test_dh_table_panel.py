@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from app.gui.dh_table_panel import cell_label, result_html
 from app.gui.ghost_frames import broken_axes
-from app.gui.session import _JOINT_LABELS
+from app.values.units import ACC_LABELS, JOINT_LABELS, SPEED_LABELS
 from models.answers.dh_cells import COLUMNS
 
 
@@ -48,4 +48,5 @@ def test_the_verdict_html_carries_the_checkers_escaped_texts_and_escapes_its_own
 def test_cell_labels_are_the_tables_own() -> None:
     labels = [cell_label(r, c) for r in range(1, 5) for c in COLUMNS]
     assert labels[:4] == ["α₁ (rad)", "a₁ (mm)", "θ₁ (rad)", "d₁ (mm)"]
-    assert len(set(labels)) == 16 and not set(labels) & set(_JOINT_LABELS)
+    others = set(JOINT_LABELS) | set(SPEED_LABELS) | set(ACC_LABELS)
+    assert len(set(labels)) == 16 and not set(labels) & others
