@@ -18,7 +18,7 @@ import viser
 from app.gui.check_panel import CheckControls
 from app.gui.guard import one_of
 from app.html import render
-from app.html.texts import answer_html, question_texts, words
+from app.html.texts import answer_html, question_texts, statement_after_html, words
 from app.i18n import t
 from app.values.address import TABS
 
@@ -170,7 +170,9 @@ class ExercisePanel:
             for qid, q in p.questions.items():
                 hidden = self.tab.student_mode and qid not in revealed
                 q.reveal.visible = hidden
-                self._write(q.answer, "" if hidden else answer_html(qid, lang, values))
+                # A hidden answer still shows the rest of the question it holds.
+                shown = statement_after_html(qid, lang) if hidden else answer_html(qid, lang, values)
+                self._write(q.answer, shown)
             p.stale_answers = False
 
     def mark_stale(self) -> None:

@@ -226,9 +226,10 @@ class SimulationControls:
         else:
             error = integration.get("error_estimate")
             if error is None and integration.get("rtol") is not None:
-                error = f"rtol {integration['rtol']:g}, atol {integration['atol']:g}"
+                rtol, atol = f"{integration['rtol']:g}", f"{integration['atol']:g}"
+                error = self.w("sim_tolerances", rtol=rtol, atol=atol)
             elif error is not None:
-                error = f"{error:.1e}"
+                error = self.w("sim_error_estimate", error=f"{error:.1e}")
             lost = r.get("energy_lost", [0.0])[-1]
             lines.append(
                 self.w(

@@ -31,7 +31,7 @@ from typing import Any
 LANGUAGES: tuple[str, ...] = ("fr", "en")
 
 #: Layout tokens that are not answer ids (see :attr:`Question.layout`).
-LAYOUT_BLOCKS: tuple[str, ...] = ("text", "dh_table", "nb", "details")
+LAYOUT_BLOCKS: tuple[str, ...] = ("text", "statement", "dh_table", "nb", "details")
 
 
 @dataclass(frozen=True)
@@ -115,9 +115,11 @@ class Question:
     answer_text : the prose of the printed answer (may be empty).
     answers : ids of ``content/printed_answers.toml``, in reading order.
     layout : display order of the answer's blocks: ``"text"`` (the next paragraph
-        of ``answer_text``), an answer id (its printed formula), ``"dh_table"``,
-        ``"nb"`` or ``"details"``. An id of ``answers`` absent from ``layout`` is
-        written inside the prose or inside another formula.
+        of ``answer_text``), ``"statement"`` (``statement_after``), an answer id (its
+        printed formula), ``"dh_table"``, ``"nb"`` or ``"details"``. An id of ``answers``
+        absent from ``layout`` is written inside the prose or inside another formula.
+    statement_after : the rest of the question, which the exam prints inside the answer
+        (after the answer's first results), or "".
     dh_table, nb, details : the extra blocks of this question, or None.
     """
 
@@ -128,6 +130,7 @@ class Question:
     answer_text: str
     answers: tuple[str, ...]
     layout: tuple[str, ...]
+    statement_after: str = ""
     dh_table: DHTable | None = None
     nb: Note | None = None
     details: Details | None = None
@@ -141,6 +144,11 @@ class Question:
     def statement_paragraphs(self) -> tuple[str, ...]:
         """The paragraphs of ``statement``."""
         return _paragraphs(self.statement)
+
+    @property
+    def statement_after_paragraphs(self) -> tuple[str, ...]:
+        """The paragraphs of ``statement_after`` (none if it is empty)."""
+        return _paragraphs(self.statement_after)
 
 
 @dataclass(frozen=True)
@@ -263,6 +271,7 @@ def _question(data: dict[str, Any]) -> Question:
         answer_text=data["answer_text"],
         answers=tuple(data["answers"]),
         layout=tuple(data["layout"]),
+        statement_after=data.get("statement_after", ""),
         dh_table=_dh_table(data["dh_table"]) if "dh_table" in data else None,
         nb=_note(data["nb"]) if "nb" in data else None,
         details=(

@@ -56,6 +56,13 @@ def question_texts(lang: str) -> dict[str, str]:
     return out
 
 
+def statement_after_html(qid: str, lang: str) -> str:
+    """HTML of the rest of ``qid``'s statement, which the exam prints inside the answer
+    (after the answer's first results), or "" when the statement is all before it."""
+    q = load_exercise(lang).question(qid)
+    return "".join(_p(x) for x in q.statement_after_paragraphs)
+
+
 def _dh_table_html(q: Question) -> str:
     table = q.dh_table
     assert table is not None
@@ -110,6 +117,9 @@ def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
         if item == "text":
             if paragraphs:
                 blocks.append(_p(paragraphs.pop(0)))
+        elif item == "statement":
+            blocks.append(statement_after_html(qid, lang))
+            blocks.append(f'<div style="font-weight:600;margin-top:6px">{esc(w["answer"])}</div>')
         elif item == "dh_table":
             blocks.append(_dh_table_html(q))
         elif item == "nb":

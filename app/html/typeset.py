@@ -23,10 +23,30 @@ def latex(obj: Any) -> str:
     return sp.latex(course_shorthand(obj), mat_str="bmatrix", mat_delim="")
 
 
+_ALIGNED = re.compile(r"\\begin\{aligned\}(.*?)\\end\{aligned\}", re.S)
+_CELL_ALIGN = re.compile(r'<mtd columnalign="(right|left)"')
+
+
+def _aligned_as_array(match: re.Match[str]) -> str:
+    """``aligned`` (which latex2mathml does not read) as an ``array`` of right-left pairs."""
+    body = match.group(1)
+    columns = 1 + max(row.count("&") for row in body.split(r"\\"))
+    spec = ("rl" * columns)[:columns]
+    return rf"\begin{{array}}{{{spec}}}{body}\end{{array}}"
+
+
 @lru_cache(maxsize=4096)
 def mathml(tex: str, display: bool = True) -> str:
-    """MathML for trusted LaTeX (from sympy or the content files, never from a user)."""
-    return convert(tex, display="block" if display else "inline")
+    """MathML for trusted LaTeX (from sympy or the content files, never from a user).
+
+    ``aligned`` blocks become tables whose cells are aligned on their ``&`` (MathML Core
+    ignores ``columnalign``, so the alignment is also written as a style)."""
+    out = convert(_ALIGNED.sub(_aligned_as_array, tex), display="block" if display else "inline")
+    return _CELL_ALIGN.sub(
+        lambda m: f'<mtd columnalign="{m.group(1)}" style="text-align:{m.group(1)};'
+        f'padding-left:0;padding-right:0"',
+        out,
+    )
 
 
 def formula(obj: Any, lhs: str | None = None, relation: str = "=") -> dict[str, str]:

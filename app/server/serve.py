@@ -263,7 +263,7 @@ def serve(
             f"http://{shown}:{port}/instructor?token={token}",
             flush=True,
         )
-        print(f"Instructor key: {key}  (or type it in the app's Classroom folder)", flush=True)
+        print(f"Instructor passcode: {key}  (or type it in the app's Classroom folder)", flush=True)
     ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
     config = uvicorn.Config(
         api,

@@ -279,7 +279,7 @@ def test_guessing_from_fresh_tabs_never_locks_out_the_instructor(lab: LabServer)
         # 25 fresh tabs from one "machine" (127.0.0.2), each typing a wrong key.
         for i in range(25):
             tab = await open_tab(lab.ws, f"guesser{i}", local_address="127.0.0.2")
-            key = tab.find_any(("Clé de l'enseignant", "Instructor key"), "GuiTextMessage")
+            key = tab.find_any(("Clé de l'enseignant", "Instructor passcode"), "GuiTextMessage")
             await tab.set_value(key, f"guess-{i}")
             await click_any(tab, ("Connexion enseignant", "Instructor login"))
             await tab.wait_until(lambda tab=tab: bool(tab.notifications), 5.0)
@@ -287,7 +287,7 @@ def test_guessing_from_fresh_tabs_never_locks_out_the_instructor(lab: LabServer)
             await tab.close()
         # The guessing machine is slowed down, even with the right key, in a fresh tab...
         late = await open_tab(lab.ws, "late", local_address="127.0.0.2")
-        key = late.find_any(("Clé de l'enseignant", "Instructor key"), "GuiTextMessage")
+        key = late.find_any(("Clé de l'enseignant", "Instructor passcode"), "GuiTextMessage")
         await late.set_value(key, KEY)
         await click_any(late, ("Connexion enseignant", "Instructor login"))
         await late.wait_until(lambda: bool(late.notifications), WAIT)
@@ -331,7 +331,7 @@ def test_a_one_megabyte_key_is_refused_and_the_server_stays_up(lab: LabServer) -
         honest = await witness(lab)
         tab = await open_tab(lab.ws, "huge-key", local_address="127.0.0.4")
         try:
-            key = tab.find_any(("Clé de l'enseignant", "Instructor key"), "GuiTextMessage")
+            key = tab.find_any(("Clé de l'enseignant", "Instructor passcode"), "GuiTextMessage")
             await tab.set_value(key, "k" * 1_000_000)
             await click_any(tab, ("Connexion enseignant", "Instructor login"))
             await tab.wait_until(lambda: bool(tab.notifications), WAIT)

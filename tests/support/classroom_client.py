@@ -339,7 +339,7 @@ async def open_tab(
 
 async def login_instructor(tab: GuiClient, key: str, follow: bool | None = None) -> None:
     """Type the key, click the login button (labels in French or English), wait for the role."""
-    key_uuid = tab.find_any(("Clé de l'enseignant", "Instructor key"), "GuiTextMessage")
+    key_uuid = tab.find_any(("Clé de l'enseignant", "Instructor passcode"), "GuiTextMessage")
     login = tab.find_any(("Connexion enseignant", "Instructor login"), "GuiButtonMessage")
     await tab.set_value(key_uuid, key)
     await tab.click(login)

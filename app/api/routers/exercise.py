@@ -34,6 +34,7 @@ def exercise(lang: Literal["fr", "en"] = "fr") -> dict[str, Any]:
                 "part": q.part,
                 "points": q.points,
                 "statement": q.statement,
+                "statement_after": q.statement_after,
                 "answer_text": q.answer_text,
                 "dh_table": asdict(q.dh_table) if q.dh_table else None,
                 "answers": items,

@@ -288,7 +288,7 @@ def test_cli_grades_a_class_with_csv_and_details(
     assert [r["student"] for r in rows] == ["Camille Martin", "Dominique"]
     assert rows[0]["total"] == "6.386" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
     text = (details / "camille.md").read_text("utf-8")
-    assert text.startswith("# Marks of Camille Martin\n")
+    assert text.startswith("# Marks for Camille Martin\n")
     assert "| 8 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
     assert "Superseded by a later answer" in text
     assert sorted(p.name for p in details.iterdir()) == ["camille.md", "dominique.md"]

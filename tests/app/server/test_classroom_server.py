@@ -172,7 +172,7 @@ def test_student_cannot_act_as_instructor(lab: LabServer) -> None:
             assert teacher.theta1() == teacher_theta1  # the intruder did not move the teacher
 
             # A wrong key is refused, and says so.
-            key_uuid = intruder.find_any(("Clé de l'enseignant", "Instructor key"))
+            key_uuid = intruder.find_any(("Clé de l'enseignant", "Instructor passcode"))
             await intruder.set_value(key_uuid, "not-the-key")
             await click_any(intruder, ("Connexion enseignant", "Instructor login"))
             refused = ("Clé refusée", "Key refused")
