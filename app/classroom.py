@@ -23,7 +23,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 BROADCAST_HZ = 30.0
 #: The class's budget, in tab updates per second, before any slowing down (see
@@ -95,6 +95,16 @@ class Stage(Protocol):
         """How late (s) the GUI's event loop, which sends every tab's messages, runs a
         callback now."""
         ...
+
+
+class Login(NamedTuple):
+    """What a key typed in a tab gave: ``ok``, and ``kind``: ``"instructor"``, ``"wrong_key"``,
+    ``"wait"`` (this tab or address is locked out for ``wait_s`` more seconds, rounded up)
+    or ``"address_locked"`` (too many wrong keys from the address in the last minute)."""
+
+    ok: bool
+    kind: str
+    wait_s: int = 0
 
 
 class NotInstructor(PermissionError):
@@ -223,9 +233,8 @@ class Classroom:
             self.instructors.add(member.client_id)
         self._notify_all()
 
-    def login(self, member: Member, key: object) -> tuple[bool, str]:
-        """Try ``key``; returns (accepted, message). Wrong keys slow down this tab and its
-        client address, nobody else."""
+    def login(self, member: Member, key: object) -> Login:
+        """Try ``key``. Wrong keys slow down this tab and its client address, nobody else."""
         now = self.clock()
         text = key.strip() if isinstance(key, str) else ""
         with self._lock:
@@ -234,11 +243,11 @@ class Classroom:
             by_address = self._address_attempts.setdefault(address, _Attempts())
             locked_until = max(attempts.locked_until, by_address.locked_until)
             if now < locked_until:
-                return False, f"wait {locked_until - now:.0f} s before trying again"
+                return Login(False, "wait", max(1, math.ceil(locked_until - now)))
             recent = [t for t in self._address_failures.get(address, []) if now - t < 60.0]
             self._address_failures[address] = recent
             if len(recent) >= ADDRESS_FAILURES_PER_MINUTE:
-                return False, "too many wrong keys from this address: wait a minute"
+                return Login(False, "address_locked")
             ok = len(text) <= MAX_KEY_LENGTH and hmac.compare_digest(
                 text.encode("utf-8"), self.key.encode("utf-8")
             )
@@ -252,8 +261,8 @@ class Classroom:
                 recent.append(now)
         self._notify_all()
         if ok:
-            return True, "instructor"
-        return False, "wrong key"
+            return Login(True, "instructor")
+        return Login(False, "wrong_key")
 
     def logout(self, member: Member) -> None:
         with self._lock:

@@ -79,7 +79,6 @@ class PanelRequest(BaseModel):
 PanelBatch = Annotated[list[PanelRequest], Field(min_length=1, max_length=MAX_BATCH)]
 
 
-
 #: Longest simulated time (s) and most output samples one request may ask for.
 MAX_DURATION = 20.0
 MAX_SAMPLES = 5001

@@ -72,8 +72,8 @@ def check_answer(
     line), ``hints`` (each ``code``, ``text``, ``html``), ``hint`` (the first code),
     ``echo`` (the answer as understood, ``latex`` and ``mathml``; ``text``, the
     student's text HTML-escaped), ``error`` (for "invalid": ``kind`` and ``message``, the
-    English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
-    quantity, a question that does not match, or a language that is not "fr" or "en".
+    sentence in ``lang``, plain text), ``elapsed_ms`` and ``limits``. Raises ValueError for
+    an unknown quantity, a question that does not match, or a language that is not "fr" or "en".
     """
     if lang not in LANGUAGES:
         raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
@@ -138,9 +138,11 @@ def check_answer(
         data = {str(k): str(v) for k, v in (error.get("data") or {}).items()}
         sentence = texts.error_sentence(kind_, data, lang)
         response["message"] = texts.status_message("invalid", lang, TIMEOUT_S)
+        # Plain text in the asked language, like every field of the JSON (its reader escapes
+        # it for a page); the GUI shows the hint's escaped HTML instead.
         response["error"] = {
             "kind": kind_,
-            "message": html.escape(str(error.get("message", "")), quote=True),
+            "message": notation.NotationError(kind_, **data).message(lang),
         }
         response["hints"] = [{"code": f"error.{kind_}", **sentence}]
         response["hint"] = f"error.{kind_}"

@@ -65,10 +65,11 @@ class ClassroomControls:
             self.session.broadcast_pose()  # the followers are put where the instructor is
 
     def login(self) -> None:
-        ok, message = self.classroom.login(self.session, str(self.h["key"].value))
+        result = self.classroom.login(self.session, str(self.h["key"].value))
         self.h["key"].value = ""
-        if not ok:
+        if not result.ok:
             w = table(_WORDS, self.session.state.lang)
+            message = w[f"refused_{result.kind}"].format(seconds=result.wait_s)
             self.session.client.add_notification(
                 w["refused"], message, color="red", auto_close_seconds=5.0
             )

@@ -171,7 +171,9 @@ class ExercisePanel:
                 hidden = self.tab.student_mode and qid not in revealed
                 q.reveal.visible = hidden
                 # A hidden answer still shows the rest of the question it holds.
-                shown = statement_after_html(qid, lang) if hidden else answer_html(qid, lang, values)
+                shown = (
+                    statement_after_html(qid, lang) if hidden else answer_html(qid, lang, values)
+                )
                 self._write(q.answer, shown)
             p.stale_answers = False
 

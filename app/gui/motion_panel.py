@@ -15,8 +15,9 @@ import viser.transforms as vtf
 
 from app.gui.guard import clamp, finite, one_of
 from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TAU_UNITS, TERM_COLOURS
-from app.i18n import table
+from app.i18n import t, table
 from app.values.motion import cycle_state, cycle_values, gizmo_target, workspace_values
+from models.motion.inverse_geometric_model import ELBOWS
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
@@ -76,7 +77,9 @@ class MotionControls:
         with gui.add_folder(w["folder"], expand_by_default=False):
             h["gizmo"] = gui.add_checkbox(w["gizmo"], self.gizmo.visible)
             h["gizmo"].on_update(lambda _: self._show_gizmo(bool(h["gizmo"].value)))
-            h["elbow"] = gui.add_dropdown(w["elbow"], ("right", "left"), initial_value="right")
+            elbows = {w[f"elbow_{e}"]: e for e in ELBOWS}
+            h["elbow_by_label"] = elbows
+            h["elbow"] = gui.add_dropdown(w["elbow"], tuple(elbows), initial_value=w["elbow_right"])
             h["workspace"] = gui.add_checkbox(w["workspace"], self.cloud.visible)
             h["workspace"].on_update(lambda _: self._show_workspace(bool(h["workspace"].value)))
             gui.add_markdown(w["cycle"])
@@ -173,7 +176,12 @@ class MotionControls:
         rotation = vtf.SO3(np.asarray(wxyz, dtype=float)).normalize()
         x_axis = rotation.as_matrix()[:, 0]
         phi = math.atan2(float(x_axis[1]), float(x_axis[0]))
-        elbow = one_of(self.h["elbow"].value, ("right", "left"), "right") if self.h else "right"
+        elbow = "right"
+        if self.h:  # the dropdown shows the elbows' names in the tab's language
+            by_label = self.h["elbow_by_label"]
+            elbow = by_label[
+                one_of(self.h["elbow"].value, tuple(by_label), self.words()["elbow_right"])
+            ]
         result = gizmo_target(x, y, z, phi, elbow, dict(self.session.state.params) or None)
         if result["ok"]:
             self.session.set_pose(tuple(result["q"]))
@@ -181,9 +189,15 @@ class MotionControls:
             now = time.monotonic()
             if now - self._last_notice > 2.0:
                 self._last_notice = now
+                lang = self.session.state.lang
+                notice = result["notice"]
+                values = dict(notice["values"])
+                for name in ("elbow", "other"):  # the elbows' names in the tab's language
+                    if name in values:
+                        values[name] = t(f"motion_elbow_{values[name]}", lang)
                 self.session.client.add_notification(
                     self.words()["unreachable"],
-                    result["reason"],
+                    t(notice["key"], lang, **values),
                     color="yellow",
                     auto_close_seconds=4.0,
                 )

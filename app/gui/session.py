@@ -62,11 +62,12 @@ CONTROL_PANEL_WIDTH = 330
 #: The label of the hidden text input by which the page tells its address (address.js).
 ADDRESS_CHANNEL = "scara-lab-address"
 
-#: Named poses (SI): the exercise's check, the reachable singularity, a typical pick.
+#: Named poses (SI), by the content/ui.toml key of their button: the exercise's check,
+#: the reachable singularity, a typical pick.
 PRESETS: dict[str, tuple[float, float, float, float]] = {
-    "q = 0": (0.0, 0.0, 0.0, 0.0),
-    "θ2 = 0 (singular)": (math.radians(30), 0.0, 0.100, 0.0),
-    "pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
+    "preset_zero": (0.0, 0.0, 0.0, 0.0),
+    "preset_singular": (math.radians(30), 0.0, 0.100, 0.0),
+    "preset_pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
 }
 
 _JOINT_LABELS = ("θ1 (°)", "θ2 (°)", "d3 (mm)", "θ4 (°)")
@@ -218,8 +219,9 @@ class Session:
         h.qd = self._rate_sliders(gui, "q̇", "qd", _SPEED_LABELS, expand=True)
         h.qdd = self._rate_sliders(gui, "q̈", "qdd", _ACC_LABELS, expand=False)
         self.motion.build_controls(gui)
-        presets = gui.add_button_group("Poses", tuple(PRESETS))
-        presets.on_click(lambda event: self._preset(event.target.value))
+        preset_keys = {t(key, lang): key for key in PRESETS}
+        presets = gui.add_button_group("Poses", tuple(preset_keys))
+        presets.on_click(lambda event: self._preset(preset_keys.get(event.target.value)))
         reset = gui.add_button(t("reset", lang))
         reset.on_click(lambda _: self.reset())
         with gui.add_folder("Options", expand_by_default=False):

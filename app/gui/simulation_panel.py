@@ -15,7 +15,7 @@ import viser
 from pydantic import ValidationError
 
 from app.html import render
-from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
+from app.html.style import BAD, JOINT_COLOURS, JOINT_NAMES, NEUTRAL, TAU_COLOUR, TERM_COLOURS
 from app.i18n import t
 from app.requests import SimulateRequest
 from app.values.simulation import simulate
@@ -25,6 +25,7 @@ if TYPE_CHECKING:
 
 _SCENARIOS = ("free", "torque", "control", "statics", "resolved_rate")
 _JOINTS = ("θ1", "θ2", "d3", "θ4")
+_CONTROLLERS = ("computed_torque", "pd")
 _COLOURS = JOINT_COLOURS
 _TERMS = (("H q̈", "inertial"), ("B [q̇²]", "centrifugal"), ("C [q̇q̇]", "coriolis"), ("G", "gravity"))
 _TERM_COLOURS = TERM_COLOURS
@@ -54,6 +55,7 @@ class SimulationControls:
         self.session = session
         self.h: dict[str, Any] = {}
         self.plots: list[Any] = []
+        self.choices: dict[str, dict[str, str]] = {}
         self.result: dict[str, Any] | None = None
         self.playing = False
         self.t = 0.0
@@ -85,11 +87,18 @@ class SimulationControls:
         h["duration"] = gui.add_number(self.w("sim_duration"), 2.0, min=0.01, max=20.0, step=0.1)
         h["stops"] = gui.add_checkbox(self.w("sim_stops"), True)
         h["joint"] = gui.add_dropdown(self.w("sim_joint"), _JOINTS, initial_value="θ1")
-        h["profile"] = gui.add_dropdown(self.w("sim_profile"), ("pulse", "step"))
+        # Dropdowns show their choices in the tab's language; the request takes their ids.
+        self.choices = {
+            name: {self.w(f"sim_{name}_{c}"): c for c in ids}
+            for name, ids in (("profile", ("pulse", "step")), ("controller", _CONTROLLERS))
+        }
+        h["profile"] = gui.add_dropdown(self.w("sim_profile"), tuple(self.choices["profile"]))
         h["amplitude"] = gui.add_number(self.w("sim_amplitude"), 20.0, min=-1e4, max=1e4)
         h["start"] = gui.add_number(self.w("sim_start"), 0.1, min=0.0, max=20.0, step=0.01)
         h["width"] = gui.add_number(self.w("sim_width"), 0.2, min=0.001, max=20.0, step=0.01)
-        h["controller"] = gui.add_dropdown(self.w("sim_controller"), ("computed_torque", "pd"))
+        h["controller"] = gui.add_dropdown(
+            self.w("sim_controller"), tuple(self.choices["controller"])
+        )
         h["bandwidth"] = gui.add_number(self.w("sim_bandwidth"), 10.0, min=0.1, max=50.0)
         h["damping"] = gui.add_number(self.w("sim_damping"), 1.0, min=0.1, max=10.0, step=0.05)
         h["payload"] = gui.add_number(self.w("sim_payload"), 0.0, min=0.0, max=20.0, step=0.5)
@@ -150,14 +159,16 @@ class SimulationControls:
         if scenario == "torque":
             body["torque"] = {
                 "joint": _JOINTS.index(str(h["joint"].value)) + 1,
-                "profile": str(h["profile"].value),
+                "profile": self.choices["profile"].get(str(h["profile"].value), "pulse"),
                 "amplitude": float(h["amplitude"].value),
                 "start": float(h["start"].value),
                 "width": float(h["width"].value),
             }
         elif scenario == "control":
             body["control"] = {
-                "controller": str(h["controller"].value),
+                "controller": self.choices["controller"].get(
+                    str(h["controller"].value), "computed_torque"
+                ),
                 "bandwidth": float(h["bandwidth"].value),
                 "damping": float(h["damping"].value),
                 "payload": float(h["payload"].value),
@@ -349,7 +360,10 @@ class SimulationControls:
         if k_joint is not None:
             v = np.asarray(r["v_achieved"][-1]) * np.array([1000, 1000, 1000, 180 / math.pi])
             note = self.w(
-                "sim_saturation", joint=k_joint, scale=f"{r['scale'][-1]:.3f}", v=_fmt(v, 1)
+                "sim_saturation",
+                joint=JOINT_NAMES.get(k_joint, k_joint),
+                scale=f"{r['scale'][-1]:.3f}",
+                v=_fmt(v, 1),
             )
         else:
             note = self.w("sim_no_saturation")

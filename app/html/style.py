@@ -20,3 +20,5 @@ BAD = "#c62828"
 NEUTRAL = "#3b6fb6"
 #: Units of τ's entries, joint by joint (d3 is prismatic: a force).
 TAU_UNITS: tuple[str, ...] = ("N·m", "N·m", "N", "N·m")
+#: The joints as the course writes them, by their name in :data:`models.derivation.robot.JOINTS`.
+JOINT_NAMES: dict[str, str] = {"theta1": "θ1", "theta2": "θ2", "d3": "d3", "theta4": "θ4"}

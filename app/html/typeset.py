@@ -43,8 +43,10 @@ def mathml(tex: str, display: bool = True) -> str:
     ignores ``columnalign``, so the alignment is also written as a style)."""
     out = convert(_ALIGNED.sub(_aligned_as_array, tex), display="block" if display else "inline")
     return _CELL_ALIGN.sub(
-        lambda m: f'<mtd columnalign="{m.group(1)}" style="text-align:{m.group(1)};'
-        f'padding-left:0;padding-right:0"',
+        lambda m: (
+            f'<mtd columnalign="{m.group(1)}" style="text-align:{m.group(1)};'
+            f'padding-left:0;padding-right:0"'
+        ),
         out,
     )
 

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from app.html.style import JOINT_NAMES
 from models.motion.inverse_geometric_model import inverse_geometric_model
 from models.motion.trajectory import Trajectory, plan_pick_and_place
 from models.motion.workspace import workspace_boundary, workspace_grid
@@ -24,20 +25,38 @@ def gizmo_target(
 ) -> dict[str, Any]:
     """The joint values that put E at (x, y, z) with gripper angle φ, for the elbow chosen.
 
-    Returns ``{"ok": True, "q": [...]}`` or ``{"ok": False, "reason": "..."}``; when the
-    chosen elbow breaks a limit but the other does not, the reason says so.
+    Returns ``{"ok": True, "q": [...]}`` or ``{"ok": False, "reason": "...", "notice":
+    {...}}``; when the chosen elbow breaks a limit but the other does not, the reason says
+    so. ``reason`` is in English (the API's); ``notice`` is the same for a translated
+    message: the ``content/ui.toml`` key (``motion_unreachable_beyond``, ``…_inside``,
+    ``…_limits``, ``…_limits_other``) and its ``values`` (``distance``/``bound`` in mm, or
+    ``elbow``, ``joints``, ``other``).
     """
     result = inverse_geometric_model(x, y, z, phi, dict(params) if params else None)
     chosen = result.solution(elbow)
     if chosen is None:
-        return {"ok": False, "reason": result.reason or "no solution"}
+        far = {
+            "distance": f"{math.hypot(x, y) * 1000:.1f}",
+            "bound": f"{(result.bound or 0.0) * 1000:.1f}",
+        }
+        key = f"motion_unreachable_{result.kind or 'beyond'}"
+        return {
+            "ok": False,
+            "reason": result.reason or "no solution",
+            "notice": {"key": key, "values": far},
+        }
     if chosen.within_limits:
         return {"ok": True, "q": list(chosen.q), "elbow": elbow}
     other = [s.elbow for s in result.feasible]
     reason = f"{elbow} elbow: outside joint limits: {', '.join(chosen.outside_limits)}"
+    joints = ", ".join(JOINT_NAMES.get(n, n) for n in chosen.outside_limits)
+    key = "motion_unreachable_limits"
+    values = {"elbow": elbow, "joints": joints}
     if other:
         reason += f" (the {other[0]} elbow reaches it)"
-    return {"ok": False, "reason": reason}
+        key = "motion_unreachable_limits_other"
+        values["other"] = other[0]
+    return {"ok": False, "reason": reason, "notice": {"key": key, "values": values}}
 
 
 def _colour(index: np.ndarray) -> np.ndarray:

@@ -46,11 +46,15 @@ class IGMSolution:
 
 @dataclass(frozen=True)
 class IGMResult:
-    """Both elbow solutions, or why there is none (``reason``)."""
+    """Both elbow solutions, or why there is none (``reason``, in English; ``kind`` says
+    which case it is for a translated message: ``"beyond"`` or ``"inside"`` the reach, whose
+    radius is ``bound`` (m), or ``"limits"``)."""
 
     target: tuple[float, float, float, float]
     solutions: tuple[IGMSolution, ...] = field(default_factory=tuple)
     reason: str | None = None
+    kind: str | None = None
+    bound: float | None = None
 
     def solution(self, elbow: str) -> IGMSolution | None:
         """The solution of that elbow, if the target is reachable."""
@@ -98,12 +102,16 @@ def inverse_geometric_model(
             target,
             reason=f"out of reach: {r * 1000:.1f} mm from the axis z0, "
             f"beyond a1 + a2 = {outer * 1000:.1f} mm",
+            kind="beyond",
+            bound=outer,
         )
     if r < inner - tol:
         return IGMResult(
             target,
             reason=f"out of reach: {r * 1000:.1f} mm from the axis z0, "
             f"inside |a1 - a2| = {inner * 1000:.1f} mm",
+            kind="inside",
+            bound=inner,
         )
     c2 = max(-1.0, min(1.0, (r2 - a1 * a1 - a2 * a2) / (2 * a1 * a2)))
     d3 = d4 - z
@@ -122,4 +130,4 @@ def inverse_geometric_model(
             {n for s in solutions for n in s.outside_limits}, key=[j.name for j in JOINTS].index
         )
         reason = "outside joint limits: " + ", ".join(broken)
-    return IGMResult(target, tuple(solutions), reason)
+    return IGMResult(target, tuple(solutions), reason, "limits" if reason else None)

@@ -104,7 +104,7 @@ def test_a_student_cannot_do_instructor_actions():
 
 def test_the_right_key_makes_an_instructor_who_can_lead():
     room, _, teacher, students = room_with(3)
-    assert room.login(teacher, "k3y-for-test") == (True, "instructor")
+    assert room.login(teacher, "k3y-for-test") == (True, "instructor", 0)
     assert room.student_count() == 3
     assert room.reveal_all(teacher, "3c") == 3
     assert all(s.revealed == ["3c"] for s in students)
@@ -115,15 +115,25 @@ def test_the_right_key_makes_an_instructor_who_can_lead():
 def test_wrong_keys_are_slowed_down_per_tab():
     room, clock, _, students = room_with(1)
     s = students[0]
-    assert room.login(s, "wrong") == (False, "wrong key")
-    ok, message = room.login(s, "k3y-for-test")  # even the right key must wait now
-    assert not ok and message.startswith("wait")
+    assert room.login(s, "wrong") == (False, "wrong_key", 0)
+    result = room.login(s, "k3y-for-test")  # even the right key must wait now
+    assert not result.ok and result.kind == "wait" and result.wait_s == 1
     clock.now += 1.01
     assert room.login(s, "wrong")[0] is False
     clock.now += 1.01  # the second failure locks for 2 s
-    assert room.login(s, "k3y-for-test")[1].startswith("wait")
+    assert room.login(s, "k3y-for-test")[1] == "wait"
     clock.now += 1.0
-    assert room.login(s, "k3y-for-test") == (True, "instructor")
+    assert room.login(s, "k3y-for-test") == (True, "instructor", 0)
+
+
+def test_the_lockout_wait_is_rounded_up():
+    """0.3 s left reads "wait 1 s", never "wait 0 s"."""
+    room, clock, _, students = room_with(1)
+    room.login(students[0], "wrong")  # locked for 1 s
+    clock.now += 0.7
+    assert room.login(students[0], "k3y-for-test") == (False, "wait", 1)
+    clock.now += 0.29  # 0.01 s left
+    assert room.login(students[0], "k3y-for-test") == (False, "wait", 1)
 
 
 def test_wrong_keys_from_fresh_tabs_slow_down_that_address_only():
@@ -137,11 +147,11 @@ def test_wrong_keys_from_fresh_tabs_slow_down_that_address_only():
         clock.now += 0.01
     fresh = FakeTab(999, peer="10.0.0.66")
     room.join(fresh)
-    ok, message = room.login(fresh, "k3y-for-test")
-    assert not ok and ("wait" in message)
+    ok, kind, _ = room.login(fresh, "k3y-for-test")
+    assert not ok and kind in ("wait", "address_locked")
     other = FakeTab(1000, peer="10.0.0.7")
     room.join(other)
-    assert room.login(other, "k3y-for-test") == (True, "instructor")
+    assert room.login(other, "k3y-for-test") == (True, "instructor", 0)
     teacher = FakeTab(1001, peer="10.0.0.66")  # even from the guessing address
     room.join(teacher)
     assert room.token_ok(room.token)
@@ -163,8 +173,8 @@ def test_the_link_token_is_long_random_and_checked_exactly():
 
 def test_a_huge_or_non_text_key_is_wrong_and_the_server_survives():
     room, _, _, students = room_with(2)
-    assert room.login(students[0], "x" * 1_000_000) == (False, "wrong key")
-    assert room.login(students[1], None) == (False, "wrong key")
+    assert room.login(students[0], "x" * 1_000_000) == (False, "wrong_key", 0)
+    assert room.login(students[1], None) == (False, "wrong_key", 0)
     assert len("x" * (MAX_KEY_LENGTH + 1)) > MAX_KEY_LENGTH
     assert not any(room.is_instructor(s) for s in students)
 

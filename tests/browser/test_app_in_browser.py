@@ -185,13 +185,13 @@ def test_d3_at_both_ends_of_its_stroke(lab: Lab) -> None:
 
 
 def test_preset_buttons_move_sliders_and_panels(lab: Lab, lab_url: str) -> None:
-    """The presets "q = 0", "θ2 = 0 (singular)" and "pick" set the four sliders, the readout
-    and ⁰A₄."""
+    """The presets "q = 0", "θ2 = 0 (singulier)" and "prise" (the French page) set the four
+    sliders, the readout and ⁰A₄."""
     singularity = lab.page.get_by_test_id("singularity")
     presets: list[tuple[str, Pose, str]] = [
         ("q = 0", (0, 0, 0, 0), "singular"),
-        ("θ2 = 0 (singular)", (30, 0, 100, 0), "singular"),
-        ("pick", (-35, 80, 150, 40), "ok"),
+        ("θ2 = 0 (singulier)", (30, 0, 100, 0), "singular"),
+        ("prise", (-35, 80, 150, 40), "ok"),
     ]
     for name, pose, level in presets:
         lab.page.get_by_role("button", name=name, exact=True).click()
@@ -250,11 +250,11 @@ def test_two_tabs_have_independent_state(lab: Lab, fresh_lab: Any) -> None:
 
 
 def test_screenshots(lab: Lab, artefacts: Path) -> None:
-    """The whole page at the "pick" pose, and the "3 · Dynamique" tab (tests/artefacts/)."""
+    """The whole page at the "prise" (pick) pose, and the "3 · Dynamique" tab (tests/artefacts/)."""
     viewport = lab.page.viewport_size
     lab.close_notification(timeout_ms=500)
     expect(lab.page.get_by_text("Software WebGL rendering detected")).to_have_count(0)
-    lab.page.get_by_role("button", name="pick", exact=True).click()
+    lab.page.get_by_role("button", name="prise", exact=True).click()
     lab.wait_readout(*readout_parts((-35, 80, 150, 40)))
     shots = {"scara-lab-page.png": "1 · MGD", "scara-lab-dynamique.png": "3 · Dynamique"}
     for filename, tab in shots.items():

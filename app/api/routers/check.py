@@ -70,7 +70,10 @@ class Label(BaseModel):
 
 class CheckError(BaseModel):
     kind: str = Field(description="why it could not be read (a key of content/notation.toml)")
-    message: str = Field(description="the reason as a sentence (English), HTML-escaped")
+    message: str = Field(
+        description="the reason as a sentence in the request's language (plain text: escape "
+        "it before putting it into a page)"
+    )
 
 
 class Limits(BaseModel):

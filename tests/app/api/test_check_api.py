@@ -168,6 +168,12 @@ def test_invalid_formula_localised(client: TestClient) -> None:
     assert "<code>+</code>" not in en["hints"][0]["text"]  # the text version has no markup
     assert en["error"]["kind"] == "missing_operand"
     assert en["error"]["message"].startswith("A term is missing")
+    # The reason in the asked language, as plain text (JSON, not a page: no HTML escapes).
+    assert fr["error"]["message"].startswith("Il manque un terme après « + » (colonne 7")
+    quoted = ask(client, "A04[0,3]", "a1*c1 + 'x'", "en")
+    assert quoted["status"] == "invalid"
+    assert "&#" not in quoted["error"]["message"] and "&amp;" not in quoted["error"]["message"]
+    assert "'" in quoted["error"]["message"]
     unknown = ask(client, "A04[0,3]", "a1*x", "en")
     assert unknown["hint"] == "error.unknown_name"
     assert "“x” (column 4)" in unknown["hints"][0]["text"]

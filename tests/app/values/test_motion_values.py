@@ -22,8 +22,12 @@ def test_a_reachable_gizmo_target_gives_joint_values_that_reach_it():
 
 def test_an_unreachable_target_says_why_and_gives_no_pose():
     far = gizmo_target(0.7, 0.0, -0.1, 0.0, "left", None)
-    assert far == {"ok": False, "reason": far["reason"]}
+    assert far == {"ok": False, "reason": far["reason"], "notice": far["notice"]}
     assert far["reason"].startswith("out of reach")
+    assert far["notice"] == {
+        "key": "motion_unreachable_beyond",
+        "values": {"distance": "700.0", "bound": "600.0"},
+    }
     high = gizmo_target(0.35, 0.2, 0.05, 0.0, "right", None)  # above the top of the stroke
     assert not high["ok"] and "d3" in high["reason"]
 
