@@ -95,10 +95,11 @@ def run_simulate(stdin: str | bytes) -> tuple[int, str]:
 
 
 def _summary() -> int:
+    from app.html.typeset import plain
     from models.answers.printed_answers import compare_all
 
     for c in compare_all():
-        verdict = "matches" if c.matches else f"ERRATUM, printed - derived = {c.difference}"
+        verdict = "matches" if c.matches else f"ERRATUM, printed − derived = {plain(c.difference)}"
         print(f"{c.answer.id:18s} {c.answer.label:22s} {verdict}")
     return 0
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import html
 import re
+import unicodedata
 from functools import lru_cache
 from typing import Any
 
@@ -57,6 +58,35 @@ def formula(obj: Any, lhs: str | None = None, relation: str = "=") -> dict[str, 
     if lhs:
         tex = f"{lhs} {relation} {tex}"
     return {"latex": tex, "mathml": mathml(tex)}
+
+
+_DOTS = {"": "", "dot": "\u0307", "ddot": "\u0308"}
+_SUPERSCRIPTS = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _plain_name(name: str) -> str:
+    """A sympy symbol's name as the course writes it in plain text: ``thetadot_1`` → θ̇1,
+    ``ddot_3`` → ḋ3 (the velocity of d3), ``l_{G_2}`` → lG2, ``c_{12}`` → c12."""
+    flat = re.sub(r"[{}_]", "", name)
+    joint = re.fullmatch(r"theta(dot|ddot)?(\d)", flat)
+    if joint:
+        return f"θ{_DOTS[joint.group(1) or '']}{joint.group(2)}"
+    # d_3, its velocity ddot_3 and acceleration dddot_3 (d + dot, d + ddot).
+    length = re.fullmatch(r"d(dot|ddot)?(\d)", flat)
+    if length:
+        return f"d{_DOTS[length.group(1) or '']}{length.group(2)}"
+    return flat
+
+
+def plain(obj: Any) -> str:
+    """One line of plain text in the course's notation (a terminal's, not a page's):
+    ``2 a1 s2 (m2 lG2 + m3 a2) θ̇2²``, ``m3 d3² − m3 ḋ3²``."""
+    expr = course_shorthand(obj)
+    names = {x: sp.Symbol(_plain_name(x.name)) for x in getattr(expr, "free_symbols", ())}
+    text = sp.sstr(expr.xreplace(names) if names else expr, order="none")
+    text = re.sub(r"\*\*(\d+)", lambda m: m.group(1).translate(_SUPERSCRIPTS), text)
+    text = text.replace("*", " ").replace(" - ", " − ").replace("-", "−")
+    return unicodedata.normalize("NFC", text)  # ḋ as one character, as the sliders write it
 
 
 def number(x: float, digits: int = 4) -> str:

@@ -176,3 +176,19 @@ def test_the_real_command() -> None:
     assert bad.returncode == 2
     assert bad_out == b""
     assert bad_err.decode() == "scara-lab: q.3: Input should be a finite number\n"
+
+
+def test_summary_prints_the_course_notation(capsys: pytest.CaptureFixture[str]) -> None:
+    """Velocities read ḋ3 and accelerations d̈3 (never sympy's ddot_3 / dddot_3, which read as
+    second and third derivatives), lG2, squares as ², and no French in this English output."""
+    assert main(["summary"]) == 0
+    out = capsys.readouterr().out
+    errata = {line.split()[0]: line for line in out.splitlines() if "ERRATUM" in line}
+    assert set(errata) == {"3a.2T3", "3c.tau1", "3c.tau3", "3c.B12", "3c.C1_12"}
+    assert errata["3a.2T3"].endswith("= m3 d3² − m3 ḋ3²")
+    assert errata["3c.tau3"].endswith("= −d̈3 m3")
+    assert errata["3c.B12"].endswith("= 2 a1 s2 (a2 m3 + lG2 m2)")
+    results = " ".join(line.split("=", 1)[-1] for line in errata.values())
+    for raw in ("ddot", "**", "l_{", "_", "theta"):
+        assert raw not in results, raw
+    assert "singularités" not in out

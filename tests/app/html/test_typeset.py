@@ -66,3 +66,15 @@ def test_every_live_number_sits_in_the_same_box(values):
         if phantoms:
             assert "".join(phantoms[0].itertext()) == "\u2212"
         assert "-" not in digits.text and digits.text.count("\u2212") == int(negative)
+
+
+def test_plain_text_in_the_course_notation() -> None:
+    import sympy as sp
+
+    from app.html.typeset import plain
+    from models.derivation import symbols as s
+
+    assert plain(s.m3 * s.d3_d**2) == "m3 ḋ3²"
+    assert plain(s.theta2_dd + s.d3_dd) == "θ̈2 + d̈3" or plain(s.theta2_dd + s.d3_dd) == "d̈3 + θ̈2"
+    assert plain(s.lG2 * s.m2 * sp.sin(s.theta2)) in ("lG2 m2 s2", "m2 lG2 s2", "s2 lG2 m2")
+    assert plain(-s.a1 * s.theta1_d) == "−a1 θ̇1"
