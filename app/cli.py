@@ -94,6 +94,103 @@ def run_simulate(stdin: str | bytes) -> tuple[int, str]:
     return 0, json.dumps(out)
 
 
+#: One request per scenario, for ``scara-lab simulate --help`` (tests check that each is valid).
+SIMULATE_EXAMPLES: dict[str, dict[str, Any]] = {
+    "free": {"scenario": "free", "q0": [0.3, 1.0, 0.1, 0.0], "qd0": [1.5, -2.0, 0.2, 3.0]},
+    "torque": {
+        "scenario": "torque",
+        "torque": {"joint": 2, "profile": "step", "amplitude": 5.0, "start": 0.1},
+    },
+    "control": {
+        "scenario": "control",
+        "control": {"controller": "pd", "bandwidth": 8.0, "damping": 1.0, "payload": 0.5},
+    },
+    "statics": {
+        "scenario": "statics",
+        "q0": [0.3, 0.0, 0.1, 0.0],
+        "statics": {"force": [20.0, 0.0, 0.0], "moment": [0.0, 0.0, 0.5]},
+    },
+    "resolved_rate": {
+        "scenario": "resolved_rate",
+        "duration": 1.0,
+        "resolved_rate": {"velocity": [0.1, 0.0, 0.0, 0.0]},
+    },
+}
+
+
+def _allowed(schema: dict[str, Any]) -> str:
+    """What a field of a request's JSON schema accepts, in a few words."""
+    if "enum" in schema:
+        return " | ".join(json.dumps(v) for v in schema["enum"])
+    if schema.get("type") == "array":
+        n = schema.get("minItems")
+        return f"{n} × ({_allowed(schema.get('items', {}))})"
+    low = schema.get("minimum", schema.get("exclusiveMinimum"))
+    high = schema.get("maximum", schema.get("exclusiveMaximum"))
+    kind = {"integer": "integer", "number": "number", "boolean": "true | false"}.get(
+        str(schema.get("type")), str(schema.get("type", "value"))
+    )
+    if low is None and high is None:
+        return kind
+    opening = "(" if "exclusiveMinimum" in schema else "["
+    closing = ")" if "exclusiveMaximum" in schema else "]"
+    return f"{kind} in {opening}{low:g}, {high:g}{closing}"
+
+
+def simulate_help() -> str:
+    """The scenario objects of a simulation request, each field with what it accepts and
+    its default, then one example per scenario (built from :mod:`app.requests`)."""
+    from app.requests import SimulateRequest
+
+    lines = [
+        "The request is one JSON object (the body of POST /api/simulate), SI units (rad, m,",
+        's); every field but "scenario" may be left out:',
+    ]
+    top = SimulateRequest.model_json_schema()
+    for name, field in SimulateRequest.model_fields.items():
+        if name in SIMULATE_EXAMPLES:
+            continue
+        if name == "params":
+            lines.append('    "params": the robot\'s parameters, as in POST /api/panels')
+            continue
+        prop = top["properties"][name]
+        options = [o for o in prop.get("anyOf", [prop]) if o.get("type") != "null"]
+        allowed = " or ".join(_allowed(o) for o in options)
+        default = (
+            ""
+            if field.is_required()
+            else f", default {json.dumps(field.get_default(call_default_factory=True))}"
+        )
+        note = f" ({field.description})" if field.description else ""
+        lines.append(f'    "{name}": {allowed}{default}{note}')
+    lines += ["and the scenario's own object, named after it:", ""]
+    for scenario in SIMULATE_EXAMPLES:
+        if scenario not in SimulateRequest.model_fields:
+            lines.append(f'"{scenario}": no object of its own (q0, qd0, duration…).')
+            continue
+        model = SimulateRequest.model_fields[scenario].annotation
+        inner = next(a for a in getattr(model, "__args__", (model,)) if a is not type(None))
+        schema = inner.model_json_schema()["properties"]
+        lines.append(f'"{scenario}": {(inner.__doc__ or "").strip()}')
+        for name, field in inner.model_fields.items():
+            default = json.dumps(field.get_default(call_default_factory=True))
+            lines.append(f'    "{name}": {_allowed(schema[name])}, default {default}')
+    lines += ["", "Examples, one per scenario:"]
+    for body in SIMULATE_EXAMPLES.values():
+        lines.append(f"  echo '{json.dumps(body)}' | scara-lab simulate")
+    return "\n".join(lines)
+
+
+class _SimulateHelp(argparse.Action):
+    """``simulate --help``: the scenario objects are read from the request models only when
+    asked (they import the derivation)."""
+
+    def __call__(self, parser: argparse.ArgumentParser, *_args: Any, **_kwargs: Any) -> None:
+        parser.epilog = simulate_help()
+        parser.print_help()
+        parser.exit()
+
+
 def _summary() -> int:
     from app.html.typeset import plain
     from models.answers.printed_answers import compare_all
@@ -151,7 +248,21 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command")
     sub.add_parser("serve", help="start the browser app and the API (the default)")
     sub.add_parser("panels", help="panel values for JSON requests on standard input")
-    sub.add_parser("simulate", help="simulate the arm for a JSON request on standard input")
+    simulate_parser = sub.add_parser(
+        "simulate",
+        help="simulate the arm for a JSON request on standard input",
+        description="Simulate the arm for one JSON request on standard input; print the "
+        "result as JSON.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        add_help=False,
+    )
+    simulate_parser.add_argument(
+        "-h",
+        "--help",
+        action=_SimulateHelp,
+        nargs=0,
+        help="show this help (each scenario's fields, with an example) and exit",
+    )
     sub.add_parser("summary", help="compare every printed answer with the derivation")
     instructor.add_commands(sub)
     args = parser.parse_args(argv)

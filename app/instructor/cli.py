@@ -12,6 +12,7 @@ import csv
 import html
 import sys
 import time
+import unicodedata
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -96,7 +97,7 @@ def _details(graded: dict[str, Any], name: str) -> str:
     lang = graded["lang"]
     cell = lambda x: str(x).replace("|", "\\|").replace("\n", " ")  # noqa: E731
     lines = [
-        f"# {t('grade_details_title', lang, student=name)}",
+        f"# {_title(lang, name)}",
         "",
         t("grade_total", lang, total=graded["total"], out_of=graded["out_of"]),
         "",
@@ -130,6 +131,20 @@ def _details(graded: dict[str, Any], name: str) -> str:
             + " |"
         )
     return "\n".join(lines) + "\n"
+
+
+def _count(n: int, noun: str) -> str:
+    """``one sheet``, ``2 sheets``."""
+    return f"one {noun}" if n == 1 else f"{n} {noun}s"
+
+
+def _title(lang: str, name: str) -> str:
+    """The details file's title; in French « Correction d'Alice », « de Bruno »."""
+    from app.i18n import t
+
+    first = unicodedata.normalize("NFD", name.strip()[:1])[:1].lower()
+    key = "grade_details_title_elided" if first and first in "aeiouy" else "grade_details_title"
+    return t(key, lang, student=name)
 
 
 def _unique(folder: Path, stem: str, used: set[str]) -> Path:
@@ -204,10 +219,10 @@ def run_grade(args: argparse.Namespace) -> int:
             writer.writeheader()
             writer.writerows(rows)
     elapsed = time.perf_counter() - started
+    checks = len({(a.question, a.quantity, a.answer, lang) for a, lang in answers})
     print(
-        f"scara-lab: graded {len(sheets)} sheets, {len(answers)} answers "
-        f"({len({(a.question, a.quantity, a.answer, lang) for a, lang in answers})} distinct "
-        f"checks) in {elapsed:.1f} s; details in {args.details}/",
+        f"scara-lab: graded {_count(len(sheets), 'sheet')}, {_count(len(answers), 'answer')} "
+        f"({_count(checks, 'distinct check')}) in {elapsed:.1f} s; details in {args.details}/",
         file=sys.stderr,
     )
     _shutdown_checker()

@@ -24,6 +24,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from app.html.exercise_text import load_exercise
 from app.i18n import t
 from app.instructor.marking import MarkingRule, load_marking_rule, mark
 
@@ -124,10 +125,20 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker) -> dict[str, Any]:
     try:
         r = checker(answer.question, answer.quantity, answer.answer, lang)
     except ValueError:
+        questions = [q.id for q in load_exercise(lang).questions]
+        if answer.question in questions:
+            message = t("grade_unknown", lang, quantity=answer.quantity, question=answer.question)
+        else:
+            message = t(
+                "grade_unknown_question",
+                lang,
+                question=answer.question,
+                questions=", ".join(questions),
+            )
         return {
             "verdict": "unknown",
             "status": "unknown",
-            "message": t("grade_unknown", lang, quantity=answer.quantity, question=answer.question),
+            "message": message,
             "hint": None,
             "hints": [],
             "label": answer.quantity,

@@ -15,7 +15,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.api.main import create_app
-from app.cli import main, run_panels
+from app.cli import main, run_panels, run_simulate
 from app.requests import MAX_BATCH
 from models import evaluate
 
@@ -192,3 +192,30 @@ def test_summary_prints_the_course_notation(capsys: pytest.CaptureFixture[str]) 
     for raw in ("ddot", "**", "l_{", "_", "theta"):
         assert raw not in results, raw
     assert "singularités" not in out
+
+
+def test_simulate_help_gives_every_scenario_field_and_a_valid_example(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from typing import get_args
+
+    from app.cli import SIMULATE_EXAMPLES
+    from app.requests import SimulateRequest
+
+    with pytest.raises(SystemExit) as stop:
+        main(["simulate", "--help"])
+    assert stop.value.code == 0
+    out = capsys.readouterr().out
+    scenarios = get_args(SimulateRequest.model_fields["scenario"].annotation)
+    assert set(SIMULATE_EXAMPLES) == set(scenarios)
+    for scenario, body in SIMULATE_EXAMPLES.items():
+        request = SimulateRequest.model_validate(body)  # each example is a valid request
+        assert request.scenario == scenario
+        assert f"echo '{json.dumps(body)}' | scara-lab simulate" in out
+        if scenario in SimulateRequest.model_fields:
+            model = get_args(SimulateRequest.model_fields[scenario].annotation)[0]
+            for field in model.model_fields:
+                assert f'    "{field}": ' in out, (scenario, field)
+    assert '"width": number in (0, 20], default 0.2' in out
+    code, result = run_simulate(json.dumps(SIMULATE_EXAMPLES["statics"]))
+    assert code == 0 and json.loads(result)["scenario"] == "statics"

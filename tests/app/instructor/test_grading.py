@@ -292,3 +292,38 @@ def test_cli_grades_a_class_with_csv_and_details(
     assert "| 8 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
     assert "Superseded by a later answer" in text
     assert sorted(p.name for p in details.iterdir()) == ["camille.md", "dominique.md"]
+
+
+def test_an_unknown_question_is_said_to_be_unknown() -> None:
+    from app.instructor.grading import check_item
+
+    def checker(question: str, quantity: str, answer: str, lang: str) -> dict[str, Any]:
+        raise ValueError("quantity: unknown")
+
+    for lang, says in (("fr", "La question « 9z » n'existe pas"), ("en", 'no question "9z"')):
+        item = check_item(AnswerIn(question="9z", quantity="x", answer="1"), lang, checker)
+        assert item["verdict"] == "unknown" and says in item["message"]
+        assert "1a, 1b, 2a, 2b, 2c, 3a, 3b, 3c" in item["message"]
+        known = check_item(AnswerIn(question="2c", quantity="x", answer="1"), lang, checker)
+        assert "2c" in known["message"] and "9z" not in known["message"]
+
+
+def test_one_sheet_and_a_french_title_with_elision(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """« graded one sheet », « Correction d'Alice » and « Correction de Bruno »."""
+    details = tmp_path / "details"
+    for name in ("Alice Dupont", "Bruno Petit"):
+        sheet = tmp_path / "sheet.toml"
+        sheet.write_text(
+            f'student = "{name}"\nlang = "fr"\n[[answers]]\nquestion = "2c"\n'
+            'quantity = "det_J_R2"\nanswer = "a1*a2*s2"\n',
+            "utf-8",
+        )
+        assert main(["grade", str(sheet), "--details", str(details)]) == 0
+        err = capsys.readouterr().err
+        assert "graded one sheet, one answer (one distinct check)" in err
+        title = (details / "sheet.md").read_text("utf-8").splitlines()[0]
+        assert title == (
+            "# Correction d'Alice Dupont" if name[0] == "A" else "# Correction de Bruno Petit"
+        )
