@@ -389,11 +389,7 @@ class Classroom:
             if pending is None:
                 # The instructor paused: bring every follower's panels up to date.
                 if last_source is not None:
-                    for m in self._followers(last_source):
-                        try:
-                            m.flush()
-                        except Exception:  # a vanished tab
-                            continue
+                    self._flush_followers(last_source)
                     last_source = None
                 continue
             source, q, qd, qdd = pending
@@ -409,19 +405,9 @@ class Classroom:
                     self.stage.show(q, qd, qdd)
                 except Exception:  # the scene must not stop the class
                     pass
-            yield_until = started + YIELD_PER_ROUND_S
-            for i, m in enumerate(followers):
-                self._yield_to_explorers(yield_until)
-                try:
-                    m.receive_pose(
-                        q,
-                        qd,
-                        qdd,
-                        readout=everyone or (i + rounds) % plan.readout_every == 0,
-                        live=everyone or (i + rounds) % plan.live_every == 0,
-                    )
-                except Exception:  # a vanished tab: skip it, keep serving the class
-                    continue
+            self._send_round(followers, (q, qd, qdd), plan, rounds, everyone, started)
+            # The loop then waits: it keeps no reference to a tab (a closed one is freed).
+            del followers
             self.broadcasts += 1
             rounds += 1
             if self.stage is not None:
@@ -432,6 +418,37 @@ class Classroom:
             self.slowdown = slowdown
             last_round = time.monotonic()
             time.sleep(max(0.0, plan.period - (time.monotonic() - started)))
+
+    def _send_round(
+        self,
+        followers: list[Member],
+        pose: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]],
+        plan: RoundPlan,
+        rounds: int,
+        everyone: bool,
+        started: float,
+    ) -> None:
+        """One round of the broadcast: the pose to each follower, its readout and live
+        matrices on its turn (every follower's when ``everyone``)."""
+        yield_until = started + YIELD_PER_ROUND_S
+        for i, m in enumerate(followers):
+            self._yield_to_explorers(yield_until)
+            try:
+                m.receive_pose(
+                    *pose,
+                    readout=everyone or (i + rounds) % plan.readout_every == 0,
+                    live=everyone or (i + rounds) % plan.live_every == 0,
+                )
+            except Exception:  # a vanished tab: skip it, keep serving the class
+                continue
+
+    def _flush_followers(self, source: int) -> None:
+        """The instructor paused: bring every follower's panels up to date."""
+        for m in self._followers(source):
+            try:
+                m.flush()
+            except Exception:  # a vanished tab
+                continue
 
     def stop(self) -> None:
         with self._wake:

@@ -219,3 +219,19 @@ def test_simulate_help_gives_every_scenario_field_and_a_valid_example(
     assert '"width": number in (0, 20], default 0.2' in out
     code, result = run_simulate(json.dumps(SIMULATE_EXAMPLES["statics"]))
     assert code == 0 and json.loads(result)["scenario"] == "statics"
+
+
+def test_the_readme_gives_each_scenario_object_and_the_help_s_examples() -> None:
+    from typing import get_args
+
+    from app.cli import SIMULATE_EXAMPLES
+    from app.requests import SimulateRequest
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text("utf-8")
+    for scenario, body in SIMULATE_EXAMPLES.items():
+        assert f"echo '{json.dumps(body)}' | scara-lab simulate" in readme
+        if scenario in SimulateRequest.model_fields:
+            model = get_args(SimulateRequest.model_fields[scenario].annotation)[0]
+            row = next(line for line in readme.splitlines() if line.startswith(f"| `{scenario}` |"))
+            for field in model.model_fields:
+                assert f"`{field}`" in row, (scenario, field)

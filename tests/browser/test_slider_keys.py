@@ -15,7 +15,7 @@ from typing import Any
 import msgspec
 import pytest
 
-from tests.browser.conftest import VIEWPORT, Lab
+from tests.browser.conftest import VIEWPORT, WAIT_MS, Lab
 
 _decode = msgspec.msgpack.Decoder().decode
 
@@ -38,13 +38,35 @@ class Listening:
                 self.sent.append(str(message.get("type")))
 
     def press_and_settle(self, target: Any, key: str, times: int) -> list[str]:
-        """The messages sent while ``key`` is pressed ``times`` on ``target``, and just after."""
+        """The messages sent while ``key`` is pressed ``times`` on ``target``, and just after.
+
+        Each press is held for a few frames, as a person's is: the camera's keyboard
+        controls move the view on the frames that see the key down."""
         self.lab.page.wait_for_timeout(500)
         start = len(self.sent)
+        target.focus()
         for _ in range(times):
-            target.press(key)
+            self.lab.page.keyboard.down(key)
             self.lab.page.wait_for_timeout(150)
+            self.lab.page.keyboard.up(key)
         self.lab.page.wait_for_timeout(700)  # the camera's smoothing would still report
+        return self.sent[start:]
+
+    def hold_until(self, key: str, kind: str, timeout_ms: float = WAIT_MS) -> list[str]:
+        """Hold ``key`` on the focused element until the page sends a ``kind`` message (or
+        ``timeout_ms`` passes); the messages sent meanwhile. On a loaded machine the page
+        draws few frames a second, and the camera turns only on frames that see the key
+        down: a fixed wait would be a guess."""
+        self.lab.page.wait_for_timeout(500)
+        start = len(self.sent)
+        waited = 0.0
+        self.lab.page.keyboard.down(key)
+        try:
+            while kind not in self.sent[start:] and waited < timeout_ms:
+                self.lab.page.wait_for_timeout(100)
+                waited += 100
+        finally:
+            self.lab.page.keyboard.up(key)
         return self.sent[start:]
 
 
@@ -66,7 +88,6 @@ def test_arrow_keys_on_a_slider_move_the_slider_not_the_camera(tab: Listening) -
 
 
 def test_arrow_keys_elsewhere_still_turn_the_camera(tab: Listening) -> None:
-    body = tab.lab.page.locator("body")
     tab.lab.page.evaluate("() => document.activeElement && document.activeElement.blur()")
-    sent = tab.press_and_settle(body, "ArrowRight", 3)
+    sent = tab.hold_until("ArrowRight", "ViewerCameraMessage")
     assert "ViewerCameraMessage" in sent, sent

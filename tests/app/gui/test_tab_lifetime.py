@@ -59,9 +59,20 @@ def test_closed_tabs_leave_no_session_behind(
     assert len(sessions_built) == CYCLES
     # viser runs the disconnect callbacks as jobs of its own: wait for them.
     assert _wait_until(lambda: not viser_server.get_clients() and not room.members)
-    gc.collect()
-    alive = [r for r in sessions_built if r() is not None]
-    assert alive == [], f"{len(alive)} of {CYCLES} closed tabs' Sessions are still referenced"
+
+    def alive() -> list[weakref.ref[Any]]:
+        gc.collect()
+        return [r for r in sessions_built if r() is not None]
+
+    # A callback still running when the last tab left (the class telling its members, a
+    # GUI job of a tab that just closed) holds its Session until it returns: wait for the
+    # jobs to end. A Session that something keeps is still there after the wait.
+    if not _wait_until(lambda: not alive(), 20.0):
+        kept = [r() for r in alive()]
+        holders = sorted({type(h).__name__ for x in kept for h in gc.get_referrers(x)})
+        pytest.fail(
+            f"{len(kept)} of {CYCLES} closed tabs' Sessions are still referenced, by {holders}"
+        )
     assert room.instructors == set() and room.student_count() == 0
 
 
