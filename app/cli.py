@@ -169,7 +169,7 @@ def simulate_help() -> str:
             lines.append(f'"{scenario}": no object of its own (q0, qd0, duration…).')
             continue
         model = SimulateRequest.model_fields[scenario].annotation
-        inner = next(a for a in getattr(model, "__args__", (model,)) if a is not type(None))
+        inner: Any = next(a for a in getattr(model, "__args__", (model,)) if a is not type(None))
         schema = inner.model_json_schema()["properties"]
         lines.append(f'"{scenario}": {(inner.__doc__ or "").strip()}')
         for name, field in inner.model_fields.items():
