@@ -16,6 +16,7 @@ import numpy as np
 import sympy as sp
 from latex2mathml.converter import convert
 
+from app.html.linebreak import break_lines
 from models.answers.notation import course_shorthand
 
 
@@ -40,8 +41,12 @@ def _aligned_as_array(match: re.Match[str]) -> str:
 def mathml(tex: str, display: bool = True) -> str:
     """MathML for trusted LaTeX (from sympy or the content files, never from a user).
 
-    ``aligned`` blocks become tables whose cells are aligned on their ``&`` (MathML Core
-    ignores ``columnalign``, so the alignment is also written as a style)."""
+    A display formula too wide for the panel is broken over lines, by terms
+    (:func:`app.html.linebreak.break_lines`). ``aligned`` blocks become tables whose cells
+    are aligned on their ``&`` (MathML Core ignores ``columnalign``, so the alignment is
+    also written as a style)."""
+    if display:  # a sum too wide for the panel (or the key's page): lines, by terms
+        tex = break_lines(tex)
     out = convert(_ALIGNED.sub(_aligned_as_array, tex), display="block" if display else "inline")
     return _CELL_ALIGN.sub(
         lambda m: (

@@ -2,8 +2,8 @@
 
 Entries are JSON files in ``$XDG_CACHE_HOME/scara-lab`` (``~/.cache/scara-lab``),
 keyed by a hash of every source they depend on (``models/``, ``content/``,
-``app/html/typeset.py``, ``app/values/panels.py``) and of the sympy and latex2mathml
-versions, so a changed derivation can never be served from a stale file.
+``app/html/typeset.py``, ``app/html/linebreak.py``, ``app/values/panels.py``) and of the
+sympy and latex2mathml versions, so a changed derivation can never be served from a stale file.
 ``SCARA_LAB_CACHE=off`` disables it. A test checks that a cached value equals a
 fresh computation.
 """
@@ -22,7 +22,13 @@ from typing import TypeVar
 T = TypeVar("T")
 
 _ROOT = Path(__file__).resolve().parents[2]
-_SOURCES = ("models/**/*.py", "content/*.toml", "app/html/typeset.py", "app/values/panels.py")
+_SOURCES = (
+    "models/**/*.py",
+    "content/*.toml",
+    "app/html/typeset.py",
+    "app/html/linebreak.py",
+    "app/values/panels.py",
+)
 
 
 def cache_dir() -> Path:

@@ -64,7 +64,7 @@ def visible(tab: GuiClient) -> tuple[set[str], str]:
         if isinstance(content, str):
             parser = _Text()
             parser.feed(content)
-            text.append(" ".join(parser.parts))
+            text.append("".join(parser.parts))  # MathML's tokens side by side, as shown
     joined = re.sub(r"\s+", " ", " ".join([*text, *whole]))
     return whole, joined
 
@@ -140,3 +140,5 @@ def test_no_english_in_the_french_interface_and_no_french_in_the_english_one() -
     assert leaks(shown["fr"], english) == []
     assert leaks(shown["en"], table("fr")) == []
     assert "la matrice jacobienne vectorielle" not in shown["en"][1]
+    for lang in ("fr", "en"):  # every formula typeset: no LaTeX shows through
+        assert "&=" not in shown[lang][1] and "\\" not in shown[lang][1], lang

@@ -70,3 +70,34 @@ def test_options_link_opens_the_key_in_the_tab_language() -> None:
     link = key_link_html("en")
     assert 'href="/key?lang=en"' in link and 'target="_blank"' in link
     assert "Printable key" in link and "Corrigé imprimable" in key_link_html("fr")
+
+
+@pytest.mark.parametrize("lang", ["fr", "en"])
+def test_no_latex_shows_through_in_the_key(lang: str) -> None:
+    """Every formula of the key is typeset (an ``aligned`` block too): its text has no ``&=``
+    and no backslash."""
+    import html.parser
+
+    from app.instructor.key_page import key_html
+
+    class Text(html.parser.HTMLParser):
+        def __init__(self) -> None:
+            super().__init__()
+            self.parts: list[str] = []
+            self.skip = 0
+
+        def handle_starttag(self, tag: str, attrs: object) -> None:
+            self.skip += tag in ("style", "script")
+
+        def handle_endtag(self, tag: str) -> None:
+            self.skip -= tag in ("style", "script")
+
+        def handle_data(self, data: str) -> None:
+            if not self.skip:
+                self.parts.append(data)
+
+    parser = Text()
+    parser.feed(key_html(lang))
+    text = "".join(parser.parts)  # as the page shows it: MathML's tokens side by side
+    assert "&=" not in text and "\\" not in text
+    assert "Vérifier le calcul" in text or "Check the result" in text
