@@ -15,7 +15,15 @@ import viser
 from pydantic import ValidationError
 
 from app.html import render
-from app.html.style import BAD, JOINT_COLOURS, JOINT_NAMES, NEUTRAL, TAU_COLOUR, TERM_COLOURS
+from app.html.style import (
+    BAD,
+    FORCE_RGB,
+    JOINT_COLOURS,
+    JOINT_NAMES,
+    NEUTRAL,
+    TAU_COLOUR,
+    TERM_COLOURS,
+)
 from app.i18n import t
 from app.requests import SimulateRequest
 from app.values.simulation import simulate
@@ -63,11 +71,14 @@ class SimulationControls:
         self.arrow = session.client.scene.add_arrows(
             "/simulation_force",
             points=np.zeros((1, 2, 3), np.float32),
-            colors=(200, 30, 30),
-            shaft_radius=0.004,
-            head_radius=0.01,
-            head_length=0.02,
+            colors=FORCE_RGB,
+            shaft_radius=0.005,
+            head_radius=0.012,
+            head_length=0.025,
             visible=False,
+        )
+        self.arrow_label = session.client.scene.add_label(
+            "/simulation_force_label", "F", position=(0.0, 0.0, 0.0), visible=False
         )
 
     def lang(self) -> str:
@@ -323,12 +334,17 @@ class SimulationControls:
             return
         on = self._scenario() == "statics"
         self.arrow.visible = on
+        self.arrow_label.visible = on
         if not on:
             return
         a04 = np.asarray(self.session.values()["numbers"]["A04"], dtype=float)
         e = a04[:3, 3]
-        f = np.asarray(self.h["force"].value, dtype=float) * _FORCE_SCALE
+        force = np.asarray(self.h["force"].value, dtype=float)
+        f = force * _FORCE_SCALE
         self.arrow.points = np.array([[e, e + f]], dtype=np.float32)
+        # Its label at the tip, a little beyond it (clear of the arrow's head).
+        self.arrow_label.text = self.w("sim_force_label", value=f"{np.linalg.norm(force):g}")
+        self.arrow_label.position = e + f * 1.08 + np.array([0.0, 0.0, 0.02])
 
     def _bars(self, k: int) -> None:
         r = self.result

@@ -18,6 +18,9 @@ GOOD = "#1e7a46"
 WARNING = "#b36b00"
 BAD = "#c62828"
 NEUTRAL = "#3b6fb6"
+#: The statics force at E in the scene: a colour of its own (the frames' axes are red, green,
+#: blue; V_E orange, ω violet, the ellipse green).
+FORCE_RGB: tuple[int, int, int] = (214, 0, 150)
 #: Units of τ's entries, joint by joint (d3 is prismatic: a force).
 TAU_UNITS: tuple[str, ...] = ("N·m", "N·m", "N", "N·m")
 #: The joints as the course writes them, by their name in :data:`models.derivation.robot.JOINTS`.
