@@ -10,6 +10,7 @@ from functools import lru_cache
 from typing import Any
 
 from app.html.exercise_text import Question, load_erratum, load_exercise, load_remarks
+from app.html.figure import arm_figure_svg
 from app.html.render import BOX, comparison_html, derived_html, esc
 from app.html.typeset import rich_text
 from app.i18n import table
@@ -39,6 +40,8 @@ def question_texts(lang: str) -> dict[str, str]:
             part = exercise.part(q.part)
             html += f'<h3 style="margin:8px 0 4px 0">{part.number}. {esc(part.title)}</h3>'
             html += "".join(_p(x) for x in part.intro)
+            if q.part == 1:  # the figure the exercise refers to ("présenté ci-dessous")
+                html += arm_figure_svg(lang)
             if part.data:
                 html += (
                     "<ul style='margin:2px 0 6px 18px;padding:0'>"
