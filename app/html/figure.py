@@ -97,10 +97,10 @@ def arm_figure_svg(lang: str) -> str:
         placed.append(best)
         return best
 
-    for i, f in enumerate(T):
+    for f in T:
         o = f[:3, 3]
         ox, oy = screen(o)
-        for k, name in enumerate("xyz"):
+        for k in range(3):
             tip = o + AXIS_M * f[:3, k]
             tx, ty = screen(tip)
             parts.append(
