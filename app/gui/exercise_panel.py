@@ -76,6 +76,10 @@ class ExercisePanel:
         self.theta3 = theta3
         self.open = "1"
         self.parts: dict[str, _Part] = {}
+        #: 1(a)'s θ3 dropdown (once part 1 is built) and the part buttons.
+        self.theta3_choice: Any = None  # viser.GuiDropdownHandle (its value is set)
+        self.buttons: viser.GuiButtonGroupHandle | None = None
+        self._labels: dict[str, str] = {}
         #: The last HTML written into each handle (by id), so that a write of the same
         #: HTML sends nothing.
         self._sent: dict[int, str] = {}
@@ -86,8 +90,10 @@ class ExercisePanel:
         lang = self.tab.lang
         labels = {part: t(f"part_{part}", lang) for part in TABS}
         self._by_label = {label: part for part, label in labels.items()}
+        self._labels = labels
         buttons = gui.add_button_group(t("parts", lang), tuple(labels.values()))
         buttons.on_click(lambda event: self.show(self._part_of(event.target.value)))
+        self.buttons = buttons
         for part in TABS:
             folder = gui.add_folder(labels[part], visible=False)
             self.parts[part] = _Part(folder)
@@ -118,6 +124,7 @@ class ExercisePanel:
             theta3.on_update(
                 lambda _: self.tab.set_theta3("pi/2" if theta3.value == "π/2" else "0")
             )
+            self.theta3_choice = theta3
         reveal = gui.add_button(t("show_answer", lang, question=qid), visible=False)
         reveal.on_click(lambda _: self.tab.reveal_here(qid))
         CheckControls(self.tab).build(gui, qid)  # type: ignore[arg-type]
@@ -136,10 +143,18 @@ class ExercisePanel:
         if not p.built:
             self._build_part(part)
         p.folder.visible = True
+        if self.buttons is not None and part in self._labels:  # which part is open
+            self.buttons.label = t("parts_open", self.tab.lang, part=self._labels[part])
         if p.stale_live or p.stale_answers:
             self.write(self.tab.values(), live=True, answers=True)
         if notify:
             self.tab.part_opened(part)
+
+    def show_theta3(self) -> None:
+        """The θ3 dropdown shows :attr:`theta3` (an address read after it was built)."""
+        shown = "π/2" if self.theta3 == "pi/2" else "0"
+        if self.theta3_choice is not None and self.theta3_choice.value != shown:
+            self.theta3_choice.value = shown
 
     # ---- writing ----------------------------------------------------------------------------
     def _write(self, handle: viser.GuiHtmlHandle, content: str) -> None:

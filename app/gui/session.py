@@ -88,6 +88,26 @@ _to_display = address.to_display
 _to_si = address.to_si
 
 
+def slider_step(which: str, i: int, top: float) -> float:
+    """The step of slider ``i`` of ``which`` (q, qd, qdd) whose range reaches ``top``: half a
+    degree for an angle of q, a tenth of a millimetre for d3 (the readout's precision: a
+    pose reached by the gizmo reads the same in the slider); for q̇ and q̈ a round number
+    near 1/200 of the range (1, 2 or 5 times a power of ten)."""
+    if which == "q":
+        return 0.1 if JOINTS[i].kind == "prismatic" else 0.5
+    rough = top / 200
+    power = 10 ** math.floor(math.log10(rough))
+    return next(m * power for m in (1, 2, 5, 10) if m * power >= rough * 0.7)
+
+
+def shown(value: float, step: float) -> float:
+    """``value`` as a slider of that step shows it: rounded to the step's decimals (no
+    "30.0000000", no "−0")."""
+    text = f"{step:g}"
+    decimals = len(text.split(".")[1]) if "." in text else 0
+    return round(float(value), decimals) + 0.0
+
+
 @lru_cache(maxsize=256)
 def _geometry(state: StudentState) -> SceneGeometry:
     """The scene of a state, computed once for every tab that shows it."""
@@ -136,6 +156,9 @@ class Session:
         self.state = StudentState()
         self.student_mode = False
         self.frames_visible = [True] * 5
+        #: Folders the student worked in: still open when the GUI is built again (a change
+        #: of language), since the browser does not tell which folders are open.
+        self.open_folders: set[str] = set()
         self.lock = threading.RLock()
         self.ranges = address.display_ranges()
         self._quiet = False
@@ -210,10 +233,9 @@ class Session:
         with gui.add_folder("q  (θ1, θ2, d3, θ4)"):
             for i, label in enumerate(_JOINT_LABELS):
                 lo, hi = self.ranges["q"][i]
-                step = 1.0 if JOINTS[i].kind == "prismatic" else 0.5
-                s = gui.add_slider(
-                    label, min=lo, max=hi, step=step, initial_value=_to_display(i, self.state.q[i])
-                )
+                step = slider_step("q", i, hi)
+                value = shown(_to_display(i, self.state.q[i]), step)
+                s = gui.add_slider(label, min=lo, max=hi, step=step, initial_value=value)
                 s.on_update(self._joint_callback("q"))
                 h.q.append(s)
         h.qd = self._rate_sliders(gui, "q̇", "qd", _SPEED_LABELS, expand=True)
@@ -224,18 +246,20 @@ class Session:
         presets.on_click(lambda event: self._preset(preset_keys.get(event.target.value)))
         reset = gui.add_button(t("reset", lang))
         reset.on_click(lambda _: self.reset())
-        with gui.add_folder("Options", expand_by_default=False):
+        with gui.add_folder("Options", expand_by_default="options" in self.open_folders):
             student_mode = gui.add_checkbox(
                 t("student_mode", lang), self.student_mode, hint=t("student_mode_hint", lang)
             )
-            student_mode.on_update(lambda _: self.set_student_mode(bool(student_mode.value)))
+            student_mode.on_update(lambda _: self._options_used(student_mode.value))
             h.student_mode = student_mode
             gui.add_html(key_link_html(lang))  # the printable corrected key
             for i in range(5):
                 cb = gui.add_checkbox(f"R{i}", self.frames_visible[i])
                 cb.on_update(self._frame_callback(i, cb))
                 h.frames.append(cb)
-        with gui.add_folder(t("masses_folder", lang), expand_by_default=False):
+        with gui.add_folder(
+            t("masses_folder", lang), expand_by_default="masses" in self.open_folders
+        ):
             gui.add_markdown(t("illustrative", lang))
             resolved = resolve_params(dict(self.state.params) or None)
             for name, (label, factor) in _PARAM_DISPLAY.items():
@@ -285,12 +309,13 @@ class Session:
         with gui.add_folder(title, expand_by_default=expand):
             for i, label in enumerate(labels):
                 lo, hi = self.ranges[which][i]
+                step = slider_step(which, i, hi)
                 s = gui.add_slider(
                     label,
                     min=lo,
                     max=hi,
-                    step=hi / 200,
-                    initial_value=_to_display(i, getattr(self.state, which)[i]),
+                    step=step,
+                    initial_value=shown(_to_display(i, getattr(self.state, which)[i]), step),
                 )
                 s.on_update(self._joint_callback(which))
                 handles.append(s)
@@ -371,9 +396,9 @@ class Session:
                 values = getattr(s, which)
                 for k, handle in enumerate(getattr(self.handles, which)):
                     if handle.value == self._written.get((which, k)):
-                        shown = round(_to_display(k, values[k]), 6)
-                        handle.value = shown
-                        self._written[(which, k)] = shown
+                        value = shown(_to_display(k, values[k]), handle.step)
+                        handle.value = value
+                        self._written[(which, k)] = value
         finally:
             self._quiet = False
         self._follow_stale = False
@@ -394,10 +419,15 @@ class Session:
             auto_close_seconds=5.0,
         )
 
+    def _options_used(self, student_mode: object) -> None:
+        self.open_folders.add("options")
+        self.set_student_mode(bool(student_mode))
+
     def _param_callback(self, name: str, factor: float, handle: Any) -> Any:
         def callback(_: Any) -> None:
             if self._quiet:
                 return
+            self.open_folders.add("masses")
             with self.lock:
                 params = dict(self.state.params)
                 params[name] = float(handle.value) / factor
@@ -422,6 +452,7 @@ class Session:
 
     def _frame_callback(self, i: int, handle: viser.GuiCheckboxHandle) -> Any:
         def callback(_: Any) -> None:
+            self.open_folders.add("options")
             self.frames_visible[i] = bool(handle.value)
             if self.arm is not None:
                 show_frames(self.arm, self.frames_visible)
@@ -451,6 +482,7 @@ class Session:
             self.state = read.state
             self.exercise.open = read.tab
             self.exercise.theta3 = self.state.theta3
+            self.exercise.show_theta3()
             if language_changed:
                 self.rebuild()
                 return
@@ -484,10 +516,10 @@ class Session:
                 if values is None:
                     continue
                 for i, handle in enumerate(getattr(self.handles, name)):
-                    shown = round(_to_display(i, values[i]), 6)
-                    if handle.value != shown:
-                        handle.value = shown
-                    self._written[(name, i)] = shown
+                    value = shown(_to_display(i, values[i]), handle.step)
+                    if handle.value != value:
+                        handle.value = value
+                    self._written[(name, i)] = value
                 changes[name] = tuple(values)
         finally:
             self._quiet = False
@@ -625,6 +657,8 @@ class Session:
 
     def set_theta3(self, theta3: str) -> None:
         with self.lock:
+            if theta3 == self.state.theta3 and theta3 == self.exercise.theta3:
+                return  # the dropdown brought up to the state: nothing changed
             self.state = self.state.with_(theta3=theta3)
             self.exercise.theta3 = theta3
             self.refresh(static=True)

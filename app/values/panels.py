@@ -214,17 +214,22 @@ def _status(result: Evaluation, lang: str) -> dict[str, Any]:
 def _readout(result: Evaluation, q: tuple[float, ...]) -> dict[str, str]:
     """Values a person reads: degrees and millimetres, labelled."""
     a04 = result["A04"]
+
+    def one(x: float) -> str:
+        """One decimal, and never "−0.0" (adding 0.0 turns −0.0 into 0.0)."""
+        return f"{round(float(x), 1) + 0.0:.1f}"
+
     out = {}
     for joint, value in zip(JOINTS, q, strict=True):
         if joint.kind == "revolute":
-            out[joint.name] = f"{math.degrees(value):.1f}°"
+            out[joint.name] = f"{one(math.degrees(value))}°"
         else:
-            out[joint.name] = f"{value * 1000:.1f} mm"
+            out[joint.name] = f"{one(value * 1000)} mm"
     out["E"] = (
-        f"x = {a04[0, 3] * 1000:.1f} mm, y = {a04[1, 3] * 1000:.1f} mm, "
-        f"z = {a04[2, 3] * 1000:.1f} mm"
+        f"x = {one(a04[0, 3] * 1000)} mm, y = {one(a04[1, 3] * 1000)} mm, "
+        f"z = {one(a04[2, 3] * 1000)} mm"
     )
-    out["phi"] = f"{math.degrees(math.atan2(a04[1, 0], a04[0, 0])):.1f}°"
+    out["phi"] = f"{one(math.degrees(math.atan2(a04[1, 0], a04[0, 0])))}°"
     return out
 
 

@@ -61,7 +61,8 @@ def visible(tab: GuiClient) -> tuple[set[str], str]:
             if isinstance(option, str):
                 whole.add(option.strip())
         content = element.get("content")
-        if isinstance(content, str):
+        if isinstance(content, str) and 'data-testid="check-notation"' not in content:
+            # (the notation's help shows the LaTeX a student may type, as code: not read)
             parser = _Text()
             parser.feed(content)
             text.append("".join(parser.parts))  # MathML's tokens side by side, as shown
@@ -103,12 +104,23 @@ def leaks(shown: tuple[set[str], str], foreign: set[str]) -> list[str]:
 async def open_every_part(tab: GuiClient, lang: str) -> tuple[set[str], str]:
     """Open each part with its button; everything the tab was sent meanwhile."""
     labels = {part: strings()[f"part_{part}"][lang] for part in TABS}
-    title = strings()["parts"][lang]
-    assert await tab.wait_until(lambda: any(e.get("label") == title for e in tab.gui.values()), 30)
-    group = tab.find(title)
+    first = labels["1"]
+
+    def group_uuid() -> str | None:
+        for uuid, e in tab.gui.items():
+            if first in (e.get("options") or ()) and e["type"] == "GuiButtonGroupMessage":
+                return uuid
+        return None
+
+    assert await tab.wait_until(lambda: group_uuid() is not None, 30)
+    group = group_uuid()
+    assert group is not None
     for part, label in labels.items():
         await tab.set_value(group, label)
         marker = {"1": "question-1a", "2": "question-2a", "3": "question-3a"}.get(part)
+        # The buttons' label says which part is open.
+        opened = strings()["parts_open"][lang].format(part=label)
+        assert await tab.wait_until(lambda o=opened: tab.gui[group]["label"] == o, 30)
         if marker:
             assert await tab.wait_until(lambda m=marker: tab.html(m) is not None, 30)
         else:
@@ -141,4 +153,9 @@ def test_no_english_in_the_french_interface_and_no_french_in_the_english_one() -
     assert leaks(shown["en"], table("fr")) == []
     assert "la matrice jacobienne vectorielle" not in shown["en"][1]
     for lang in ("fr", "en"):  # every formula typeset: no LaTeX shows through
-        assert "&=" not in shown[lang][1] and "\\" not in shown[lang][1], lang
+        text = shown[lang][1]
+        where = [
+            text[max(0, i - 60) : i + 20] for i in range(len(text)) if text.startswith("&=", i)
+        ]
+        assert where == [], (lang, where)
+        assert "\\" not in text, (lang, text[text.index("\\") - 60 : text.index("\\") + 20])
