@@ -61,6 +61,9 @@
         send(input, query.slice(0, 512));
         waitUntil = performance.now() + 3000;
         stale = url;
+        // If the server's answer is the address it had (a bad address corrected back to
+        // it), no change of the page will call us again: look once the wait is over.
+        setTimeout(sync, 3100);
         return;
       }
     }

@@ -10,6 +10,7 @@ import re
 from typing import Any
 
 import pytest
+from playwright.sync_api import expect
 
 from tests.browser.conftest import Lab
 
@@ -105,5 +106,30 @@ def test_every_panel_and_slider_can_be_reached(
             assert width > viewport["width"] / 2, width
         page.screenshot(path=str(artefacts / f"layout-{name}.png"))
         assert not lab.errors, lab.errors
+    finally:
+        lab.context.close()
+
+
+def test_an_address_corrected_back_to_the_start_is_rewritten(browser: Any, lab_url: str) -> None:
+    """``?q=abc`` is corrected to q = 0, the state the tab already had: the page does not
+    change, and the address bar is still rewritten to the corrected address."""
+    lab = open_at(browser, lab_url + "?q=abc")
+    try:
+        lab.page.locator("[class*=Notification]", has_text="Adresse corrigée").first.wait_for()
+        lab.page.wait_for_url(re.compile(r"\?q=0,0,0,0$"))
+    finally:
+        lab.context.close()
+
+
+def test_theta3_from_the_address_shows_in_its_dropdown(browser: Any, lab_url: str) -> None:
+    """After opening ``theta3=90`` the θ3 (NB) dropdown reads π/2, as the matrices use."""
+    lab = open_at(browser, lab_url + "?q=0,0,0,0&theta3=90&lang=en")
+    try:
+        lab.page.get_by_role("button", name="Reset", exact=True).wait_for()
+        label = lab.page.locator("label", has_text="θ3 (NB)").first
+        label.wait_for()
+        choice = lab.page.locator(f"[id='{label.get_attribute('for')}']")
+        expect(choice).to_have_value("π/2")
+        lab.page.wait_for_url(re.compile(r"theta3=90"))
     finally:
         lab.context.close()
