@@ -61,6 +61,9 @@ EXERCISE_PANEL_WIDTH = 640
 CONTROL_PANEL_WIDTH = 330
 #: The label of the hidden text input by which the page tells its address (address.js).
 ADDRESS_CHANNEL = "scara-lab-address"
+#: The label of the hidden text input by which the page names a number field left with text
+#: that is not a number (number_guard.js).
+INVALID_CHANNEL = "scara-lab-invalid"
 
 #: Named poses (SI), by the content/ui.toml key of their button: the exercise's check,
 #: the reachable singularity, a typical pick.
@@ -276,6 +279,8 @@ class Session:
                 h.params[name] = num
         channel = gui.add_text(ADDRESS_CHANNEL, "")
         channel.on_update(lambda _: self._address_told(channel.value))
+        invalid = gui.add_text(INVALID_CHANNEL, "")
+        invalid.on_update(lambda _: self._not_a_number(invalid.value))
         # The exercise, part by part, in a panel of its own: on a wide screen a wide column
         # on the right; on a tablet below the controls in the one left column (the scene
         # keeps most of the screen); a phone shows both as sections of its bottom sheet.
@@ -402,6 +407,25 @@ class Session:
         finally:
             self._quiet = False
         self._follow_stale = False
+
+    def _not_a_number(self, text: object) -> None:
+        """The page says a field of this tab was left with text that is not a number (it
+        put the field's value back): the guard's notice. Only this tab's own fields are
+        named; anything else is ignored."""
+        if not isinstance(text, str):
+            return
+        label = text.split("#", 1)[0][:80]
+        h = self.handles
+        fields = [*h.q, *h.qd, *h.qdd, *h.params.values()]
+        if label not in {str(f.label) for f in fields}:
+            return
+        lang = self.state.lang
+        self.client.add_notification(
+            t("value_refused", lang),
+            t("value_not_a_number", lang, control=label),
+            color="yellow",
+            auto_close_seconds=5.0,
+        )
 
     def _notify_clamped(self, control: str, lower: float, upper: float, value: float) -> None:
         lang = self.state.lang

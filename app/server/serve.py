@@ -41,15 +41,21 @@ from app.server.relay import (
 
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
 #: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
-#: kept from viser's camera controls, the address.
-PAGE_SCRIPTS = ("static/render_quality.js", "static/slider_keys.js", "static/address.js")
+#: kept from viser's camera controls, the address, a number field left with text.
+PAGE_SCRIPTS = (
+    "static/render_quality.js",
+    "static/slider_keys.js",
+    "static/address.js",
+    "static/number_guard.js",
+)
 
 
 def viser_client_html() -> str:
     """viser's self-contained client page (no request leaves the server), with SCARA Lab's
     scripts (:data:`PAGE_SCRIPTS`: ``render_quality.js``, a lighter canvas where WebGL is
     software; ``slider_keys.js``, an arrow key on a slider does not turn the camera;
-    ``address.js``, the address follows the tab's state)."""
+    ``address.js``, the address follows the tab's state; ``number_guard.js``, a number field
+    left with text that is not a number gets its value back, and the tab a notice)."""
     build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
     page = build.read_text(encoding="utf-8")
     head = page.find("</head>")

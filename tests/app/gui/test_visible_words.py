@@ -55,7 +55,7 @@ def visible(tab: GuiClient) -> tuple[set[str], str]:
     for element in tab.gui.values():
         for key in ("label", "hint", "placeholder"):
             value = element.get(key)
-            if isinstance(value, str) and value and value != "scara-lab-address":
+            if isinstance(value, str) and value and not value.startswith("scara-lab-"):
                 whole.add(value.strip())
         for option in element.get("options") or ():
             if isinstance(option, str):
