@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -29,7 +30,7 @@ from app.check import Checker, check_answer
 from app.classroom import Classroom
 from app.gui.classroom_panel import ClassroomControls
 from app.gui.exercise_panel import ExercisePanel
-from app.gui.guard import clamp
+from app.gui.guard import clamp, drop_misfit_values
 from app.gui.motion_panel import MotionControls
 from app.gui.panels_first import panels_then_scene
 from app.gui.scene import (
@@ -751,6 +752,16 @@ class Session:
                 scene()
 
 
+_DROPPED: set[str] = set()
+
+
+def _dropped_once(label: str) -> None:
+    """Log the first value dropped for each control (a hostile tab sends many)."""
+    if label not in _DROPPED and len(_DROPPED) < 64:
+        _DROPPED.add(label)
+        print(f"scara-lab: dropped a GUI value that does not fit {label[:40]!r}", file=sys.stderr)
+
+
 def install(
     server: viser.ViserServer,
     classroom: Classroom | None = None,
@@ -782,6 +793,8 @@ def install(
         if not facts.relayed:
             close_connection(server, client.client_id)
             return
+        # A value that cannot be its control's (a string for a slider) never reaches viser.
+        drop_misfit_values(client.gui, _dropped_once)
         session = Session(client, classroom, facts, stage, boot_id, checker)
         with lock:
             if client.client_id in gone:

@@ -385,6 +385,35 @@ def test_a_forged_slider_value_is_clamped_with_a_notice(
     run(scenario)
 
 
+def test_a_value_of_the_wrong_type_is_dropped_before_viser(lab: LabServer) -> None:
+    """A string for a slider ("abc", which viser would cast with float() and raise on), a
+    number for a dropdown, a short list for a vector: dropped in the GUI process, with one
+    line in the log and no traceback; the tab and the class go on."""
+
+    async def scenario() -> None:
+        honest = await witness(lab)
+        tab = await open_tab(lab.ws, "type-forger")
+        try:
+            slider = tab.find(THETA1, "GuiSliderMessage")
+            language = tab.find("Langue / Language", "GuiDropdownMessage")
+            for uuid, value in ((slider, "abc"), (slider, [1.0]), (slider, True), (language, 3)):
+                await tab.send(
+                    {"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}}
+                )
+            await asyncio.sleep(QUIET)
+            await tab.move(THETA1, 21.0)  # the slider still works
+            assert await tab.wait_until(lambda: tab.theta1() == 21.0, WAIT)
+            honest.unchanged()
+        finally:
+            await tab.close()
+            await honest.tab.close()
+
+    run(scenario)
+    out = lab.output()
+    assert "dropped a GUI value that does not fit 'θ1 (°)'" in out, out[-2000:]
+    assert "could not convert string to float" not in out and "Traceback" not in out
+
+
 def test_structured_and_foreign_gui_updates_are_dropped(lab: LabServer) -> None:
     """A GUI update that touches anything but a value (its callbacks, its range, a hidden
     instructor button's visibility) or carries a structure never reaches viser."""
