@@ -249,7 +249,7 @@ class Session:
         presets = gui.add_button_group("Poses", tuple(preset_keys))
         presets.on_click(lambda event: self._preset(preset_keys.get(event.target.value)))
         reset = gui.add_button(t("reset", lang))
-        reset.on_click(lambda _: self.reset())
+        reset.on_click(lambda _: self.reset_own())
         with gui.add_folder("Options", expand_by_default="options" in self.open_folders):
             student_mode = gui.add_checkbox(
                 t("student_mode", lang), self.student_mode, hint=t("student_mode_hint", lang)
@@ -666,12 +666,25 @@ class Session:
             show_frames(self.arm, self.frames_visible)
             apply_scene(self.arm, _geometry(self.state))
 
-    def reset(self) -> None:
+    def reset_own(self) -> None:
+        """This tab's Reset button: everything back to the start, student mode too."""
         with self.lock:
-            lang = self.state.lang
-            self.state = StudentState(lang=lang)
+            self.state = StudentState(lang=self.state.lang)
             self.student_mode = False
             self.rebuild()
+        self._moved_by_user()
+
+    def reset(self) -> None:
+        """The instructor's "reset everyone": this tab back to q = 0, its student mode kept.
+        A follower stops following, so that its arm (its own again), its numbers and its
+        status all say q = 0, on its own; it can rejoin the instructor."""
+        with self.lock:
+            self.state = StudentState(lang=self.state.lang)
+            self._follow_stale = False
+            self.rebuild()
+            room = self.classroom
+            if room is not None and self.following and not room.is_instructor(self):
+                room.set_following(self, False)  # the tab's own arm, at q = 0
 
     def set_language(self, lang: str) -> None:
         with self.lock:
