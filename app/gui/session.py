@@ -20,6 +20,7 @@ import math
 import sys
 import threading
 import time
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
@@ -157,6 +158,8 @@ class Session:
         self.session_id = f"{boot_id}-{client.client_id}"
         self.classroom_controls = ClassroomControls(self, classroom) if classroom else None
         self.following = True
+        #: The tab closed: nothing is written to it any more (see :func:`install`).
+        self.closed = False
         self.state = StudentState()
         self.student_mode = False
         self.frames_visible = [True] * 5
@@ -605,6 +608,8 @@ class Session:
         follower's are written every few poses, in turn (:mod:`app.classroom`). What is not
         written is kept, and written when the instructor pauses (:meth:`flush`)."""
         with self.lock:
+            if self.closed:
+                return
             if not readout:
                 self.state = self.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
                 self._follow_stale = True
@@ -616,6 +621,8 @@ class Session:
         """Write what the last poses left behind: the sliders, the readout, the live
         panels."""
         with self.lock:
+            if self.closed:
+                return
             if self._follow_stale:
                 s = self.state
                 self._apply_pose(s.q, s.qd, s.qdd)
@@ -628,6 +635,8 @@ class Session:
 
     def classroom_changed(self) -> None:
         with self.lock:
+            if self.closed:
+                return
             if self.classroom_controls is not None:
                 self.classroom_controls.update()
             on_stage = self._should_use_stage()
@@ -721,7 +730,9 @@ class Session:
         # column's width: size it again once the browser has docked it.
         panel = self.handles.panel
         if panel is not None and self.wide:
-            timer = threading.Timer(0.5, lambda: panel.set_width(EXERCISE_PANEL_WIDTH))
+            timer = threading.Timer(
+                0.5, lambda: None if self.closed else panel.set_width(EXERCISE_PANEL_WIDTH)
+            )
             timer.daemon = True
             timer.start()
 
@@ -743,6 +754,8 @@ class Session:
         ``flush`` writes them later). With ``panels_first`` (a tab's own slider move) the
         panels leave in a websocket frame of their own, before the scene
         (:mod:`app.gui.panels_first`); otherwise both go in one batch."""
+        if self.closed:
+            return
         values = panel_values(self.state)
         write_live = static or live
 
@@ -792,6 +805,10 @@ def install(
     it is remembered as gone and never joins."""
     sessions: dict[int, Session] = {}
     gone: set[int] = set()
+    # A callback of a tab that is running as the tab closes may still write once (a slider
+    # move, a classroom round already under way): viser drops that write and warns. The
+    # writes that can be stopped are (Session.closed); the rest are harmless.
+    warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection")
     lock = threading.Lock()
     server.gui.configure_theme(show_share_button=False)
     loop = server._event_loop  # type: ignore[attr-defined]
@@ -822,8 +839,11 @@ def install(
     @server.on_client_disconnect
     def _(client: viser.ClientHandle) -> None:
         with lock:
-            if sessions.pop(client.client_id, None) is None:
+            session = sessions.pop(client.client_id, None)
+            if session is None:
                 gone.add(client.client_id)
+            else:
+                session.closed = True  # its refreshes, timers and the class stop writing
             if classroom is not None:
                 classroom.leave(client.client_id)
 
