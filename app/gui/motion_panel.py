@@ -46,8 +46,15 @@ class MotionControls:
         self._quiet_time = False
         self._last_notice = 0.0
         scene = session.client.scene
+        # Large enough to find at the default zoom (the arm is 0.6 m long), drawn over the
+        # arm (no depth test) with thick handles.
         self.gizmo = scene.add_transform_controls(
-            "/gizmo", scale=0.12, disable_sliders=True, depth_test=False, visible=False
+            "/gizmo",
+            scale=0.22,
+            line_width=4.0,
+            disable_sliders=True,
+            depth_test=False,
+            visible=False,
         )
         self.gizmo.on_update(self._gizmo_moved)
         self.cloud = scene.add_point_cloud(

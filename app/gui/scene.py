@@ -14,6 +14,7 @@ import numpy as np
 import viser
 import viser.transforms as vtf
 
+from app.html.style import ELLIPSE_RGB, OMEGA_RGB, VELOCITY_RGB
 from app.i18n import t
 from models.derivation.robot import DEFAULT_PARAMS
 from models.motion.manipulability import ellipse_points
@@ -290,10 +291,10 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
             cast_shadow=False,
             receive_shadow=False,
         )
-    velocity = _arrow(scene, "/velocity", (230, 120, 20))
-    omega = _arrow(scene, "/omega", (140, 60, 200))
+    velocity = _arrow(scene, "/velocity", VELOCITY_RGB)
+    omega = _arrow(scene, "/omega", OMEGA_RGB)
     ellipse = scene.add_line_segments(
-        "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=(30, 160, 90), thickness=0.003
+        "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=ELLIPSE_RGB, thickness=0.003
     )
     singular_label = _add_label(scene, SINGULAR_LABEL, visible=False)
     return ArmScene(frames, labels, link2, d3_label, velocity, omega, ellipse, singular_label)
@@ -357,7 +358,7 @@ def scene_geometry(
         omega=np.array([[e, e + OMEGA_SCALE * w]], np.float32) if turning else None,
         ellipse=np.stack([ring, np.roll(ring, -1, axis=0)], axis=1).astype(np.float32),
         link2_colour=_blend(LINK_GREY, WARN, danger),
-        ellipse_colour=np.array(_blend((30, 160, 90), WARN, danger), np.uint8),
+        ellipse_colour=np.array(_blend(ELLIPSE_RGB, WARN, danger), np.uint8),
         singular_text=singular_text,
         singular_position=e + SINGULAR_LIFT,
         # Halfway between O2 and O3, on the quill (R3's z is up, so O2 is at +d3).

@@ -83,8 +83,9 @@ _PARAM_DISPLAY: dict[str, tuple[str, float]] = {
     "m1": ("m1 (kg)", 1.0),
     "m2": ("m2 (kg)", 1.0),
     "m3": ("m3 (kg)", 1.0),
-    "lG1": ("lG1 (mm)", 1000.0),
-    "lG2": ("lG2 (mm)", 1000.0),
+    # ℓ, not l: in the panel's sans-serif font "lG1" reads as "IG1".
+    "lG1": ("ℓG1 (mm)", 1000.0),
+    "lG2": ("ℓG2 (mm)", 1000.0),
     "I4": ("I4 (kg·m²)", 1.0),
     "g": ("g (m/s²)", 1.0),
 }
@@ -264,6 +265,8 @@ class Session:
                 cb = gui.add_checkbox(f"R{i}", self.frames_visible[i])
                 cb.on_update(self._frame_callback(i, cb))
                 h.frames.append(cb)
+        with gui.add_folder(t("legend_folder", lang), expand_by_default=False):
+            gui.add_html(render.legend_html(lang))
         with gui.add_folder(
             t("masses_folder", lang), expand_by_default="masses" in self.open_folders
         ):

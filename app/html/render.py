@@ -208,3 +208,34 @@ def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -
         f'<div style="{BOX};border-left:4px solid {border}">'
         f'<div style="font-size:0.85em">{esc(entry["label"])} — {verdict}</div>{body}</div>'
     )
+
+
+def legend_html(lang: str) -> str:
+    """The scene's legend: the arrows V_E and ω, the manipulability ellipse, the
+    workspace's colours, the statics force (the colours of :mod:`app.html.style`)."""
+    from app.html.style import ELLIPSE_RGB, FORCE_RGB, OMEGA_RGB, VELOCITY_RGB, WORKSPACE_RGB
+
+    def bar(rgb: tuple[int, int, int]) -> str:
+        return (
+            '<span style="display:inline-block;width:18px;height:5px;margin-right:6px;'
+            f'vertical-align:middle;border-radius:2px;background:rgb{rgb}"></span>'
+        )
+
+    ring = (
+        '<span style="display:inline-block;width:14px;height:8px;margin:0 8px 0 2px;'
+        f'vertical-align:middle;border-radius:50%;border:2px solid rgb{ELLIPSE_RGB}"></span>'
+    )
+    ramp = ",".join(f"rgb{c}" for c in WORKSPACE_RGB)
+    gradient = (
+        '<span style="display:inline-block;width:18px;height:8px;margin-right:6px;'
+        f'vertical-align:middle;background:linear-gradient(90deg,{ramp})"></span>'
+    )
+    rows = [
+        (bar(VELOCITY_RGB), t("legend_velocity", lang)),
+        (bar(OMEGA_RGB), t("legend_omega", lang)),
+        (ring, t("legend_ellipse", lang)),
+        (gradient, t("legend_workspace", lang)),
+        (bar(FORCE_RGB), t("legend_force", lang)),
+    ]
+    body = "".join(f'<div style="margin:2px 0">{mark}{esc(text)}</div>' for mark, text in rows)
+    return f'<div data-testid="scene-legend" style="font-size:0.8em">{body}</div>'

@@ -18,6 +18,12 @@ GOOD = "#1e7a46"
 WARNING = "#b36b00"
 BAD = "#c62828"
 NEUTRAL = "#3b6fb6"
+#: The scene's arrows and curves, as the legend shows them (app/gui/scene.py draws them).
+VELOCITY_RGB: tuple[int, int, int] = (230, 120, 20)
+OMEGA_RGB: tuple[int, int, int] = (140, 60, 200)
+ELLIPSE_RGB: tuple[int, int, int] = (30, 160, 90)
+#: The workspace's colours by |sin θ2| (app/values/motion.py): singular, middle, well inside.
+WORKSPACE_RGB: tuple[tuple[int, int, int], ...] = ((214, 40, 40), (235, 190, 40), (40, 160, 90))
 #: The statics force at E in the scene: a colour of its own (the frames' axes are red, green,
 #: blue; V_E orange, ω violet, the ellipse green).
 FORCE_RGB: tuple[int, int, int] = (214, 0, 150)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from app.html.style import JOINT_NAMES
+from app.html.style import JOINT_NAMES, WORKSPACE_RGB
 from models.motion.inverse_geometric_model import inverse_geometric_model
 from models.motion.trajectory import Trajectory, plan_pick_and_place
 from models.motion.workspace import workspace_boundary, workspace_grid
@@ -62,9 +62,7 @@ def gizmo_target(
 def _colour(index: np.ndarray) -> np.ndarray:
     """|sin θ2| in [0, 1] → RGB: red at the singular boundary, yellow, then green inside."""
     t = np.clip(np.asarray(index, dtype=float), 0.0, 1.0)[:, None]
-    red, yellow, green = (
-        np.array(c, float) for c in ((214, 40, 40), (235, 190, 40), (40, 160, 90))
-    )
+    red, yellow, green = (np.array(c, float) for c in WORKSPACE_RGB)
     low = red + (yellow - red) * np.clip(t / 0.3, 0, 1)
     high = yellow + (green - yellow) * np.clip((t - 0.3) / 0.7, 0, 1)
     return np.where(t < 0.3, low, high).astype(np.uint8)
