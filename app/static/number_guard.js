@@ -55,6 +55,20 @@
     if (channel && label) type(channel, `${label.slice(0, 80)}#${++told}`);
   }
 
+  // Keep the channel out of sight from the moment it arrives (React may rewrite its style).
+  let pending = false;
+  const observer = new MutationObserver(() => {
+    if (pending) return;
+    pending = true;
+    requestAnimationFrame(() => {
+      pending = false;
+      channelInput();
+    });
+  });
+  const start = () => observer.observe(document.body, { subtree: true, childList: true });
+  if (document.body) start();
+  else document.addEventListener("DOMContentLoaded", start);
+
   document.addEventListener(
     "focusin",
     (event) => {
