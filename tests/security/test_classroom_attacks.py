@@ -292,7 +292,8 @@ def test_guessing_from_fresh_tabs_never_locks_out_the_instructor(lab: LabServer)
         await click_any(late, ("Connexion enseignant", "Instructor login"))
         await late.wait_until(lambda: bool(late.notifications), WAIT)
         never_instructor(late)
-        assert "wait" in str(late.notifications[-1]), late.notifications
+        # « Attendez N s… » or « Trop de clés fausses… : attendez une minute » (French tab).
+        assert "ttendez" in str(late.notifications[-1]), late.notifications
         await late.close()
         # ...the instructor typing the key on another machine is not...
         teacher = await open_tab(lab.ws, "teacher", local_address="127.0.0.3")
@@ -588,9 +589,12 @@ def test_a_hostile_address_through_the_page_channel_is_clamped(lab: LabServer) -
             ):
                 await tab.set_value(channel, text)
             await tab.set_value(channel, "q=500,-500,999,0&qdd=1,2,3,4")
-            assert await tab.wait_until(lambda: tab.theta1() == 105.0, WAIT), tab.theta1()
+            # The first text already gives θ1 = 105°: wait for the last one's whole pose.
+            last = ("θ1 = 105.0°", "θ2 = -150.0°", "d3 = 210.0 mm")
+            assert await tab.wait_until(
+                lambda: all(p in (tab.html("readout-q") or "") for p in last), WAIT
+            ), tab.html("readout-q")
             readout = tab.html("readout-q") or ""
-            assert "θ2 = -150.0°" in readout and "d3 = 210.0 mm" in readout, readout
             assert "<img" not in readout and "onerror" not in readout
             assert any("Adresse" in str(n) or "Address" in str(n) for n in tab.notifications)
             await tab.move(THETA1, 12.0)  # still a working tab
