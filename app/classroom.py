@@ -23,7 +23,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 BROADCAST_HZ = 30.0
 #: The class's budget, in tab updates per second, before any slowing down (see
@@ -95,6 +95,16 @@ class Stage(Protocol):
         """How late (s) the GUI's event loop, which sends every tab's messages, runs a
         callback now."""
         ...
+
+
+class Login(NamedTuple):
+    """What a key typed in a tab gave: ``ok``, and ``kind``: ``"instructor"``, ``"wrong_key"``,
+    ``"wait"`` (this tab or address is locked out for ``wait_s`` more seconds, rounded up)
+    or ``"address_locked"`` (too many wrong keys from the address in the last minute)."""
+
+    ok: bool
+    kind: str
+    wait_s: int = 0
 
 
 class NotInstructor(PermissionError):
@@ -223,9 +233,8 @@ class Classroom:
             self.instructors.add(member.client_id)
         self._notify_all()
 
-    def login(self, member: Member, key: object) -> tuple[bool, str]:
-        """Try ``key``; returns (accepted, message). Wrong keys slow down this tab and its
-        client address, nobody else."""
+    def login(self, member: Member, key: object) -> Login:
+        """Try ``key``. Wrong keys slow down this tab and its client address, nobody else."""
         now = self.clock()
         text = key.strip() if isinstance(key, str) else ""
         with self._lock:
@@ -234,11 +243,11 @@ class Classroom:
             by_address = self._address_attempts.setdefault(address, _Attempts())
             locked_until = max(attempts.locked_until, by_address.locked_until)
             if now < locked_until:
-                return False, f"wait {locked_until - now:.0f} s before trying again"
+                return Login(False, "wait", max(1, math.ceil(locked_until - now)))
             recent = [t for t in self._address_failures.get(address, []) if now - t < 60.0]
             self._address_failures[address] = recent
             if len(recent) >= ADDRESS_FAILURES_PER_MINUTE:
-                return False, "too many wrong keys from this address: wait a minute"
+                return Login(False, "address_locked")
             ok = len(text) <= MAX_KEY_LENGTH and hmac.compare_digest(
                 text.encode("utf-8"), self.key.encode("utf-8")
             )
@@ -252,8 +261,8 @@ class Classroom:
                 recent.append(now)
         self._notify_all()
         if ok:
-            return True, "instructor"
-        return False, "wrong key"
+            return Login(True, "instructor")
+        return Login(False, "wrong_key")
 
     def logout(self, member: Member) -> None:
         with self._lock:
@@ -380,11 +389,7 @@ class Classroom:
             if pending is None:
                 # The instructor paused: bring every follower's panels up to date.
                 if last_source is not None:
-                    for m in self._followers(last_source):
-                        try:
-                            m.flush()
-                        except Exception:  # a vanished tab
-                            continue
+                    self._flush_followers(last_source)
                     last_source = None
                 continue
             source, q, qd, qdd = pending
@@ -400,19 +405,9 @@ class Classroom:
                     self.stage.show(q, qd, qdd)
                 except Exception:  # the scene must not stop the class
                     pass
-            yield_until = started + YIELD_PER_ROUND_S
-            for i, m in enumerate(followers):
-                self._yield_to_explorers(yield_until)
-                try:
-                    m.receive_pose(
-                        q,
-                        qd,
-                        qdd,
-                        readout=everyone or (i + rounds) % plan.readout_every == 0,
-                        live=everyone or (i + rounds) % plan.live_every == 0,
-                    )
-                except Exception:  # a vanished tab: skip it, keep serving the class
-                    continue
+            self._send_round(followers, (q, qd, qdd), plan, rounds, everyone, started)
+            # The loop then waits: it keeps no reference to a tab (a closed one is freed).
+            del followers
             self.broadcasts += 1
             rounds += 1
             if self.stage is not None:
@@ -423,6 +418,37 @@ class Classroom:
             self.slowdown = slowdown
             last_round = self.clock()
             time.sleep(max(0.0, plan.period - (self.clock() - started)))
+
+    def _send_round(
+        self,
+        followers: list[Member],
+        pose: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]],
+        plan: RoundPlan,
+        rounds: int,
+        everyone: bool,
+        started: float,
+    ) -> None:
+        """One round of the broadcast: the pose to each follower, its readout and live
+        matrices on its turn (every follower's when ``everyone``)."""
+        yield_until = started + YIELD_PER_ROUND_S
+        for i, m in enumerate(followers):
+            self._yield_to_explorers(yield_until)
+            try:
+                m.receive_pose(
+                    *pose,
+                    readout=everyone or (i + rounds) % plan.readout_every == 0,
+                    live=everyone or (i + rounds) % plan.live_every == 0,
+                )
+            except Exception:  # a vanished tab: skip it, keep serving the class
+                continue
+
+    def _flush_followers(self, source: int) -> None:
+        """The instructor paused: bring every follower's panels up to date."""
+        for m in self._followers(source):
+            try:
+                m.flush()
+            except Exception:  # a vanished tab
+                continue
 
     def stop(self) -> None:
         with self._wake:

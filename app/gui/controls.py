@@ -14,6 +14,7 @@ from typing import Any, Protocol
 
 import viser
 
+from app.html import render
 from app.i18n import t
 from app.instructor.key_page import key_link_html
 from app.values.state import StudentState
@@ -30,14 +31,18 @@ EXERCISE_PANEL_WIDTH = 640
 CONTROL_PANEL_WIDTH = 330
 #: The label of the hidden text input by which the page tells its address (address.js).
 ADDRESS_CHANNEL = "scara-lab-address"
+#: The label of the hidden text input by which the page names a number field left with text
+#: that is not a number (number_guard.js).
+INVALID_CHANNEL = "scara-lab-invalid"
 #: The three groups of joint sliders, as the state names them.
 GROUPS: tuple[str, ...] = ("q", "qd", "qdd")
 
-#: Named poses (SI): the exercise's check, the reachable singularity, a typical pick.
+#: Named poses (SI), by the content/ui.toml key of their button: the exercise's check,
+#: the reachable singularity, a typical pick.
 PRESETS: dict[str, tuple[float, float, float, float]] = {
-    "q = 0": (0.0, 0.0, 0.0, 0.0),
-    "θ2 = 0 (singular)": (math.radians(30), 0.0, 0.100, 0.0),
-    "pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
+    "preset_zero": (0.0, 0.0, 0.0, 0.0),
+    "preset_singular": (math.radians(30), 0.0, 0.100, 0.0),
+    "preset_pick": (math.radians(-35), math.radians(80), 0.150, math.radians(40)),
 }
 
 #: Parameters as people type them: lengths in mm, the rest SI (label, factor from SI).
@@ -45,11 +50,32 @@ PARAM_DISPLAY: dict[str, tuple[str, float]] = {
     "m1": ("m1 (kg)", 1.0),
     "m2": ("m2 (kg)", 1.0),
     "m3": ("m3 (kg)", 1.0),
-    "lG1": ("lG1 (mm)", 1000.0),
-    "lG2": ("lG2 (mm)", 1000.0),
+    # ℓ, not l: in the panel's sans-serif font "lG1" reads as "IG1".
+    "lG1": ("ℓG1 (mm)", 1000.0),
+    "lG2": ("ℓG2 (mm)", 1000.0),
     "I4": ("I4 (kg·m²)", 1.0),
     "g": ("g (m/s²)", 1.0),
 }
+
+
+def slider_step(group: str, i: int, top: float) -> float:
+    """The step of slider ``i`` of ``group`` (q, qd, qdd) whose range reaches ``top``: half a
+    degree for an angle of q, a tenth of a millimetre for d3 (the readout's precision: a
+    pose reached by the gizmo reads the same in the slider); for q̇ and q̈ a round number
+    near 1/200 of the range (1, 2 or 5 times a power of ten)."""
+    if group == "q":
+        return 0.1 if JOINTS[i].kind == "prismatic" else 0.5
+    rough = top / 200
+    power = 10 ** math.floor(math.log10(rough))
+    return next(m * power for m in (1, 2, 5, 10) if m * power >= rough * 0.7)
+
+
+def shown(value: float, step: float) -> float:
+    """``value`` as a slider of that step shows it: rounded to the step's decimals (no
+    "30.0000000", no "−0")."""
+    text = f"{step:g}"
+    decimals = len(text.split(".")[1]) if "." in text else 0
+    return round(float(value), decimals) + 0.0
 
 
 @dataclass
@@ -93,9 +119,10 @@ class ControlEvents(Protocol):
     def param_changed(self, name: str, factor: float, handle: Any) -> None: ...
     def frame_toggled(self, index: int, visible: bool) -> None: ...
     def preset(self, name: object) -> None: ...
-    def reset(self) -> None: ...
-    def set_student_mode(self, on: bool) -> None: ...
+    def reset_own(self) -> None: ...
+    def options_used(self, student_mode: object) -> None: ...
     def address_told(self, text: object) -> None: ...
+    def not_a_number(self, text: object) -> None: ...
 
 
 @dataclass
@@ -116,6 +143,7 @@ def build_controls(
     *,
     student_mode: bool = False,
     frames_visible: list[bool] | None = None,
+    open_folders: set[str] | None = None,
     extras: Extras | None = None,
 ) -> Controls:
     """Build a tab's control panel in ``gui`` (values from ``state``, display units) and
@@ -123,6 +151,7 @@ def build_controls(
     lang = state.lang
     extras = extras or Extras()
     frames_visible = frames_visible or [True] * 5
+    open_folders = open_folders or set()
     c = Controls()
     gui.configure_theme(show_share_button=False, control_width="medium", brand_color=(38, 110, 190))
     if not layout.phone:  # a phone keeps viser's own layout: a bottom sheet
@@ -143,24 +172,28 @@ def build_controls(
     with gui.add_folder("q  (θ1, θ2, d3, θ4)"):
         for i, label in enumerate(JOINT_LABELS):
             lo, hi = ranges["q"][i]
-            step = 1.0 if JOINTS[i].kind == "prismatic" else 0.5
-            s = gui.add_slider(
-                label, min=lo, max=hi, step=step, initial_value=to_display(i, state.q[i])
-            )
+            step = slider_step("q", i, hi)
+            value = shown(to_display(i, state.q[i]), step)
+            s = gui.add_slider(label, min=lo, max=hi, step=step, initial_value=value)
             s.on_update(lambda _: events.slider_moved("q"))
             c.q.append(s)
     c.qd = _rate_sliders(gui, state, events, ranges, "q̇", "qd", SPEED_LABELS, expand=True)
     c.qdd = _rate_sliders(gui, state, events, ranges, "q̈", "qdd", ACC_LABELS, expand=False)
     if extras.motion is not None:
         extras.motion(gui)
-    presets = gui.add_button_group("Poses", tuple(PRESETS))
-    presets.on_click(lambda event: events.preset(event.target.value))
+    preset_keys = {t(key, lang): key for key in PRESETS}
+    presets = gui.add_button_group("Poses", tuple(preset_keys))
+    presets.on_click(lambda event: events.preset(preset_keys.get(event.target.value)))
     reset = gui.add_button(t("reset", lang))
-    reset.on_click(lambda _: events.reset())
-    _options_folder(gui, lang, events, c, student_mode, frames_visible)
-    _masses_folder(gui, state, events, c)
+    reset.on_click(lambda _: events.reset_own())
+    _options_folder(gui, lang, events, c, student_mode, frames_visible, "options" in open_folders)
+    with gui.add_folder(t("legend_folder", lang), expand_by_default=False):
+        gui.add_html(render.legend_html(lang))
+    _masses_folder(gui, state, events, c, "masses" in open_folders)
     channel = gui.add_text(ADDRESS_CHANNEL, "")
     channel.on_update(lambda _: events.address_told(channel.value))
+    invalid = gui.add_text(INVALID_CHANNEL, "")
+    invalid.on_update(lambda _: events.not_a_number(invalid.value))
     c.panel = _exercise_panel(gui, lang, layout, extras.exercise)
     return c
 
@@ -172,13 +205,14 @@ def _options_folder(
     c: Controls,
     student_mode: bool,
     frames_visible: list[bool],
+    expand: bool,
 ) -> None:
     """Student mode, the printable key's link and the frames shown."""
-    with gui.add_folder("Options", expand_by_default=False):
+    with gui.add_folder("Options", expand_by_default=expand):
         mode = gui.add_checkbox(
             t("student_mode", lang), student_mode, hint=t("student_mode_hint", lang)
         )
-        mode.on_update(lambda _: events.set_student_mode(bool(mode.value)))
+        mode.on_update(lambda _: events.options_used(mode.value))
         c.student_mode = mode
         gui.add_html(key_link_html(lang))  # the printable corrected key
         for i in range(5):
@@ -186,10 +220,10 @@ def _options_folder(
 
 
 def _masses_folder(
-    gui: viser.GuiApi, state: StudentState, events: ControlEvents, c: Controls
+    gui: viser.GuiApi, state: StudentState, events: ControlEvents, c: Controls, expand: bool
 ) -> None:
     """The (illustrative) mass model, in the units people type."""
-    with gui.add_folder(t("masses_folder", state.lang), expand_by_default=False):
+    with gui.add_folder(t("masses_folder", state.lang), expand_by_default=expand):
         gui.add_markdown(t("illustrative", state.lang))
         resolved = resolve_params(state.overrides())
         for name, (label, factor) in PARAM_DISPLAY.items():
@@ -234,12 +268,13 @@ def _rate_sliders(
     with gui.add_folder(title, expand_by_default=expand):
         for i, label in enumerate(labels):
             lo, hi = ranges[group][i]
+            step = slider_step(group, i, hi)
             s = gui.add_slider(
                 label,
                 min=lo,
                 max=hi,
-                step=hi / 200,
-                initial_value=to_display(i, getattr(state, group)[i]),
+                step=step,
+                initial_value=shown(to_display(i, getattr(state, group)[i]), step),
             )
             s.on_update(lambda _: events.slider_moved(group))
             handles.append(s)

@@ -22,6 +22,7 @@ from app.html.style import (
     BAD,
     BAR_TRACK,
     ENERGY_COLOURS,
+    FORCE_RGB,
     JOINT_COLOURS,
     NEUTRAL,
     STOP_COLOUR,
@@ -34,6 +35,7 @@ from app.values.simulation import simulate
 from app.values.units import (
     DISPLAY_FACTORS,
     JOINT_LABELS,
+    JOINT_NAMES,
     SPEED_LABELS,
     TAU_LABELS,
     TAU_TERM_SYMBOLS,
@@ -84,6 +86,7 @@ class SimulationControls:
         self.session = session
         self.h: dict[str, Any] = {}
         self.plots: list[Any] = []
+        self.choices: dict[str, dict[str, str]] = {}
         self.result: dict[str, Any] | None = None
         self.quiet = Quiet()
         self.player = Player(
@@ -98,11 +101,14 @@ class SimulationControls:
         self.arrow = session.client.scene.add_arrows(
             "/simulation_force",
             points=np.zeros((1, 2, 3), np.float32),
-            colors=(200, 30, 30),
-            shaft_radius=0.004,
-            head_radius=0.01,
-            head_length=0.02,
+            colors=FORCE_RGB,
+            shaft_radius=0.005,
+            head_radius=0.012,
+            head_length=0.025,
             visible=False,
+        )
+        self.arrow_label = session.client.scene.add_label(
+            "/simulation_force_label", "F", position=(0.0, 0.0, 0.0), visible=False
         )
 
     def lang(self) -> str:
@@ -126,8 +132,18 @@ class SimulationControls:
         h["joint"] = gui.add_dropdown(
             self.w("sim_joint"), _JOINTS, initial_value=_JOINTS[TORQUE.joint - 1]
         )
+        # Dropdowns show their choices in the tab's language; the request takes their ids.
+        self.choices = {
+            name: {self.w(f"sim_{name}_{c}"): c for c in ids}
+            for name, ids in (("profile", PROFILES), ("controller", CONTROLLERS))
+        }
+        label_of = {
+            name: {c: label for label, c in table.items()} for name, table in self.choices.items()
+        }
         h["profile"] = gui.add_dropdown(
-            self.w("sim_profile"), PROFILES, initial_value=TORQUE.profile
+            self.w("sim_profile"),
+            tuple(self.choices["profile"]),
+            initial_value=label_of["profile"][TORQUE.profile],
         )
         h["amplitude"] = gui.add_number(
             self.w("sim_amplitude"), TORQUE.amplitude, min=-1e4, max=1e4
@@ -137,7 +153,9 @@ class SimulationControls:
             self.w("sim_width"), TORQUE.width, min=0.001, max=20.0, step=0.01
         )
         h["controller"] = gui.add_dropdown(
-            self.w("sim_controller"), CONTROLLERS, initial_value=CONTROL.controller
+            self.w("sim_controller"),
+            tuple(self.choices["controller"]),
+            initial_value=label_of["controller"][CONTROL.controller],
         )
         h["bandwidth"] = gui.add_number(
             self.w("sim_bandwidth"), CONTROL.bandwidth, min=0.1, max=50.0
@@ -208,14 +226,16 @@ class SimulationControls:
         if scenario == "torque":
             body["torque"] = {
                 "joint": _JOINTS.index(str(h["joint"].value)) + 1,
-                "profile": str(h["profile"].value),
+                "profile": self.choices["profile"].get(str(h["profile"].value), TORQUE.profile),
                 "amplitude": float(h["amplitude"].value),
                 "start": float(h["start"].value),
                 "width": float(h["width"].value),
             }
         elif scenario == "control":
             body["control"] = {
-                "controller": str(h["controller"].value),
+                "controller": self.choices["controller"].get(
+                    str(h["controller"].value), CONTROL.controller
+                ),
                 "bandwidth": float(h["bandwidth"].value),
                 "damping": float(h["damping"].value),
                 "payload": float(h["payload"].value),
@@ -338,14 +358,16 @@ class SimulationControls:
         """The error estimate and how it was obtained (rk4), or the tolerances (adaptive)."""
         error = integration.get("error_estimate")
         if integration.get("rtol") is not None and integration.get("method") != "rk4":
-            return f"rtol {integration['rtol']:g}, atol {integration['atol']:g}"
+            rtol, atol = f"{integration['rtol']:g}", f"{integration['atol']:g}"
+            return self.w("sim_tolerances", rtol=rtol, atol=atol)
         if error is None:
-            return self.w("sim_error_unavailable")
+            return self.w("sim_error_estimate", error=self.w("sim_error_unavailable"))
         if integration.get("error_order") is not None:
-            return self.w(
-                "sim_error_order", error=f"{error:.1e}", order=f"{integration['error_order']:.2f}"
-            )
-        return self.w("sim_error_as_is", error=f"{error:.1e}")
+            order = f"{integration['error_order']:.2f}"
+            text = self.w("sim_error_order", error=f"{error:.1e}", order=order)
+        else:
+            text = self.w("sim_error_as_is", error=f"{error:.1e}")
+        return self.w("sim_error_estimate", error=text)
 
     def _draw_plots(self, r: dict[str, Any]) -> None:
         gui = self.session.client.gui
@@ -388,12 +410,17 @@ class SimulationControls:
             return
         on = self._scenario() == "statics"
         self.arrow.visible = on
+        self.arrow_label.visible = on
         if not on:
             return
         a04 = np.asarray(self.session.values()["numbers"]["A04"], dtype=float)
         e = a04[:3, 3]
-        f = np.asarray(self.h["force"].value, dtype=float) * _FORCE_SCALE
+        force = np.asarray(self.h["force"].value, dtype=float)
+        f = force * _FORCE_SCALE
         self.arrow.points = np.array([[e, e + f]], dtype=np.float32)
+        # Its label at the tip, a little beyond it (clear of the arrow's head).
+        self.arrow_label.text = self.w("sim_force_label", value=f"{np.linalg.norm(force):g}")
+        self.arrow_label.position = e + f * 1.08 + np.array([0.0, 0.0, 0.02])
 
     def _bars(self, k: int) -> None:
         r = self.result
@@ -429,7 +456,8 @@ class SimulationControls:
         if lam > 0:
             note = self.w("sim_singular_damped", lam=f"{lam * 1000:.1f}", v=_fmt(v, 1))
         elif joint is not None:
-            note = self.w("sim_saturation", joint=joint, scale=f"{r['scale'][k]:.3f}", v=_fmt(v, 1))
+            name = JOINT_NAMES.get(joint, joint)
+            note = self.w("sim_saturation", joint=name, scale=f"{r['scale'][k]:.3f}", v=_fmt(v, 1))
         else:
             note = self.w("sim_no_saturation")
         return (

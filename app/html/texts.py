@@ -10,6 +10,7 @@ from functools import lru_cache
 from typing import Any
 
 from app.html.exercise_text import Question, load_erratum, load_exercise, load_remarks
+from app.html.figure import arm_figure_svg
 from app.html.render import BOX, comparison_html, derived_html, esc
 from app.html.style import MUTED, REMARK_MARGIN
 from app.html.typeset import rich_text
@@ -40,6 +41,8 @@ def question_texts(lang: str) -> dict[str, str]:
             part = exercise.part(q.part)
             html += f'<h3 style="margin:8px 0 4px 0">{part.number}. {esc(part.title)}</h3>'
             html += "".join(_p(x) for x in part.intro)
+            if q.part == 1:  # the figure the exercise refers to ("présenté ci-dessous")
+                html += arm_figure_svg(lang)
             if part.data:
                 html += (
                     "<ul style='margin:2px 0 6px 18px;padding:0'>"
@@ -55,6 +58,13 @@ def question_texts(lang: str) -> dict[str, str]:
         html += "".join(_p(x) for x in q.statement_paragraphs)
         out[q.id] = f'<div style="padding-right:14px">{html}</div>'
     return out
+
+
+def statement_after_html(qid: str, lang: str) -> str:
+    """HTML of the rest of ``qid``'s statement, which the exam prints inside the answer
+    (after the answer's first results), or "" when the statement is all before it."""
+    q = load_exercise(lang).question(qid)
+    return "".join(_p(x) for x in q.statement_after_paragraphs)
 
 
 def _dh_table_html(q: Question) -> str:
@@ -111,6 +121,9 @@ def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
         if item == "text":
             if paragraphs:
                 blocks.append(_p(paragraphs.pop(0)))
+        elif item == "statement":
+            blocks.append(statement_after_html(qid, lang))
+            blocks.append(f'<div style="font-weight:600;margin-top:6px">{esc(w["answer"])}</div>')
         elif item == "dh_table":
             blocks.append(_dh_table_html(q))
         elif item == "nb":

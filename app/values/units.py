@@ -30,6 +30,8 @@ TAU_UNITS: tuple[str, ...] = tuple("N" if j.kind == "prismatic" else "N·m" for 
 _NAMES = ("θ1", "θ2", "d3", "θ4")
 _DOT = ("θ̇1", "θ̇2", "ḋ3", "θ̇4")
 _DDOT = ("θ̈1", "θ̈2", "d̈3", "θ̈4")
+#: The joints as the course writes them, by their name in :data:`models.derivation.robot.JOINTS`.
+JOINT_NAMES: dict[str, str] = {j.name: n for j, n in zip(JOINTS, _NAMES, strict=True)}
 #: Labels with units, as the sliders, plots and legends show them.
 JOINT_LABELS: tuple[str, ...] = tuple(
     f"{n} ({u})" for n, u in zip(_NAMES, JOINT_UNITS, strict=True)

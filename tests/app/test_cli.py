@@ -15,7 +15,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.api.main import create_app
-from app.cli import main, run_panels
+from app.cli import main, run_panels, run_simulate
 from app.requests import MAX_BATCH
 from models import evaluate
 
@@ -176,3 +176,62 @@ def test_the_real_command() -> None:
     assert bad.returncode == 2
     assert bad_out == b""
     assert bad_err.decode() == "scara-lab: q.3: Input should be a finite number\n"
+
+
+def test_summary_prints_the_course_notation(capsys: pytest.CaptureFixture[str]) -> None:
+    """Velocities read ḋ3 and accelerations d̈3 (never sympy's ddot_3 / dddot_3, which read as
+    second and third derivatives), lG2, squares as ², and no French in this English output."""
+    assert main(["summary"]) == 0
+    out = capsys.readouterr().out
+    errata = {line.split()[0]: line for line in out.splitlines() if "ERRATUM" in line}
+    assert set(errata) == {"3a.2T3", "3c.tau1", "3c.tau3", "3c.B12", "3c.C1_12"}
+    assert errata["3a.2T3"].endswith("= m3 d3² − m3 ḋ3²")
+    assert errata["3c.tau3"].endswith("= −d̈3 m3")
+    assert errata["3c.B12"].endswith("= 2 a1 s2 (a2 m3 + lG2 m2)")
+    results = " ".join(line.split("=", 1)[-1] for line in errata.values())
+    for raw in ("ddot", "**", "l_{", "_", "theta"):
+        assert raw not in results, raw
+    assert "singularités" not in out
+
+
+def test_simulate_help_gives_every_scenario_field_and_a_valid_example(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from typing import get_args
+
+    from app.cli import SIMULATE_EXAMPLES
+    from app.requests import SimulateRequest
+
+    with pytest.raises(SystemExit) as stop:
+        main(["simulate", "--help"])
+    assert stop.value.code == 0
+    out = capsys.readouterr().out
+    scenarios = get_args(SimulateRequest.model_fields["scenario"].annotation)
+    assert set(SIMULATE_EXAMPLES) == set(scenarios)
+    for scenario, body in SIMULATE_EXAMPLES.items():
+        request = SimulateRequest.model_validate(body)  # each example is a valid request
+        assert request.scenario == scenario
+        assert f"echo '{json.dumps(body)}' | scara-lab simulate" in out
+        if scenario in SimulateRequest.model_fields:
+            model = get_args(SimulateRequest.model_fields[scenario].annotation)[0]
+            for field in model.model_fields:
+                assert f'    "{field}": ' in out, (scenario, field)
+    assert '"width": number in (0, 20], default 0.2' in out
+    code, result = run_simulate(json.dumps(SIMULATE_EXAMPLES["statics"]))
+    assert code == 0 and json.loads(result)["scenario"] == "statics"
+
+
+def test_the_readme_gives_each_scenario_object_and_the_help_s_examples() -> None:
+    from typing import get_args
+
+    from app.cli import SIMULATE_EXAMPLES
+    from app.requests import SimulateRequest
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text("utf-8")
+    for scenario, body in SIMULATE_EXAMPLES.items():
+        assert f"echo '{json.dumps(body)}' | scara-lab simulate" in readme
+        if scenario in SimulateRequest.model_fields:
+            model = get_args(SimulateRequest.model_fields[scenario].annotation)[0]
+            row = next(line for line in readme.splitlines() if line.startswith(f"| `{scenario}` |"))
+            for field in model.model_fields:
+                assert f"`{field}`" in row, (scenario, field)

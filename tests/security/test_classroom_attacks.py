@@ -279,7 +279,7 @@ def test_guessing_from_fresh_tabs_never_locks_out_the_instructor(lab: LabServer)
         # 25 fresh tabs from one "machine" (127.0.0.2), each typing a wrong key.
         for i in range(25):
             tab = await open_tab(lab.ws, f"guesser{i}", local_address="127.0.0.2")
-            key = tab.find_any(("Clé de l'enseignant", "Instructor key"), "GuiTextMessage")
+            key = tab.find_any(("Clé de l'enseignant", "Instructor passcode"), "GuiTextMessage")
             await tab.set_value(key, f"guess-{i}")
             await click_any(tab, ("Connexion enseignant", "Instructor login"))
             await tab.wait_until(lambda tab=tab: bool(tab.notifications), 5.0)
@@ -287,12 +287,13 @@ def test_guessing_from_fresh_tabs_never_locks_out_the_instructor(lab: LabServer)
             await tab.close()
         # The guessing machine is slowed down, even with the right key, in a fresh tab...
         late = await open_tab(lab.ws, "late", local_address="127.0.0.2")
-        key = late.find_any(("Clé de l'enseignant", "Instructor key"), "GuiTextMessage")
+        key = late.find_any(("Clé de l'enseignant", "Instructor passcode"), "GuiTextMessage")
         await late.set_value(key, KEY)
         await click_any(late, ("Connexion enseignant", "Instructor login"))
         await late.wait_until(lambda: bool(late.notifications), WAIT)
         never_instructor(late)
-        assert "wait" in str(late.notifications[-1]), late.notifications
+        # « Attendez N s… » or « Trop de clés fausses… : attendez une minute » (French tab).
+        assert "ttendez" in str(late.notifications[-1]), late.notifications
         await late.close()
         # ...the instructor typing the key on another machine is not...
         teacher = await open_tab(lab.ws, "teacher", local_address="127.0.0.3")
@@ -331,7 +332,7 @@ def test_a_one_megabyte_key_is_refused_and_the_server_stays_up(lab: LabServer) -
         honest = await witness(lab)
         tab = await open_tab(lab.ws, "huge-key", local_address="127.0.0.4")
         try:
-            key = tab.find_any(("Clé de l'enseignant", "Instructor key"), "GuiTextMessage")
+            key = tab.find_any(("Clé de l'enseignant", "Instructor passcode"), "GuiTextMessage")
             await tab.set_value(key, "k" * 1_000_000)
             await click_any(tab, ("Connexion enseignant", "Instructor login"))
             await tab.wait_until(lambda: bool(tab.notifications), WAIT)
@@ -383,6 +384,35 @@ def test_a_forged_slider_value_is_clamped_with_a_notice(
             await honest.tab.close()
 
     run(scenario)
+
+
+def test_a_value_of_the_wrong_type_is_dropped_before_viser(lab: LabServer) -> None:
+    """A string for a slider ("abc", which viser would cast with float() and raise on), a
+    number for a dropdown, a short list for a vector: dropped in the GUI process, with one
+    line in the log and no traceback; the tab and the class go on."""
+
+    async def scenario() -> None:
+        honest = await witness(lab)
+        tab = await open_tab(lab.ws, "type-forger")
+        try:
+            slider = tab.find(THETA1, "GuiSliderMessage")
+            language = tab.find("Langue / Language", "GuiDropdownMessage")
+            for uuid, value in ((slider, "abc"), (slider, [1.0]), (slider, True), (language, 3)):
+                await tab.send(
+                    {"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}}
+                )
+            await asyncio.sleep(QUIET)
+            await tab.move(THETA1, 21.0)  # the slider still works
+            assert await tab.wait_until(lambda: tab.theta1() == 21.0, WAIT)
+            honest.unchanged()
+        finally:
+            await tab.close()
+            await honest.tab.close()
+
+    run(scenario)
+    out = lab.output()
+    assert "dropped a GUI value that does not fit 'θ1 (°)'" in out, out[-2000:]
+    assert "could not convert string to float" not in out and "Traceback" not in out
 
 
 def test_structured_and_foreign_gui_updates_are_dropped(lab: LabServer) -> None:
@@ -559,9 +589,12 @@ def test_a_hostile_address_through_the_page_channel_is_clamped(lab: LabServer) -
             ):
                 await tab.set_value(channel, text)
             await tab.set_value(channel, "q=500,-500,999,0&qdd=1,2,3,4")
-            assert await tab.wait_until(lambda: tab.theta1() == 105.0, WAIT), tab.theta1()
+            # The first text already gives θ1 = 105°: wait for the last one's whole pose.
+            last = ("θ1 = 105.0°", "θ2 = -150.0°", "d3 = 210.0 mm")
+            assert await tab.wait_until(
+                lambda: all(p in (tab.html("readout-q") or "") for p in last), WAIT
+            ), tab.html("readout-q")
             readout = tab.html("readout-q") or ""
-            assert "θ2 = -150.0°" in readout and "d3 = 210.0 mm" in readout, readout
             assert "<img" not in readout and "onerror" not in readout
             assert any("Adresse" in str(n) or "Address" in str(n) for n in tab.notifications)
             await tab.move(THETA1, 12.0)  # still a working tab

@@ -84,3 +84,34 @@ def test_key_page_shows_the_printed_table_as_typed_and_every_free_choice(lang: s
     assert table == printed_cells() and check(table).convention == "figure"
     # one item per free choice the check can name
     assert block.count("<li>") == len(dh_texts.texts()["choice"]) == 7
+
+
+@pytest.mark.parametrize("lang", ["fr", "en"])
+def test_no_latex_shows_through_in_the_key(lang: str) -> None:
+    """Every formula of the key is typeset (an ``aligned`` block too): its text has no ``&=``
+    and no backslash."""
+    import html.parser
+
+    from app.instructor.key_page import key_html
+
+    class Text(html.parser.HTMLParser):
+        def __init__(self) -> None:
+            super().__init__()
+            self.parts: list[str] = []
+            self.skip = 0
+
+        def handle_starttag(self, tag: str, attrs: object) -> None:
+            self.skip += tag in ("style", "script")
+
+        def handle_endtag(self, tag: str) -> None:
+            self.skip -= tag in ("style", "script")
+
+        def handle_data(self, data: str) -> None:
+            if not self.skip:
+                self.parts.append(data)
+
+    parser = Text()
+    parser.feed(key_html(lang))
+    text = "".join(parser.parts)  # as the page shows it: MathML's tokens side by side
+    assert "&=" not in text and "\\" not in text
+    assert "Vérifier le calcul" in text or "Check the result" in text
