@@ -299,13 +299,16 @@ def test_latex_delimiters_are_balanced_in_every_string() -> None:
 
 
 def test_every_formula_renders_as_mathml_without_unknown_commands() -> None:
-    """Each formula of the content converts to well-formed MathML: a <math> element with
-    content, no <merror>, and no text left as LaTeX (an unknown command stays as "\\cmd")."""
+    """Each formula of the content, as the app typesets it (:func:`app.html.typeset.mathml`,
+    ``aligned`` blocks included), is well-formed MathML: a <math> element with content, no
+    <merror>, and no text left as LaTeX (an unknown command stays as "\\cmd")."""
     import xml.etree.ElementTree as ET
+
+    from app.html.typeset import mathml
 
     for where, text in all_content_strings():
         for tex in math_segments(text):
-            root = ET.fromstring(convert(tex))
+            root = ET.fromstring(mathml(tex))
             assert root.tag.rsplit("}", 1)[-1] == "math", (where, tex)
             elements = [e.tag.rsplit("}", 1)[-1] for e in root.iter()]
             assert len(elements) > 1 and "merror" not in elements, (where, tex)
