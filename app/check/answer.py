@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import html
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from app.check import texts
@@ -58,13 +58,40 @@ def _limits() -> dict[str, Any]:
 Checker = Callable[..., dict[str, Any]]
 
 
+#: Most τ names a check may be given a sheet's own answers for (H11 … H44, G1 … G4).
+MAX_OWN_NAMES = 20
+
+
+def _own_names(own: Mapping[str, str] | None) -> dict[str, str] | None:
+    """``own`` checked: names of τ (``H11``, ``G3``) to texts within the length limit."""
+    if not own:
+        return None
+    if len(own) > MAX_OWN_NAMES:
+        raise ValueError(f"own: at most {MAX_OWN_NAMES} names")
+    out = {}
+    for name, text in own.items():
+        if not isinstance(name, str) or ac.name_quantity(name) is None:
+            raise ValueError(f"own: {name!r:.20} is not a name of τ (H11 … H44, G1 … G4)")
+        if not isinstance(text, str) or len(text) > MAX_LENGTH:
+            raise ValueError(f"own.{name}: expected a text of at most {MAX_LENGTH} characters")
+        out[name] = text
+    return out
+
+
 def check_answer(
-    question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
+    question: str,
+    quantity: str,
+    answer: str,
+    lang: str = "fr",
+    client: str | None = None,
+    own: Mapping[str, str] | None = None,
 ) -> dict[str, Any]:
     """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
 
     ``client`` names who asks, for a fair share of the workers (the GUI gives its tab's id,
     the API the remote address; None, for trusted callers such as grading, has no limit).
+    ``own``: for a τ, a sheet's own answers to the names it may use (``{"H11": text}``),
+    read in the worker (see :func:`models.answers.answer_check.with_own_names`).
 
     Returns ``status`` ("checked", "invalid", "timeout", "busy" or "error"),
     ``verdict`` ("right"/"wrong", or None unless checked), ``message`` (the verdict
@@ -78,6 +105,7 @@ def check_answer(
     entry = quantity_or_error(question, quantity)
     if not isinstance(answer, str):
         raise ValueError("answer: expected text")
+    own_texts = _own_names(own)
     started = time.perf_counter()
     outcome: tuple[str, Any]
     if len(answer) > MAX_LENGTH:  # never sent to a worker
@@ -88,7 +116,8 @@ def check_answer(
             {"status": "invalid", "error": {"kind": "too_long", "data": data, "message": message}},
         )
     else:
-        outcome = pool().call(CHECK_JOB, (entry.id, answer), TIMEOUT_S, client)
+        args = (entry.id, answer) if own_texts is None else (entry.id, answer, own_texts)
+        outcome = pool().call(CHECK_JOB, args, TIMEOUT_S, client)
     elapsed_ms = (time.perf_counter() - started) * 1000
     shown = answer if len(answer) <= MAX_LENGTH else answer[:MAX_LENGTH] + "…"
     response: dict[str, Any] = {

@@ -22,10 +22,26 @@ from models.answers.notation import NotationError
 WORKER_MEMORY_BYTES = 1 << 30
 
 
-def job_check(quantity: str, text: str) -> dict[str, Any]:
-    """Read, check, render one answer."""
+def own_values(own_texts: dict[str, str] | None) -> dict[str, Any]:
+    """A sheet's own answers to the τ names (``{"H11": text, "G3": text}``), read as the
+    answers to their quantities (``H[0,0]``, ``G[2]``); a name whose text cannot be read
+    keeps its derived value."""
+    out: dict[str, Any] = {}
+    for name, text in (own_texts or {}).items():
+        quantity = ac.name_quantity(str(name))
+        if quantity is None or not isinstance(text, str):
+            continue
+        try:
+            out[name] = ac.parse_answer(quantity, text)
+        except NotationError:
+            continue
+    return out
+
+
+def job_check(quantity: str, text: str, own_texts: dict[str, str] | None = None) -> dict[str, Any]:
+    """Read, check, render one answer (a τ with a sheet's own H and G answers, if given)."""
     try:
-        expr, result = ac.check_text(quantity, text)
+        expr, result = ac.check_text(quantity, text, own_values(own_texts))
     except NotationError as exc:
         data = {key: str(value) for key, value in exc.data.items()}
         return {

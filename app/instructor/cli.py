@@ -150,7 +150,7 @@ def run_grade(args: argparse.Namespace) -> int:
     the marks in ``--csv``; a sheet that cannot be read is a line on standard error."""
     from tqdm import tqdm
 
-    from app.instructor.grading import CheckCache, graded, read_sheet
+    from app.instructor.grading import CheckCache, graded, read_sheet, sheet_checks
     from app.instructor.marking import load_marking_rule, mark, read_marking_rule
 
     started = time.perf_counter()
@@ -174,7 +174,7 @@ def run_grade(args: argparse.Namespace) -> int:
             failed += 1
             continue
         sheets.append(sf)
-    answers = [(a, sf.sheet.lang) for sf in sheets for a in sf.sheet.answers]
+    answers = [check for sf in sheets for check in sheet_checks(sf.sheet)]
     cache = CheckCache()
     with tqdm(
         total=len(answers), unit="answer", file=sys.stderr, disable=None, desc="grading"
@@ -210,8 +210,8 @@ def run_grade(args: argparse.Namespace) -> int:
     elapsed = time.perf_counter() - started
     print(
         f"scara-lab: graded {len(sheets)} sheets, {len(answers)} answers "
-        f"({len({(a.question, a.quantity, a.answer, lang) for a, lang in answers})} distinct "
-        f"checks) in {elapsed:.1f} s; details in {args.details}/",
+        f"({len({(a.question, a.quantity, a.answer, lang, own) for a, lang, own in answers})}"
+        f" distinct checks) in {elapsed:.1f} s; details in {args.details}/",
         file=sys.stderr,
     )
     _shutdown_checker()

@@ -39,7 +39,7 @@ PARALLEL_CHECKS = 4
 Verdict = Literal["right", "wrong", "invalid", "unknown", "unchecked"]
 VERDICTS: tuple[str, ...] = ("right", "wrong", "invalid", "unknown", "unchecked")
 
-Checker = Callable[[str, str, str, str], dict[str, Any]]
+Checker = Callable[..., dict[str, Any]]
 
 
 class AnswerIn(BaseModel):
@@ -119,11 +119,15 @@ def _checker() -> Checker:
     return check_answer
 
 
-def check_item(answer: AnswerIn, lang: str, checker: Checker) -> dict[str, Any]:
+def check_item(answer: AnswerIn, lang: str, checker: Checker, own: Own = ()) -> dict[str, Any]:
     """One answer checked: ``verdict``, ``status``, ``message``, ``hint``, ``hints`` (plain
-    text), ``label``. An unknown quantity is the verdict "unknown", not an error."""
+    text), ``label``. An unknown quantity is the verdict "unknown", not an error. ``own``:
+    the sheet's own answers to the names of a τ (see :func:`own_answers`)."""
     try:
-        r = checker(answer.question, answer.quantity, answer.answer, lang)
+        if own:
+            r = checker(answer.question, answer.quantity, answer.answer, lang, own=dict(own))
+        else:
+            r = checker(answer.question, answer.quantity, answer.answer, lang)
     except ValueError:
         return {
             "verdict": "unknown",
@@ -150,6 +154,35 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker) -> dict[str, Any]:
     }
 
 
+#: A sheet's own answers given with a τ: ((name, text), …), sorted (a key of the cache).
+Own = tuple[tuple[str, str], ...]
+
+
+def own_answers(sheet: Sheet, answer: AnswerIn) -> Own:
+    """For a τᵢ of ``sheet``: the sheet's own answers to the names τᵢ may use, as
+    ``(("H11", text), ("G1", text)…)`` (the last answer to each; Hⱼᵢ stands for Hᵢⱼ, H being
+    symmetric). A τ that uses H or G is then read with the sheet's own values, and its
+    expected value moves with them: an error of 3(a) or 3(b) is not counted twice. Empty
+    for any other quantity."""
+    if answer.question != "3c" or answer.quantity not in ("tau1", "tau2", "tau3", "tau4"):
+        return ()
+    row = int(answer.quantity[3:]) - 1
+    last = {a.quantity: a.answer for a in sheet.answers}
+    out: list[tuple[str, str]] = []
+    for j in range(4):
+        text = last.get(f"H[{row},{j}]", last.get(f"H[{j},{row}]"))
+        if text is not None:
+            out.append((f"H{row + 1}{j + 1}", text))
+    if f"G[{row}]" in last:
+        out.append((f"G{row + 1}", last[f"G[{row}]"]))
+    return tuple(sorted(out))
+
+
+def sheet_checks(sheet: Sheet) -> list[tuple[AnswerIn, str, Own]]:
+    """Every check a sheet needs: each answer, its language, and its own answers (τ)."""
+    return [(a, sheet.lang, own_answers(sheet, a)) for a in sheet.answers]
+
+
 class CheckCache:
     """Checks of distinct (question, quantity, answer, lang), run once each, in parallel.
 
@@ -161,32 +194,33 @@ class CheckCache:
         self._results: dict[tuple[str, str, str, str], dict[str, Any]] = {}
         self._lock = threading.Lock()
 
-    def _key(self, a: AnswerIn, lang: str) -> tuple[str, str, str, str]:
-        return (a.question, a.quantity, a.answer, lang)
+    def _key(self, a: AnswerIn, lang: str, own: Own = ()) -> tuple[Any, ...]:
+        return (a.question, a.quantity, a.answer, lang, own)
 
     def run(
         self,
-        answers: Iterable[tuple[AnswerIn, str]],
+        answers: Iterable[tuple[AnswerIn, str, Own]],
         on_done: Callable[[], None] | None = None,
     ) -> None:
-        """Check every (answer, lang) not yet checked; the first alone (it starts the
-        checker's workers), then :data:`PARALLEL_CHECKS` at a time."""
-        todo: list[tuple[AnswerIn, str]] = []
-        seen: set[tuple[str, str, str, str]] = set()
+        """Check every (answer, lang, own answers) not yet checked (see
+        :func:`sheet_checks`); the first alone (it starts the checker's workers), then
+        :data:`PARALLEL_CHECKS` at a time."""
+        todo: list[tuple[AnswerIn, str, Own]] = []
+        seen: set[tuple[Any, ...]] = set()
         repeats = 0
-        for a, lang in answers:
-            key = self._key(a, lang)
+        for a, lang, own in answers:
+            key = self._key(a, lang, own)
             if key in self._results or key in seen:
                 repeats += 1
                 continue
             seen.add(key)
-            todo.append((a, lang))
+            todo.append((a, lang, own))
 
-        def one(item: tuple[AnswerIn, str]) -> None:
-            a, lang = item
-            result = check_item(a, lang, self.checker)
+        def one(item: tuple[AnswerIn, str, Own]) -> None:
+            a, lang, own = item
+            result = check_item(a, lang, self.checker, own)
             with self._lock:
-                self._results[self._key(a, lang)] = result
+                self._results[self._key(a, lang, own)] = result
             if on_done:
                 on_done()
 
@@ -198,8 +232,8 @@ class CheckCache:
             for _ in range(repeats):
                 on_done()
 
-    def result(self, a: AnswerIn, lang: str) -> dict[str, Any]:
-        return dict(self._results[self._key(a, lang)])
+    def result(self, a: AnswerIn, lang: str, own: Own = ()) -> dict[str, Any]:
+        return dict(self._results[self._key(a, lang, own)])
 
 
 def graded(sheet: Sheet, cache: CheckCache, rule: MarkingRule | None = None) -> dict[str, Any]:
@@ -207,7 +241,7 @@ def graded(sheet: Sheet, cache: CheckCache, rule: MarkingRule | None = None) -> 
     rule = rule or load_marking_rule()
     items = []
     for a in sheet.answers:
-        r = cache.result(a, sheet.lang)
+        r = cache.result(a, sheet.lang, own_answers(sheet, a))
         items.append(
             {
                 "question": a.question,
@@ -250,5 +284,5 @@ def grade(
     rule = rule or load_marking_rule()
     mark([], dict(sheet.by_hand), rule)  # refuse bad by-hand points before checking
     cache = CheckCache(checker)
-    cache.run((a, sheet.lang) for a in sheet.answers)
+    cache.run(sheet_checks(sheet))
     return graded(sheet, cache, rule)

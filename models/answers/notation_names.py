@@ -14,7 +14,8 @@ The scheme (also in ``content/notation.toml``, ``[help]``):
 * the parameters ``a1 a2 d4 m1 m2 m3 lG1 lG2 I4 g``, with ``_`` anywhere and ``lg1`` for
   lG1; the shorthands ``c1 s2 c12 s124…`` (cos, sin of the sum of θ1, θ2, θ4 named by their
   indices, in any order); ``pi``;
-* names a question adds: ``H11`` … ``H44``, ``B12``, ``C112`` (C₁,₁₂), ``G3`` in τ.
+* names a question adds: ``H11`` … ``H44``, ``G3`` in τ. ``B12`` and ``C112`` (C₁,₁₂) are
+  refused everywhere with a sentence: they are what 3(c) asks to compute.
 """
 
 from __future__ import annotations
@@ -60,7 +61,8 @@ _PARAMETERS = {
 #: How a suggestion writes a parameter found by its lower-case spelling.
 _CANONICAL = {"lg1": "lG1", "lg2": "lG2"}
 _SHORTHAND = re.compile(r"(?P<f>[cs])(?P<digits>[124]{1,3})")
-_COURSE_TERM = re.compile(r"[HB][1-4][1-4]|C[1-4][1-4][1-4]|G[1-4]")
+_COURSE_TERM = re.compile(r"H[1-4][1-4]|G[1-4]")
+_COMPUTED_TERM = re.compile(r"B(?P<i>[1-4])(?P<j>[1-4])|C(?P<r>[1-4])(?P<a>[1-4])(?P<b>[1-4])")
 #: Longest name tried when looking for names written without a space (``a1c1``).
 _MAX_SPLIT = 32
 _FUNCTIONS = ("cos", "sin", "tan", "sqrt")
@@ -187,8 +189,38 @@ def _suggest(parts: tuple[str, ...]) -> str:
     return "*".join(out)
 
 
+def computed_term(flat: str, column: int = 0) -> NotationError | None:
+    """The refusal of a name of a B or C coefficient (``B12``, ``C112``, ``C121``), naming
+    the quantity to check on its own; None for any other name.
+
+    ``C121`` is the course's ``C112`` (the pair of velocities in increasing order) and
+    ``C111`` its ``B11`` (the coefficient of θ̇1²): the sentence gives the course's name.
+    """
+    m = _COMPUTED_TERM.fullmatch(flat)
+    if m is None:
+        return None
+    if m["i"]:
+        name, quantity = flat, f"B[{int(m['i']) - 1},{int(m['j']) - 1}]"
+    else:
+        row, a, b = int(m["r"]), int(m["a"]), int(m["b"])
+        if a == b:
+            name, quantity = f"B{row}{a}", f"B[{row - 1},{a - 1}]"
+        else:
+            a, b = min(a, b), max(a, b)
+            name = f"C{row}{a}{b}"
+            quantity = f"C[{row - 1},{s.C_PAIRS.index((a, b))}]"
+    if name != flat:
+        return NotationError(
+            "course_term_to_compute", name=flat, column=column, suggestion=name, quantity=quantity
+        )
+    return NotationError("course_term_to_compute", name=flat, column=column, quantity=quantity)
+
+
 def unknown(flat: str, extra: Mapping[str, Any] | None, column: int) -> NotationError:
     """The error for a name outside the scheme, with a suggestion when one is clear."""
+    computed = computed_term(flat, column)
+    if computed is not None:
+        return computed
     if _COURSE_TERM.fullmatch(flat):
         return NotationError("course_term_elsewhere", name=flat, column=column)
     if len(flat) <= _MAX_SPLIT:

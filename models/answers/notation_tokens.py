@@ -25,6 +25,7 @@ import unicodedata
 from dataclasses import dataclass, field
 
 from models.answers.notation_errors import NotationError
+from models.answers.notation_names import computed_term
 
 #: Functions of the notation (each takes one argument).
 FUNCTION_NAMES: tuple[str, ...] = ("cos", "sin", "tan", "sqrt")
@@ -192,6 +193,7 @@ class _Lexer:
             elif ch == "\\":
                 self.command()
             elif ch == ",":
+                self.course_comma(start)
                 raise NotationError(
                     "comma",
                     column=start + 1,
@@ -213,6 +215,28 @@ class _Lexer:
                 raise _character_error(text, self.i)
         self.tokens.append(Token("end", "", len(text), len(text), "", 0, self.space))
         return self.tokens
+
+    def course_comma(self, start: int) -> None:
+        """``C1,12`` (the course's label C₁,₁₂ typed as printed): say the name is ``C112``."""
+        text = self.text
+        previous = self.tokens[-1] if self.tokens else None
+        pair = text[start + 1 : start + 3]
+        if (
+            previous is not None
+            and previous.kind == "name"
+            and previous.end == start
+            and len(previous.value) == 2
+            and previous.value[0] == "C"
+            and previous.value[1] in "1234"
+            and len(pair) == 2
+            and all(c in "1234" for c in pair)
+            and not (start + 3 < len(text) and text[start + 3].isalnum())
+        ):
+            error = computed_term(previous.value + pair, previous.start + 1)
+            if error is not None:
+                error.data["name"] = text[previous.start : start + 3]
+                error.data.setdefault("suggestion", previous.value + pair)
+                raise NotationError(error.kind, **error.data)
 
     def number(self) -> None:
         text, start = self.text, self.i

@@ -21,8 +21,10 @@ from models.answers.answer_check.catalogue import (
     course_name_symbols,
     course_names,
     install,
+    name_quantity,
     quantities_by_question,
     siblings,
+    tau_row_names,
 )
 from models.answers.answer_check.diagnosis import HINT_CODES, MAX_EXPANDED_TERMS, Issue
 from models.answers.answer_check.exact import is_identically_zero
@@ -34,6 +36,7 @@ from models.answers.answer_check.verdict import (
     check_text,
     parse_answer,
     read_answer,
+    with_own_names,
 )
 
 __all__ = [
@@ -55,8 +58,11 @@ __all__ = [
     "course_names",
     "install",
     "is_identically_zero",
+    "name_quantity",
     "parse_answer",
     "quantities_by_question",
     "read_answer",
     "siblings",
+    "tau_row_names",
+    "with_own_names",
 ]

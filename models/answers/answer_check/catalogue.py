@@ -13,8 +13,8 @@ use the course's 1-based indices:
 * ``3c``: ``B[i,j]`` (coefficient of q̇ⱼ² in τᵢ), ``C[i,k]`` (coefficient of the
   product q̇ₐq̇_b in τᵢ, where (a, b) = :data:`models.derivation.symbols.C_PAIRS` [k], 1-based:
   k = 0…5 ↔ 12, 13, 14, 23, 24, 34; so ``C[0,0]`` is the course's C₁₁₂), and
-  ``tau1`` … ``tau4`` (which may use the course's names ``H11`` … ``H44`` of 3a, ``B12``,
-  ``C112`` and ``G3`` of 3c, as the printed answer does).
+  ``tau1`` … ``tau4`` (which may use the course's names ``H11`` … ``H44`` of 3a and
+  ``G1`` … ``G4`` of 3b; not ``B12`` or ``C112``, which 3(c) asks to compute).
 """
 
 from __future__ import annotations
@@ -50,8 +50,8 @@ class Quantity:
     expression. ``simplest`` marks results the question asks in their simplest form (1b,
     2a), ``up_to_constant`` the potential (any term independent of q is accepted),
     ``velocity_product`` the product of joint velocities a B or C entry multiplies in τ,
-    ``names`` the course's names the answer may use (τ: ``H11``, ``B12``, ``C112``,
-    ``G3``…), ``confusions`` the known mix-ups with another result (det ⁰J for det ²J).
+    ``names`` the course's names the answer may use (τ: ``H11``, ``G3``…), ``confusions``
+    the known mix-ups with another result (det ⁰J for det ²J).
     """
 
     id: str
@@ -71,18 +71,31 @@ def _quantity(qid: str, question: str, label: Label, expr: sp.Expr, **kw: object
 
 
 def course_names() -> dict[str, sp.Expr]:
-    """The names of the course's terms, flattened as the reader reads them: ``H11`` … ``H44``,
-    ``B11`` … ``B44``, ``C112`` … (C_{i,ab}), ``G1`` … ``G4``."""
+    """The names a τ answer may use, flattened as the reader reads them, with their derived
+    values: ``H11`` … ``H44`` (computed in 3a) and ``G1`` … ``G4`` (computed in 3b).
+
+    ``B12``, ``C112``… are not among them: they are what 3(c) asks to compute, so a τ
+    that names them would be checked with the values it was asked for (the reader refuses
+    them, and points at the quantities ``B[i,j]`` and ``C[i,k]``).
+    """
     d = derive()
     names: dict[str, sp.Expr] = {}
     for i in range(4):
         for j in range(4):
             names[f"H{i + 1}{j + 1}"] = d.H[i, j]
-            names[f"B{i + 1}{j + 1}"] = d.B[i, j]
-        for k, (a, b) in enumerate(s.C_PAIRS):
-            names[f"C{i + 1}{a}{b}"] = d.C[i, k]
         names[f"G{i + 1}"] = d.G[i]
     return names
+
+
+def tau_row_names(row: int) -> dict[str, sp.Expr]:
+    """The names of τ_{row+1} and what each multiplies there: ``H{i}{j}`` → q̈ⱼ, ``G{i}`` → 1.
+
+    τᵢ = Σⱼ Hᵢⱼ q̈ⱼ + (velocity terms) + Gᵢ: a sheet's own values of these names change
+    the expected τᵢ by (own − derived) × the factor (grading reads τ with the sheet's H, G).
+    """
+    out: dict[str, sp.Expr] = {f"H{row + 1}{j + 1}": s.qdd[j] for j in range(4)}
+    out[f"G{row + 1}"] = sp.S.One
+    return out
 
 
 def course_name_symbols() -> dict[str, sp.Symbol]:
@@ -92,11 +105,17 @@ def course_name_symbols() -> dict[str, sp.Symbol]:
     for i in range(4):
         for j in range(4):
             names[f"H{i + 1}{j + 1}"] = sp.Symbol(entry("H", i, j).latex)
-            names[f"B{i + 1}{j + 1}"] = sp.Symbol(entry("B", i, j).latex)
-        for k, (a, b) in enumerate(s.C_PAIRS):
-            names[f"C{i + 1}{a}{b}"] = sp.Symbol(entry("C", i, k).latex)
         names[f"G{i + 1}"] = sp.Symbol(entry("G", i).latex)
     return names
+
+
+def name_quantity(name: str) -> str | None:
+    """The quantity a τ name stands for: ``H12`` → ``H[0,1]``, ``G3`` → ``G[2]``; else None."""
+    if len(name) == 3 and name[0] == "H" and name[1] in "1234" and name[2] in "1234":
+        return f"H[{int(name[1]) - 1},{int(name[2]) - 1}]"
+    if len(name) == 2 and name[0] == "G" and name[1] in "1234":
+        return f"G[{int(name[1]) - 1}]"
+    return None
 
 
 _CATALOGUE: dict[str, Quantity] = {}

@@ -7,14 +7,15 @@ gets its hints from :func:`models.answers.answer_check.diagnosis.diagnose`.
 
 from __future__ import annotations
 
+import unicodedata
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Literal
 
 import sympy as sp
 
 from models.answers import notation
-from models.answers.answer_check.catalogue import Quantity, catalogue
+from models.answers.answer_check.catalogue import Quantity, catalogue, tau_row_names
 from models.answers.answer_check.diagnosis import MAX_EXPANDED_TERMS, Issue, diagnose, expanded_size
 from models.answers.answer_check.exact import exact_zero
 from models.answers.answer_check.probing import (
@@ -25,6 +26,7 @@ from models.answers.answer_check.probing import (
     depends_on,
 )
 from models.answers.notation import NotationError, Reading
+from models.answers.notation_tokens import tokenize
 
 Verdict = Literal["right", "wrong"]
 
@@ -126,14 +128,53 @@ def _note_issues(notes: frozenset[str]) -> list[Issue]:
     return out
 
 
-def check_text(quantity: str | Quantity, text: str) -> tuple[sp.Expr, CheckResult]:
+def with_own_names(quantity: str | Quantity, own: Mapping[str, sp.Expr]) -> Quantity:
+    """``quantity`` (a τᵢ) read with a sheet's own values of the names ``H11``… and ``G1``…
+
+    The names take the sheet's values, and the expected τᵢ changes by the same amounts
+    where τᵢ has them (Hᵢⱼ q̈ⱼ, Gᵢ): an error made in 3(a) or 3(b) is counted there, not a
+    second time in 3(c), and τᵢ is judged on what 3(c) adds. Names the sheet does not
+    answer keep their derived values. Any other quantity is returned unchanged.
+    """
+    q = _entry(quantity)
+    if not q.names or not q.id.startswith("tau"):
+        return q
+    row = int(q.id[3:]) - 1
+    factors = tau_row_names(row)
+    names = dict(q.names)
+    expr = q.expr
+    for name, value in own.items():
+        if name not in names:
+            continue
+        if name in factors:
+            expr = expr + (value - names[name]) * factors[name]
+        names[name] = value
+    return replace(q, expr=expr, names=names)
+
+
+def _names_used(text: str) -> set[str]:
+    """The names a text uses, flattened (``H_{11}`` → ``H11``); empty if it cannot be cut."""
+    try:
+        tokens = tokenize(unicodedata.normalize("NFC", text))
+    except NotationError:
+        return set()
+    return {t.value for t in tokens if t.kind == "name"}
+
+
+def check_text(
+    quantity: str | Quantity, text: str, own: Mapping[str, sp.Expr] | None = None
+) -> tuple[sp.Expr, CheckResult]:
     """Read ``text`` (safely) and check it: ``(parsed expression, result)``.
 
     θ3 read as a constant is said first for a wrong answer (the exercise's τ₃ writes θ̈3
-    where d̈3 is meant), last for a right one. Raises
+    where d̈3 is meant), last for a right one. ``own``: a sheet's own values of the τ
+    names (see :func:`with_own_names`). Raises
     :class:`models.answers.notation.NotationError` for text that is not a formula.
     """
     q = _entry(quantity)
+    if own:
+        used = _names_used(text)
+        q = with_own_names(q, {k: v for k, v in own.items() if k in used})
     reading = read_answer(q, text)
     result = check(q, reading.value)
     notes = _note_issues(reading.notes)

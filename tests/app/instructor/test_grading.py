@@ -206,6 +206,54 @@ def test_a_sheet_with_every_result_right_and_full_marks_by_hand_gets_16() -> Non
     )
 
 
+def _generic_lagrange(i: int) -> str:
+    v = ["th1", "th2", "d3", "th4"]
+    terms = [f"H{i}{j + 1}*{v[j]}dd" for j in range(4)]
+    terms += [f"B{i}{j + 1}*{v[j]}d^2" for j in range(4)]
+    terms += [f"C{i}{a}{b}*{v[a - 1]}d*{v[b - 1]}d" for a, b in ((1, 2), (1, 3), (1, 4))]
+    terms += [f"C{i}{a}{b}*{v[a - 1]}d*{v[b - 1]}d" for a, b in ((2, 3), (2, 4), (3, 4))]
+    return " + ".join([*terms, f"G{i}"])
+
+
+def test_the_generic_lagrange_tau_with_names_scores_nothing_on_tau() -> None:
+    """τ in the generic form, B and C named and never computed, earned 1.14 of 2 points
+    when the checker filled the names in; it is refused now, and earns 0."""
+    answers = [
+        {"question": "3c", "quantity": f"tau{i}", "answer": _generic_lagrange(i)}
+        for i in (1, 2, 3, 4)
+    ]
+    result = grade(Sheet.model_validate({"answers": answers, "lang": "en"}))
+    assert [i["verdict"] for i in result["items"]] == ["invalid"] * 4
+    assert all("3(c) asks you to compute" in i["hints"][0] for i in result["items"])
+    assert result["points"]["3c"] == 0 and result["total"] == 0
+
+
+def test_tau_is_read_with_the_sheets_own_h_and_g() -> None:
+    """A wrong H11 (3a) and a wrong G3 (3b) are counted once: τ1 and τ3 written with the
+    names are read with the sheet's own values and judged on what 3(c) adds. A τ written
+    out in full is still compared with the derived τ, whatever the sheet's H."""
+    b12 = "-a1*s2*(m2*lG2 + m3*a2)"
+    tau1 = f"H11*th1dd + H12*th2dd + H14*th4dd + {b12}*th2d^2 + 2*{b12}*th1d*th2d"
+    answers = [
+        {"question": "3a", "quantity": "H[0,0]", "answer": "m1*lG1^2"},  # wrong
+        {"question": "3b", "quantity": "G[2]", "answer": "m3*g"},  # wrong: the sign
+        {"question": "3c", "quantity": "tau1", "answer": tau1},
+        {"question": "3c", "quantity": "tau3", "answer": "H33*d3dd + G3"},
+        {"question": "3c", "quantity": "tau3", "answer": "m3*d3dd + m3*g"},  # its own G3 in full
+        {"question": "3c", "quantity": "tau4", "answer": right_answers()["tau4"][1]},
+    ]
+    result = grade(Sheet.model_validate({"answers": answers, "lang": "en"}))
+    got = [(i["quantity"], i["verdict"]) for i in result["items"]]
+    assert got == [
+        ("H[0,0]", "wrong"),
+        ("G[2]", "wrong"),
+        ("tau1", "right"),
+        ("tau3", "right"),
+        ("tau3", "wrong"),  # written out, the carried sign is not the names' business
+        ("tau4", "right"),
+    ]
+
+
 @pytest.fixture(scope="module")
 def client() -> TestClient:
     return TestClient(create_app())

@@ -396,10 +396,33 @@ def test_parse_answer_refuses(text: str) -> None:
 
 def test_course_names_only_for_tau() -> None:
     assert ac.check_text("tau4", "H41*th1dd + H42*th2dd + H44*th4dd")[1].verdict == "right"
-    for text in ("H11*th1d^2", "B12*th2d^2", "C112*th1d*th2d"):
+    assert ac.check_text("tau3", "H33*d3dd + G3")[1].verdict == "right"
+    for text in ("H11*th1d^2", "G3"):
         with pytest.raises(NotationError) as caught:
             ac.check_text("2T", text)
         assert caught.value.kind == "course_term_elsewhere"
+
+
+def _generic_lagrange(i: int) -> str:
+    """τᵢ in the generic form Σⱼ Hᵢⱼ q̈ⱼ + Σⱼ Bᵢⱼ q̇ⱼ² + Σ_{a<b} C_{i,ab} q̇ₐq̇_b + Gᵢ, which
+    names every coefficient and computes none."""
+    v = ["th1", "th2", "d3", "th4"]
+    terms = [f"H{i}{j + 1}*{v[j]}dd" for j in range(4)]
+    terms += [f"B{i}{j + 1}*{v[j]}d^2" for j in range(4)]
+    terms += [f"C{i}{a}{b}*{v[a - 1]}d*{v[b - 1]}d" for a, b in s.C_PAIRS]
+    return " + ".join([*terms, f"G{i}"])
+
+
+@pytest.mark.parametrize("i", [1, 2, 3, 4])
+def test_the_generic_lagrange_form_is_refused_in_tau(i: int) -> None:
+    """B and C are what 3(c) asks to compute: a τ that names them is not filled with their
+    values (it would be right with no computation done), it is refused with a sentence."""
+    with pytest.raises(NotationError) as caught:
+        ac.check_text(f"tau{i}", _generic_lagrange(i))
+    assert caught.value.kind == "course_term_to_compute"
+    assert caught.value.data["quantity"] == f"B[{i - 1},0]"
+    assert str(caught.value).startswith(f"B{i}1 (column ")
+    assert "is what 3(c) asks you to compute: write its expression, or check" in str(caught.value)
 
 
 def test_check_refuses_text() -> None:

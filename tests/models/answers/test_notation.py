@@ -194,8 +194,33 @@ def test_course_terms_only_where_given() -> None:
     h = {"H11": sp.Symbol("h"), "C112": sp.Symbol("c"), "G3": sp.Symbol("g3")}
     assert parse("H11 + C_{1,12} + G_3", h) == sp.Symbol("h") + sp.Symbol("c") + sp.Symbol("g3")
     assert parse(r"C_{112} + H_{11}", h) == sp.Symbol("c") + sp.Symbol("h")
-    for text in ("H11", "B12", "C112", "G3"):
+    for text in ("H11", "G3"):
         assert kind(text) == "course_term_elsewhere"
+    for text in ("B12", "C112", "C121", "C1,12", "C_{1,12}"):
+        assert kind(text) == "course_term_to_compute"
+
+
+@pytest.mark.parametrize(
+    ("text", "quantity", "suggestion"),
+    [
+        ("B12", "B[0,1]", None),
+        ("B_{21}", "B[1,0]", None),
+        ("C112", "C[0,0]", None),
+        ("C121", "C[0,0]", "C112"),  # the pair in increasing order
+        ("C1,12", "C[0,0]", "C112"),  # the label C₁,₁₂ typed as printed: not a decimal comma
+        ("C234", "C[1,5]", None),
+        ("C111", "B[0,0]", "B11"),  # the coefficient of θ̇1² is B11
+    ],
+)
+def test_b_and_c_names_point_at_the_quantity_to_check(
+    text: str, quantity: str, suggestion: str | None
+) -> None:
+    with pytest.raises(NotationError) as caught:
+        read(text)
+    assert caught.value.kind == "course_term_to_compute"
+    assert caught.value.data["quantity"] == quantity
+    assert caught.value.data.get("suggestion") == suggestion
+    assert "3(c) asks you to compute" in str(caught.value)
 
 
 def test_vectors_for_the_printed_answers() -> None:

@@ -31,6 +31,7 @@ from models.answers import answer_check as ac
 from models.answers.notation import NotationError
 
 R, W, X = "right", "wrong", "invalid"
+TO_COMPUTE = "course_term_to_compute"
 
 # The full expansion of 2T, as pasted from a sheet (about 360 characters).
 TWO_T = (
@@ -231,8 +232,10 @@ ANSWERS: list[tuple[str, str, str, str | None]] = [
     ("C[0,0]", "-a1*s2*(m2*lG2 + m3*a2)", W, "factor"),
     ("C[0,0]", "-2a1 s2(m2 lG2 + m3 a2)", R, None),  # s2(…) is s2 times (…)
     ("C[1,0]", "0", R, None),
-    ("tau1", "H11*th1dd + H12*th2dd + H14*th4dd + B12*th2d^2 + C112*th1d*th2d", R, None),
-    ("tau1", "H11 θ1'' + H12 θ2'' + H14 θ4'' + B12 θ2'² + C112 θ1' θ2'", R, None),
+    # B and C are what 3(c) asks to compute: a τ that names them is refused.
+    ("tau1", "H11*th1dd + H12*th2dd + H14*th4dd + B12*th2d^2 + C112*th1d*th2d", X, TO_COMPUTE),
+    ("tau1", "H11 θ1'' + H12 θ2'' + H14 θ4'' + B12 θ2'² + C112 θ1' θ2'", X, TO_COMPUTE),
+    ("tau1", "H11*th1dd + H12*th2dd + H14*th4dd + C121*th1d*th2d", X, TO_COMPUTE),
     (
         "tau1",
         "H11*th1dd + H12*th2dd + H14*th4dd - a1*s2*(m2*lG2 + m3*a2)*th2d^2"
@@ -247,15 +250,20 @@ ANSWERS: list[tuple[str, str, str, str | None]] = [
         W,
         "sign_terms",
     ),  # the printed τ1
-    ("tau1", "H11*th1dd + H12*th2dd + H14*th4dd + B12*th2d^2", W, "missing_terms"),
+    (
+        "tau1",
+        "H11*th1dd + H12*th2dd + H14*th4dd - a1*s2*(m2*lG2 + m3*a2)*th2d^2",
+        W,
+        "missing_terms",
+    ),
     (
         "tau1",
         r"H_{11}\ddot{\theta}_1 + H_{12}\ddot{\theta}_2 + H_{14}\ddot{\theta}_4"
         r" + B_{12}\dot{\theta}_2^2 + C_{112}\dot{\theta}_1\dot{\theta}_2",
-        R,
-        None,
+        X,
+        TO_COMPUTE,
     ),
-    ("tau2", "H21*th1dd + H22*th2dd + H24*th4dd + B21*th1d^2", R, None),
+    ("tau2", "H21*th1dd + H22*th2dd + H24*th4dd + B21*th1d^2", X, TO_COMPUTE),
     ("tau2", "H21 th1dd + H22 th2dd + H24 th4dd + a1 s2 (m2 lG2 + m3 a2) th1d²", R, None),
     ("tau3", "m3*d3dd - m3*g", R, None),
     ("tau3", "H33*d3'' + G3", R, None),
