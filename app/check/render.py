@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 import sympy as sp
+from sympy.printing.str import StrPrinter
 
 from app.html import typeset
 from models.answers import notation
@@ -28,6 +29,7 @@ def _plain_names() -> dict[sp.Basic, sp.Symbol]:
             names.update({x: sp.Symbol(f"θ{k}"), v: sp.Symbol(f"θ̇{k}"), a: sp.Symbol(f"θ̈{k}")})
     for name, sym in s.PARAMETERS.items():
         names[sym] = sp.Symbol(name)
+    names[sp.pi] = sp.Symbol("π")
     for digits in ("1", "2", "4", "12", "14", "24", "124"):
         for letter in "cs":
             names[sp.Symbol(f"{letter}_{{{digits}}}", real=True)] = sp.Symbol(f"{letter}{digits}")
@@ -37,12 +39,19 @@ def _plain_names() -> dict[sp.Basic, sp.Symbol]:
 _PLAIN = _plain_names()
 
 
+class _PlainPrinter(StrPrinter):
+    """sympy's text printer, with the course's |x| for sympy's ``Abs(x)``."""
+
+    def _print_Abs(self, expr: sp.Abs) -> str:
+        return f"|{self._print(expr.args[0])}|"
+
+
 def plain(expr: Any) -> str:
-    """An expression in the course's plain notation, for text (``a2*c12*θ̇1``)."""
+    """An expression in the course's plain notation, for text (``a2*c12*θ̇1``, ``|c1|``)."""
     shown = notation.course_shorthand(expr)
     if hasattr(shown, "xreplace"):
         shown = shown.xreplace(_PLAIN)
-    return sp.sstr(shown).replace("**", "^")
+    return _PlainPrinter().doprint(shown).replace("**", "^")
 
 
 def item(expr: Any) -> dict[str, str]:

@@ -39,7 +39,7 @@ from typing import Any
 import sympy as sp
 
 from models.answers.notation_errors import NotationError
-from models.answers.notation_names import resolve
+from models.answers.notation_names import glued_function, is_name, resolve
 from models.answers.notation_tokens import Token, tokenize
 from models.derivation import symbols as s
 
@@ -421,6 +421,8 @@ class _Parser:
         if token.kind == "name":
             self.advance()
             self.count(token)
+            if self.tok.kind == "open" and not token.dots and not is_name(token.value, self.names):
+                self.glued_function(token)
             value, notes = resolve(token.value, token.dots, self.names, token.start + 1)
             self.notes.update(notes)
             return _Value(value)
@@ -432,6 +434,25 @@ class _Parser:
             return self.fraction(depth)
         self.not_an_atom(token)
         raise AssertionError  # pragma: no cover
+
+    def glued_function(self, token: Token) -> None:
+        """``a1cos(θ1)``: refuse with the suggestion ``a1*cos(θ1)``."""
+        parts = glued_function(token.value, self.names)
+        if parts is None:
+            return
+        depth, k = 0, self.k
+        while k < len(self.tokens) and self.tokens[k].kind != "end":
+            kind = self.tokens[k].kind
+            depth += 1 if kind == "open" else -1 if kind == "close" else 0
+            if depth == 0:
+                break
+            k += 1
+        end = self.tokens[k].end if k < len(self.tokens) else len(self.text)
+        argument = self.text[self.tok.start : end]
+        suggestion = "*".join(parts[:-1]) + f"*{parts[-1]}{argument}"
+        raise NotationError(
+            "glued_names", name=token.text, column=token.start + 1, suggestion=suggestion[:60]
+        )
 
     def number(self, token: Token) -> sp.Expr:
         try:

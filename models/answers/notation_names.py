@@ -63,6 +63,21 @@ _CANONICAL = {"lg1": "lG1", "lg2": "lG2"}
 _SHORTHAND = re.compile(r"(?P<f>[cs])(?P<digits>[124]{1,3})")
 _COURSE_TERM = re.compile(r"H[1-4][1-4]|G[1-4]")
 _COMPUTED_TERM = re.compile(r"B(?P<i>[1-4])(?P<j>[1-4])|C(?P<r>[1-4])(?P<a>[1-4])(?P<b>[1-4])")
+#: Words for numbers a student may type, and the number to write instead.
+NUMBER_WORDS: dict[str, str] = {
+    "zéro": "0",
+    "zero": "0",
+    "nul": "0",
+    "nulle": "0",
+    "un": "1",
+    "one": "1",
+    "deux": "2",
+    "two": "2",
+    "demi": "1/2",
+    "half": "1/2",
+}
+
+
 #: Longest name tried when looking for names written without a space (``a1c1``).
 _MAX_SPLIT = 32
 _FUNCTIONS = ("cos", "sin", "tan", "sqrt")
@@ -175,6 +190,20 @@ def _split(flat: str, extra_names: frozenset[str]) -> tuple[str, ...] | None:
     return found if found is not None and len(found) > 1 else None
 
 
+def glued_function(flat: str, extra: Mapping[str, Any] | None = None) -> tuple[str, ...] | None:
+    """``a1cos`` before a bracket: the names and the function run together (a1, cos), else
+    None (the argument in brackets follows, so the function may end the name)."""
+    for f in _FUNCTIONS:
+        prefix = flat[: -len(f)]
+        if flat.endswith(f) and prefix and len(prefix) <= _MAX_SPLIT:
+            if is_name(prefix, extra):
+                return (prefix, f)
+            parts = _split(prefix, frozenset(extra or ()))
+            if parts is not None:
+                return (*parts, f)
+    return None
+
+
 def _suggest(parts: tuple[str, ...]) -> str:
     """``a1*c1``, or ``cos(th1)`` for a function followed by its argument."""
     out: list[str] = []
@@ -223,6 +252,13 @@ def unknown(flat: str, extra: Mapping[str, Any] | None, column: int) -> Notation
         return computed
     if _COURSE_TERM.fullmatch(flat):
         return NotationError("course_term_elsewhere", name=flat, column=column)
+    if flat.lower() in NUMBER_WORDS:
+        return NotationError(
+            "word", word=flat, column=column, suggestion=NUMBER_WORDS[flat.lower()]
+        )
+    if flat.lower() in _FUNCTIONS and flat != flat.lower():
+        # Sin(θ2), COS θ1: a function written with capitals.
+        return NotationError("unknown_name", name=flat, column=column, suggestion=flat.lower())
     if len(flat) <= _MAX_SPLIT:
         parts = _split(flat, frozenset(extra or ()))
         if parts is not None:

@@ -25,7 +25,7 @@ import unicodedata
 from dataclasses import dataclass, field
 
 from models.answers.notation_errors import NotationError
-from models.answers.notation_names import computed_term
+from models.answers.notation_names import NUMBER_WORDS, computed_term
 
 #: Functions of the notation (each takes one argument).
 FUNCTION_NAMES: tuple[str, ...] = ("cos", "sin", "tan", "sqrt")
@@ -109,8 +109,36 @@ def _fragment(text: str, start: int, end: int | None = None) -> str:
     return text[start : max(end, start + 1)][:40]
 
 
+def _word_at(text: str, i: int) -> tuple[int, str] | None:
+    """The run of letters around ``text[i]`` (a letter), if it is a word of two letters or
+    more: ``(start, word)``."""
+    start, end = i, i + 1
+    while start > 0 and text[start - 1].isalpha():
+        start -= 1
+    while end < len(text) and text[end].isalpha():
+        end += 1
+    word = text[start:end]
+    return (start, word) if len(word) >= 2 else None
+
+
 def _character_error(text: str, i: int) -> NotationError:
     ch = text[i]
+    if unicodedata.category(ch) == "No" and "FRACTION" in unicodedata.name(ch, ""):
+        # ½, ¾: a fraction as one character (NFKC writes it 1⁄2).
+        parts = unicodedata.normalize("NFKC", ch).replace("\u2044", "/")
+        return NotationError("fraction_character", column=i + 1, character=ch, suggestion=parts)
+    if ch.isalpha() and unicodedata.name(ch, "").startswith("LATIN"):
+        # é, ç: on a French keyboard, but no name of the notation has one.
+        found = _word_at(text, i)
+        if found is not None:
+            start, word = found
+            return NotationError(
+                "word",
+                column=start + 1,
+                word=word,
+                suggestion=NUMBER_WORDS.get(word.lower(), ""),
+            )
+        return NotationError("accented_letter", column=i + 1, character=ch)
     name = unicodedata.name(ch, "?")
     kind = (
         "invisible_character"
@@ -480,6 +508,9 @@ def tokenize(text: str) -> list[Token]:
     """The tokens of ``text`` (NFC-normalised beforehand by the caller), ending with ``end``.
 
     Raises :class:`models.answers.notation_errors.NotationError` for a character or a LaTeX
-    command outside the notation.
+    command outside the notation. An equation (``τ3 = m3 (d3dd + g)``) is refused as such
+    before any character of its left-hand side is.
     """
+    if "=" in text:
+        raise NotationError("equation", column=text.index("=") + 1)
     return _Lexer(text).run()

@@ -51,7 +51,8 @@ class Quantity:
     2a), ``up_to_constant`` the potential (any term independent of q is accepted),
     ``velocity_product`` the product of joint velocities a B or C entry multiplies in τ,
     ``names`` the course's names the answer may use (τ: ``H11``, ``G3``…), ``confusions``
-    the known mix-ups with another result (det ⁰J for det ²J).
+    the known mix-ups with another result (det ⁰J for det ²J), ``sign_code`` the hint of an
+    answer of the wrong sign (G: ``gravity_sign``, which names the convention G = ∂V/∂q).
     """
 
     id: str
@@ -64,6 +65,7 @@ class Quantity:
     velocity_product: sp.Expr | None = None
     names: Mapping[str, sp.Expr] | None = None
     confusions: tuple[Confusion, ...] = ()
+    sign_code: str = "sign"
 
 
 def _quantity(qid: str, question: str, label: Label, expr: sp.Expr, **kw: object) -> Quantity:
@@ -178,7 +180,7 @@ def _build() -> dict[str, Quantity]:
         for j in range(4):
             out.append(_quantity(f"H[{i},{j}]", "3a", entry("H", i, j), d.H[i, j]))
     for i in range(4):
-        out.append(_quantity(f"G[{i}]", "3b", entry("G", i), d.G[i]))
+        out.append(_quantity(f"G[{i}]", "3b", entry("G", i), d.G[i], sign_code="gravity_sign"))
     out.append(_quantity("V", "3b", LABELS["V"], d.V, up_to_constant=True))
     for i in range(4):
         for j in range(4):

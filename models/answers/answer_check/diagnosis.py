@@ -20,6 +20,7 @@ import numpy as np
 import sympy as sp
 
 from models.answers.answer_check.catalogue import Quantity, siblings
+from models.answers.answer_check.exact import exact_zero
 from models.answers.answer_check.probing import (
     ALL_SYMBOLS,
     COUNTERPART,
@@ -48,6 +49,8 @@ HINT_CODES: tuple[str, ...] = (
     "should_be_zero",  # the expected result is 0
     "is_not_zero",  # the answer is 0, the expected result is not
     "sign",  # the whole answer has the wrong sign
+    "gravity_sign",  # G with the wrong sign: the convention G = ∂V/∂q (3b)
+    "tiny_difference",  # equal but for a tiny amount ({difference}: 1e-9, a rounded decimal)
     "factor",  # the answer is a constant multiple of the expected result ({factor})
     "coefficient_only",  # a B or C entry written with its velocity product ({product})
     "missing_square",  # {variable} to the power {used} where the result has a square
@@ -272,12 +275,18 @@ class _Analysis:
         explained: set[int] = set()
         for ia, a in enumerate(ra[:8]):
             for e in re_[:8]:
-                if close(p(_sin_cos_swapped(a)), p(e)):
+                swapped = _sin_cos_swapped(a)
+                if close(p(swapped), p(e)) and explains(swapped, e, True):
                     self.sin_cos = True
                     explained.add(ia)
                     break
                 hit = next(
-                    ((x, y) for x, y in _substitutions(a, e) if close(p(a.xreplace({x: y})), p(e))),
+                    (
+                        (x, y)
+                        for x, y in _substitutions(a, e)
+                        if close(p(a.xreplace({x: y})), p(e))
+                        and explains(a.xreplace({x: y}), e, True)
+                    ),
                     None,
                 )
                 if hit is not None:
@@ -319,35 +328,58 @@ def _power_issue(q: Quantity, answer: sp.Expr, probe: Probe) -> Issue | None:
     return Issue(code, {"variable": x, "used": sp.Integer(used), "expected": sp.Integer(expected)})
 
 
-def _other_quantity(q: Quantity, va: np.ndarray, probe: Probe) -> Issue | None:
+def _other_quantity(
+    q: Quantity, answer: sp.Expr, va: np.ndarray, probe: Probe, small: bool
+) -> Issue | None:
     for other in siblings(q):
-        if close(va, probe(other.expr)):
+        if close(va, probe(other.expr)) and explains(answer, other.expr, small):
             return Issue("other_quantity", {"label": Label(other.label, other.latex)})
     return None
 
 
-def _whole(q: Quantity, answer: sp.Expr, probe: Probe) -> Issue | None:
-    """One mistake of the whole answer, if there is one."""
+def explains(candidate: sp.Expr, expected: sp.Expr, small: bool) -> bool:
+    """Whether ``candidate`` (the answer with a mistake undone) equals ``expected``
+    **exactly**, as the verdict decides: a hint found by the probes is given only when it
+    explains the whole difference (a difference of 1e-9 is no sine for a cosine). Where the
+    exact test cannot tell (roots, too large to expand), the probes stand."""
+    if not small:
+        return True
+    return exact_zero(candidate - expected, simplify=False) is not False
+
+
+def _whole(q: Quantity, answer: sp.Expr, probe: Probe, small: bool = True) -> Issue | None:
+    """One mistake of the whole answer, if there is one (each confirmed exactly)."""
     expected = q.expr
     va, ve = probe(answer), probe(expected)
-    if close(va, -ve):
-        return Issue("sign")
+    if close(va, -ve) and explains(-answer, expected, small):
+        return Issue(q.sign_code)
     ratio = constant_ratio(va, ve)
     if ratio is not None:
-        return Issue("factor", {"factor": sp.Rational(ratio.numerator, ratio.denominator)})
-    if q.velocity_product is not None and close(va, probe(expected * q.velocity_product)):
+        factor = sp.Rational(ratio.numerator, ratio.denominator)
+        if explains(answer / factor, expected, small):
+            return Issue("factor", {"factor": factor})
+    if (
+        q.velocity_product is not None
+        and close(va, probe(expected * q.velocity_product))
+        and explains(answer, expected * q.velocity_product, small)
+    ):
         return Issue("coefficient_only", {"product": q.velocity_product})
     power = _power_issue(q, answer, probe)
     if power is not None:
-        return power
-    if close(probe(_sin_cos_swapped(answer)), ve):
+        x, k = power.data["variable"], power.data["used"] - power.data["expected"]
+        if explains(answer, expected * x**k, small):
+            return power
+    swapped = _sin_cos_swapped(answer)
+    if swapped != answer and close(probe(swapped), ve) and explains(swapped, expected, small):
         return Issue("sin_cos")
     for x, y in _substitutions(answer, expected):
-        if close(probe(answer.xreplace({x: y})), ve):
+        moved = answer.xreplace({x: y})
+        if close(probe(moved), ve) and explains(moved, expected, small):
             return Issue("wrong_variable", {"used": x, "expected": y})
     for shift in _SHIFTS:
         used = sorted(answer.free_symbols & set(shift), key=str)
-        if len(used) > 1 and close(probe(answer.xreplace(shift)), ve):
+        moved = answer.xreplace(shift)
+        if len(used) > 1 and close(probe(moved), ve) and explains(moved, expected, small):
             return Issue("wrong_variables", {"used": used, "expected": [shift[x] for x in used]})
     return None
 
@@ -369,14 +401,14 @@ def diagnose(q: Quantity, answer: sp.Expr, probe: Probe, small: bool) -> list[Is
     expected = q.expr
     va, ve = probe(answer), probe(expected)
     for confusion in q.confusions:
-        if close(va, probe(confusion.expr)):
+        if close(va, probe(confusion.expr)) and explains(answer, confusion.expr, small):
             return [Issue(confusion.code, {"label": confusion.label})]
-    if is_zero_values(ve):
+    if expected == 0 or (is_zero_values(ve) and not small):
         return [Issue("should_be_zero")]
-    if is_zero_values(va):
+    if answer == 0 or (is_zero_values(va) and not small):
         return [Issue("is_not_zero")]
-    other = _other_quantity(q, va, probe)
-    whole = _whole(q, answer, probe)
+    other = _other_quantity(q, answer, va, probe, small)
+    whole = _whole(q, answer, probe, small)
     if whole is not None:
         return [whole] + ([other] if other else [])
     issues = _by_terms(q, answer, probe, small)

@@ -15,7 +15,7 @@ from fractions import Fraction
 import numpy as np
 import sympy as sp
 
-from models.answers.answer_check.exact import ANGLES
+from models.answers.answer_check.exact import ANGLES, exact_zero
 from models.derivation import symbols as s
 
 #: Number of random configurations of the numeric probes.
@@ -64,8 +64,8 @@ _UNARY: dict[type, Callable[[np.ndarray], np.ndarray]] = {
 }
 
 
-def _default_env() -> dict[sp.Symbol, np.ndarray]:
-    rng = np.random.default_rng(20240517)  # fixed: the same answer always gets the same hints
+def _default_env(seed: int = 20240517) -> dict[sp.Symbol, np.ndarray]:
+    rng = np.random.default_rng(seed)  # fixed: the same answer always gets the same hints
     return {sym: rng.uniform(lo, hi, PROBES).astype(complex) for sym, (lo, hi) in _RANGES.items()}
 
 
@@ -80,8 +80,10 @@ class Probe:
         if env is None:
             env = _default_env()
         self.env: dict[sp.Symbol, np.ndarray] = dict(env)
+        #: The number of configurations (PROBES, or more for a scan).
+        self.n = len(next(iter(self.env.values())))
         for sym, value in (fixed or {}).items():
-            self.env[sym] = np.full(PROBES, value, dtype=complex)
+            self.env[sym] = np.full(self.n, value, dtype=complex)
         self._cache: dict[sp.Basic, np.ndarray] = {}
 
     def __call__(self, e: sp.Basic) -> np.ndarray:
@@ -98,18 +100,18 @@ class Probe:
             got = self.env.get(e)
             if got is None:  # a symbol of no kind we know: still a consistent random value
                 seed = sum(ord(ch) for ch in e.name)
-                got = np.random.default_rng(seed).uniform(0.5, 2, PROBES).astype(complex)
+                got = np.random.default_rng(seed).uniform(0.5, 2, self.n).astype(complex)
                 self.env[e] = got
             return got
         if e.is_number:
-            return np.full(PROBES, complex(sp.N(e, 17)), dtype=complex)
+            return np.full(self.n, complex(sp.N(e, 17)), dtype=complex)
         if isinstance(e, sp.Add):
-            total = np.zeros(PROBES, dtype=complex)
+            total = np.zeros(self.n, dtype=complex)
             for arg in e.args:
                 total = total + self(arg)
             return total
         if isinstance(e, sp.Mul):
-            prod = np.ones(PROBES, dtype=complex)
+            prod = np.ones(self.n, dtype=complex)
             for arg in e.args:
                 prod = prod * self(arg)
             return prod
@@ -123,7 +125,7 @@ class Probe:
             return fn(self(e.args[0]))
         # Anything else (rare): sympy's own numeric evaluation, point by point.
         out = []
-        for k in range(PROBES):
+        for k in range(self.n):
             point = {x: sp.Float(v[k].real, 17) for x, v in self.env.items() if x in e.free_symbols}
             out.append(complex(sp.N(e.xreplace(point), 17)))
         return np.array(out, dtype=complex)
@@ -198,10 +200,20 @@ _SPECIAL_VALUES: tuple[tuple[sp.Expr, float], ...] = (
 RANGE_STEP_DEG = 5
 
 
+def _exactly_zero_at(diff: sp.Expr, point: Mapping[sp.Symbol, sp.Expr]) -> bool:
+    """Whether ``diff`` vanishes at ``point`` exactly (the probes' tolerance would take a
+    difference of 1e-9 for a zero); where the exact test cannot tell, the probes decide."""
+    verdict = exact_zero(diff.xreplace(dict(point)), simplify=False)
+    if verdict is None:
+        return is_zero_values(Probe(fixed={x: float(v) for x, v in point.items()})(diff))
+    return verdict
+
+
 def special_configurations(diff: sp.Expr) -> list[list[tuple[sp.Symbol, sp.Expr]]]:
     """Configurations where ``diff`` vanishes though it is not 0: each a list of conditions.
 
     Single conditions first (θ2 = 0, θ1 = π/2, d3 = 0…, at most four), else q = 0 as a whole.
+    Each is found by the probes and confirmed exactly.
     """
     found: list[list[tuple[sp.Symbol, sp.Expr]]] = []
     for x in (*ANGLES, s.d3):
@@ -209,38 +221,92 @@ def special_configurations(diff: sp.Expr) -> list[list[tuple[sp.Symbol, sp.Expr]
             continue
         values = _SPECIAL_VALUES if x != s.d3 else _SPECIAL_VALUES[:1]
         for exact, value in values:
-            if is_zero_values(Probe(fixed={x: value})(diff)):
+            if is_zero_values(Probe(fixed={x: value})(diff)) and _exactly_zero_at(diff, {x: exact}):
                 found.append([(x, exact)])
     if not found and diff.free_symbols & set(s.q):
-        if is_zero_values(Probe(fixed={x: 0.0 for x in s.q})(diff)):
+        if is_zero_values(Probe(fixed={x: 0.0 for x in s.q})(diff)) and _exactly_zero_at(
+            diff, {x: sp.S.Zero for x in s.q}
+        ):
             found.append([(x, sp.S.Zero) for x in s.q])
     return found[:4]
 
 
-def equal_ranges(diff: sp.Expr) -> list[tuple[sp.Symbol, sp.Expr, sp.Expr]]:
-    """Ranges of one angle on which ``diff`` vanishes (whatever the other variables), though
-    it is not 0 everywhere: ``[(θ2, 0, π)]`` for ``sqrt(1 - cos(θ2)²) − sin(θ2)``.
+#: The angles, and their sums, a condition may be stated on (θ1, θ2, θ4, θ1 + θ2…): the
+#: course's shorthands c12, s124 are of sums.
+ANGLE_SUMS: tuple[tuple[sp.Symbol, ...], ...] = (
+    (s.theta1,),
+    (s.theta2,),
+    (s.theta4,),
+    (s.theta1, s.theta2),
+    (s.theta2, s.theta4),
+    (s.theta1, s.theta4),
+    (s.theta1, s.theta2, s.theta4),
+)
+_PHI = sp.Dummy("phi", real=True)
+_DEGREES = tuple(range(-180, 181, RANGE_STEP_DEG))
 
-    The angle is scanned over [−π, π] in steps of :data:`RANGE_STEP_DEG` degrees; a range
-    is reported when it covers at least three steps, its ends as multiples of the step.
-    """
-    found: list[tuple[sp.Symbol, sp.Expr, sp.Expr]] = []
-    degrees = list(range(-180, 181, RANGE_STEP_DEG))
-    for x in ANGLES:
-        if x not in diff.free_symbols:
+
+def _zero_degrees(diff: sp.Expr, angles: tuple[sp.Symbol, ...], seed: int) -> list[bool]:
+    """For each scanned value φ of the sum of ``angles``: whether ``diff`` vanishes at every
+    probe (the other variables random, the first angle set so that the sum is φ)."""
+    first, rest = angles[0], angles[1:]
+    e = diff.xreplace({first: _PHI - sp.Add(*rest)})
+    base = _default_env(seed)
+    n = len(_DEGREES)
+    env = {x: np.tile(v, n) for x, v in base.items()}
+    env[_PHI] = np.repeat(np.radians(np.array(_DEGREES, dtype=float)), PROBES).astype(complex)
+    values = Probe(env=env)(e).reshape(n, PROBES)
+    return [is_zero_values(row) for row in values]
+
+
+def _runs(zero: list[bool]) -> list[tuple[int, int]]:
+    """The runs of at least three zeros, as (first, last) indices."""
+    out, k = [], 0
+    while k < len(zero):
+        if not zero[k]:
+            k += 1
             continue
-        zero = [is_zero_values(Probe(fixed={x: math.radians(d)})(diff)) for d in degrees]
+        start = k
+        while k < len(zero) and zero[k]:
+            k += 1
+        if k - start >= 3:
+            out.append((start, k - 1))
+    return out
+
+
+def equal_ranges(diff: sp.Expr) -> list[tuple[sp.Expr, sp.Expr, sp.Expr]]:
+    """Ranges of one angle, or of a sum of angles, on which ``diff`` vanishes (whatever the
+    other variables), though it is not 0 everywhere: ``[(θ2, 0, π)]`` for
+    ``sqrt(1 - cos(θ2)²) − sin(θ2)``, ``[(θ1 + θ2, −π/2, π/2)]`` for
+    ``sqrt(1 - sin(θ1 + θ2)²) − cos(θ1 + θ2)``.
+
+    Each sum of :data:`ANGLE_SUMS` is scanned over [−π, π] in steps of
+    :data:`RANGE_STEP_DEG` degrees, with two independent draws of the other variables: a
+    condition on the wrong angle depends on the draw (a condition on θ1 alone, when the
+    truth is on θ1 + θ2, narrows with each random θ2), so a range is kept only when both
+    draws give it. The sum whose ranges cover the most is stated, or none.
+    """
+    best: list[tuple[sp.Expr, sp.Expr, sp.Expr]] = []
+    best_cover = 0
+    for angles in ANGLE_SUMS:
+        if not set(angles) <= diff.free_symbols:
+            continue
+        zero = _zero_degrees(diff, angles, 20240517)
         if all(zero) or sum(zero) < 3:
             continue
-        k = 0
-        while k < len(zero):
-            if not zero[k]:
-                k += 1
-                continue
-            start = k
-            while k < len(zero) and zero[k]:
-                k += 1
-            if k - start >= 3:
-                lo, hi = degrees[start], degrees[k - 1]
-                found.append((x, sp.pi * sp.Rational(lo, 180), sp.pi * sp.Rational(hi, 180)))
-    return found[:3]
+        if _zero_degrees(diff, angles, 20240518) != zero:
+            continue
+        runs = _runs(zero)
+        cover = sum(b - a for a, b in runs)
+        if runs and cover > best_cover:
+            angle = sp.Add(*angles)
+            best_cover = cover
+            best = [
+                (
+                    angle,
+                    sp.pi * sp.Rational(_DEGREES[a], 180),
+                    sp.pi * sp.Rational(_DEGREES[b], 180),
+                )
+                for a, b in runs
+            ]
+    return best[:3]

@@ -111,11 +111,27 @@ def check(quantity: str | Quantity, expr: sp.Expr) -> CheckResult:
     if exact is None and close(va, ve):
         # Equal at every probe, but the exact test did not conclude (Abs, sqrt…).
         return CheckResult(q.id, "right", (Issue("numerically_equal"),), exact=False)
+    if exact is False and close(va, ve):
+        # Equal but for a tiny amount (1e-9, a rounded decimal): no mistake of the
+        # course explains it, so no other hint is given.
+        return CheckResult(q.id, "wrong", (Issue("tiny_difference", {"difference": _shown(diff)}),))
     if q.up_to_constant and not any(depends_on(probe, diff, x) for x in JOINT_SYMBOLS):
         constant = sp.factor(diff) if expanded_size(diff) <= 40 else diff
         return CheckResult(q.id, "right", (Issue("up_to_constant", {"constant": constant}),))
     return CheckResult(
         q.id, "wrong", tuple(diagnose(q, answer, probe, small)), exact=exact is False
+    )
+
+
+def _shown(diff: sp.Expr) -> sp.Expr:
+    """A tiny difference to show: expanded, its long fractions as decimals (1e-9)."""
+    e = sp.expand(diff) if expanded_size(diff) <= 40 else diff
+    return e.xreplace(
+        {
+            r: sp.Float(r, 3)
+            for r in e.atoms(sp.Rational)
+            if not r.is_Integer and (abs(r.q) > 1000 or abs(r.p) > 10**6)
+        }
     )
 
 

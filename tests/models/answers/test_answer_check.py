@@ -184,7 +184,7 @@ def test_det_in_the_other_frame_names_the_frame() -> None:
 
 
 def test_sign_of_the_whole_answer() -> None:
-    assert _check("G[2]", "m3*g").hint == "sign"
+    assert _check("G[2]", "m3*g").hint == "gravity_sign"  # 3(b): the convention is named
     assert _check("A04[2,3]", "d3 - d4").hint == "sign"
     # The printed B12 has the sign of B21 (an erratum the derivation finds): it is B21.
     r = _check("B[0,1]", "a1*s2*(m2*lG2 + m3*a2)")
@@ -451,3 +451,93 @@ def test_hint_codes_documented() -> None:
         for t in texts:
             seen.update(ac.check_text(q, t)[1].codes)
     assert seen <= set(ac.HINT_CODES)
+
+
+# --- what a hidden set of answers found: refusals and hints ---------------------------------
+
+
+def _refusal(quantity: str, text: str) -> NotationError:
+    with pytest.raises(NotationError) as caught:
+        ac.check_text(quantity, text)
+    return caught.value
+
+
+def test_tau1_with_c121_names_c112() -> None:
+    e = _refusal("tau1", "H11*th1dd + H12*th2dd + H14*th4dd + C121*th1d*th2d")
+    assert e.kind == "course_term_to_compute" and e.data["suggestion"] == "C112"
+    assert "only allowed in τ" not in str(e) and "is written C112" in str(e)
+
+
+def test_a_word_is_not_read_and_zero_is_written_0() -> None:
+    e = _refusal("G[0]", "zéro")
+    assert e.kind == "word" and e.data["suggestion"] == "0"
+    assert "Latin keyboard" not in str(e) and str(e).endswith("words are not read. Write 0.")
+    assert _refusal("G[0]", "zero").data["suggestion"] == "0"
+    assert _refusal("G[0]", "a1*é").kind == "accented_letter"
+
+
+def test_one_half_as_a_character_is_to_be_written_1_2() -> None:
+    e = _refusal("2T1", "½ m1 lG1² th1d²")
+    assert e.kind == "fraction_character" and e.data["suggestion"] == "1/2"
+    assert "looks like a letter" not in str(e) and "write 1/2" in str(e)
+
+
+def test_an_equation_gets_the_right_hand_side_message_whatever_its_left_side() -> None:
+    for text in ("τ3 = m3(d3dd + g)", "2T1 = m1 lG1² th1d²"):
+        e = _refusal("tau3" if text.startswith("τ") else "2T1", text)
+        assert e.kind == "equation" and "right-hand side only" in str(e)
+
+
+def test_c_with_a_comma_as_its_label_writes_it_is_c112() -> None:
+    e = _refusal("tau1", "H11*th1dd + C1,12*th1d*th2d")
+    assert e.kind == "course_term_to_compute" and e.data["suggestion"] == "C112"
+    assert e.data["name"] == "C1,12" and "decimal" not in str(e)
+
+
+def test_a_function_glued_to_a_name_and_a_capital_function_get_suggestions() -> None:
+    e = _refusal("A04[0,3]", "a1cos(θ1) + a2*c12")
+    assert e.kind == "glued_names" and e.data["suggestion"] == "a1*cos(θ1)"
+    e = _refusal("det_J_R2", "a1*a2*Sin(θ2)")
+    assert e.kind == "unknown_name" and e.data["suggestion"] == "sin"
+
+
+@pytest.mark.parametrize(
+    ("quantity", "text"),
+    [
+        ("tau4", "I4*(th1dd + th2dd + th4dd) + 1e-9"),
+        ("V", "-m3 g (d3 + 1e-9 d3)"),
+        (
+            "2T2",
+            "m2*(a1^2 + lG2^2 + 2*a1*lG2*c2)*th1d^2 + m2*lG2^2*th2d^2"
+            " + 2*m2*(lG2^2 + a1*lG2*c2)*th1d*th2d + 0,000000001",
+        ),
+    ],
+)
+def test_a_tiny_difference_gets_no_false_hint(quantity: str, text: str) -> None:
+    """The probes' tolerance took 1e-9 for 0: sine and cosine "swapped" (no trig in the
+    answer), "equal only for θ2 = 0". Hints are as exact as the verdict."""
+    r = _check(quantity, text)
+    assert r.verdict == "wrong" and r.codes == ("tiny_difference",)
+    difference = r.data["difference"]
+    assert 0 < abs(float(difference.subs({x: 1 for x in difference.free_symbols}))) < 1e-8
+
+
+def test_a_hint_from_the_probes_is_confirmed_exactly() -> None:
+    """A sine for a cosine plus a tiny term: the swap does not explain it exactly."""
+    assert _check("det_J_R0", "-a1*a2*c2").hint == "sin_cos"
+    assert "sin_cos" not in _check("det_J_R0", "-a1*a2*c2*(1 + 1e-9)").codes
+    assert _check("A04[0,3]", "a1*s1 + a2*s12").hint == "sin_cos"
+
+
+def test_equal_only_when_is_stated_on_the_summed_angle() -> None:
+    """sqrt(1 − s12²) = |c12|: equal when c12 ≥ 0, that is −π/2 ≤ θ1 + θ2 ≤ π/2 (not a
+    range of θ1 that depends on the random θ2, nor a single point)."""
+    r = _check("A04[0,3]", "a1 c1 + a2 sqrt(1 - s12^2)")
+    ranges = next(i.data["ranges"] for i in r.issues if i.code == "equal_on_range")
+    assert ranges == [(s.theta1 + s.theta2, -sp.pi / 2, sp.pi / 2)]
+    r = _check("A04[0,0]", "sqrt(1 - s124^2)")
+    assert r.codes == ("equal_on_range",)
+    assert r.data["ranges"] == [(s.theta1 + s.theta2 + s.theta4, -sp.pi / 2, sp.pi / 2)]
+    r = _check("A04[0,3]", "a1*sqrt(c1^2) + a2*c12")
+    ranges = next(i.data["ranges"] for i in r.issues if i.code == "equal_on_range")
+    assert ranges == [(s.theta1, -sp.pi / 2, sp.pi / 2)]

@@ -216,7 +216,7 @@ ANSWERS: list[tuple[str, str, str, str | None]] = [
     ("V", "-m3*g*(d3 + th1)", W, "extra_terms"),  # θ1 is no constant
     ("G[2]", "-m3*g", R, None),
     ("G[2]", "-g m3", R, None),
-    ("G[2]", "m3*g", W, "sign"),
+    ("G[2]", "m3*g", W, "gravity_sign"),  # the convention G = ∂V/∂q, named
     ("G[2]", "0", W, "is_not_zero"),
     ("G[0]", "0", R, None),
     ("G[0]", "m3*g", W, "should_be_zero"),
