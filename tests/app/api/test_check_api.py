@@ -95,7 +95,7 @@ def test_right(client: TestClient, quantity: str, answer: str, lang: str) -> Non
 @pytest.mark.parametrize(
     ("quantity", "answer", "hint", "fr_word", "en_word"),
     [
-        ("G[2]", "m3*g", "sign", "signe", "Sign"),
+        ("G[2]", "m3*g", "gravity_sign", "convention", "convention"),
         ("det_J_R0", "a1*a2*s2", "other_frame", "repère", "frame"),
         ("2T1", "m1*lG1*th1d^2", "missing_square", "carré", "square"),
         ("2T1", "2*m1*lG1^2*th1d^2", "factor", "en trop", "extra factor 2"),
@@ -555,11 +555,13 @@ def test_json_roundtrip_of_response(client: TestClient) -> None:
     assert body["label"]["text"] == "τ₁"
     # τ's echo keeps the course's names as written (H₁₁), not their long values.
     assert body["echo"]["latex"] == r"H_{11} \ddot{\theta}_{1}"
+    body = ask(client, "tau3", r"H_{33} \ddot{d}_3 + G_3", "en")
+    assert body["echo"]["latex"] == r"G_{3} + H_{33} \ddot{d}_{3}"
+    # B and C are what 3(c) asks to compute: refused in τ, with the quantity to check.
     body = ask(client, "tau1", r"B_{12} \dot{\theta}_2^2 + C_{1,12} θ1' θ2'", "en")
-    assert (
-        body["echo"]["latex"]
-        == r"B_{12} \dot{\theta}_{2}^{2} + C_{1,12} \dot{\theta}_{1} \dot{\theta}_{2}"
-    )
+    assert body["status"] == "invalid" and body["hint"] == "error.course_term_to_compute"
+    assert "check <code>B[0,1]</code>" not in body["hints"][0]["html"]
+    assert "or check B[0,1] on its own" in body["hints"][0]["text"]
 
 
 def test_texts_complete() -> None:
