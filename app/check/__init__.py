@@ -10,6 +10,7 @@ and shared fairly.
 """
 
 from app.check.answer import (
+    MAX_GRID,
     MAX_LENGTH,
     Checker,
     check_answer,
@@ -34,6 +35,7 @@ from app.check.worker import CHECK_JOB
 __all__ = [
     "CHECK_JOB",
     "CLIENT_LIMIT",
+    "MAX_GRID",
     "MAX_LENGTH",
     "POOL_SIZE",
     "QUEUE_WAIT_S",

@@ -62,18 +62,51 @@ Checker = Callable[..., dict[str, Any]]
 MAX_OWN_NAMES = 20
 
 
-def _own_names(own: Mapping[str, str] | None) -> dict[str, str] | None:
-    """``own`` checked: names of τ (``H11``, ``G3``) to texts within the length limit."""
+#: The wholes whose own answers a check may be given (the factors of ⁰A₂, ⁰A₃, ⁰A₄).
+OWN_WHOLES = tuple(sorted({f for chains in ac.CHAINS.values() for c in chains for f in c}))
+#: Most rows or columns of a matrix answer given as a grid.
+MAX_GRID = 8
+
+#: An answer: a formula, or a whole matrix or vector as a grid of entries.
+Answer = str | list[list[str]]
+
+
+def answer_length(answer: Any, where: str = "answer") -> int:
+    """The characters of an answer (text, or grid of texts); ValueError naming ``where``
+    when it is neither, or a grid is larger than :data:`MAX_GRID` rows or columns."""
+    if isinstance(answer, str):
+        return len(answer)
+    if (
+        isinstance(answer, list)
+        and 0 < len(answer) <= MAX_GRID
+        and all(isinstance(r, list) and 0 < len(r) <= MAX_GRID for r in answer)
+        and all(isinstance(e, str) for r in answer for e in r)
+    ):
+        return sum(len(e) for r in answer for e in r)
+    raise ValueError(
+        f"{where}: expected a text or an array of at most {MAX_GRID} arrays of at most "
+        f"{MAX_GRID} texts"
+    )
+
+
+def _own_names(own: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """``own`` checked: names of τ (``H11``, ``G3``) or factors (``A1``, ``A02``) to texts
+    (a factor also to a grid) within the length limit."""
     if not own:
         return None
     if len(own) > MAX_OWN_NAMES:
         raise ValueError(f"own: at most {MAX_OWN_NAMES} names")
     out = {}
     for name, text in own.items():
-        if not isinstance(name, str) or ac.name_quantity(name) is None:
-            raise ValueError(f"own: {name!r:.20} is not a name of τ (H11 … H44, G1 … G4)")
-        if not isinstance(text, str) or len(text) > MAX_LENGTH:
-            raise ValueError(f"own.{name}: expected a text of at most {MAX_LENGTH} characters")
+        if not isinstance(name, str) or (ac.name_quantity(name) is None and name not in OWN_WHOLES):
+            raise ValueError(
+                f"own: {name!r:.20} is not a name of τ (H11 … H44, G1 … G4) nor a factor "
+                f"({', '.join(OWN_WHOLES)})"
+            )
+        if name not in OWN_WHOLES and not isinstance(text, str):
+            raise ValueError(f"own.{name}: expected a text")
+        if answer_length(text, f"own.{name}") > MAX_LENGTH:
+            raise ValueError(f"own.{name}: at most {MAX_LENGTH} characters")
         out[name] = text
     return out
 
@@ -81,10 +114,10 @@ def _own_names(own: Mapping[str, str] | None) -> dict[str, str] | None:
 def check_answer(
     question: str,
     quantity: str,
-    answer: str,
+    answer: Answer,
     lang: str = "fr",
     client: str | None = None,
-    own: Mapping[str, str] | None = None,
+    own: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
 
@@ -103,13 +136,14 @@ def check_answer(
     """
     require_lang(lang)
     entry = quantity_or_error(question, quantity)
-    if not isinstance(answer, str):
-        raise ValueError("answer: expected text")
+    length = answer_length(answer)
+    if not isinstance(answer, str) and entry.shape is None:
+        raise ValueError(f"answer: {entry.id} is one formula: expected a text")
     own_texts = _own_names(own)
     started = time.perf_counter()
     outcome: tuple[str, Any]
-    if len(answer) > MAX_LENGTH:  # never sent to a worker
-        data = {"length": str(len(answer)), "limit": str(MAX_LENGTH)}
+    if length > MAX_LENGTH:  # never sent to a worker
+        data = {"length": str(length), "limit": str(MAX_LENGTH)}
         message = notation.NotationError("too_long", **data).message("en")
         outcome = (
             "ok",
@@ -119,7 +153,8 @@ def check_answer(
         args = (entry.id, answer) if own_texts is None else (entry.id, answer, own_texts)
         outcome = pool().call(CHECK_JOB, args, TIMEOUT_S, client)
     elapsed_ms = (time.perf_counter() - started) * 1000
-    shown = answer if len(answer) <= MAX_LENGTH else answer[:MAX_LENGTH] + "…"
+    text = answer if isinstance(answer, str) else "; ".join(", ".join(r) for r in answer)
+    shown = text if len(text) <= MAX_LENGTH else text[:MAX_LENGTH] + "…"
     response: dict[str, Any] = {
         "question": entry.question,
         "quantity": entry.id,
@@ -132,6 +167,8 @@ def check_answer(
         "hints": [],
         "echo": {"text": html.escape(shown, quote=True), "latex": None, "mathml": None},
         "error": None,
+        "grid": None,
+        "consistent": False,
         "elapsed_ms": round(elapsed_ms, 1),
         "limits": _limits(),
     }
@@ -157,6 +194,9 @@ def check_answer(
             hints.append({"code": issue["code"], **filled})
         response["hints"] = hints
         response["hint"] = hints[0]["code"] if hints else None
+        if result.get("grid") is not None:
+            response["grid"] = [[_cell(c, lang) for c in row] for row in result["grid"]]
+            response["consistent"] = bool(result.get("consistent"))
     elif status == "invalid":
         error = result.get("error") or {}
         kind_ = str(error.get("kind", "not_text"))
@@ -176,6 +216,37 @@ def check_answer(
     return response
 
 
+def _cell(cell: dict[str, Any], lang: str) -> dict[str, Any]:
+    """One entry of a whole's grid: its verdict and hints (or why it was not read)."""
+    entry = ac.catalogue().get(str(cell.get("quantity")))
+    out: dict[str, Any] = {
+        "quantity": entry.id if entry else "",
+        "label": entry.label if entry else "",
+        "status": "error",
+        "verdict": None,
+        "hints": [],
+        "echo": {"latex": None, "mathml": None},
+    }
+    status = cell.get("status")
+    if status == "checked":
+        out["status"] = "checked"
+        out["verdict"] = "right" if cell.get("verdict") == "right" else "wrong"
+        out["hints"] = [
+            {"code": i["code"], **texts.hint(i["template"], i["values"], lang)}
+            for i in cell.get("issues", [])
+        ]
+        out["echo"] = {k: (cell.get("echo") or {}).get(k) for k in ("latex", "mathml")}
+    elif status == "invalid":
+        error = cell.get("error") or {}
+        kind = str(error.get("kind", "not_text"))
+        if kind not in texts.error_kinds():
+            kind = "not_text"
+        data = {str(k): str(v) for k, v in (error.get("data") or {}).items()}
+        out["status"] = "invalid"
+        out["hints"] = [{"code": f"error.{kind}", **texts.error_sentence(kind, data, lang)}]
+    return out
+
+
 def quantities(lang: str = "fr") -> dict[str, Any]:
     """The checkable quantities per question, with their labels, and the notation's help."""
     require_lang(lang)
@@ -188,7 +259,16 @@ def quantities(lang: str = "fr") -> dict[str, Any]:
         "questions": [
             {
                 "id": question,
-                "quantities": [{"id": q.id, "label": label(q)} for q in items],
+                "quantities": [
+                    {
+                        "id": q.id,
+                        "label": label(q),
+                        "kind": q.kind,
+                        "shape": list(q.shape) if q.shape else None,
+                        "part_of": q.part_of,
+                    }
+                    for q in items
+                ],
             }
             for question, items in ac.quantities_by_question().items()
         ],

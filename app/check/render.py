@@ -99,7 +99,9 @@ def render_issue(issue: Issue) -> dict[str, Any]:
         elif isinstance(value, Label):
             values[key] = [_maths(value.text, value.latex)]
         elif isinstance(value, (list, tuple)):
-            values[key] = [item(v) for v in value]
+            values[key] = [
+                _maths(v.text, v.latex) if isinstance(v, Label) else item(v) for v in value
+            ]
         else:
             values[key] = [item(value)]
     return {"code": issue.code, "template": _template(issue), "values": values}

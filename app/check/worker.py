@@ -38,8 +38,71 @@ def own_values(own_texts: dict[str, str] | None) -> dict[str, Any]:
     return out
 
 
-def job_check(quantity: str, text: str, own_texts: dict[str, str] | None = None) -> dict[str, Any]:
-    """Read, check, render one answer (a τ with a sheet's own H and G answers, if given)."""
+def _invalid(exc: NotationError) -> dict[str, Any]:
+    data = {key: str(value) for key, value in exc.data.items()}
+    return {
+        "status": "invalid",
+        "error": {"kind": exc.kind, "data": data, "message": exc.message("en")},
+    }
+
+
+def _issues(issues: Any) -> list[dict[str, Any]]:
+    out = []
+    for issue in issues:
+        try:
+            out.append(render.render_issue(issue))
+        except Exception:  # a hint that cannot be printed is still named
+            out.append({"code": issue.code, "template": issue.code, "values": {}})
+    return out
+
+
+def job_check_whole(
+    quantity: str, answer: Any, own: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """Read, check, render a whole matrix or vector: a grid of entries' verdicts."""
+    try:
+        result = ac.check_whole(quantity, answer, own or None)
+    except NotationError as exc:
+        return _invalid(exc)
+    except (MemoryError, RecursionError, OverflowError) as exc:
+        return {
+            "status": "invalid",
+            "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
+        }
+    grid = []
+    for row in result.grid:
+        cells = []
+        for e in row:
+            if e.result is None:
+                assert e.error is not None
+                cells.append({"quantity": e.quantity, **_invalid(e.error)})
+                continue
+            cells.append(
+                {
+                    "quantity": e.quantity,
+                    "status": "checked",
+                    "verdict": e.result.verdict,
+                    "issues": _issues(e.result.issues),
+                    "echo": render.echo(e.expr),
+                }
+            )
+        grid.append(cells)
+    return {
+        "status": "checked",
+        "verdict": result.verdict,
+        "exact": True,
+        "issues": _issues(result.issues),
+        "grid": grid,
+        "consistent": result.consistent,
+        "echo": {"latex": None, "mathml": None},
+    }
+
+
+def job_check(quantity: str, text: Any, own_texts: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Read, check, render one answer (a τ with a sheet's own H and G answers, if given;
+    a matrix or vector whole, with the student's own factors)."""
+    if ac.catalogue()[quantity].shape is not None:
+        return job_check_whole(quantity, text, own_texts)
     try:
         expr, result = ac.check_text(quantity, text, own_values(own_texts))
     except NotationError as exc:

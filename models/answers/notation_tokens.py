@@ -69,6 +69,7 @@ _SPACES = " \t\n\r\u00a0\u2009\u202f\u2002\u2003"
 _INVISIBLE = {"\u200b", "\u200c", "\u200d", "\u2060", "\ufeff", "\u00ad"}
 _PRIMES = {"'": 1, "′": 1, "″": 2, "‴": 3}
 _DOT_ABOVE, _DIAERESIS = "\u0307", "\u0308"
+_VECTOR_ARROW = "\u20d7"  # combining right arrow above
 _GREEK_NAMES = {"θ": "theta", "ϑ": "theta"}
 #: Letters NFC composes with a dot: read as the letter and its dot.
 _DOTTED_LETTERS = {"ḋ": "d"}
@@ -353,6 +354,8 @@ class _Lexer:
             elif ch == _DIAERESIS:
                 dots += 2
                 self.i += 1
+            elif ch == _VECTOR_ARROW:
+                self.i += 1  # x⃗1: the arrow marks a vector
             elif ch == "_":
                 self.i += 1
                 parts.append(self.subscript(start))
@@ -462,13 +465,17 @@ class _Lexer:
             self.space = True
         elif word in ("dot", "ddot"):
             self.dotted(start, 1 if word == "dot" else 2)
+        elif word in ("vec", "overrightarrow", "mathbf", "boldsymbol"):
+            # \vec{x}_1: a unit vector's name (the arrow marks a vector, not a derivative).
+            self.dotted(start, 0, "\\" + word)
         else:
             raise NotationError(
                 "unknown_command", column=start + 1, command="\\" + text[word_start : self.i]
             )
 
-    def dotted(self, start: int, order: int) -> None:
-        """``\\dot{\\theta}_1``, ``\\dot{\\theta_1}``, ``\\dot\\theta_1``, ``\\ddot{d}_3``…"""
+    def dotted(self, start: int, order: int, command: str | None = None) -> None:
+        """``\\dot{\\theta}_1``, ``\\dot{\\theta_1}``, ``\\dot\\theta_1``, ``\\ddot{d}_3``…
+        (``order`` 0: ``\\vec{x}_1``, a name in a command that marks it as a vector)."""
         text = self.text
         while self.peek() and self.peek() in _SPACES:
             self.i += 1
@@ -477,7 +484,7 @@ class _Lexer:
             self.i += 1
             while self.peek() and self.peek() in _SPACES:
                 self.i += 1
-        command = "\\dot" if order == 1 else "\\ddot"
+        command = command or ("\\dot" if order == 1 else "\\ddot")
         ch = self.peek()
         is_latex_name = ch == "\\" and any(text.startswith("\\" + w, self.i) for w in _LATEX_NAMES)
         if not ((ch.isascii() and ch.isalpha()) or ch in _GREEK_NAMES or is_latex_name):

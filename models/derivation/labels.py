@@ -44,6 +44,11 @@ V_E = Label("V_E/R₀", r"\vec{V}_{E/\mathcal{R}_0}")
 _IN_R0 = Label("|R₀", r"\big|_{\mathcal{R}_0}")
 
 
+def _centre_velocity(i: int) -> Label:
+    """The velocity of the centre of mass G_i relative to R0."""
+    return Label(f"V_G{sub(i)}/R₀", rf"\vec{{V}}_{{G_{{{i}}}/\mathcal{{R}}_0}}")
+
+
 def _expressed_in_r0(vector: Label) -> Label:
     return Label(vector.text + _IN_R0.text, vector.latex + _IN_R0.latex)
 
@@ -57,6 +62,8 @@ def _table() -> dict[str, Label]:
     table["A04_at_q0"] = Label("⁰A₄|q=0", r"{}^{0}A_{4}\big|_{q=0}")
     table["omega_4"] = _expressed_in_r0(OMEGA_4)
     table["v_E"] = _expressed_in_r0(V_E)
+    for i in range(1, 4):
+        table[f"V_G{i}"] = _expressed_in_r0(_centre_velocity(i))
     table["J_vector"] = Label("⁰J", r"{}^{0}J")
     table["J_vector_shape"] = Label("dim J", r"\dim \vec{J}")
     table["J_R0"] = Label("⁰J", r"{}^{0}J")
@@ -94,10 +101,16 @@ def entry(matrix: str, i: int, j: int = 0) -> Label:
             f"{LABELS['A04'].text} ({i + 1}, {j + 1})",
             rf"\left({LABELS['A04'].latex}\right)_{{{i + 1}{j + 1}}}",
         )
-    if matrix in ("omega_4", "v_E"):
-        vector = OMEGA_4 if matrix == "omega_4" else V_E
+    if matrix in ("omega_4", "v_E") or matrix.startswith("V_G"):
+        vector = {"omega_4": OMEGA_4, "v_E": V_E}.get(matrix) or _centre_velocity(int(matrix[3:]))
         axis = _AXES[i]
         return Label(f"{vector.text} · {axis}₀", rf"{vector.latex} \cdot \vec{{{axis}}}_{{0}}")
+    if matrix in ("A1", "A2", "A3", "A4", "A02", "A03", "A04_at_q0", "J_R0", "J_R2"):
+        whole = LABELS[matrix]
+        return Label(
+            f"{whole.text} ({i + 1}, {j + 1})",
+            rf"\left({whole.latex}\right)_{{{i + 1}{j + 1}}}",
+        )
     if matrix in ("H", "B"):
         return Label(f"{matrix}{sub(i + 1)}{sub(j + 1)}", f"{matrix}_{{{i + 1}{j + 1}}}")
     if matrix == "C":

@@ -5,28 +5,35 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Query, Request
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, StrictStr
 from pydantic_core import PydanticCustomError
 
 from app import check
 from content import Lang
 
-_QUESTION = Literal["1b", "2a", "2c", "3a", "3b", "3c"]
+_QUESTION = Literal["1b", "2a", "2b", "2c", "3a", "3b", "3c"]
 
 
 router = APIRouter(prefix="/api", tags=["check"])
 
 
-def _bounded(answer: str) -> str:
-    """An answer of at most ``check.MAX_LENGTH`` characters, else a 422 with a sentence."""
-    if len(answer) > check.MAX_LENGTH:
+def _bounded(answer: str | list[list[str]]) -> str | list[list[str]]:
+    """An answer of at most ``check.MAX_LENGTH`` characters (all entries of a grid
+    together), else a 422 with a sentence."""
+    length = sum(len(e) for r in answer for e in r) if isinstance(answer, list) else len(answer)
+    if length > check.MAX_LENGTH:
         raise PydanticCustomError(
             "string_too_long",
             "answer: too long ({length} characters); at most {limit} are read. Shorten it, "
             "for example by factoring, or check one term at a time.",
-            {"length": len(answer), "limit": check.MAX_LENGTH},
+            {"length": length, "limit": check.MAX_LENGTH},
         )
     return answer
+
+
+_Text = Annotated[str, Field(strict=True, max_length=check.MAX_LENGTH)]
+_Row = Annotated[list[_Text], Field(min_length=1, max_length=check.MAX_GRID)]
+_Grid = Annotated[list[_Row], Field(min_length=1, max_length=check.MAX_GRID)]
 
 
 class CheckRequest(BaseModel):
@@ -34,19 +41,27 @@ class CheckRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    question: _QUESTION = Field(description="the question: 1b, 2a, 2c, 3a, 3b or 3c")
+    question: _QUESTION = Field(description="the question: 1b, 2a, 2b, 2c, 3a, 3b or 3c")
     quantity: Annotated[str, Field(min_length=1, max_length=40)] = Field(
-        description='the result checked, e.g. "A04[0,3]", "2T3", "C[0,0]" '
-        "(see GET /api/check/quantities)"
+        description='the result checked, e.g. "A04[0,3]", "A04" (whole), "v_E", "2T3", '
+        '"C[0,0]" (see GET /api/check/quantities)'
     )
     answer: Annotated[
-        str,
-        Field(strict=True, json_schema_extra={"maxLength": check.MAX_LENGTH}),
+        StrictStr | _Grid,
+        Field(json_schema_extra={"maxLength": check.MAX_LENGTH}),
         AfterValidator(_bounded),
     ] = Field(
         description=f"the formula in the course's notation, at most {check.MAX_LENGTH} "
         'characters, e.g. "a1*c1 + a2*c12", "2a1 s2 (m2 lG2 + m3 a2)", '
-        r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"'
+        r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"; for a matrix or a vector checked '
+        'whole, its text ("c1, -s1; s1, c1", "\\begin{bmatrix} … \\end{bmatrix}", '
+        '"(th1d + th2d + th4d) z0") or an array of rows of entries ([["c1", "-s1"], …])'
+    )
+    own: dict[Annotated[str, Field(max_length=4)], _Text | _Grid] | None = Field(
+        default=None,
+        max_length=20,
+        description='the student\'s own earlier answers to the factors of a product ("A1", '
+        '"A2", "A02"… for ⁰A₂, ⁰A₃, ⁰A₄): a wrong product of them is said consistent',
     )
     lang: Lang = "fr"
 
@@ -82,6 +97,15 @@ class Limits(BaseModel):
     )
 
 
+class GridEntry(BaseModel):
+    quantity: str = Field(description='the entry\'s quantity id, e.g. "A04[1,2]"')
+    label: str
+    status: Literal["checked", "invalid", "error"]
+    verdict: Literal["right", "wrong"] | None
+    hints: list[Hint]
+    echo: dict[str, str | None]
+
+
 class CheckResponse(BaseModel):
     question: str
     quantity: str
@@ -94,6 +118,12 @@ class CheckResponse(BaseModel):
     hints: list[Hint]
     echo: Echo
     error: CheckError | None
+    grid: list[list[GridEntry]] | None = Field(
+        description="for a matrix or vector checked whole: each entry's verdict, row by row"
+    )
+    consistent: bool = Field(
+        description="a wrong product equal to the product of the student's own factors"
+    )
     elapsed_ms: float
     limits: Limits
 
@@ -110,7 +140,12 @@ def check_answer(request: CheckRequest, http: Request) -> Any:
     """
     address = http.client.host if http.client else "unknown"
     return check.check_answer(
-        request.question, request.quantity, request.answer, request.lang, client=f"api:{address}"
+        request.question,
+        request.quantity,
+        request.answer,
+        request.lang,
+        client=f"api:{address}",
+        **({"own": request.own} if request.own else {}),
     )
 
 

@@ -38,9 +38,18 @@ from models.answers.answer_check.verdict import (
     read_answer,
     with_own_names,
 )
+from models.answers.answer_check.whole import (
+    CHAINS,
+    EntryResult,
+    WholeResult,
+    basis_names,
+    check_whole,
+    read_whole,
+)
 
 __all__ = [
     "ALL_SYMBOLS",
+    "CHAINS",
     "HINT_CODES",
     "JOINT_SYMBOLS",
     "MAX_EXPANDED_TERMS",
@@ -48,12 +57,16 @@ __all__ = [
     "QUESTIONS",
     "CheckResult",
     "Confusion",
+    "EntryResult",
     "Issue",
     "Quantity",
     "Verdict",
+    "WholeResult",
+    "basis_names",
     "catalogue",
     "check",
     "check_text",
+    "check_whole",
     "course_name_symbols",
     "course_names",
     "install",
@@ -62,6 +75,7 @@ __all__ = [
     "parse_answer",
     "quantities_by_question",
     "read_answer",
+    "read_whole",
     "siblings",
     "tau_row_names",
     "with_own_names",

@@ -28,9 +28,10 @@ import sympy as sp
 from models.derivation import symbols as s
 from models.derivation.derive import derive
 from models.derivation.labels import LABELS, Label, entry
+from models.derivation.q3_dynamic_model import centres_of_gravity
 
 #: The questions that ask for results, in the exercise's order.
-QUESTIONS: tuple[str, ...] = ("1b", "2a", "2c", "3a", "3b", "3c")
+QUESTIONS: tuple[str, ...] = ("1b", "2a", "2b", "2c", "3a", "3b", "3c")
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,9 @@ class Quantity:
     ``names`` the course's names the answer may use (τ: ``H11``, ``G3``…), ``confusions``
     the known mix-ups with another result (det ⁰J for det ²J), ``sign_code`` the hint of an
     answer of the wrong sign (G: ``gravity_sign``, which names the convention G = ∂V/∂q).
+    ``shape``: (rows, columns) of a matrix or vector checked whole (``expr`` is then a
+    Matrix, and each entry is a quantity of its own, :meth:`entry_id`); ``part_of``: the
+    whole an entry belongs to.
     """
 
     id: str
@@ -66,6 +70,19 @@ class Quantity:
     names: Mapping[str, sp.Expr] | None = None
     confusions: tuple[Confusion, ...] = ()
     sign_code: str = "sign"
+    shape: tuple[int, int] | None = None
+    part_of: str | None = None
+
+    @property
+    def kind(self) -> str:
+        """``expr`` (one formula), ``matrix`` or ``vector`` (checked whole, entry by entry)."""
+        if self.shape is None:
+            return "expr"
+        return "vector" if self.shape[1] == 1 and self.id not in _MATRIX_IDS else "matrix"
+
+    def entry_id(self, i: int, j: int = 0) -> str:
+        """The id of one entry of a matrix or vector quantity (``A1[0,3]``, ``v_E[2]``)."""
+        return f"{self.id}[{i}]" if self.kind == "vector" else f"{self.id}[{i},{j}]"
 
 
 def _quantity(qid: str, question: str, label: Label, expr: sp.Expr, **kw: object) -> Quantity:
@@ -142,18 +159,46 @@ def install(entries: Mapping[str, Quantity]) -> None:
         _CATALOGUE.update(entries)
 
 
+#: The matrices checked whole (a vector is any other quantity of one column).
+_MATRIX_IDS = ("A1", "A2", "A3", "A4", "A02", "A03", "A04", "A04_q0", "J_R0", "J_R2")
+
+
+def _whole(
+    qid: str, question: str, label: Label, value: sp.Matrix, entry_label: str, **kw: object
+) -> list[Quantity]:
+    """A matrix or vector quantity and one quantity per entry (listed after it)."""
+    whole = _quantity(qid, question, label, value, shape=value.shape)
+    out = [whole]
+    for i in range(value.rows):
+        for j in range(value.cols):
+            lab = entry(entry_label, i) if whole.kind == "vector" else entry(entry_label, i, j)
+            out.append(
+                _quantity(whole.entry_id(i, j), question, lab, value[i, j], part_of=qid, **kw)
+            )
+    return out
+
+
+def centre_velocities() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    """V_G1, V_G2, V_G3 relative to R0, in R0 (each 3×1), from the derivation's frames."""
+    d = derive()
+    positions = centres_of_gravity(d.A0)
+    return tuple(sp.simplify(s.time_derivative(p)) for p in positions)  # type: ignore[return-value]
+
+
 def _build() -> dict[str, Quantity]:
     d = derive()
     out: list[Quantity] = []
-    for i in range(4):
-        for j in range(4):
-            out.append(
-                _quantity(f"A04[{i},{j}]", "1b", entry("A04", i, j), d.A04[i, j], simplest=True)
-            )
+    for k in range(4):
+        out += _whole(f"A{k + 1}", "1b", LABELS[f"A{k + 1}"], d.A[k], f"A{k + 1}", simplest=True)
+    for k in (2, 3):
+        out += _whole(f"A0{k}", "1b", LABELS[f"A0{k}"], d.A0[k - 1], f"A0{k}", simplest=True)
+    out += _whole("A04", "1b", LABELS["A04"], d.A04, "A04", simplest=True)
+    zero_q = {x: sp.S.Zero for x in s.q}
+    out += _whole("A04_q0", "1b", LABELS["A04_at_q0"], d.A04.xreplace(zero_q), "A04_at_q0")
     for name in ("omega_4", "v_E"):
-        vector = getattr(d, name)
-        for k in range(3):
-            out.append(_quantity(f"{name}[{k}]", "2a", entry(name, k), vector[k], simplest=True))
+        out += _whole(name, "2a", LABELS[name], getattr(d, name), name, simplest=True)
+    out += _whole("J_R0", "2b", LABELS["J_R0"], d.J_R0, "J_R0")
+    out += _whole("J_R2", "2c", LABELS["J_R2"], d.J_R2, "J_R2")
     det_r2, det_r0 = LABELS["det_J_R2"], LABELS["det_J_R0"]
     out.append(
         _quantity(
@@ -173,6 +218,8 @@ def _build() -> dict[str, Quantity]:
             confusions=(Confusion("other_frame", d.det_J_R2, det_r2),),
         )
     )
+    for i, velocity in enumerate(centre_velocities()):
+        out += _whole(f"V_G{i + 1}", "3a", LABELS[f"V_G{i + 1}"], velocity, f"V_G{i + 1}")
     for i in range(4):
         out.append(_quantity(f"2T{i + 1}", "3a", LABELS[f"2T{i + 1}"], d.twice_T_bodies[i]))
     out.append(_quantity("2T", "3a", LABELS["2T"], d.twice_T))
@@ -219,10 +266,15 @@ def quantities_by_question() -> dict[str, list[Quantity]]:
 
 
 def siblings(quantity: Quantity) -> list[Quantity]:
-    """The other results of the same question whose expression differs and is not 0 (an
-    answer equal to one of them was meant for it)."""
+    """The other results of the same question (and of the same matrix or vector, for an
+    entry) whose expression differs and is not 0 (an answer equal to one of them was meant
+    for it)."""
     return [
         q
         for q in quantities_by_question()[quantity.question]
-        if q.id != quantity.id and q.expr != 0 and q.expr != quantity.expr
+        if q.kind == "expr"
+        and q.part_of == quantity.part_of
+        and q.id != quantity.id
+        and q.expr != 0
+        and q.expr != quantity.expr
     ]

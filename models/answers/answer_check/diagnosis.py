@@ -51,6 +51,11 @@ HINT_CODES: tuple[str, ...] = (
     "sign",  # the whole answer has the wrong sign
     "gravity_sign",  # G with the wrong sign: the convention G = ∂V/∂q (3b)
     "tiny_difference",  # equal but for a tiny amount ({difference}: 1e-9, a rounded decimal)
+    "wrong_shape",  # a matrix of the wrong size ({label} is {rows}×{cols}; {got_rows}×{got_cols})
+    "wrong_size",  # a vector with {got_rows} components instead of {rows}
+    "ragged_rows",  # rows of different lengths ({counts})
+    "consistent_with_own",  # the product of the student's own {factors}: the error is in {where}
+    "entries_wrong",  # {count} entries of a whole are wrong ({where})
     "factor",  # the answer is a constant multiple of the expected result ({factor})
     "coefficient_only",  # a B or C entry written with its velocity product ({product})
     "missing_square",  # {variable} to the power {used} where the result has a square

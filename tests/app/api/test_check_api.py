@@ -186,13 +186,13 @@ def test_quantities(client: TestClient) -> None:
     assert r.status_code == 200
     body = r.json()
     ids = [q["id"] for q in body["questions"]]
-    assert ids == ["1b", "2a", "2c", "3a", "3b", "3c"]
+    assert ids == ["1b", "2a", "2b", "2c", "3a", "3b", "3c"]
     by_q = {q["id"]: [x["id"] for x in q["quantities"]] for q in body["questions"]}
     assert "A04[0,3]" in by_q["1b"] and "det_J_R2" in by_q["2c"]
     assert {"2T1", "2T2", "2T3", "2T4", "2T", "H[0,1]"} <= set(by_q["3a"])
     assert {"G[2]", "V"} <= set(by_q["3b"])
     assert {"B[0,1]", "C[0,0]", "tau1", "tau4"} <= set(by_q["3c"])
-    first = body["questions"][0]["quantities"][3]
+    first = next(x for x in body["questions"][0]["quantities"] if x["id"] == "A04[0,3]")
     assert first["label"]["text"] == "⁰A₄ (1, 4)" and first["label"]["mathml"].startswith("<math")
     assert body["limits"] == {"max_length": 2000, "timeout_s": 1.0, "per_client": 2}
     assert "notation" in body["notation"] and "**" in body["notation"]

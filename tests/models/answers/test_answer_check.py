@@ -19,11 +19,21 @@ from models.derivation.derive import Derivation
 
 def test_catalogue_ids_and_questions(derivation: Derivation) -> None:
     cat = ac.catalogue()
+
+    def whole(name: str, rows: int, cols: int) -> list[str]:
+        if cols == 1:
+            return [name] + [f"{name}[{k}]" for k in range(rows)]
+        return [name] + [f"{name}[{i},{j}]" for i in range(rows) for j in range(cols)]
+
     expected_ids = (
-        [f"A04[{i},{j}]" for i in range(4) for j in range(4)]
-        + [f"omega_4[{k}]" for k in range(3)]
-        + [f"v_E[{k}]" for k in range(3)]
-        + ["det_J_R2", "det_J_R0", "2T1", "2T2", "2T3", "2T4", "2T"]
+        [x for k in ("A1", "A2", "A3", "A4", "A02", "A03", "A04", "A04_q0") for x in whole(k, 4, 4)]
+        + whole("omega_4", 3, 1)
+        + whole("v_E", 3, 1)
+        + whole("J_R0", 6, 4)
+        + whole("J_R2", 6, 4)
+        + ["det_J_R2", "det_J_R0"]
+        + [x for k in ("V_G1", "V_G2", "V_G3") for x in whole(k, 3, 1)]
+        + ["2T1", "2T2", "2T3", "2T4", "2T"]
         + [f"H[{i},{j}]" for i in range(4) for j in range(4)]
         + [f"G[{i}]" for i in range(4)]
         + ["V"]
@@ -37,8 +47,8 @@ def test_catalogue_ids_and_questions(derivation: Derivation) -> None:
         assert q.label and q.latex
     grouped = ac.quantities_by_question()
     assert list(grouped) == list(ac.QUESTIONS)
-    assert {q.id for q in grouped["1b"]} == {f"A04[{i},{j}]" for i in range(4) for j in range(4)}
-    assert {q.id for q in grouped["2c"]} == {"det_J_R2", "det_J_R0"}
+    assert {f"A04[{i},{j}]" for i in range(4) for j in range(4)} < {q.id for q in grouped["1b"]}
+    assert {q.id for q in grouped["2c"] if q.part_of is None} == {"J_R2", "det_J_R2", "det_J_R0"}
     assert [q.id for q in grouped["3c"]][-4:] == ["tau1", "tau2", "tau3", "tau4"]
 
 
@@ -155,6 +165,10 @@ def _ascii(expr: sp.Expr) -> str:
 def test_every_derived_result_accepted_in_plain_notation() -> None:
     slowest = 0.0
     for q in ac.catalogue().values():
+        if q.shape is not None:  # a whole: its entries in plain notation, as a grid
+            grid = [[_ascii(q.expr[i, j]) for j in range(q.expr.cols)] for i in range(q.expr.rows)]
+            assert ac.check_whole(q, grid).verdict == "right", q.id
+            continue
         text = _ascii(q.expr)
         started = time.perf_counter()
         _expr, result = ac.check_text(q, text)

@@ -207,6 +207,11 @@ ANSWERS: list[tuple[str, str, str, str | None]] = [
     ("H[0,3]", "I4", R, None),
     ("H[0,2]", "m3", W, "should_be_zero"),
     ("H[0,0]", "H11", X, "course_term_elsewhere"),
+    # --- 2b: ⁰J entry by entry (row 6: ω_z; column 3: the prismatic joint, V_E = −ḋ3 z₀) ---
+    ("J_R0[5,0]", "1", R, None),
+    ("J_R0[5,2]", "0", R, None),
+    ("J_R0[2,2]", "-1", R, None),
+    ("J_R0[2,2]", "1", W, "sign"),
     # --- 3b: V and G -------------------------------------------------------------------------
     ("V", "-m3*g*d3", R, None),
     ("V", "-m3*g*d3 + 5", R, "up_to_constant"),
