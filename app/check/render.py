@@ -81,6 +81,8 @@ def _template(issue: Issue) -> str:
     code, data = issue.code, issue.data
     if code == "wrong_variable" and "term" in data:
         return "wrong_variable_term"
+    if code == "set_missing" and list(data.get("values", ())) == [sp.pi]:
+        return "set_missing_folded"
     if code in ("factor", "factor_terms") and data.get("factor") in (2, sp.Rational(1, 2)):
         return f"{code}_{'double' if data['factor'] == 2 else 'half'}"
     return code
@@ -98,6 +100,8 @@ def render_issue(issue: Issue) -> dict[str, Any]:
             values[key] = [{"text": str(value)}]
         elif isinstance(value, Label):
             values[key] = [_maths(value.text, value.latex)]
+        elif isinstance(value, str):
+            values[key] = [{"text": value}]
         elif isinstance(value, (list, tuple)):
             values[key] = [
                 _maths(v.text, v.latex) if isinstance(v, Label) else item(v) for v in value

@@ -13,9 +13,12 @@ import time
 from multiprocessing.connection import Connection
 from typing import Any
 
+import sympy as sp
+
 from app.check import render
 from models.answers import answer_check as ac
 from models.answers import notation
+from models.answers.answer_check import conditions
 from models.answers.notation import NotationError
 
 #: Memory a worker may allocate beyond what it holds when it starts, in bytes.
@@ -98,11 +101,38 @@ def job_check_whole(
     }
 
 
+def job_check_condition(entry: ac.Quantity, text: Any) -> dict[str, Any]:
+    """A size (``2x4``) or a condition (``θ2 = 0 [π]``), read and compared."""
+    try:
+        if entry.kind == "shape":
+            got, result = conditions.check_shape(entry, text)
+            shown: Any = sp.Symbol(f"{got[0]} \\times {got[1]}")
+        else:
+            shown, result = conditions.check_set(entry, text)
+    except NotationError as exc:
+        return _invalid(exc)
+    except (MemoryError, RecursionError, OverflowError) as exc:
+        return {
+            "status": "invalid",
+            "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
+        }
+    return {
+        "status": "checked",
+        "verdict": result.verdict,
+        "exact": True,
+        "issues": _issues(result.issues),
+        "echo": render.echo(shown),
+    }
+
+
 def job_check(quantity: str, text: Any, own_texts: dict[str, Any] | None = None) -> dict[str, Any]:
     """Read, check, render one answer (a τ with a sheet's own H and G answers, if given;
     a matrix or vector whole, with the student's own factors)."""
-    if ac.catalogue()[quantity].shape is not None:
+    entry = ac.catalogue()[quantity]
+    if entry.shape is not None:
         return job_check_whole(quantity, text, own_texts)
+    if entry.kind in ("shape", "set"):
+        return job_check_condition(entry, text)
     try:
         expr, result = ac.check_text(quantity, text, own_values(own_texts))
     except NotationError as exc:

@@ -27,6 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from app.i18n import t
 from app.instructor.marking import MarkingRule, load_marking_rule, mark
 from content import Lang
+from models.answers.answer_check import CHAINS
 
 #: Most answers one sheet may hold (the catalogue has 94 results).
 MAX_ANSWERS = 300
@@ -136,6 +137,8 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker, own: Own = ()) -> 
             "hint": None,
             "hints": [],
             "label": answer.quantity,
+            "entries": {},
+            "consistent": False,
         }
     status = str(r.get("status"))
     if status == "checked":
@@ -144,6 +147,11 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker, own: Own = ()) -> 
         verdict = "invalid"
     else:  # timeout, busy, error: could not be checked within the limits
         verdict = "unchecked"
+    entries = {
+        str(e.get("quantity")): ("right" if e.get("verdict") == "right" else "wrong")
+        for row in r.get("grid") or []
+        for e in row
+    }
     return {
         "verdict": verdict,
         "status": status,
@@ -151,6 +159,8 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker, own: Own = ()) -> 
         "hint": r.get("hint"),
         "hints": [_plain(str(h.get("text", ""))) for h in r.get("hints") or []],
         "label": str((r.get("label") or {}).get("text", answer.quantity)),
+        "entries": entries,
+        "consistent": bool(r.get("consistent")),
     }
 
 
@@ -164,6 +174,11 @@ def own_answers(sheet: Sheet, answer: AnswerIn) -> Own:
     symmetric). A τ that uses H or G is then read with the sheet's own values, and its
     expected value moves with them: an error of 3(a) or 3(b) is not counted twice. Empty
     for any other quantity."""
+    if answer.quantity in CHAINS:
+        # ⁰A₂, ⁰A₃, ⁰A₄: the sheet's own factors, for the carried-forward error.
+        factors = {f for chain in CHAINS[answer.quantity] for f in chain}
+        last_whole = {a.quantity: a.answer for a in sheet.answers if a.quantity in factors}
+        return tuple(sorted(last_whole.items()))
     if answer.question != "3c" or answer.quantity not in ("tau1", "tau2", "tau3", "tau4"):
         return ()
     row = int(answer.quantity[3:]) - 1
@@ -248,7 +263,18 @@ def graded(sheet: Sheet, cache: CheckCache, rule: MarkingRule | None = None) -> 
                 "quantity": a.quantity,
                 "label": r["label"],
                 "answer": html.escape(a.answer, quote=True),
-                **{k: r[k] for k in ("verdict", "status", "message", "hint", "hints")},
+                **{
+                    k: r[k]
+                    for k in (
+                        "verdict",
+                        "status",
+                        "message",
+                        "hint",
+                        "hints",
+                        "entries",
+                        "consistent",
+                    )
+                },
             }
         )
     marks = mark(items, dict(sheet.by_hand), rule)

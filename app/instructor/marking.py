@@ -53,12 +53,23 @@ class QuestionRule:
         return self.automatic * result.weight / total if total else Fraction(0)
 
 
+#: The share of a result's points for an answer consistent with the sheet's own earlier
+#: answers (a "report d'erreur"), unless the rule says otherwise.
+CARRIED_FORWARD = Fraction(1, 2)
+
+
 @dataclass(frozen=True)
 class MarkingRule:
-    """The marking rule of every question, in the exercise's order."""
+    """The marking rule of every question, in the exercise's order.
+
+    ``carried_forward``: the share of its points a wrong result earns when it is consistent
+    with the sheet's own earlier answers (⁰A₄ the product of the sheet's own ⁰A₃ and ³A₄);
+    0 turns it off.
+    """
 
     questions: tuple[QuestionRule, ...]
     source: str
+    carried_forward: Fraction = CARRIED_FORWARD
 
     @property
     def out_of(self) -> int | float:
@@ -83,6 +94,8 @@ def _number(x: Fraction) -> int | float:
 
 
 def _fraction(value: Any, where: str) -> Fraction:
+    if isinstance(value, Fraction):
+        return value
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ValueError(f"{where}: expected a number, got {value!r:.40}")
     f = Fraction(str(value))
@@ -121,7 +134,10 @@ def parse_marking_rule(data: dict[str, Any], source: str) -> MarkingRule:
         questions.append(QuestionRule(str(q.get("id")), points, by_hand, results))
     if not questions:
         raise ValueError(f"{source}: no [[question]]")
-    return MarkingRule(tuple(questions), source)
+    carried = _fraction(data.get("carried_forward", CARRIED_FORWARD), f"{source}: carried_forward")
+    if carried > 1:
+        raise ValueError(f"{source}: carried_forward: a share of the points, at most 1")
+    return MarkingRule(tuple(questions), source, carried)
 
 
 @lru_cache(maxsize=1)
@@ -164,13 +180,28 @@ def mark(
     marked = rule.marked_quantities()
     for k, item in enumerate(items):
         item["counted"] = last[item["quantity"]] == k
-        item["marked"] = marked.get(item["quantity"]) == item["question"]
+        entries = item.get("entries") or {}
+        item["marked"] = marked.get(item["quantity"]) == item["question"] or any(
+            marked.get(x) == item["question"] for x in entries
+        )
         item["points"] = 0
-    right = {
-        item["quantity"]: k
-        for k, item in enumerate(items)
-        if item["counted"] and item["marked"] and item["verdict"] == "right"
-    }
+    # Each counted answer's verdict on each quantity it answers: its own, and for a matrix or
+    # vector checked whole, each entry's (an entry answered on its own, later, counts last).
+    right: dict[str, tuple[int, Fraction]] = {}
+    for k, item in enumerate(items):
+        if not (item["counted"] and item["marked"]):
+            continue
+        answered = {item["quantity"]: item["verdict"], **(item.get("entries") or {})}
+        carried = bool(item.get("consistent"))
+        for x, verdict in answered.items():
+            if marked.get(x) != item["question"]:
+                continue
+            if verdict == "right":
+                right[x] = (k, Fraction(1))
+            elif carried and rule.carried_forward:
+                right[x] = (k, rule.carried_forward)
+            else:
+                right.pop(x, None)
     points: dict[str, int | float] = {}
     total = Fraction(0)
     for q in rule.questions:
@@ -178,9 +209,10 @@ def mark(
         for result in q.results:
             hits = [right[x] for x in result.quantities if x in right]
             if hits:
-                share = q.share(result)
+                k, part = max(hits, key=lambda h: (h[1], -h[0]))
+                share = q.share(result) * part
                 earned += share
-                first = items[min(hits)]
+                first = items[k]
                 first["points"] = _number(Fraction(str(first["points"])) + share)
         points[q.id] = _number(earned)
         total += earned

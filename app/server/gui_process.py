@@ -72,7 +72,13 @@ class RemoteChecker:
         self.lock = threading.Lock()
 
     def __call__(
-        self, question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
+        self,
+        question: str,
+        quantity: str,
+        answer: Any,
+        lang: str = "fr",
+        client: str | None = None,
+        own: dict[str, Any] | None = None,
     ) -> dict[str, Any]:
         future: Future[Any] = Future()
         with self.lock:
@@ -80,7 +86,7 @@ class RemoteChecker:
             self.waiting[job] = future
         try:
             with self.send_lock:
-                self.conn.send(("check", job, (question, quantity, answer, lang, client)))
+                self.conn.send(("check", job, (question, quantity, answer, lang, client, own)))
             kind, value = future.result(timeout=CHECK_REPLY_TIMEOUT_S)
         except (TimeoutError, OSError, ValueError):  # no answer: the tab says "busy, retry"
             from app.check import TIMEOUT_S

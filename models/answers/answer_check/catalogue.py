@@ -72,10 +72,14 @@ class Quantity:
     sign_code: str = "sign"
     shape: tuple[int, int] | None = None
     part_of: str | None = None
+    form: str | None = None
 
     @property
     def kind(self) -> str:
-        """``expr`` (one formula), ``matrix`` or ``vector`` (checked whole, entry by entry)."""
+        """``expr`` (one formula), ``matrix`` or ``vector`` (checked whole, entry by entry),
+        ``shape`` (a size, ``2x4``) or ``set`` (a condition on q, compared as a set)."""
+        if self.form is not None:
+            return self.form
         if self.shape is None:
             return "expr"
         return "vector" if self.shape[1] == 1 and self.id not in _MATRIX_IDS else "matrix"
@@ -198,6 +202,29 @@ def _build() -> dict[str, Quantity]:
     for name in ("omega_4", "v_E"):
         out += _whole(name, "2a", LABELS[name], getattr(d, name), name, simplest=True)
     out += _whole("J_R0", "2b", LABELS["J_R0"], d.J_R0, "J_R0")
+    vector_shape = sp.Tuple(d.J_R0.rows // 3, d.J_R0.cols)
+    matrix_shape = sp.Tuple(*d.J_R0.shape)
+    jvec, j0 = LABELS["J_vector_shape"], Label("dim ⁰J", r"\dim {}^{0}J")
+    out.append(
+        _quantity(
+            "J_vec_shape",
+            "2b",
+            jvec,
+            vector_shape,
+            form="shape",
+            confusions=(Confusion("other_shape", matrix_shape, LABELS["J_R0"]),),
+        )
+    )
+    out.append(
+        _quantity(
+            "J_R0_shape",
+            "2b",
+            j0,
+            matrix_shape,
+            form="shape",
+            confusions=(Confusion("other_shape", vector_shape, Label("J⃗", r"\vec{J}")),),
+        )
+    )
     out += _whole("J_R2", "2c", LABELS["J_R2"], d.J_R2, "J_R2")
     det_r2, det_r0 = LABELS["det_J_R2"], LABELS["det_J_R0"]
     out.append(
@@ -216,6 +243,15 @@ def _build() -> dict[str, Quantity]:
             det_r0,
             d.det_J_R0,
             confusions=(Confusion("other_frame", d.det_J_R2, det_r2),),
+        )
+    )
+    out.append(
+        _quantity(
+            "singular_set",
+            "2c",
+            Label("det J = 0", r"\det J = 0"),
+            sp.FiniteSet(*d.singular_theta2),
+            form="set",
         )
     )
     for i, velocity in enumerate(centre_velocities()):

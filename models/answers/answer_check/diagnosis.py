@@ -56,6 +56,10 @@ HINT_CODES: tuple[str, ...] = (
     "ragged_rows",  # rows of different lengths ({counts})
     "consistent_with_own",  # the product of the student's own {factors}: the error is in {where}
     "entries_wrong",  # {count} entries of a whole are wrong ({where})
+    "other_shape",  # the size of another result ({label}: ⁰J for J_vec)
+    "wrong_shape_answer",  # a size that is not {rows}×{cols}
+    "set_missing",  # a condition missing solutions ({variable} = {values})
+    "set_extra",  # a condition with solutions that are not singular
     "factor",  # the answer is a constant multiple of the expected result ({factor})
     "coefficient_only",  # a B or C entry written with its velocity product ({product})
     "missing_square",  # {variable} to the power {used} where the result has a square
