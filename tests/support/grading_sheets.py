@@ -41,6 +41,9 @@ def right_answers() -> dict[str, tuple[str, str]]:
     for k in range(3):
         out[f"omega_4[{k}]"] = ("2a", plain(d.omega_4[k]))
         out[f"v_E[{k}]"] = ("2a", plain(d.v_E[k]))
+    for i in range(6):
+        for j in range(4):
+            out[f"J_R0[{i},{j}]"] = ("2b", plain(d.J_R0[i, j]))
     out["det_J_R2"] = ("2c", plain(d.det_J_R2))
     out["det_J_R0"] = ("2c", plain(d.det_J_R0))
     for k in range(4):
@@ -59,6 +62,20 @@ def right_answers() -> dict[str, tuple[str, str]]:
             out[f"C[{i},{j}]"] = ("3c", plain(d.C[i, j]))
         out[f"tau{i + 1}"] = ("3c", plain(d.tau[i]))
     return out
+
+
+def right_results() -> dict[str, tuple[str, str]]:
+    """:func:`right_answers` and the results that are not one formula: ⁰A₄ at q = 0 whole
+    (a matrix), the size of J⃗ and the singular set (typed as a student would)."""
+    d = derive()
+    at_zero = d.A04.xreplace({x: 0 for x in s.q})
+    rows = "; ".join(", ".join(plain(at_zero[i, j]) for j in range(4)) for i in range(4))
+    return {
+        **right_answers(),
+        "A04_q0": ("1b", rows),
+        "J_vec_shape": ("2b", "2 × 4"),
+        "singular_set": ("2c", "θ2 = 0 [π]"),
+    }
 
 
 def class_of_sheets(

@@ -20,7 +20,7 @@ from app.cli import main
 from app.html.exercise_text import load_exercise
 from app.instructor.grading import AnswerIn, Sheet, grade, read_sheet
 from app.instructor.marking import load_marking_rule, mark, parse_marking_rule
-from tests.support.grading_sheets import right_answers
+from tests.support.grading_sheets import right_answers, right_results
 
 EXAMPLE = Path(str(resources.files("content").joinpath("answer_sheet.example.toml")))
 #: The verdicts the example's comments announce, in its order.
@@ -37,6 +37,11 @@ EXAMPLE_VERDICTS = [
     "wrong",
     "right",
     "unknown",
+    "right",  # A1 whole
+    "wrong",  # A04 at q = 0, one entry wrong
+    "right",  # ω with a unit vector
+    "right",  # the size of J⃗
+    "wrong",  # the singular set without θ2 = π
 ]
 
 
@@ -76,17 +81,50 @@ def items(*rows: tuple[str, str, str]) -> list[dict[str, Any]]:
 
 def test_a_question_is_shared_by_weight_and_any_of_counts_once() -> None:
     rule = load_marking_rule()
-    # 3a: 5 energies (weight 1) and 10 entries of H (weight 0.5): 10 shares of 0.4 point.
+    # 3a: 5 energies (weight 1), 7 entries of H (weight 0.5) and H's 3 zeros of row 3
+    # (weight 0.125): 8.875 shares of 4 points.
     got = items(
         ("3a", "2T1", "right"),
         ("3a", "H[0,1]", "right"),
         ("3a", "H[1,0]", "right"),  # the same result (H is symmetric): counted once
         ("3a", "2T3", "wrong"),
+        ("3a", "H[2,0]", "right"),  # a structural zero: a smaller share
     )
     marks = mark(got, {}, rule)
-    assert marks["points"]["3a"] == 0.6
-    assert [i["points"] for i in got] == [0.4, 0.2, 0, 0]
-    assert marks["total"] == 0.6 and marks["out_of"] == 16
+    share = 4 / 8.875
+    assert marks["points"]["3a"] == round(share * (1 + 0.5 + 0.125), 3)
+    assert [i["points"] for i in got] == [
+        round(share, 3),
+        round(share / 2, 3),
+        0,
+        0,
+        round(share / 8, 3),
+    ]
+    assert marks["out_of"] == 16
+
+
+def test_a_whole_answers_its_entries_and_a_consistent_one_earns_half() -> None:
+    rule = load_marking_rule()
+    entries = {f"A04[{i},{j}]": "right" for i in range(4) for j in range(4)}
+    entries["A04[0,3]"] = "wrong"
+    whole = {"question": "1b", "quantity": "A04", "verdict": "wrong", "entries": entries}
+    marks = mark([dict(whole)], {}, rule)
+    # 1b: 8 entries (weight 1), 4 zeros (0.25), ⁰A₄ at q = 0 (2): 11 shares of 2 points;
+    # 7 entries and the 4 zeros right.
+    assert marks["points"]["1b"] == round(2 * 8 / 11, 3)
+    carried = {**whole, "consistent": True}
+    marks = mark([carried], {}, rule)
+    assert marks["points"]["1b"] == round(2 * 8.5 / 11, 3)  # the wrong entry at half
+    off = parse_marking_rule({**tomllib.loads(_rule_text()), "carried_forward": 0}, "r")
+    assert mark([dict(carried)], {}, off)["points"]["1b"] == round(2 * 8 / 11, 3)
+    # An entry answered on its own later counts last.
+    later = items(("1b", "A04[0,3]", "right"))
+    marks = mark([dict(whole), *later], {}, rule)
+    assert marks["points"]["1b"] == round(2 * 9 / 11, 3)
+
+
+def _rule_text() -> str:
+    return resources.files("content").joinpath("marking.toml").read_text("utf-8")
 
 
 def test_the_last_answer_to_a_result_counts_and_nothing_is_negative() -> None:
@@ -99,7 +137,7 @@ def test_the_last_answer_to_a_result_counts_and_nothing_is_negative() -> None:
         ("3c", "B[2,2]", "right"),  # not in the rule: no points
         ("3c", "D[0,0]", "unknown"),
     )
-    marks = mark(got, {"2c": 1, "1a": 3}, rule)
+    marks = mark(got, {"1a": 3}, rule)
     assert [i["counted"] for i in got] == [False, True, True, True, True, True]
     assert [i["marked"] for i in got] == [True, True, True, True, False, False]
     assert marks["points"] == {
@@ -107,18 +145,20 @@ def test_the_last_answer_to_a_result_counts_and_nothing_is_negative() -> None:
         "1b": 0,
         "2a": 0,
         "2b": 0,
-        "2c": 1,
+        "2c": 0,
         "3a": 0,
         "3b": 0.2,
         "3c": 0,
     }
-    assert marks["total"] == 4.2
-    assert marks["by_hand"] == {"1a": 3, "2b": 0, "2c": 1}
+    assert marks["total"] == 3.2
+    assert marks["by_hand"] == {"1a": 3}
 
 
 def test_points_by_hand_beyond_the_rule_are_refused() -> None:
-    with pytest.raises(ValueError, match=r"^by_hand\.2b: at most 1 points"):
-        mark([], {"2b": 1.5}, load_marking_rule())
+    with pytest.raises(ValueError, match=r"^by_hand\.1a: at most 3 points"):
+        mark([], {"1a": 3.5}, load_marking_rule())
+    with pytest.raises(ValueError, match=r"^by_hand\.2b: at most 0 points"):
+        mark([], {"2b": 1}, load_marking_rule())
     with pytest.raises(ValueError, match=r"^by_hand\.1b: at most 0 points"):
         mark([], {"1b": 1}, load_marking_rule())
     with pytest.raises(ValueError, match=r"^by_hand\.9z: no such question"):
@@ -159,7 +199,8 @@ def test_every_checker_outcome_becomes_a_verdict_and_nothing_is_lost() -> None:
     assert result["items"][2]["message"] == "Unreadable <x>"  # plain text
     assert result["items"][4]["answer"] == "&lt;b&gt;x&lt;/b&gt;"  # escaped, as /api/check
     assert result["counts"] == {"right": 1, "wrong": 1, "invalid": 1, "unknown": 1, "unchecked": 1}
-    assert result["points"]["1b"] == round(2 / 12, 3) and result["total"] == round(2 / 12, 3)
+    # 1b: 1 entry of weight 1 right of 11 shares of 2 points.
+    assert result["points"]["1b"] == round(2 / 11, 3) and result["total"] == round(2 / 11, 3)
 
 
 # --- with the real checker -------------------------------------------------------------
@@ -172,32 +213,32 @@ def example_sheet() -> dict[str, Any]:
 def test_the_example_sheet_gets_the_verdicts_its_comments_announce() -> None:
     result = grade(read_sheet(EXAMPLE).sheet)
     assert [i["verdict"] for i in result["items"]] == EXAMPLE_VERDICTS
-    # 1a 2.5 by hand; 1b 2 of 12 entries of 2 points; 2a 1 of 6 components of 1 point (the
-    # first v_E[2] is superseded); 2b 1 by hand; 2c det J (1) + 0.5 by hand; 3a 2T4 = 1 of
-    # 10 shares of 4 points; 3b G3 = 1 of 5 shares of 1 point; 3c τ3 = 1 of 7 of 2 points.
+    # 1a 2.5 by hand; 1b 2 entries of weight 1 of 11 shares of 2 points (⁰A₄ at q = 0 is
+    # wrong; A1 is a step, worth nothing by itself); 2a ω whole (0.25 + 0.25 + 1) and v_E[2]
+    # (1) of 4.5 shares of 1 point (the first v_E[2] is superseded); 2b the size of J⃗
+    # (2) of 14 shares of 1 point; 2c det J, 1 of 2 (the singular set is wrong); 3a 2T4 = 1
+    # of 8.875 shares of 4 points; 3b G3 = 1 of 5 shares of 1 point; 3c τ3 = 1 of 7 of 2.
     expected = {
         "1a": 2.5,
-        "1b": round(2 * 2 / 12, 3),
-        "2a": round(1 / 6, 3),
-        "2b": 1,
-        "2c": 1.5,
-        "3a": 0.4,
+        "1b": 2 * 2 / 11,
+        "2a": 2.5 / 4.5,
+        "2b": 2 / 14,
+        "2c": 1,
+        "3a": 4 / 8.875,
         "3b": 0.2,
-        "3c": round(2 / 7, 3),
+        "3c": 2 / 7,
     }
-    assert result["points"] == expected
-    total = 2.5 + 2 * 2 / 12 + 1 / 6 + 1 + 1.5 + 0.4 + 0.2 + 2 / 7
-    assert result["total"] == round(total, 3) and result["out_of"] == 16
+    assert result["points"] == {q: round(v, 3) for q, v in expected.items()}
+    assert result["total"] == round(sum(expected.values()), 3) and result["out_of"] == 16
 
 
-def test_a_sheet_with_every_result_right_and_full_marks_by_hand_gets_16() -> None:
+def test_a_sheet_with_every_result_right_gets_16() -> None:
+    """Every point is gradable: only 1(a)'s DH table is still given by hand."""
     answers = [
         {"question": question, "quantity": quantity, "answer": text}
-        for quantity, (question, text) in right_answers().items()
+        for quantity, (question, text) in right_results().items()
     ]
-    sheet = Sheet.model_validate(
-        {"answers": answers, "by_hand": {"1a": 3, "2b": 1, "2c": 1}, "lang": "en"}
-    )
+    sheet = Sheet.model_validate({"answers": answers, "by_hand": {"1a": 3}, "lang": "en"})
     result = grade(sheet)
     wrong = [(i["quantity"], i["verdict"]) for i in result["items"] if i["verdict"] != "right"]
     assert wrong == []
@@ -330,11 +371,11 @@ def test_cli_grades_a_class_with_csv_and_details(
     assert f"scara-lab: {broken}: answers: " in err
     lines = out.splitlines()
     assert lines[0].split() == ["student", "1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c", "total"]
-    assert lines[1].startswith("Camille Martin") and lines[1].endswith("6.386/16")
+    assert lines[1].startswith("Camille Martin") and lines[1].endswith("5.498/16")
     assert lines[2].split() == ["Dominique", "0", "0", "0", "0", "1", "0", "0", "0", "1/16"]
     rows = list(csv.DictReader(marks.open(encoding="utf-8")))
     assert [r["student"] for r in rows] == ["Camille Martin", "Dominique"]
-    assert rows[0]["total"] == "6.386" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
+    assert rows[0]["total"] == "5.498" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
     text = (details / "camille.md").read_text("utf-8")
     assert text.startswith("# Marks of Camille Martin\n")
     assert "| 8 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
