@@ -64,6 +64,10 @@ MAX_OWN_NAMES = 20
 
 #: The wholes whose own answers a check may be given (the factors of ⁰A₂, ⁰A₃, ⁰A₄).
 OWN_WHOLES = tuple(sorted({f for chains in ac.CHAINS.values() for c in chains for f in c}))
+#: The factors of each product: ``{"A02": ("A1", "A2"), "A03": ("A02", "A1", …)…}``.
+FACTORS: dict[str, tuple[str, ...]] = {
+    k: tuple(sorted({f for c in chains for f in c})) for k, chains in ac.CHAINS.items()
+}
 #: Most rows or columns of a matrix answer given as a grid.
 MAX_GRID = 8
 
@@ -131,7 +135,10 @@ def check_answer(
     line), ``hints`` (each ``code``, ``text``, ``html``), ``hint`` (the first code),
     ``echo`` (the answer as understood, ``latex`` and ``mathml``; ``text``, the
     student's text HTML-escaped), ``error`` (for "invalid": ``kind`` and ``message``, the
-    English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
+    English sentence), ``grid`` (a matrix or vector checked whole: each entry's
+    ``quantity``, ``label``, ``status``, ``verdict``, ``hints``, ``echo``, row by row; None
+    otherwise), ``consistent`` (a wrong product of the student's own factors),
+    ``elapsed_ms`` and ``limits``. ``answer`` is a text, or for a whole a grid of texts. Raises ValueError for an unknown
     quantity, a question that does not match, or a language that is not "fr" or "en".
     """
     require_lang(lang)
@@ -194,8 +201,12 @@ def check_answer(
             hints.append({"code": issue["code"], **filled})
         response["hints"] = hints
         response["hint"] = hints[0]["code"] if hints else None
-        if result.get("grid") is not None:
-            response["grid"] = [[_cell(c, lang) for c in row] for row in result["grid"]]
+        if "grid" in result:
+            response["grid"] = (
+                None
+                if not result["grid"]
+                else [[_cell(c, lang) for c in row] for row in result["grid"]]
+            )
             response["consistent"] = bool(result.get("consistent"))
     elif status == "invalid":
         error = result.get("error") or {}

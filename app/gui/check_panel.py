@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from app.check import quantities
+from app.check.answer import FACTORS, OWN_WHOLES
 from app.check.texts import words
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, MUTED, WARNING
@@ -32,6 +33,8 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     ]
     for hint in result.get("hints") or []:
         parts.append(f'<div data-testid="check-hint" style="font-size:0.9em">{hint["html"]}</div>')
+    if result.get("grid"):
+        parts.append(grid_html(result["grid"]))
     echo = result.get("echo") or {}
     if echo.get("mathml"):
         parts.append(
@@ -41,11 +44,46 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     return f'<div style="{BOX}">' + "".join(parts) + "</div>"
 
 
+def grid_html(grid: list[list[dict[str, Any]]]) -> str:
+    """A whole matrix or vector's verdicts, entry by entry: each cell its answer as
+    understood, coloured by its verdict, the hint of a wrong entry under it."""
+    rows = []
+    for row in grid:
+        cells = []
+        for cell in row:
+            verdict = cell.get("verdict") or cell.get("status") or "error"
+            colour = {"right": GOOD, "wrong": BAD}.get(str(verdict), WARNING)
+            shown = (cell.get("echo") or {}).get("mathml") or esc("?")
+            hint = "".join(
+                f'<div style="font-size:0.75em">{h["html"]}</div>'
+                for h in (cell.get("hints") or [])[:1]
+                if verdict != "right"
+            )
+            cells.append(
+                f'<td data-testid="check-cell" data-quantity="{esc(cell.get("quantity", ""))}" '
+                f'data-verdict="{esc(verdict)}" style="border:2px solid {colour};'
+                f'padding:2px 4px;vertical-align:top">{shown}{hint}</td>'
+            )
+        rows.append("<tr>" + "".join(cells) + "</tr>")
+    return (
+        '<table data-testid="check-grid" style="border-collapse:separate;border-spacing:2px;'
+        'margin-top:4px;font-size:0.85em">' + "".join(rows) + "</table>"
+    )
+
+
+#: The entries shown in the result menu, besides the quantities checked whole (the other
+#: entries are checked in the whole, or one by one through the API).
+LISTED_ENTRIES_OF = ("A04", "omega_4", "v_E")
+
+
 class CheckControls:
     """The "check my answer" widgets of each question that has checkable results."""
 
     def __init__(self, session: Tab) -> None:
         self.session = session
+        #: This tab's last answers to the factors of ⁰A₂, ⁰A₃, ⁰A₄ checked in this section
+        #: (for the carried-forward hint: "consistent with your ⁰A₁ and ¹A₂").
+        self.own: dict[str, str] = {}
 
     def build(self, gui: viser.GuiApi, question: str) -> None:
         lang = self.session.state.lang
@@ -55,8 +93,13 @@ class CheckControls:
         if not items:
             return
         w = words(lang)
-        labels = {f"{it['label']['text']}": it["id"] for it in items}
+        labels = {
+            f"{it['label']['text']}": it["id"]
+            for it in items
+            if it.get("part_of") is None or it.get("part_of") in LISTED_ENTRIES_OF
+        }
         client = f"tab:{self.session.client.client_id}"
+        own = self.own
         with gui.add_folder(f"{w['title']} — {question}", expand_by_default=False):
             choice = gui.add_dropdown(w["result"], tuple(labels))
             answer = gui.add_text(w["answer"], "")
@@ -68,9 +111,12 @@ class CheckControls:
             )
 
         def run(_: Any) -> None:
-            result = self.session.checker(
-                question, labels[str(choice.value)], str(answer.value), lang, client=client
-            )
+            quantity, text = labels[str(choice.value)], str(answer.value)
+            given = {k: v for k, v in own.items() if k in FACTORS.get(quantity, ())}
+            kwargs = {"own": given} if given else {}
+            result = self.session.checker(question, quantity, text, lang, client=client, **kwargs)
+            if quantity in OWN_WHOLES and result.get("status") == "checked":
+                own[quantity] = text
             out.content = result_html(result, lang)
 
         button.on_click(run)
