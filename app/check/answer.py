@@ -138,8 +138,9 @@ def check_answer(
     English sentence), ``grid`` (a matrix or vector checked whole: each entry's
     ``quantity``, ``label``, ``status``, ``verdict``, ``hints``, ``echo``, row by row; None
     otherwise), ``consistent`` (a wrong product of the student's own factors),
-    ``elapsed_ms`` and ``limits``. ``answer`` is a text, or for a whole a grid of texts. Raises ValueError for an unknown
-    quantity, a question that does not match, or a language that is not "fr" or "en".
+    ``elapsed_ms`` and ``limits``. ``answer`` is a text, or for a whole a grid of texts.
+    Raises ValueError for an unknown quantity, a question that does not match, or a
+    language that is not "fr" or "en".
     """
     require_lang(lang)
     entry = quantity_or_error(question, quantity)
