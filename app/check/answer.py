@@ -232,13 +232,15 @@ def _cell(cell: dict[str, Any], lang: str) -> dict[str, Any]:
     """One entry of a whole's grid: its verdict and hints (or why it was not read)."""
     entry = ac.catalogue().get(str(cell.get("quantity")))
     out: dict[str, Any] = {
-        "quantity": entry.id if entry else "",
-        "label": entry.label if entry else "",
+        "quantity": entry.id if entry else str(cell.get("quantity", ""))[:40],
+        "label": entry.label if entry else str(cell.get("label", ""))[:40],
         "status": "error",
         "verdict": None,
         "hints": [],
         "echo": {"latex": None, "mathml": None},
     }
+    if isinstance(cell.get("parts"), dict):
+        out["parts"] = {str(k): str(v) for k, v in cell["parts"].items()}
     status = cell.get("status")
     if status == "checked":
         out["status"] = "checked"

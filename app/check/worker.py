@@ -76,13 +76,19 @@ def job_check_whole(
     for row in result.grid:
         cells = []
         for e in row:
+            extra: dict[str, Any] = {}
+            if e.label is not None:
+                extra["label"] = e.label.text
+            if e.parts is not None:
+                extra["parts"] = dict(e.parts)
             if e.result is None:
                 assert e.error is not None
-                cells.append({"quantity": e.quantity, **_invalid(e.error)})
+                cells.append({"quantity": e.quantity, **extra, **_invalid(e.error)})
                 continue
             cells.append(
                 {
                     "quantity": e.quantity,
+                    **extra,
                     "status": "checked",
                     "verdict": e.result.verdict,
                     "issues": _issues(e.result.issues),

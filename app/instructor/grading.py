@@ -147,11 +147,14 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker, own: Own = ()) -> 
         verdict = "invalid"
     else:  # timeout, busy, error: could not be checked within the limits
         verdict = "unchecked"
-    entries = {
-        str(e.get("quantity")): ("right" if e.get("verdict") == "right" else "wrong")
-        for row in r.get("grid") or []
-        for e in row
-    }
+    entries: dict[str, str] = {}
+    for row in r.get("grid") or []:
+        for e in row:
+            # A cell of the vector Jacobian stands for three entries of ⁰J.
+            entries.update(
+                e.get("parts")
+                or {str(e.get("quantity")): "right" if e.get("verdict") == "right" else "wrong"}
+            )
     return {
         "verdict": verdict,
         "status": status,

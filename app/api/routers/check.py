@@ -104,6 +104,10 @@ class GridEntry(BaseModel):
     verdict: Literal["right", "wrong"] | None
     hints: list[Hint]
     echo: dict[str, str | None]
+    parts: dict[str, str] | None = Field(
+        default=None,
+        description="a cell of the vector Jacobian: the verdicts of the entries of ⁰J it holds",
+    )
 
 
 class CheckResponse(BaseModel):

@@ -77,7 +77,8 @@ class Quantity:
     @property
     def kind(self) -> str:
         """``expr`` (one formula), ``matrix`` or ``vector`` (checked whole, entry by entry),
-        ``shape`` (a size, ``2x4``) or ``set`` (a condition on q, compared as a set)."""
+        ``shape`` (a size, ``2x4``), ``set`` (a condition on q, compared as a set) or
+        ``vector_matrix`` (the vector Jacobian: a matrix of vectors)."""
         if self.form is not None:
             return self.form
         if self.shape is None:
@@ -201,6 +202,16 @@ def _build() -> dict[str, Quantity]:
     out += _whole("A04_q0", "1b", LABELS["A04_at_q0"], d.A04.xreplace(zero_q), "A04_at_q0")
     for name in ("omega_4", "v_E"):
         out += _whole(name, "2a", LABELS[name], getattr(d, name), name, simplest=True)
+    out.append(
+        _quantity(
+            "J_vec",
+            "2b",
+            Label("J⃗", r"\vec{J}"),
+            d.J_R0,
+            shape=(d.J_R0.rows // 3, d.J_R0.cols),
+            form="vector_matrix",
+        )
+    )
     out += _whole("J_R0", "2b", LABELS["J_R0"], d.J_R0, "J_R0")
     vector_shape = sp.Tuple(d.J_R0.rows // 3, d.J_R0.cols)
     matrix_shape = sp.Tuple(*d.J_R0.shape)

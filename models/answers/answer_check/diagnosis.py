@@ -60,6 +60,8 @@ HINT_CODES: tuple[str, ...] = (
     "wrong_shape_answer",  # a size that is not {rows}×{cols}
     "set_missing",  # a condition missing solutions ({variable} = {values})
     "set_extra",  # a condition with solutions that are not singular
+    "wrong_component",  # a vector's component on {axis} is wrong (a cell of J⃗)
+    "jacobian_columns",  # how a column of J⃗ is made (revolute: z × OE over z; prismatic)
     "factor",  # the answer is a constant multiple of the expected result ({factor})
     "coefficient_only",  # a B or C entry written with its velocity product ({product})
     "missing_square",  # {variable} to the power {used} where the result has a square

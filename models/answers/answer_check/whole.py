@@ -42,12 +42,18 @@ CHAINS: dict[str, tuple[tuple[str, ...], ...]] = {
 
 @dataclass(frozen=True)
 class EntryResult:
-    """One entry of a whole: its quantity id, and its check or the reason it was not read."""
+    """One entry of a whole: its quantity id, and its check or the reason it was not read.
+
+    A cell of the vector Jacobian (a vector: three entries of ⁰J) has its own ``label``
+    and the verdicts of the entries it stands for, ``parts``.
+    """
 
     quantity: str
     result: CheckResult | None = None
     error: NotationError | None = None
     expr: Any = None
+    label: Label | None = None
+    parts: Mapping[str, str] | None = None
 
     @property
     def verdict(self) -> str:
@@ -75,8 +81,12 @@ class WholeResult:
         return tuple(i.code for i in self.issues)
 
     def entry_verdicts(self) -> dict[str, str]:
-        """Every entry's verdict, by its quantity id."""
-        return {e.quantity: e.verdict for row in self.grid for e in row}
+        """Every entry's verdict, by its quantity id (a Jacobian's cell: its entries of ⁰J)."""
+        out: dict[str, str] = {}
+        for row in self.grid:
+            for e in row:
+                out.update(e.parts if e.parts is not None else {e.quantity: e.verdict})
+        return out
 
 
 def basis_names() -> dict[str, sp.Matrix]:
@@ -216,6 +226,8 @@ def check_whole(
     q = catalogue()[quantity] if isinstance(quantity, str) else quantity
     if q.shape is None:
         raise ValueError(f"{q.id} is not a matrix or a vector")
+    if q.kind == "vector_matrix":
+        return check_vector_jacobian(q, answer)
     read = read_whole(q, answer)
     rows_n, cols_n = q.shape
     if isinstance(read, sp.MatrixBase):
@@ -238,7 +250,7 @@ def check_whole(
     consistent = False
     bad = [e for row in grid for e in row if e.verdict != "right"]
     if bad:
-        where = [Label(catalogue()[e.quantity].label, catalogue()[e.quantity].latex) for e in bad]
+        where = [_entry_label(e) for e in bad]
         issues.append(Issue("entries_wrong", {"count": len(bad), "where": where}))
     if verdict == "wrong" and own and q.id in CHAINS and "invalid" not in verdicts:
         value = sp.Matrix([[e.expr for e in row] for row in grid])
@@ -247,3 +259,67 @@ def check_whole(
             issues.insert(0, carried)
             consistent = True
     return WholeResult(q.id, verdict, grid, tuple(issues), consistent)
+
+
+def _entry_label(e: EntryResult) -> Label:
+    if e.label is not None:
+        return e.label
+    entry = catalogue()[e.quantity]
+    return Label(entry.label, entry.latex)
+
+
+_AXES = ("x₀", "y₀", "z₀")
+
+
+def _vector_cell(q: Quantity, r: int, c: int, text: str) -> EntryResult:
+    """One cell of the vector Jacobian: a vector (unit vectors, or 0), its three components
+    on R0 checked as the entries (3r … 3r + 2, c) of ⁰J."""
+    names = ("V", "ω")
+    label = Label(f"J⃗ ({names[r]}, {c + 1})", rf"\vec{{J}}_{{{names[r]},{c + 1}}}")
+    cell_id = f"{q.id}[{r},{c}]"
+    try:
+        value = notation.read(text, basis_names()).value
+        if not isinstance(value, sp.MatrixBase):
+            if value != 0:
+                raise NotationError("vector_expected", label=label.text)
+            value = sp.zeros(3, 1)
+    except NotationError as exc:
+        return EntryResult(cell_id, error=exc, label=label)
+    parts: dict[str, str] = {}
+    issues: list[Issue] = []
+    for k in range(3):
+        entry = catalogue()[f"J_R0[{3 * r + k},{c}]"]
+        result = check(entry, value[k])
+        parts[entry.id] = result.verdict
+        if result.verdict == "wrong" and not issues:
+            issues.append(Issue("wrong_component", {"axis": _AXES[k]}))
+            issues.extend(result.issues[:1])
+    verdict: Verdict = "right" if all(v == "right" for v in parts.values()) else "wrong"
+    return EntryResult(
+        cell_id,
+        result=CheckResult(cell_id, verdict, tuple(issues)),
+        expr=sp.Matrix(value),
+        label=label,
+        parts=parts,
+    )
+
+
+def check_vector_jacobian(q: Quantity, answer: WholeAnswer) -> WholeResult:
+    """The vector Jacobian J⃗ of 2(b): 2 rows (V and ω) × 4 columns of vectors, each typed
+    with the unit vectors (``a1 y1 - a2 y2``, ``z0``, ``0``), compared with ⁰J three
+    components at a time."""
+    read = _texts(answer)
+    rows, cols = q.shape or (2, 4)
+    shape = _shape_issue(q, len(read), [len(r) for r in read])
+    if shape is not None:
+        return WholeResult(q.id, "wrong", (), (shape,))
+    grid = tuple(tuple(_vector_cell(q, r, c, read[r][c]) for c in range(cols)) for r in range(rows))
+    bad = [e for row in grid for e in row if e.verdict != "right"]
+    if not bad:
+        return WholeResult(q.id, "right", grid)
+    where = [_entry_label(e) for e in bad]
+    issues = (
+        Issue("entries_wrong", {"count": len(bad), "where": where}),
+        Issue("jacobian_columns"),
+    )
+    return WholeResult(q.id, "wrong", grid, issues)

@@ -518,12 +518,10 @@ def test_many_concurrent_requests_with_timeouts(client: TestClient) -> None:
 
 
 def test_a_real_slow_comparison_is_stopped(client: TestClient) -> None:
-    """An answer whose check is genuinely long (a product of three 10th powers, far beyond a
-    second of algebra on any machine) is stopped at the limit and says so."""
-    text = (
-        "(a1+a2+d4+m1+m2+m3+lG1+lG2+I4+g)**10*(c1+s1+c2+s2+c4+s4)**10"
-        "*(c12+s12+c124+s124)**10 - a1*c1"
-    )
+    """An answer whose check is genuinely long (a 7th power of seven trigonometric terms,
+    small enough to be expanded and reduced exactly: about 20 s of algebra here) is stopped
+    at the limit and says so."""
+    text = "(c1+s1+c2+s2+c4+s4+c12)^7 - a1*c1"
     body = ask(client, "A04[0,3]", text, "en")
     assert body["status"] == "timeout"
     assert body["verdict"] is None

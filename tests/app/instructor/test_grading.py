@@ -41,6 +41,7 @@ EXAMPLE_VERDICTS = [
     "wrong",  # A04 at q = 0, one entry wrong
     "right",  # ω with a unit vector
     "right",  # the size of J⃗
+    "right",  # J⃗ whole, 2 rows of vectors
     "wrong",  # the singular set without θ2 = π
 ]
 
@@ -216,13 +217,13 @@ def test_the_example_sheet_gets_the_verdicts_its_comments_announce() -> None:
     # 1a 2.5 by hand; 1b 2 entries of weight 1 of 11 shares of 2 points (⁰A₄ at q = 0 is
     # wrong; A1 is a step, worth nothing by itself); 2a ω whole (0.25 + 0.25 + 1) and v_E[2]
     # (1) of 4.5 shares of 1 point (the first v_E[2] is superseded); 2b the size of J⃗
-    # (2) of 14 shares of 1 point; 2c det J, 1 of 2 (the singular set is wrong); 3a 2T4 = 1
+    # and J⃗ whole (all of ⁰J's entries): 1; 2c det J, 1 of 2 (the singular set is wrong); 3a 2T4 = 1
     # of 8.875 shares of 4 points; 3b G3 = 1 of 5 shares of 1 point; 3c τ3 = 1 of 7 of 2.
     expected = {
         "1a": 2.5,
         "1b": 2 * 2 / 11,
         "2a": 2.5 / 4.5,
-        "2b": 2 / 14,
+        "2b": 1,
         "2c": 1,
         "3a": 4 / 8.875,
         "3b": 0.2,
@@ -371,11 +372,11 @@ def test_cli_grades_a_class_with_csv_and_details(
     assert f"scara-lab: {broken}: answers: " in err
     lines = out.splitlines()
     assert lines[0].split() == ["student", "1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c", "total"]
-    assert lines[1].startswith("Camille Martin") and lines[1].endswith("5.498/16")
+    assert lines[1].startswith("Camille Martin") and lines[1].endswith("6.356/16")
     assert lines[2].split() == ["Dominique", "0", "0", "0", "0", "1", "0", "0", "0", "1/16"]
     rows = list(csv.DictReader(marks.open(encoding="utf-8")))
     assert [r["student"] for r in rows] == ["Camille Martin", "Dominique"]
-    assert rows[0]["total"] == "5.498" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
+    assert rows[0]["total"] == "6.356" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
     text = (details / "camille.md").read_text("utf-8")
     assert text.startswith("# Marks of Camille Martin\n")
     assert "| 8 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text

@@ -29,9 +29,11 @@ def test_catalogue_ids_and_questions(derivation: Derivation) -> None:
         [x for k in ("A1", "A2", "A3", "A4", "A02", "A03", "A04", "A04_q0") for x in whole(k, 4, 4)]
         + whole("omega_4", 3, 1)
         + whole("v_E", 3, 1)
+        + ["J_vec"]
         + whole("J_R0", 6, 4)
+        + ["J_vec_shape", "J_R0_shape"]
         + whole("J_R2", 6, 4)
-        + ["det_J_R2", "det_J_R0"]
+        + ["det_J_R2", "det_J_R0", "singular_set"]
         + [x for k in ("V_G1", "V_G2", "V_G3") for x in whole(k, 3, 1)]
         + ["2T1", "2T2", "2T3", "2T4", "2T"]
         + [f"H[{i},{j}]" for i in range(4) for j in range(4)]
@@ -48,7 +50,12 @@ def test_catalogue_ids_and_questions(derivation: Derivation) -> None:
     grouped = ac.quantities_by_question()
     assert list(grouped) == list(ac.QUESTIONS)
     assert {f"A04[{i},{j}]" for i in range(4) for j in range(4)} < {q.id for q in grouped["1b"]}
-    assert {q.id for q in grouped["2c"] if q.part_of is None} == {"J_R2", "det_J_R2", "det_J_R0"}
+    assert {q.id for q in grouped["2c"] if q.part_of is None} == {
+        "J_R2",
+        "det_J_R2",
+        "det_J_R0",
+        "singular_set",
+    }
     assert [q.id for q in grouped["3c"]][-4:] == ["tau1", "tau2", "tau3", "tau4"]
 
 
@@ -165,6 +172,8 @@ def _ascii(expr: sp.Expr) -> str:
 def test_every_derived_result_accepted_in_plain_notation() -> None:
     slowest = 0.0
     for q in ac.catalogue().values():
+        if q.kind in ("vector_matrix", "shape", "set"):
+            continue  # not formulas: their own tests (test_whole_answers, test_conditions)
         if q.shape is not None:  # a whole: its entries in plain notation, as a grid
             grid = [[_ascii(q.expr[i, j]) for j in range(q.expr.cols)] for i in range(q.expr.rows)]
             assert ac.check_whole(q, grid).verdict == "right", q.id

@@ -157,3 +157,25 @@ def test_the_velocities_of_the_centres_of_mass() -> None:
     # G2 = O1 + lG2 x2: V_G2 = a1 θ̇1 y1 − lG2 (θ̇1 + θ̇2) y2 (y2 = −y of the arm).
     assert ac.check_whole("V_G2", "a1 th1d y1 - lG2 (th1d + th2d) y2").verdict == "right"
     assert ac.check_whole("V_G2", "a1 th1d y1 + lG2 th2d y2").verdict == "wrong"
+
+
+def test_the_vector_jacobian_cell_by_cell() -> None:
+    """J⃗: column i is z_{i−1} × O_{i−1}E over z_{i−1} (revolute), z₂ over 0 (d3). By hand:
+    z0 × O0E = a1 y1 − a2 y2 (y2 points against the arm's left normal), z1 × O1E = −a2 y2,
+    z2 = −z0, z3 = z0; θ4 moves E along no direction (E on the axis of joint 4)."""
+    right = [["a1 y1 - a2 y2", "-a2 y2", "z2", "0"], ["z0", "z1", "0", "z3"]]
+    r = ac.check_whole("J_vec", right)
+    assert r.verdict == "right"
+    assert set(r.entry_verdicts()) == {f"J_R0[{i},{j}]" for i in range(6) for j in range(4)}
+    wrong = [["a1 y1", "-a2 y2", "z0", "0"], ["z0", "z0", "0", "z3"]]
+    r = ac.check_whole("J_vec", wrong)
+    assert [[e.verdict for e in row] for row in r.grid] == [
+        ["wrong", "right", "wrong", "right"],
+        ["right", "right", "right", "right"],
+    ]
+    cell = r.grid[0][2].result
+    assert cell is not None and cell.codes[:2] == ("wrong_component", "sign")
+    assert r.codes == ("entries_wrong", "jacobian_columns")
+    assert ac.check_whole("J_vec", [["0", "0"], ["0", "0"]]).codes == ("wrong_shape",)
+    r = ac.check_whole("J_vec", [["a1", "0", "0", "0"], ["0", "0", "0", "0"]])
+    assert r.grid[0][0].error is not None and r.grid[0][0].error.kind == "vector_expected"
