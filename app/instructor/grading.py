@@ -28,6 +28,7 @@ from app.i18n import t
 from app.instructor.marking import MarkingRule, load_marking_rule, mark
 from content import Lang
 from models.answers.answer_check import CHAINS
+from models.answers.notation import MAX_LENGTH
 
 #: Most answers one sheet may hold (the catalogue has 94 results).
 MAX_ANSWERS = 300
@@ -177,15 +178,16 @@ def own_answers(sheet: Sheet, answer: AnswerIn) -> Own:
     symmetric). A τ that uses H or G is then read with the sheet's own values, and its
     expected value moves with them: an error of 3(a) or 3(b) is not counted twice. Empty
     for any other quantity."""
+    # The sheet's last answer to each quantity (one too long to be read is no own answer:
+    # the checker would refuse it, and the derived value is used instead).
+    last = {a.quantity: a.answer for a in sheet.answers if len(a.answer) <= MAX_LENGTH}
     if answer.quantity in CHAINS:
         # ⁰A₂, ⁰A₃, ⁰A₄: the sheet's own factors, for the carried-forward error.
         factors = {f for chain in CHAINS[answer.quantity] for f in chain}
-        last_whole = {a.quantity: a.answer for a in sheet.answers if a.quantity in factors}
-        return tuple(sorted(last_whole.items()))
+        return tuple(sorted((f, last[f]) for f in factors if f in last))
     if answer.question != "3c" or answer.quantity not in ("tau1", "tau2", "tau3", "tau4"):
         return ()
     row = int(answer.quantity[3:]) - 1
-    last = {a.quantity: a.answer for a in sheet.answers}
     out: list[tuple[str, str]] = []
     for j in range(4):
         text = last.get(f"H[{row},{j}]", last.get(f"H[{j},{row}]"))

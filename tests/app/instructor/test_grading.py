@@ -382,3 +382,35 @@ def test_cli_grades_a_class_with_csv_and_details(
     assert "| 8 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
     assert "Superseded by a later answer" in text
     assert sorted(p.name for p in details.iterdir()) == ["camille.md", "dominique.md"]
+
+
+def test_a_carried_forward_error_earns_half_on_a_sheet() -> None:
+    """⁰A₄ wrong only because the sheet's own ³A₄ is wrong: half of each wrong entry's share;
+    an own answer too long to read is ignored, never an error. By hand: ⁰A₃ = [[c12, −s12,
+    0, a1 c1 + a2 c12], [s12, c12, 0, a1 s1 + a2 s12], [0, 0, 1, −d3], [0, 0, 0, 1]]; a ³A₄
+    with (1, 2), (2, 2), (3, 3) of the wrong sign gives ⁰A₄ wrong in (1, 2), (2, 2), (3, 3)."""
+    a03 = "c12, -s12, 0, a1 c1 + a2 c12; s12, c12, 0, a1 s1 + a2 s12; 0, 0, 1, -d3; 0, 0, 0, 1"
+    a4_wrong = "c4, -s4, 0, 0; s4, c4, 0, 0; 0, 0, 1, d4; 0, 0, 0, 1"
+    a04 = (
+        "c124, -s124, 0, a1 c1 + a2 c12; s124, c124, 0, a1 s1 + a2 s12;"
+        " 0, 0, 1, d4 - d3; 0, 0, 0, 1"
+    )
+    answers = [
+        {"question": "1b", "quantity": "A03", "answer": a03},
+        {"question": "1b", "quantity": "A4", "answer": a4_wrong},
+        {"question": "1b", "quantity": "A04", "answer": a04},
+        {"question": "1b", "quantity": "A1", "answer": "0" * 5000},
+    ]
+    result = grade(Sheet.model_validate({"answers": answers, "lang": "en"}))
+    item = result["items"][2]
+    assert item["verdict"] == "wrong" and item["consistent"] is True
+    assert item["hints"][0] == (
+        "Consistent with your ⁰A₃, ³A₄: it is their product; the error is in ³A₄ (1, 2),"
+        " ³A₄ (2, 2), ³A₄ (3, 3)."
+    )
+    wrong = {q for q, v in item["entries"].items() if v != "right"}
+    assert wrong == {"A04[0,1]", "A04[1,1]", "A04[2,2]"}
+    # 1b: 11 shares of 2 points; right: (1,1), (1,4), (2,1), (2,4), (3,4) and the 4 zeros of
+    # weight 0.25: 6 shares, plus half of (1,2), (2,2), (3,3): 1.5.
+    assert result["points"]["1b"] == round(2 * (6 + 1.5) / 11, 3)
+    assert result["items"][3]["verdict"] == "invalid"
