@@ -61,6 +61,7 @@ HINT_CODES: tuple[str, ...] = (
     "set_missing",  # a condition missing solutions ({variable} = {values})
     "set_extra",  # a condition with solutions that are not singular
     "wrong_component",  # a vector's component on {axis} is wrong (a cell of J⃗)
+    "look_at_q0",  # ⁰A₄ at q = 0 wrong: compare with R4 drawn in the scene at q = 0
     "jacobian_columns",  # how a column of J⃗ is made (revolute: z × OE over z; prismatic)
     "factor",  # the answer is a constant multiple of the expected result ({factor})
     "coefficient_only",  # a B or C entry written with its velocity product ({product})

@@ -252,6 +252,8 @@ def check_whole(
     if bad:
         where = [_entry_label(e) for e in bad]
         issues.append(Issue("entries_wrong", {"count": len(bad), "where": where}))
+    if verdict == "wrong" and q.id == "A04_q0":
+        issues.append(Issue("look_at_q0"))
     if verdict == "wrong" and own and q.id in CHAINS and "invalid" not in verdicts:
         value = sp.Matrix([[e.expr for e in row] for row in grid])
         carried = _carried(q, value, own)

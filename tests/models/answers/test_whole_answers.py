@@ -104,6 +104,7 @@ def test_the_steps_of_1b_and_q_zero() -> None:
         "A04_q0[1,1]",
         "A04_q0[2,2]",
     }
+    assert r.codes == ("entries_wrong", "look_at_q0")  # the scene at q = 0 shows R4
     # Entry by entry too.
     assert ac.check_text("A1[0,1]", "-s1")[1].verdict == "right"
     assert ac.check_text("A02[1,3]", "a1 s1 + a2 s12")[1].verdict == "right"
