@@ -5,8 +5,7 @@ play, pause and scrub the motion, with its plots. Values come from :mod:`app.val
 from __future__ import annotations
 
 import math
-import threading
-import time
+from collections.abc import Sequence
 from html import escape
 from typing import TYPE_CHECKING, Any
 
@@ -14,33 +13,54 @@ import numpy as np
 import viser
 from pydantic import ValidationError
 
+from app.gui.guard import clamp
+from app.gui.player import Player
+from app.gui.plots import Curve, per_joint, time_plot
+from app.gui.quiet import Quiet
 from app.html import render
 from app.html.style import (
-    AXIS,
     BAD,
     BAR_TRACK,
     ENERGY_COLOURS,
     JOINT_COLOURS,
     NEUTRAL,
+    STOP_COLOUR,
     TAU_COLOUR,
     TERM_COLOURS,
 )
 from app.i18n import t
 from app.requests import SimulateRequest
 from app.values.simulation import simulate
-from app.values.units import DISPLAY_FACTORS, JOINT_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
+from app.values.units import (
+    DISPLAY_FACTORS,
+    JOINT_LABELS,
+    SPEED_LABELS,
+    TAU_LABELS,
+    TAU_TERM_SYMBOLS,
+)
+from models.simulation.budget import DEFAULT_CPU_SECONDS
+from models.simulation.inputs import (
+    CONTROL,
+    CONTROLLERS,
+    DEFAULT_DURATION,
+    PROFILES,
+    RESOLVED_RATE,
+    SCENARIOS,
+    TORQUE,
+)
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
 
-_SCENARIOS = ("free", "torque", "control", "statics", "resolved_rate")
+_SCENARIOS = SCENARIOS
 _JOINTS = ("θ1", "θ2", "d3", "θ4")
 _COLOURS = JOINT_COLOURS
 _TERMS = tuple((symbol, name) for name, symbol in TAU_TERM_SYMBOLS.items())
 _TERM_COLOURS = TERM_COLOURS
 #: SI → display (°, °, mm, °) for each joint.
 _DISPLAY = DISPLAY_FACTORS
-_FPS = 30.0
+#: Seconds of motion per second of playback (slowed, so that a student can follow it).
+PLAY_SPEED = 0.25
 _JOG = 0.5  # s
 _FORCE_SCALE = 0.005  # m of arrow per N
 
@@ -65,9 +85,16 @@ class SimulationControls:
         self.h: dict[str, Any] = {}
         self.plots: list[Any] = []
         self.result: dict[str, Any] | None = None
-        self.playing = False
-        self.t = 0.0
-        self._quiet = False
+        self.quiet = Quiet()
+        self.player = Player(
+            "simulation",
+            duration=lambda: float(self.result["t"][-1]) if self.result is not None else None,
+            show=self.scrub,
+            write_time=self._write_time,
+            speed=lambda: PLAY_SPEED,
+            loop=False,
+            quiet=self.quiet,
+        )
         self.arrow = session.client.scene.add_arrows(
             "/simulation_force",
             points=np.zeros((1, 2, 3), np.float32),
@@ -92,22 +119,43 @@ class SimulationControls:
         names = tuple(self.w(f"sim_{s}") for s in _SCENARIOS)
         h["scenario"] = gui.add_dropdown(self.w("sim_scenario"), names, initial_value=names[0])
         h["scenario"].on_update(lambda _: self._show_inputs())
-        h["duration"] = gui.add_number(self.w("sim_duration"), 2.0, min=0.01, max=20.0, step=0.1)
+        h["duration"] = gui.add_number(
+            self.w("sim_duration"), DEFAULT_DURATION, min=0.01, max=20.0, step=0.1
+        )
         h["stops"] = gui.add_checkbox(self.w("sim_stops"), True)
-        h["joint"] = gui.add_dropdown(self.w("sim_joint"), _JOINTS, initial_value="θ1")
-        h["profile"] = gui.add_dropdown(self.w("sim_profile"), ("pulse", "step"))
-        h["amplitude"] = gui.add_number(self.w("sim_amplitude"), 20.0, min=-1e4, max=1e4)
-        h["start"] = gui.add_number(self.w("sim_start"), 0.1, min=0.0, max=20.0, step=0.01)
-        h["width"] = gui.add_number(self.w("sim_width"), 0.2, min=0.001, max=20.0, step=0.01)
-        h["controller"] = gui.add_dropdown(self.w("sim_controller"), ("computed_torque", "pd"))
-        h["bandwidth"] = gui.add_number(self.w("sim_bandwidth"), 10.0, min=0.1, max=50.0)
-        h["damping"] = gui.add_number(self.w("sim_damping"), 1.0, min=0.1, max=10.0, step=0.05)
-        h["payload"] = gui.add_number(self.w("sim_payload"), 0.0, min=0.0, max=20.0, step=0.5)
+        h["joint"] = gui.add_dropdown(
+            self.w("sim_joint"), _JOINTS, initial_value=_JOINTS[TORQUE.joint - 1]
+        )
+        h["profile"] = gui.add_dropdown(
+            self.w("sim_profile"), PROFILES, initial_value=TORQUE.profile
+        )
+        h["amplitude"] = gui.add_number(
+            self.w("sim_amplitude"), TORQUE.amplitude, min=-1e4, max=1e4
+        )
+        h["start"] = gui.add_number(self.w("sim_start"), TORQUE.start, min=0.0, max=20.0, step=0.01)
+        h["width"] = gui.add_number(
+            self.w("sim_width"), TORQUE.width, min=0.001, max=20.0, step=0.01
+        )
+        h["controller"] = gui.add_dropdown(
+            self.w("sim_controller"), CONTROLLERS, initial_value=CONTROL.controller
+        )
+        h["bandwidth"] = gui.add_number(
+            self.w("sim_bandwidth"), CONTROL.bandwidth, min=0.1, max=50.0
+        )
+        h["damping"] = gui.add_number(
+            self.w("sim_damping"), CONTROL.damping, min=0.1, max=10.0, step=0.05
+        )
+        h["payload"] = gui.add_number(
+            self.w("sim_payload"), CONTROL.payload, min=0.0, max=20.0, step=0.5
+        )
         h["force"] = gui.add_vector3(self.w("sim_force"), (20.0, 0.0, 0.0), step=1.0)
         h["moment"] = gui.add_vector3(self.w("sim_moment"), (0.0, 0.0, 0.0), step=0.1)
         h["force"].on_update(lambda _: self._draw_arrow())
-        h["velocity"] = gui.add_vector3(self.w("sim_velocity"), (100.0, 0.0, 0.0), step=10.0)
-        h["omega"] = gui.add_number(self.w("sim_omega"), 0.0, min=-500.0, max=500.0)
+        vx, vy, vz, wz = RESOLVED_RATE.velocity
+        h["velocity"] = gui.add_vector3(
+            self.w("sim_velocity"), (vx * 1000, vy * 1000, vz * 1000), step=10.0
+        )
+        h["omega"] = gui.add_number(self.w("sim_omega"), math.degrees(wz), min=-500.0, max=500.0)
         h["jog"] = gui.add_button_group(self.w("sim_jog"), ("+x", "−x", "+y", "−y", "+z", "−z"))
         h["jog"].on_click(lambda e: self._jog(str(e.target.value)))
         h["run"] = gui.add_button(self.w("sim_run"))
@@ -116,7 +164,7 @@ class SimulationControls:
         h["play"] = gui.add_button_group("×0.25", (play, self.w("sim_pause")))
         h["play"].on_click(lambda e: self.play() if e.target.value == play else self.pause())
         h["time"] = gui.add_slider(self.w("sim_time"), 0.0, 1.0, 0.001, 0.0)
-        h["time"].on_update(lambda _: None if self._quiet else self.scrub(float(h["time"].value)))
+        h["time"].on_update(lambda _: None if self.quiet else self._scrubbed())
         h["report"] = gui.add_html('<div data-testid="sim-report"></div>')
         h["bars"] = gui.add_html("")
         h["plots"] = gui.add_folder(self.w("sim_plots"), expand_by_default=True)
@@ -198,15 +246,41 @@ class SimulationControls:
             return
         self.result = result
         duration = float(result["t"][-1])
-        self._quiet = True
-        self.h["time"].max = max(duration, 0.001)
-        self.h["time"].value = 0.0
-        self._quiet = False
+        with self.quiet():
+            self.h["time"].max = max(duration, 0.001)
         self._write_report(result)
         self._draw_plots(result)
-        self.scrub(0.0)
+        self.player.seek(0.0)
+        stopped = self.stopped_text(result)
+        if stopped is not None:
+            self.session.client.add_notification(
+                self.w("sim_stopped"), stopped, color="yellow", auto_close_seconds=12.0
+            )
         if velocity is not None or result["scenario"] == "resolved_rate":
             self.play()
+
+    def stopped_text(self, r: dict[str, Any]) -> str | None:
+        """What the tab says when the run did not complete (None when it did)."""
+        report = r["integration"]
+        step, longest = report.get("step"), report.get("stable_step")
+        beyond = bool(step and longest and step > longest)
+        if report.get("completed", True) or not report.get("stopped"):
+            if not beyond:
+                return None
+            return self.w(
+                "sim_stopped_unstable", h=f"{step * 1000:.3g}", hs=f"{longest * 1000:.3g}"
+            )
+        reason = report["stopped"]["reason"]
+        if reason == "diverged" and beyond:
+            return self.w(
+                "sim_stopped_unstable", h=f"{step * 1000:.3g}", hs=f"{longest * 1000:.3g}"
+            )
+        return self.w(
+            f"sim_stopped_{reason}",
+            t=f"{report['t_reached']:.3f}",
+            duration=f"{float(r['t'][-1]) if r['t'] else 0.0:.3f}",
+            cpu=f"{r.get('budget', {}).get('cpu_seconds', DEFAULT_CPU_SECONDS):g}",
+        )
 
     def _refused(self, message: str) -> None:
         self.session.client.add_notification(
@@ -232,14 +306,11 @@ class SimulationControls:
                 lines.append(self.w("sim_radial", tau=_fmt(r["tau_radial"], 6)))
         elif r["scenario"] == "resolved_rate":
             step = f"{integration['method']}, {integration['step'] * 1000:g} ms"
-            lines.append(self.w("sim_report_rate", method=step))
+            lam = f"{integration['damping_max'] * 1000:g}"
+            lines.append(self.w("sim_report_rate", method=step, lam=lam))
         else:
-            error = integration.get("error_estimate")
-            if error is None and integration.get("rtol") is not None:
-                error = f"rtol {integration['rtol']:g}, atol {integration['atol']:g}"
-            elif error is not None:
-                error = f"{error:.1e}"
-            lost = r.get("energy_lost", [0.0])[-1]
+            error = self._error_text(integration)
+            lost = r["energy_lost"][-1] if r.get("energy_lost") else 0.0
             lines.append(
                 self.w(
                     "sim_report",
@@ -250,6 +321,8 @@ class SimulationControls:
                 )
             )
         if r["scenario"] == "control":
+            offset = f"{r['static_offset'][2] * 1000:+.2f}"
+            lines.append(self.w(f"sim_law_{r['controller']}", offset=offset))
             worst = np.asarray(r["tracking_error_max"]) * _DISPLAY
             text = ", ".join(
                 f"{n} {v:.3g} {'mm' if n == 'd3' else '°'}"
@@ -261,6 +334,19 @@ class SimulationControls:
             "report"
         ].content = f'<div data-testid="sim-report" style="font-size:0.85em">{body}</div>'
 
+    def _error_text(self, integration: dict[str, Any]) -> str:
+        """The error estimate and how it was obtained (rk4), or the tolerances (adaptive)."""
+        error = integration.get("error_estimate")
+        if integration.get("rtol") is not None and integration.get("method") != "rk4":
+            return f"rtol {integration['rtol']:g}, atol {integration['atol']:g}"
+        if error is None:
+            return self.w("sim_error_unavailable")
+        if integration.get("error_order") is not None:
+            return self.w(
+                "sim_error_order", error=f"{error:.1e}", order=f"{integration['error_order']:.2f}"
+            )
+        return self.w("sim_error_as_is", error=f"{error:.1e}")
+
     def _draw_plots(self, r: dict[str, Any]) -> None:
         gui = self.session.client.gui
         for handle in self.plots:
@@ -270,46 +356,28 @@ class SimulationControls:
         if len(tt) < 2:
             return
 
-        def plot(title: str, curves: list[tuple[str, str, Any]]) -> None:
-            series = (
-                viser.uplot.Series(label="t (s)", stroke=AXIS),
-                *(viser.uplot.Series(label=n, stroke=c) for n, c, _ in curves),
-            )
-            data = (tt, *(np.asarray(y, dtype=float) for _, _, y in curves))
+        def plot(title: str, curves: Sequence[Curve]) -> None:
             with self.h["plots"]:
-                self.plots.append(
-                    gui.add_uplot(
-                        data, series, title=title, scales={"x": {"time": False}}, aspect=2.2
-                    )
-                )
+                self.plots.append(time_plot(gui, tt, title, curves))
 
         q = np.asarray(r["q"]) * _DISPLAY
         qd = np.asarray(r["qd"]) * _DISPLAY
         labels = JOINT_LABELS
-        plot(
-            "q(t)", [(n, c, q[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))]
-        )
-        plot(
-            "q̇(t)",
-            [(n, c, qd[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))],
-        )
+        plot("q(t)", per_joint(labels, _COLOURS, q))
+        plot("q̇(t)", per_joint(SPEED_LABELS, _COLOURS, qd))
         if r["scenario"] == "control":
             e = np.asarray(r["tracking_error"]) * _DISPLAY
             plot("e = q_d − q", _per_joint(labels, e))
         if r["scenario"] == "resolved_rate":
             ratio = np.asarray(r["speed_ratio"])
-            plot(
-                "|q̇| / q̇max",
-                [
-                    (n, c, ratio[:, j])
-                    for j, (n, c) in enumerate(zip(_JOINTS, _COLOURS, strict=True))
-                ],
-            )
+            plot("|q̇| / q̇max", per_joint(_JOINTS, _COLOURS, ratio))
         tau = np.asarray(r["tau"])
         terms = {k: np.asarray(v) for k, v in r["tau_terms"].items()}
+        stop = -np.asarray(r.get("tau_stop") or np.zeros_like(tau))
         for j, label in enumerate(TAU_LABELS):
             curves = [(label, TAU_COLOUR, tau[:, j])]
             curves += [(label, _TERM_COLOURS[name], terms[name][:, j]) for label, name in _TERMS]
+            curves.append(("−λ", STOP_COLOUR, stop[:, j]))
             plot(f"τ{j + 1}(t)", curves)
         T, V = np.asarray(r["T"]), np.asarray(r["V"])
         energies = {"T": T, "V": V, "T + V": T + V}
@@ -332,13 +400,15 @@ class SimulationControls:
         if r is None:
             return
         terms = {n: np.asarray(v)[k].tolist() for n, v in r["tau_terms"].items()}
-        values = {"numbers": {"tau_terms": terms, "tau": r["tau"][k]}, "lang": self.lang()}
+        stop = r["tau_stop"][k] if r.get("tau_stop") else [0.0, 0.0, 0.0, 0.0]
+        numbers = {"tau_terms": terms, "tau": r["tau"][k], "tau_stop": stop}
+        values = {"numbers": numbers, "lang": self.lang()}
         html = render.bars_html(values).replace('data-testid="tau-bars-', 'data-testid="sim-bars-')
         if r["scenario"] == "resolved_rate":
-            html += self._speed_bars(np.asarray(r["speed_ratio"][k]))
+            html += self._speed_bars(np.asarray(r["speed_ratio"][k]), k)
         self.h["bars"].content = html
 
-    def _speed_bars(self, ratio: np.ndarray) -> str:
+    def _speed_bars(self, ratio: np.ndarray, k: int) -> str:
         cells = []
         for name, x in zip(_JOINTS, ratio, strict=True):
             red = x >= 0.999
@@ -353,12 +423,13 @@ class SimulationControls:
                 f'<span style="width:50px;text-align:right">{x * 100:.0f} %</span></div>'
             )
         r = self.result or {}
-        k_joint = next((s for s in reversed(r.get("saturating", [])) if s), None)
-        if k_joint is not None:
-            v = np.asarray(r["v_achieved"][-1]) * np.array([1000, 1000, 1000, 180 / math.pi])
-            note = self.w(
-                "sim_saturation", joint=k_joint, scale=f"{r['scale'][-1]:.3f}", v=_fmt(v, 1)
-            )
+        v = np.asarray(r["v_achieved"][k]) * np.array([1000, 1000, 1000, 180 / math.pi])
+        joint = r["saturating"][k] if r.get("saturating") else None
+        lam = float(r["damping"][k]) if r.get("damping") else 0.0
+        if lam > 0:
+            note = self.w("sim_singular_damped", lam=f"{lam * 1000:.1f}", v=_fmt(v, 1))
+        elif joint is not None:
+            note = self.w("sim_saturation", joint=joint, scale=f"{r['scale'][k]:.3f}", v=_fmt(v, 1))
         else:
             note = self.w("sim_no_saturation")
         return (
@@ -374,37 +445,35 @@ class SimulationControls:
             return
         tt = r["t"]
         k = int(np.clip(np.searchsorted(tt, t), 0, len(tt) - 1))
-        self.t = float(tt[k])
         self.session.set_pose(tuple(r["q"][k]), tuple(r["qd"][k]), tuple(r["qdd"][k]))
         self._bars(k)
         self._draw_arrow()
 
     def play(self) -> None:
-        if self.playing or self.result is None:
-            return
-        self.playing = True
-        threading.Thread(target=self._run, daemon=True, name="scara-lab-simulation").start()
+        self.player.play()
 
     def pause(self) -> None:
-        self.playing = False
+        self.player.pause()
 
-    def _run(self) -> None:
-        period = 1.0 / _FPS
-        last = time.monotonic()
-        while self.playing and self.result is not None:
-            now = time.monotonic()
-            end = float(self.result["t"][-1])
-            self.t = min(end, self.t + (now - last) * 0.25)
-            last = now
-            try:
-                self.scrub(self.t)
-                self._quiet = True
-                self.h["time"].value = round(self.t, 3)
-                self._quiet = False
-            except Exception:  # the tab closed while playing
-                self.playing = False
-                return
-            if self.t >= end:
-                self.playing = False
-                return
-            time.sleep(max(0.0, period - (time.monotonic() - now)))
+    @property
+    def playing(self) -> bool:
+        return self.player.playing
+
+    @property
+    def t(self) -> float:
+        return self.player.t
+
+    def _scrubbed(self) -> None:
+        """The time slider moved (its value checked: the browser's word is not trusted)."""
+        if self.result is None:
+            return
+        handle = self.h["time"]
+        checked = clamp(handle.value, 0.0, float(self.result["t"][-1]), self.player.t)
+        if checked.changed:
+            with self.quiet():
+                handle.value = round(checked.value, 3)
+        self.player.t = checked.value
+        self.scrub(checked.value)
+
+    def _write_time(self, t: float) -> None:
+        self.h["time"].value = round(t, 3)

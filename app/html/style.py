@@ -11,6 +11,8 @@ TERM_COLOURS: dict[str, str] = {
     "gravity": "#2e8b57",
 }
 TAU_COLOUR = "#222222"
+#: The stops' reaction, the fifth term of τ when a joint rests on its stop.
+STOP_COLOUR = "#c0392b"
 #: One colour per joint θ1, θ2, d3, θ4 in plots of q, q̇, powers.
 JOINT_COLOURS: tuple[str, ...] = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad")
 #: Verdicts and levels.
@@ -30,3 +32,11 @@ BAR_TRACK = "#eef1f5"
 REMARK_MARGIN = WARNING
 #: The energies of a simulation: T, V and T + V.
 ENERGY_COLOURS: dict[str, str] = {"T": NEUTRAL, "V": "#2e8b57", "T + V": TAU_COLOUR}
+#: The ghost frames R1′…R4′ of the student's DH table (RGB): paler x, y, z than the arm's
+#: own frames, and the colour of an axis that breaks a rule of the DH convention.
+GHOST_AXIS_RGB: tuple[tuple[int, int, int], ...] = (
+    (235, 140, 140),
+    (140, 205, 140),
+    (140, 160, 235),
+)
+GHOST_BROKEN_RGB: tuple[int, int, int] = (255, 120, 0)

@@ -20,11 +20,13 @@ from app.cli import main
 from app.html.exercise_text import load_exercise
 from app.instructor.grading import AnswerIn, Sheet, grade, read_sheet
 from app.instructor.marking import load_marking_rule, mark, parse_marking_rule
+from models.answers.dh_table import printed_cells
 from tests.support.grading_sheets import right_answers, right_results
 
 EXAMPLE = Path(str(resources.files("content").joinpath("answer_sheet.example.toml")))
 #: The verdicts the example's comments announce, in its order.
 EXAMPLE_VERDICTS = [
+    "right",  # the DH table, in another convention
     "right",
     "right",
     "wrong",
@@ -138,9 +140,10 @@ def test_the_last_answer_to_a_result_counts_and_nothing_is_negative() -> None:
         ("3c", "B[2,2]", "right"),  # not in the rule: no points
         ("3c", "D[0,0]", "unknown"),
     )
-    marks = mark(got, {"1a": 3}, rule)
-    assert [i["counted"] for i in got] == [False, True, True, True, True, True]
-    assert [i["marked"] for i in got] == [True, True, True, True, False, False]
+    got.append({"question": "1a", "quantity": "dh_table", "verdict": "right"})
+    marks = mark(got, {}, rule)
+    assert [i["counted"] for i in got] == [False, True, True, True, True, True, True]
+    assert [i["marked"] for i in got] == [True, True, True, True, False, False, True]
     assert marks["points"] == {
         "1a": 3,
         "1b": 0,
@@ -152,12 +155,46 @@ def test_the_last_answer_to_a_result_counts_and_nothing_is_negative() -> None:
         "3c": 0,
     }
     assert marks["total"] == 3.2
-    assert marks["by_hand"] == {"1a": 3}
+    assert marks["by_hand"] == {}
+
+
+def test_a_dh_table_in_another_convention_earns_the_rules_share() -> None:
+    rule = load_marking_rule()
+    other = [{"question": "1a", "quantity": "dh_table", "verdict": "right", "convention": "other"}]
+    assert mark(other, {}, rule)["points"]["1a"] == 1.5
+    both = [*other, {"question": "1a", "quantity": "dh_table", "verdict": "wrong"}]
+    assert mark(both, {}, rule)["points"]["1a"] == 0  # the last answer counts
+    mine = parse_marking_rule(
+        {
+            "question": [
+                {
+                    "id": "1a",
+                    "points": 3,
+                    "results": [{"any_of": ["dh_table"], "other_convention": 1}],
+                }
+            ]
+        },
+        "r",
+    )
+    assert mark([dict(other[0])], {}, mine)["points"]["1a"] == 3
+    with pytest.raises(ValueError, match="other_convention: a share from 0 to 1"):
+        parse_marking_rule(
+            {
+                "question": [
+                    {
+                        "id": "1a",
+                        "points": 3,
+                        "results": [{"any_of": ["dh_table"], "other_convention": 2}],
+                    }
+                ]
+            },
+            "r",
+        )
 
 
 def test_points_by_hand_beyond_the_rule_are_refused() -> None:
-    with pytest.raises(ValueError, match=r"^by_hand\.1a: at most 3 points"):
-        mark([], {"1a": 3.5}, load_marking_rule())
+    with pytest.raises(ValueError, match=r"^by_hand\.1a: at most 0 points"):
+        mark([], {"1a": 3}, load_marking_rule())
     with pytest.raises(ValueError, match=r"^by_hand\.2b: at most 0 points"):
         mark([], {"2b": 1}, load_marking_rule())
     with pytest.raises(ValueError, match=r"^by_hand\.1b: at most 0 points"):
@@ -214,13 +251,14 @@ def example_sheet() -> dict[str, Any]:
 def test_the_example_sheet_gets_the_verdicts_its_comments_announce() -> None:
     result = grade(read_sheet(EXAMPLE).sheet)
     assert [i["verdict"] for i in result["items"]] == EXAMPLE_VERDICTS
-    # 1a 2.5 by hand; 1b 2 entries of weight 1 of 11 shares of 2 points (⁰A₄ at q = 0 is
-    # wrong; A1 is a step, worth nothing by itself); 2a ω whole (0.25 + 0.25 + 1) and v_E[2]
-    # (1) of 4.5 shares of 1 point (the first v_E[2] is superseded); 2b the size of J⃗
-    # and J⃗ whole (all of ⁰J's entries): 1; 2c det J, 1 of 2 (the singular set is wrong); 3a 2T4 = 1
-    # of 8.875 shares of 4 points; 3b G3 = 1 of 5 shares of 1 point; 3c τ3 = 1 of 7 of 2.
+    # 1a a DH table in another convention, 1.5; 1b 2 entries of weight 1 of 11 shares of
+    # 2 points (⁰A₄ at q = 0 is wrong; A1 is a step, worth nothing by itself); 2a ω whole
+    # (0.25 + 0.25 + 1) and v_E[2] (1) of 4.5 shares of 1 point (the first v_E[2] is
+    # superseded); 2b the size of J⃗ and J⃗ whole (all of ⁰J's entries): 1; 2c det J, 1 of 2
+    # (the singular set is wrong); 3a 2T4 = 1 of 8.875 shares of 4 points; 3b G3 = 1 of 5
+    # shares of 1 point; 3c τ3 = 1 of 7 of 2.
     expected = {
-        "1a": 2.5,
+        "1a": 1.5,
         "1b": 2 * 2 / 11,
         "2a": 2.5 / 4.5,
         "2b": 1,
@@ -234,12 +272,13 @@ def test_the_example_sheet_gets_the_verdicts_its_comments_announce() -> None:
 
 
 def test_a_sheet_with_every_result_right_gets_16() -> None:
-    """Every point is gradable: only 1(a)'s DH table is still given by hand."""
-    answers = [
+    """Every point is gradable: no point is left to be given by hand."""
+    answers: list[dict[str, Any]] = [
         {"question": question, "quantity": quantity, "answer": text}
         for quantity, (question, text) in right_results().items()
     ]
-    sheet = Sheet.model_validate({"answers": answers, "by_hand": {"1a": 3}, "lang": "en"})
+    answers.append({"question": "1a", "quantity": "dh_table", "answer": printed_cells()})
+    sheet = Sheet.model_validate({"answers": answers, "lang": "en"})
     result = grade(sheet)
     wrong = [(i["quantity"], i["verdict"]) for i in result["items"] if i["verdict"] != "right"]
     assert wrong == []
@@ -331,7 +370,8 @@ def test_api_refuses_malformed_sheets_naming_the_field(
     r = client.post("/api/grade", json=body)
     assert r.status_code == 422, r.text
     got = r.json()["detail"][0]["loc"]
-    assert got == (loc or ["body", "answers", 0, "answer"])
+    # an answer is text or a table: its loc names the answer, then the kind expected
+    assert got[: len(loc or got[:4])] == (loc or ["body", "answers", 0, "answer"])
 
 
 def test_cli_grades_a_class_with_csv_and_details(
@@ -372,14 +412,14 @@ def test_cli_grades_a_class_with_csv_and_details(
     assert f"scara-lab: {broken}: answers: " in err
     lines = out.splitlines()
     assert lines[0].split() == ["student", "1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c", "total"]
-    assert lines[1].startswith("Camille Martin") and lines[1].endswith("6.356/16")
+    assert lines[1].startswith("Camille Martin") and lines[1].endswith("5.356/16")
     assert lines[2].split() == ["Dominique", "0", "0", "0", "0", "1", "0", "0", "0", "1/16"]
     rows = list(csv.DictReader(marks.open(encoding="utf-8")))
     assert [r["student"] for r in rows] == ["Camille Martin", "Dominique"]
-    assert rows[0]["total"] == "6.356" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
+    assert rows[0]["total"] == "5.356" and rows[0]["unknown"] == "1" and rows[1]["2c"] == "1"
     text = (details / "camille.md").read_text("utf-8")
     assert text.startswith("# Marks of Camille Martin\n")
-    assert "| 8 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
+    assert "| 9 | 3a | H[0,0] | `m1*lG1^2 + (` | invalid | 0 |" in text
     assert "Superseded by a later answer" in text
     assert sorted(p.name for p in details.iterdir()) == ["camille.md", "dominique.md"]
 
