@@ -24,6 +24,7 @@ from models.answers import notation
 from models.answers.answer_check.catalogue import Quantity, catalogue
 from models.answers.answer_check.diagnosis import Issue
 from models.answers.answer_check.exact import exact_zero
+from models.answers.answer_check.probing import Probe, clearly_different
 from models.answers.answer_check.verdict import CheckResult, Verdict, check, check_text
 from models.answers.notation_errors import NotationError
 from models.answers.notation_matrix import is_grid, split_matrix
@@ -177,10 +178,17 @@ def _as_matrix(q: Quantity, answer: WholeAnswer) -> sp.Matrix | None:
         return None
 
 
-def _equal(a: sp.Matrix, b: sp.Matrix) -> bool:
+def _differ(x: sp.Expr, y: sp.Expr, probe: Probe) -> bool:
+    """Whether two entries differ: a numeric witness (quick), else the exact test."""
+    if clearly_different(probe(x), probe(y)):
+        return True
+    return exact_zero(sp.expand(x - y), simplify=False) is False
+
+
+def _equal(a: sp.Matrix, b: sp.Matrix, probe: Probe) -> bool:
     if a.shape != b.shape:
         return False
-    return all(exact_zero(sp.expand(a[k] - b[k]), simplify=False) for k in range(len(a)))
+    return not any(_differ(a[k], b[k], probe) for k in range(len(a)))
 
 
 def _carried(q: Quantity, answer: sp.Matrix, own: Mapping[str, WholeAnswer]) -> Issue | None:
@@ -195,14 +203,15 @@ def _carried(q: Quantity, answer: sp.Matrix, own: Mapping[str, WholeAnswer]) -> 
         product = factors[0][1]
         for _f, m in factors[1:]:
             product = product * m  # type: ignore[operator]
-        if not _equal(answer, product):  # type: ignore[arg-type]
+        probe = Probe()
+        if not _equal(answer, product, probe):  # type: ignore[arg-type]
             continue
         wrong: list[Label] = []
         for f, m in factors:
             assert m is not None
             for k in range(len(m)):
                 i, j = divmod(k, m.cols)
-                if exact_zero(sp.expand(m[k] - f.expr[i, j]), simplify=False) is False:
+                if _differ(m[k], f.expr[i, j], probe):
                     entry = catalogue()[f.entry_id(i, j)]
                     wrong.append(Label(entry.label, entry.latex))
         if not wrong:
