@@ -15,20 +15,135 @@ from collections.abc import Callable
 from multiprocessing.connection import Connection
 from typing import Any
 
+import sympy as sp
+
 from app.check import render
 from app.check.dh_job import job_dh_table
 from models.answers import answer_check as ac
 from models.answers import dh_table, notation
+from models.answers.answer_check import conditions
 from models.answers.notation import NotationError
 
 #: Memory a worker may allocate beyond what it holds when it starts, in bytes.
 WORKER_MEMORY_BYTES = 1 << 30
 
 
-def job_check(quantity: str, text: str) -> dict[str, Any]:
-    """Read, check, render one answer."""
+def own_values(own_texts: dict[str, str] | None) -> dict[str, Any]:
+    """A sheet's own answers to the τ names (``{"H11": text, "G3": text}``), read as the
+    answers to their quantities (``H[0,0]``, ``G[2]``); a name whose text cannot be read
+    keeps its derived value."""
+    out: dict[str, Any] = {}
+    for name, text in (own_texts or {}).items():
+        quantity = ac.name_quantity(str(name))
+        if quantity is None or not isinstance(text, str):
+            continue
+        try:
+            out[name] = ac.parse_answer(quantity, text)
+        except NotationError:
+            continue
+    return out
+
+
+def _invalid(exc: NotationError) -> dict[str, Any]:
+    data = {key: str(value) for key, value in exc.data.items()}
+    return {
+        "status": "invalid",
+        "error": {"kind": exc.kind, "data": data, "message": exc.message("en")},
+    }
+
+
+def _issues(issues: Any) -> list[dict[str, Any]]:
+    out = []
+    for issue in issues:
+        try:
+            out.append(render.render_issue(issue))
+        except Exception:  # a hint that cannot be printed is still named
+            out.append({"code": issue.code, "template": issue.code, "values": {}})
+    return out
+
+
+def job_check_whole(
+    quantity: str, answer: Any, own: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """Read, check, render a whole matrix or vector: a grid of entries' verdicts."""
     try:
-        expr, result = ac.check_text(quantity, text)
+        result = ac.check_whole(quantity, answer, own or None)
+    except NotationError as exc:
+        return _invalid(exc)
+    except (MemoryError, RecursionError, OverflowError) as exc:
+        return {
+            "status": "invalid",
+            "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
+        }
+    grid = []
+    for row in result.grid:
+        cells = []
+        for e in row:
+            extra: dict[str, Any] = {}
+            if e.label is not None:
+                extra["label"] = e.label.text
+            if e.parts is not None:
+                extra["parts"] = dict(e.parts)
+            if e.result is None:
+                assert e.error is not None
+                cells.append({"quantity": e.quantity, **extra, **_invalid(e.error)})
+                continue
+            cells.append(
+                {
+                    "quantity": e.quantity,
+                    **extra,
+                    "status": "checked",
+                    "verdict": e.result.verdict,
+                    "issues": _issues(e.result.issues),
+                    "echo": render.echo(e.expr),
+                }
+            )
+        grid.append(cells)
+    return {
+        "status": "checked",
+        "verdict": result.verdict,
+        "exact": True,
+        "issues": _issues(result.issues),
+        "grid": grid,
+        "consistent": result.consistent,
+        "echo": {"latex": None, "mathml": None},
+    }
+
+
+def job_check_condition(entry: ac.Quantity, text: Any) -> dict[str, Any]:
+    """A size (``2x4``) or a condition (``θ2 = 0 [π]``), read and compared."""
+    try:
+        if entry.kind == "shape":
+            got, result = conditions.check_shape(entry, text)
+            shown: Any = sp.Symbol(f"{got[0]} \\times {got[1]}")
+        else:
+            shown, result = conditions.check_set(entry, text)
+    except NotationError as exc:
+        return _invalid(exc)
+    except (MemoryError, RecursionError, OverflowError) as exc:
+        return {
+            "status": "invalid",
+            "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
+        }
+    return {
+        "status": "checked",
+        "verdict": result.verdict,
+        "exact": True,
+        "issues": _issues(result.issues),
+        "echo": render.echo(shown),
+    }
+
+
+def job_check(quantity: str, text: Any, own_texts: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Read, check, render one answer (a τ with a sheet's own H and G answers, if given;
+    a matrix or vector whole, with the student's own factors)."""
+    entry = ac.catalogue()[quantity]
+    if entry.shape is not None:
+        return job_check_whole(quantity, text, own_texts)
+    if entry.kind in ("shape", "set"):
+        return job_check_condition(entry, text)
+    try:
+        expr, result = ac.check_text(quantity, text, own_values(own_texts))
     except NotationError as exc:
         data = {key: str(value) for key, value in exc.data.items()}
         return {
