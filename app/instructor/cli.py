@@ -165,7 +165,7 @@ def run_grade(args: argparse.Namespace) -> int:
     the marks in ``--csv``; a sheet that cannot be read is a line on standard error."""
     from tqdm import tqdm
 
-    from app.instructor.grading import CheckCache, graded, read_sheet
+    from app.instructor.grading import CheckCache, graded, read_sheet, sheet_checks
     from app.instructor.marking import load_marking_rule, mark, read_marking_rule
 
     started = time.perf_counter()
@@ -189,7 +189,7 @@ def run_grade(args: argparse.Namespace) -> int:
             failed += 1
             continue
         sheets.append(sf)
-    answers = [(a, sf.sheet.lang) for sf in sheets for a in sf.sheet.answers]
+    answers = [check for sf in sheets for check in sheet_checks(sf.sheet)]
     cache = CheckCache()
     with tqdm(
         total=len(answers), unit="answer", file=sys.stderr, disable=None, desc="grading"
@@ -223,7 +223,7 @@ def run_grade(args: argparse.Namespace) -> int:
             writer.writeheader()
             writer.writerows(rows)
     elapsed = time.perf_counter() - started
-    checks = len({(a.question, a.quantity, a.key(), lang) for a, lang in answers})
+    checks = len({(a.question, a.quantity, a.key(), lang, own) for a, lang, own in answers})
     print(
         f"scara-lab: graded {_count(len(sheets), 'sheet')}, {_count(len(answers), 'answer')} "
         f"({_count(checks, 'distinct check')}) in {elapsed:.1f} s; details in {args.details}/",

@@ -25,6 +25,7 @@ import unicodedata
 from dataclasses import dataclass, field
 
 from models.answers.notation_errors import NotationError
+from models.answers.notation_names import NUMBER_WORDS, computed_term
 
 #: Functions of the notation (each takes one argument).
 FUNCTION_NAMES: tuple[str, ...] = ("cos", "sin", "tan", "sqrt")
@@ -68,6 +69,7 @@ _SPACES = " \t\n\r\u00a0\u2009\u202f\u2002\u2003"
 _INVISIBLE = {"\u200b", "\u200c", "\u200d", "\u2060", "\ufeff", "\u00ad"}
 _PRIMES = {"'": 1, "′": 1, "″": 2, "‴": 3}
 _DOT_ABOVE, _DIAERESIS = "\u0307", "\u0308"
+_VECTOR_ARROW = "\u20d7"  # combining right arrow above
 _GREEK_NAMES = {"θ": "theta", "ϑ": "theta"}
 #: Letters NFC composes with a dot: read as the letter and its dot.
 _DOTTED_LETTERS = {"ḋ": "d"}
@@ -108,8 +110,36 @@ def _fragment(text: str, start: int, end: int | None = None) -> str:
     return text[start : max(end, start + 1)][:40]
 
 
+def _word_at(text: str, i: int) -> tuple[int, str] | None:
+    """The run of letters around ``text[i]`` (a letter), if it is a word of two letters or
+    more: ``(start, word)``."""
+    start, end = i, i + 1
+    while start > 0 and text[start - 1].isalpha():
+        start -= 1
+    while end < len(text) and text[end].isalpha():
+        end += 1
+    word = text[start:end]
+    return (start, word) if len(word) >= 2 else None
+
+
 def _character_error(text: str, i: int) -> NotationError:
     ch = text[i]
+    if unicodedata.category(ch) == "No" and "FRACTION" in unicodedata.name(ch, ""):
+        # ½, ¾: a fraction as one character (NFKC writes it 1⁄2).
+        parts = unicodedata.normalize("NFKC", ch).replace("\u2044", "/")
+        return NotationError("fraction_character", column=i + 1, character=ch, suggestion=parts)
+    if ch.isalpha() and unicodedata.name(ch, "").startswith("LATIN"):
+        # é, ç: on a French keyboard, but no name of the notation has one.
+        found = _word_at(text, i)
+        if found is not None:
+            start, word = found
+            return NotationError(
+                "word",
+                column=start + 1,
+                word=word,
+                suggestion=NUMBER_WORDS.get(word.lower(), ""),
+            )
+        return NotationError("accented_letter", column=i + 1, character=ch)
     name = unicodedata.name(ch, "?")
     kind = (
         "invisible_character"
@@ -192,6 +222,7 @@ class _Lexer:
             elif ch == "\\":
                 self.command()
             elif ch == ",":
+                self.course_comma(start)
                 raise NotationError(
                     "comma",
                     column=start + 1,
@@ -213,6 +244,28 @@ class _Lexer:
                 raise _character_error(text, self.i)
         self.tokens.append(Token("end", "", len(text), len(text), "", 0, self.space))
         return self.tokens
+
+    def course_comma(self, start: int) -> None:
+        """``C1,12`` (the course's label C₁,₁₂ typed as printed): say the name is ``C112``."""
+        text = self.text
+        previous = self.tokens[-1] if self.tokens else None
+        pair = text[start + 1 : start + 3]
+        if (
+            previous is not None
+            and previous.kind == "name"
+            and previous.end == start
+            and len(previous.value) == 2
+            and previous.value[0] == "C"
+            and previous.value[1] in "1234"
+            and len(pair) == 2
+            and all(c in "1234" for c in pair)
+            and not (start + 3 < len(text) and text[start + 3].isalnum())
+        ):
+            error = computed_term(previous.value + pair, previous.start + 1)
+            if error is not None:
+                error.data["name"] = text[previous.start : start + 3]
+                error.data.setdefault("suggestion", previous.value + pair)
+                raise NotationError(error.kind, **error.data)
 
     def number(self) -> None:
         text, start = self.text, self.i
@@ -301,6 +354,8 @@ class _Lexer:
             elif ch == _DIAERESIS:
                 dots += 2
                 self.i += 1
+            elif ch == _VECTOR_ARROW:
+                self.i += 1  # x⃗1: the arrow marks a vector
             elif ch == "_":
                 self.i += 1
                 parts.append(self.subscript(start))
@@ -410,13 +465,17 @@ class _Lexer:
             self.space = True
         elif word in ("dot", "ddot"):
             self.dotted(start, 1 if word == "dot" else 2)
+        elif word in ("vec", "overrightarrow", "mathbf", "boldsymbol"):
+            # \vec{x}_1: a unit vector's name (the arrow marks a vector, not a derivative).
+            self.dotted(start, 0, "\\" + word)
         else:
             raise NotationError(
                 "unknown_command", column=start + 1, command="\\" + text[word_start : self.i]
             )
 
-    def dotted(self, start: int, order: int) -> None:
-        """``\\dot{\\theta}_1``, ``\\dot{\\theta_1}``, ``\\dot\\theta_1``, ``\\ddot{d}_3``…"""
+    def dotted(self, start: int, order: int, command: str | None = None) -> None:
+        """``\\dot{\\theta}_1``, ``\\dot{\\theta_1}``, ``\\dot\\theta_1``, ``\\ddot{d}_3``…
+        (``order`` 0: ``\\vec{x}_1``, a name in a command that marks it as a vector)."""
         text = self.text
         while self.peek() and self.peek() in _SPACES:
             self.i += 1
@@ -425,7 +484,7 @@ class _Lexer:
             self.i += 1
             while self.peek() and self.peek() in _SPACES:
                 self.i += 1
-        command = "\\dot" if order == 1 else "\\ddot"
+        command = command or ("\\dot" if order == 1 else "\\ddot")
         ch = self.peek()
         is_latex_name = ch == "\\" and any(text.startswith("\\" + w, self.i) for w in _LATEX_NAMES)
         if not ((ch.isascii() and ch.isalpha()) or ch in _GREEK_NAMES or is_latex_name):
@@ -456,6 +515,9 @@ def tokenize(text: str) -> list[Token]:
     """The tokens of ``text`` (NFC-normalised beforehand by the caller), ending with ``end``.
 
     Raises :class:`models.answers.notation_errors.NotationError` for a character or a LaTeX
-    command outside the notation.
+    command outside the notation. An equation (``τ3 = m3 (d3dd + g)``) is refused as such
+    before any character of its left-hand side is.
     """
+    if "=" in text:
+        raise NotationError("equation", column=text.index("=") + 1)
     return _Lexer(text).run()

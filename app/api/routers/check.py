@@ -12,7 +12,7 @@ from app import check
 from app.check import dh
 from content import Lang
 
-_QUESTION = Literal["1a", "1b", "2a", "2c", "3a", "3b", "3c"]
+_QUESTION = Literal["1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c"]
 
 
 router = APIRouter(prefix="/api", tags=["check"])
@@ -20,15 +20,21 @@ router = APIRouter(prefix="/api", tags=["check"])
 
 def _bounded(answer: str | list[Any]) -> str | list[Any]:
     """An answer of at most ``check.MAX_LENGTH`` characters, else a 422 with a sentence (a
-    DH table, a list, is judged cell by cell by its check)."""
-    if isinstance(answer, str) and len(answer) > check.MAX_LENGTH:
+    grid, a whole matrix or a DH table, is judged by its check: "invalid", too long)."""
+    length = len(answer) if isinstance(answer, str) else 0  # a grid: its check says
+    if length > check.MAX_LENGTH:
         raise PydanticCustomError(
             "string_too_long",
             "answer: too long ({length} characters); at most {limit} are read. Shorten it, "
             "for example by factoring, or check one term at a time.",
-            {"length": len(answer), "limit": check.MAX_LENGTH},
+            {"length": length, "limit": check.MAX_LENGTH},
         )
     return answer
+
+
+_Text = Annotated[str, Field(strict=True, max_length=check.MAX_LENGTH)]
+_Row = Annotated[list[_Text], Field(min_length=1, max_length=check.MAX_GRID)]
+_Grid = Annotated[list[_Row], Field(min_length=1, max_length=check.MAX_GRID)]
 
 
 class CheckRequest(BaseModel):
@@ -36,10 +42,10 @@ class CheckRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    question: _QUESTION = Field(description="the question: 1a, 1b, 2a, 2c, 3a, 3b or 3c")
+    question: _QUESTION = Field(description="the question: 1a, 1b, 2a, 2b, 2c, 3a, 3b or 3c")
     quantity: Annotated[str, Field(min_length=1, max_length=40)] = Field(
-        description='the result checked, e.g. "A04[0,3]", "2T3", "C[0,0]", "dh_table" '
-        "(see GET /api/check/quantities)"
+        description='the result checked, e.g. "A04[0,3]", "A04" (whole), "v_E", "2T3", '
+        '"C[0,0]", "dh_table" (see GET /api/check/quantities)'
     )
     answer: Annotated[
         str | list[Any],
@@ -48,10 +54,18 @@ class CheckRequest(BaseModel):
     ] = Field(
         description=f"the formula in the course's notation, at most {check.MAX_LENGTH} "
         'characters, e.g. "a1*c1 + a2*c12", "2a1 s2 (m2 lG2 + m3 a2)", '
-        r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"; for "dh_table" (question 1a), '
-        "the table: 4 rows of 4 strings α, a, θ, d (lengths in mm), e.g. "
-        '[["0", "a1", "θ1", "0"], ["π", "a2", "θ2", "0"], ["π", "0", "0", "d3"], '
+        r'"\frac{1}{2} m_1 l_{G_1}^2 \dot{\theta}_1^2"; for a matrix or a vector checked '
+        'whole, its text ("c1, -s1; s1, c1", "\\begin{bmatrix} … \\end{bmatrix}", '
+        '"(th1d + th2d + th4d) z0") or an array of rows of entries ([["c1", "-s1"], …]); '
+        'for "dh_table" (question 1a), the table: 4 rows of 4 strings α, a, θ, d (lengths '
+        'in mm), e.g. [["0", "a1", "θ1", "0"], ["π", "a2", "θ2", "0"], ["π", "0", "0", "d3"], '
         '["π", "0", "θ4", "d4"]]'
+    )
+    own: dict[Annotated[str, Field(max_length=4)], _Text | _Grid] | None = Field(
+        default=None,
+        max_length=20,
+        description='the student\'s own earlier answers to the factors of a product ("A1", '
+        '"A2", "A02"… for ⁰A₂, ⁰A₃, ⁰A₄): a wrong product of them is said consistent',
     )
     lang: Lang = "fr"
     q: list[float] | None = Field(
@@ -95,6 +109,19 @@ class Limits(BaseModel):
     )
 
 
+class GridEntry(BaseModel):
+    quantity: str = Field(description='the entry\'s quantity id, e.g. "A04[1,2]"')
+    label: str
+    status: Literal["checked", "invalid", "error"]
+    verdict: Literal["right", "wrong"] | None
+    hints: list[Hint]
+    echo: dict[str, str | None]
+    parts: dict[str, str] | None = Field(
+        default=None,
+        description="a cell of the vector Jacobian: the verdicts of the entries of ⁰J it holds",
+    )
+
+
 class CheckResponse(BaseModel):
     question: str
     quantity: str
@@ -107,6 +134,12 @@ class CheckResponse(BaseModel):
     hints: list[Hint]
     echo: Echo
     error: CheckError | None
+    grid: list[list[GridEntry]] | None = Field(
+        description="for a matrix or vector checked whole: each entry's verdict, row by row"
+    )
+    consistent: bool = Field(
+        description="a wrong product equal to the product of the student's own factors"
+    )
     elapsed_ms: float
     limits: Limits
 
@@ -182,10 +215,13 @@ def check_answer(request: CheckRequest, http: Request) -> Any:
         if (request.question, request.quantity) != (dh.QUESTION, dh.QUANTITY):
             raise ValueError('quantity: question 1a has one quantity, "dh_table"')
         return dh.check_dh_table(request.answer, request.lang, request.q, client=f"api:{address}")
-    if not isinstance(request.answer, str):
-        raise ValueError("answer: expected text (a formula in the course's notation)")
     return check.check_answer(
-        request.question, request.quantity, request.answer, request.lang, client=f"api:{address}"
+        request.question,
+        request.quantity,
+        request.answer,
+        request.lang,
+        client=f"api:{address}",
+        **({"own": request.own} if request.own else {}),
     )
 
 

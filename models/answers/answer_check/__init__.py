@@ -21,8 +21,10 @@ from models.answers.answer_check.catalogue import (
     course_name_symbols,
     course_names,
     install,
+    name_quantity,
     quantities_by_question,
     siblings,
+    tau_row_names,
 )
 from models.answers.answer_check.diagnosis import HINT_CODES, MAX_EXPANDED_TERMS, Issue
 from models.answers.answer_check.exact import is_identically_zero
@@ -34,10 +36,20 @@ from models.answers.answer_check.verdict import (
     check_text,
     parse_answer,
     read_answer,
+    with_own_names,
+)
+from models.answers.answer_check.whole import (
+    CHAINS,
+    EntryResult,
+    WholeResult,
+    basis_names,
+    check_whole,
+    read_whole,
 )
 
 __all__ = [
     "ALL_SYMBOLS",
+    "CHAINS",
     "HINT_CODES",
     "JOINT_SYMBOLS",
     "MAX_EXPANDED_TERMS",
@@ -45,18 +57,26 @@ __all__ = [
     "QUESTIONS",
     "CheckResult",
     "Confusion",
+    "EntryResult",
     "Issue",
     "Quantity",
     "Verdict",
+    "WholeResult",
+    "basis_names",
     "catalogue",
     "check",
     "check_text",
+    "check_whole",
     "course_name_symbols",
     "course_names",
     "install",
     "is_identically_zero",
+    "name_quantity",
     "parse_answer",
     "quantities_by_question",
     "read_answer",
+    "read_whole",
     "siblings",
+    "tau_row_names",
+    "with_own_names",
 ]
