@@ -14,7 +14,6 @@ from typing import Any
 
 import pytest
 import sympy as sp
-from latex2mathml.converter import convert
 
 from app.html.exercise_text import (
     LANGUAGES,
