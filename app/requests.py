@@ -7,6 +7,7 @@ the GUI's simulation inputs and ``scara-lab panels``/``simulate`` all validate w
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from typing import Annotated, Any, Literal, TypeAlias
 
 from pydantic import BaseModel, ConfigDict, Field, create_model
@@ -16,6 +17,8 @@ from models.derivation.robot import PARAMETERS, Parameter
 
 #: Longest list ``POST /api/panels/batch`` accepts.
 MAX_BATCH = 10_000
+#: Most validation errors an error response lists (the rest are counted).
+MAX_ERRORS = 10
 
 # Strict numbers: JSON numbers only (no "1.0" or "NaN" strings, no booleans), finite and
 # bounded so that every result stays finite.
@@ -78,6 +81,31 @@ class PanelRequest(BaseModel):
 
 PanelBatch = Annotated[list[PanelRequest], Field(min_length=1, max_length=MAX_BATCH)]
 
+
+def bounded_errors(
+    errors: Iterable[Mapping[str, Any]], prefix: tuple[str, ...] = (), limit: int = MAX_ERRORS
+) -> list[dict[str, Any]]:
+    """The first ``limit`` validation errors as the API's ``detail`` items (``loc``, ``msg``,
+    ``type``; never the input), and one more item counting the rest: a body with 400,000
+    wrong keys gets a short answer, not one line per key."""
+    out: list[dict[str, Any]] = []
+    more = 0
+    for e in errors:
+        if len(out) >= limit:
+            more += 1
+            continue
+        out.append(
+            {
+                "loc": [*prefix, *(str(x) if isinstance(x, str) else x for x in e.get("loc", ()))],
+                "msg": str(e.get("msg", "invalid"))[:300],
+                "type": str(e.get("type", "value_error"))[:60],
+            }
+        )
+    if more:
+        out.append(
+            {"loc": list(prefix), "msg": f"and {more:,} more errors", "type": "too_many_errors"}
+        )
+    return out
 
 
 #: Longest simulated time (s) and most output samples one request may ask for.

@@ -3,7 +3,8 @@ and shared fairly.
 
 * :mod:`~app.check.answer`: :func:`check_answer` (``POST /api/check``, the GUI) and
   :func:`quantities`;
-* :mod:`~app.check.pool`: the worker processes, the 1 s limit, a fair share per client;
+* :mod:`~app.check.pool`: the worker processes (checks, and the API's heavy jobs of
+  :mod:`~app.check.jobs`), their CPU-time limits, a fair share per student;
 * :mod:`~app.check.worker`: what a worker runs;
 * :mod:`~app.check.render`: the answer and the hints as text and MathML, in the worker;
 * :mod:`~app.check.texts`: the texts of ``content/``, filled with escaped values.
@@ -17,14 +18,17 @@ from app.check.answer import (
     label,
     quantities,
     quantity_or_error,
+    submit_check,
 )
 from app.check.pool import (
     CLIENT_LIMIT,
     POOL_SIZE,
+    QUEUE_LIMIT,
     QUEUE_WAIT_S,
+    RETRY_AFTER_S,
     STARTUP_TIMEOUT_S,
     TIMEOUT_S,
-    CheckPool,
+    WorkerPool,
     pool,
     warm_up_now,
 )
@@ -36,11 +40,13 @@ __all__ = [
     "CLIENT_LIMIT",
     "MAX_LENGTH",
     "POOL_SIZE",
+    "QUEUE_LIMIT",
     "QUEUE_WAIT_S",
+    "RETRY_AFTER_S",
     "STARTUP_TIMEOUT_S",
     "TIMEOUT_S",
-    "CheckPool",
     "Checker",
+    "WorkerPool",
     "check_answer",
     "hint_texts",
     "label",
@@ -48,5 +54,6 @@ __all__ = [
     "pool",
     "quantities",
     "quantity_or_error",
+    "submit_check",
     "warm_up_now",
 ]

@@ -64,8 +64,8 @@ def check_answer(
 ) -> dict[str, Any]:
     """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
 
-    ``client`` names who asks, for a fair share of the workers (the GUI gives its tab's id,
-    the API the remote address; None, for trusted callers such as grading, has no limit).
+    ``client`` names who asks, for a fair share of the workers (a student's address, or
+    "instructor"; None, for trusted callers such as the CLI's grading, has no limit).
 
     Returns ``status`` ("checked", "invalid", "timeout", "busy" or "error"),
     ``verdict`` ("right"/"wrong", or None unless checked), ``message`` (the verdict
@@ -75,22 +75,59 @@ def check_answer(
     English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
     quantity, a question that does not match, or a language that is not "fr" or "en".
     """
+    entry, refused = _prepare(question, quantity, answer, lang)
+    started = time.perf_counter()
+    outcome = refused or pool().call(CHECK_JOB, (entry.id, answer), TIMEOUT_S, client)
+    return _response(entry, answer, lang, outcome, started)
+
+
+def submit_check(
+    question: str,
+    quantity: str,
+    answer: str,
+    lang: str,
+    client: str | None,
+    on_done: Callable[[dict[str, Any]], None],
+) -> None:
+    """:func:`check_answer` without waiting: ``on_done(response)`` is called from a pool
+    thread once it is answered ("busy" at once when the client is over its share). Raises
+    ValueError at once, as :func:`check_answer` does."""
+    entry, refused = _prepare(question, quantity, answer, lang)
+    started = time.perf_counter()
+    if refused is not None:
+        on_done(_response(entry, answer, lang, refused, started))
+        return
+    pool().submit(
+        CHECK_JOB,
+        (entry.id, answer),
+        TIMEOUT_S,
+        client,
+        on_done=lambda outcome: on_done(_response(entry, answer, lang, outcome, started)),
+    )
+
+
+def _prepare(
+    question: str, quantity: str, answer: str, lang: str
+) -> tuple[ac.Quantity, tuple[str, Any] | None]:
+    """The catalogue entry, and the outcome when the answer is refused before any worker."""
     if lang not in LANGUAGES:
         raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
     entry = quantity_or_error(question, quantity)
     if not isinstance(answer, str):
         raise ValueError("answer: expected text")
-    started = time.perf_counter()
-    outcome: tuple[str, Any]
     if len(answer) > MAX_LENGTH:  # never sent to a worker
         data = {"length": str(len(answer)), "limit": str(MAX_LENGTH)}
         message = notation.NotationError("too_long", **data).message("en")
-        outcome = (
+        return entry, (
             "ok",
             {"status": "invalid", "error": {"kind": "too_long", "data": data, "message": message}},
         )
-    else:
-        outcome = pool().call(CHECK_JOB, (entry.id, answer), TIMEOUT_S, client)
+    return entry, None
+
+
+def _response(
+    entry: ac.Quantity, answer: str, lang: str, outcome: tuple[str, Any], started: float
+) -> dict[str, Any]:
     elapsed_ms = (time.perf_counter() - started) * 1000
     shown = answer if len(answer) <= MAX_LENGTH else answer[:MAX_LENGTH] + "…"
     response: dict[str, Any] = {
@@ -114,6 +151,8 @@ def check_answer(
         response["status"] = status
         key = "busy_client" if kind == "limit" else status
         response["message"] = texts.status_message(key, lang, TIMEOUT_S)
+        if status == "busy":  # who is busy: this client (its share is used) or the server
+            response["busy"] = "client" if kind == "limit" else "server"
         return response
     status = str(result.get("status", "error"))
     if status not in ("checked", "invalid"):

@@ -1,6 +1,7 @@
 """A check worker process: load the catalogue, then run jobs from a pipe until it closes.
 
-The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe), and for
+The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe),
+``simulate`` and ``panels_batch`` (:mod:`app.check.jobs`), and for
 the tests of the pool ``spin`` (a comparison that never ends and ignores SIGTERM),
 ``sleep`` (a slow check that ends) and ``ping``.
 """
@@ -10,10 +11,11 @@ from __future__ import annotations
 import os
 import signal
 import time
+from collections.abc import Callable
 from multiprocessing.connection import Connection
 from typing import Any
 
-from app.check import render
+from app.check import jobs, render
 from models.answers import answer_check as ac
 from models.answers import notation
 from models.answers.notation import NotationError
@@ -80,7 +82,14 @@ def job_ping(*_args: Any) -> dict[str, Any]:
     return {"status": "pong", "pid": os.getpid()}
 
 
-JOBS = {"check": job_check, "spin": job_spin, "sleep": job_sleep, "ping": job_ping}
+JOBS: dict[str, Callable[..., Any]] = {
+    "check": job_check,
+    "simulate": jobs.job_simulate,
+    "panels_batch": jobs.job_panels_batch,
+    "spin": job_spin,
+    "sleep": job_sleep,
+    "ping": job_ping,
+}
 
 
 def _limit_memory() -> None:

@@ -1,17 +1,27 @@
 """ "Check my answer" in a question's section: the student picks a result, types a
 formula, and sees the verdict, the hint and what the app understood (typeset).
 
-The checker is the tab's ``checker``: :func:`app.check.check_answer` (safe reading, 1 s
-limit in a worker process, a fair share per tab), the same one behind ``POST /api/check``.
-Everything echoed is escaped there; this module only lays out its answer.
+The checker is the tab's ``checker``: :func:`app.check.check_answer` (safe reading, a 1 s
+CPU limit in a worker process, a fair share per student), the same one behind
+``POST /api/check``. Everything echoed is escaped there; this module only lays out its
+answer.
+
+A click never waits for the check in viser's callback thread (the callback threads are
+shared by every tab: a check waiting there would hold up other students' slider moves).
+The check is submitted (the checker's ``submit``, or a thread of its own) and its answer
+written when it comes; a click while the tab's check runs is answered "busy" at once.
+The share is the student's: their address (every tab of one machine), or "instructor".
 """
 
 from __future__ import annotations
 
+import contextlib
+import threading
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from app.check import quantities
-from app.check.texts import words
+from app.check import TIMEOUT_S, Checker, check_answer, quantities, submit_check
+from app.check.texts import status_message, words
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, WARNING
 
@@ -56,7 +66,6 @@ class CheckControls:
             return
         w = words(lang)
         labels = {f"{it['label']['text']}": it["id"] for it in items}
-        client = f"tab:{self.session.client.client_id}"
         with gui.add_folder(f"{w['title']} — {question}", expand_by_default=False):
             choice = gui.add_dropdown(w["result"], tuple(labels))
             answer = gui.add_text(w["answer"], "")
@@ -67,10 +76,57 @@ class CheckControls:
                 f"{esc(listing['notation'])}</div>"
             )
 
+        running = threading.Lock()  # one check of this question's panel at a time
+
+        def show(result: dict[str, Any]) -> None:
+            with contextlib.suppress(Exception):  # the tab may have closed meanwhile
+                out.content = result_html(result, lang)
+
+        def done(result: dict[str, Any]) -> None:
+            running.release()
+            show(result)
+
         def run(_: Any) -> None:
-            result = self.session.checker(
-                question, labels[str(choice.value)], str(answer.value), lang, client=client
-            )
-            out.content = result_html(result, lang)
+            if not running.acquire(blocking=False):
+                show(_status("busy_client", lang))
+                return
+            show(_status("checking", lang))
+            args = (question, labels[str(choice.value)], str(answer.value), lang, self.client())
+            try:
+                submit(self.session.checker, args, done)
+            except Exception:
+                running.release()
+                raise
 
         button.on_click(run)
+
+    def client(self) -> str:
+        """Whose share the check uses: the instructor's, or the student's address."""
+        session = self.session
+        room = getattr(session, "classroom", None)
+        if room is not None and room.is_instructor(session):
+            return "instructor"
+        peer = getattr(session, "peer", "")
+        return f"addr:{peer}" if peer else f"tab:{session.client.client_id}"
+
+
+def _status(key: str, lang: str) -> dict[str, Any]:
+    return {"status": key, "verdict": None, "message": status_message(key, lang, TIMEOUT_S)}
+
+
+def submit(checker: Checker, args: tuple[Any, ...], done: Callable[[dict[str, Any]], None]) -> None:
+    """Ask ``checker`` without waiting: its ``submit`` when it has one (the GUI process's
+    :class:`~app.server.gui_process.RemoteChecker`), else in a thread of its own."""
+    question, quantity, answer, lang, client = args
+    asynchronous = getattr(checker, "submit", None)
+    if asynchronous is not None:
+        asynchronous(question, quantity, answer, lang, client, done)
+        return
+    if checker is check_answer:
+        submit_check(question, quantity, answer, lang, client, done)
+        return
+
+    def work() -> None:
+        done(checker(question, quantity, answer, lang, client=client))
+
+    threading.Thread(target=work, daemon=True, name="scara-lab-check").start()

@@ -6,8 +6,12 @@ Each answer goes to :func:`app.check.check_answer` (safe parsing, the same time 
 check, in its worker processes); :func:`app.instructor.marking.mark` turns the verdicts
 into points by the marking rule (``content/marking.toml``).
 
-Nothing is lost: an unknown quantity, an unreadable formula or a check that timed out is
-an item of the result with its verdict ("unknown", "invalid", "unchecked"), never an error.
+Nothing is lost: an unknown quantity, an unreadable formula or a check over its CPU-time
+limit is an item of the result with its verdict ("unknown", "invalid", "unchecked"), never
+an error. A mark does not depend on how busy the server is: a check the server could not
+run yet ("busy") is asked again, and a sheet that cannot be checked completely within
+:data:`GRADE_DEADLINE_S` raises :class:`Incomplete` rather than marking it with answers
+left unchecked.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from __future__ import annotations
 import html
 import json
 import threading
+import time
 import tomllib
 from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
@@ -33,6 +38,17 @@ MAX_ANSWERS = 300
 MAX_ANSWER_CHARS = 10_000
 #: Checks run at once: the checker has at most 4 worker processes.
 PARALLEL_CHECKS = 4
+#: Longest a sheet may wait for the checker when the server is busy, in seconds.
+GRADE_DEADLINE_S = 600.0
+#: Pause before asking again for a check the server was too busy to run, in seconds.
+RETRY_PAUSE_S = 0.2
+#: Checker statuses that say nothing of the answer: the server could not check it now.
+NOT_NOW = frozenset({"busy", "error"})
+
+
+class Incomplete(Exception):
+    """The sheet could not be checked completely (the server busy or stopping): no marks."""
+
 
 #: The verdict of an item, from the checker's ``status`` and ``verdict``.
 Verdict = Literal["right", "wrong", "invalid", "unknown", "unchecked"]
@@ -118,11 +134,25 @@ def _checker() -> Checker:
     return check_answer
 
 
-def check_item(answer: AnswerIn, lang: str, checker: Checker) -> dict[str, Any]:
+def check_item(
+    answer: AnswerIn,
+    lang: str,
+    checker: Checker,
+    deadline: float | None = None,
+    stopping: Callable[[], bool] = lambda: False,
+) -> dict[str, Any]:
     """One answer checked: ``verdict``, ``status``, ``message``, ``hint``, ``hints`` (plain
-    text), ``label``. An unknown quantity is the verdict "unknown", not an error."""
+    text), ``label``. An unknown quantity is the verdict "unknown", not an error. A check
+    the server could not run now is asked again until ``deadline`` (``time.monotonic()``),
+    then :class:`Incomplete`."""
     try:
-        r = checker(answer.question, answer.quantity, answer.answer, lang)
+        while True:
+            r = checker(answer.question, answer.quantity, answer.answer, lang)
+            if str(r.get("status")) not in NOT_NOW:
+                break
+            if stopping() or deadline is None or time.monotonic() > deadline:
+                raise Incomplete(f"{answer.quantity}: the checker is {r.get('status')}")
+            time.sleep(RETRY_PAUSE_S)
     except ValueError:
         return {
             "verdict": "unknown",
@@ -137,7 +167,7 @@ def check_item(answer: AnswerIn, lang: str, checker: Checker) -> dict[str, Any]:
         verdict = "right" if r.get("verdict") == "right" else "wrong"
     elif status == "invalid":
         verdict = "invalid"
-    else:  # timeout, busy, error: could not be checked within the limits
+    else:  # over the CPU-time limit: too complex to be checked
         verdict = "unchecked"
     return {
         "verdict": verdict,
@@ -155,8 +185,17 @@ class CheckCache:
     A class often gives the same answer to a result: it is checked once. ``on_done`` is
     called after each answer (a progress bar)."""
 
-    def __init__(self, checker: Checker | None = None) -> None:
+    def __init__(
+        self,
+        checker: Checker | None = None,
+        parallel: int = PARALLEL_CHECKS,
+        deadline_s: float = GRADE_DEADLINE_S,
+        stopping: Callable[[], bool] = lambda: False,
+    ) -> None:
         self.checker = checker or _checker()
+        self.parallel = parallel
+        self.deadline_s = deadline_s
+        self.stopping = stopping
         self._results: dict[tuple[str, str, str, str], dict[str, Any]] = {}
         self._lock = threading.Lock()
 
@@ -169,7 +208,9 @@ class CheckCache:
         on_done: Callable[[], None] | None = None,
     ) -> None:
         """Check every (answer, lang) not yet checked; the first alone (it starts the
-        checker's workers), then :data:`PARALLEL_CHECKS` at a time."""
+        checker's workers), then :attr:`parallel` at a time. :class:`Incomplete` if one
+        could not be checked (nothing is kept of a sheet half checked)."""
+        deadline = time.monotonic() + self.deadline_s
         todo: list[tuple[AnswerIn, str]] = []
         seen: set[tuple[str, str, str, str]] = set()
         repeats = 0
@@ -181,9 +222,18 @@ class CheckCache:
             seen.add(key)
             todo.append((a, lang))
 
+        failed = threading.Event()  # one answer could not be checked: stop the others
+
+        def stop() -> bool:
+            return failed.is_set() or self.stopping()
+
         def one(item: tuple[AnswerIn, str]) -> None:
             a, lang = item
-            result = check_item(a, lang, self.checker)
+            try:
+                result = check_item(a, lang, self.checker, deadline, stop)
+            except Incomplete:
+                failed.set()
+                raise
             with self._lock:
                 self._results[self._key(a, lang)] = result
             if on_done:
@@ -191,7 +241,7 @@ class CheckCache:
 
         if todo:
             one(todo[0])
-            with ThreadPoolExecutor(PARALLEL_CHECKS, thread_name_prefix="scara-grade") as pool:
+            with ThreadPoolExecutor(self.parallel, thread_name_prefix="scara-grade") as pool:
                 list(pool.map(one, todo[1:]))
         if on_done:
             for _ in range(repeats):
@@ -235,7 +285,10 @@ def graded(sheet: Sheet, cache: CheckCache, rule: MarkingRule | None = None) -> 
 
 
 def grade(
-    sheet: Sheet, rule: MarkingRule | None = None, checker: Checker | None = None
+    sheet: Sheet,
+    rule: MarkingRule | None = None,
+    checker: Checker | None = None,
+    cache: CheckCache | None = None,
 ) -> dict[str, Any]:
     """Check and mark one sheet.
 
@@ -244,10 +297,11 @@ def grade(
     ``status``, ``message``, ``hint`` (code), ``hints`` (texts), ``counted``, ``marked``,
     ``points``), ``points`` by question, ``by_hand``, ``total``, ``out_of``, ``counts`` by
     verdict and ``marking_rule``. ValueError (naming ``by_hand.<question>``) when the
-    points given by hand exceed the rule's.
+    points given by hand exceed the rule's; :class:`Incomplete` when the sheet could not be
+    checked completely.
     """
     rule = rule or load_marking_rule()
     mark([], dict(sheet.by_hand), rule)  # refuse bad by-hand points before checking
-    cache = CheckCache(checker)
+    cache = cache or CheckCache(checker)
     cache.run((a, sheet.lang) for a in sheet.answers)
     return graded(sheet, cache, rule)

@@ -11,8 +11,10 @@ The two talk over one :func:`multiprocessing.Pipe`:
 * the child says ``("port", n)`` once viser listens on its private loopback port, and
   ``("ready",)`` once the panels' derivation and the list of checkable results are warm;
 * "check my answer" in a tab is sent to the main process, ``("check", id, args)``, and
-  answered ``("checked", id, outcome)``: one pool of checker processes, with one fair
-  share per tab, serves the GUI and ``POST /api/check`` alike;
+  answered ``("checked", id, outcome)``: one pool of worker processes, with one fair
+  share per student, serves the GUI and the API alike. Neither side waits for it in a
+  thread: the tab's callback returns at once (:meth:`RemoteChecker.submit`) and the main
+  process submits it to the pool, which answers through the pipe when it is done;
 * ``("stop",)`` (or the pipe closing: the main process is gone) stops the child.
 
 If the child dies, :class:`GuiProcess` starts a new one; the open pages reconnect by
@@ -33,6 +35,7 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
@@ -45,7 +48,7 @@ START_TIMEOUT_S = 120.0
 #: A GUI process that dies is restarted at most this many times a minute.
 RESTARTS_PER_MINUTE = 5
 #: Longest a tab waits for the main process's answer to a check, in seconds (the checker
-#: itself answers "busy" after 15 s in the queue and "timeout" after 1 s of work).
+#: itself answers "busy" after 15 s in the queue and "timeout" after 1 s of CPU).
 CHECK_REPLY_TIMEOUT_S = 30.0
 
 
@@ -70,6 +73,48 @@ class RemoteChecker:
         self.waiting: dict[int, Future[Any]] = {}
         self.lock = threading.Lock()
 
+    def submit(
+        self,
+        question: str,
+        quantity: str,
+        answer: str,
+        lang: str,
+        client: str | None,
+        on_done: Callable[[dict[str, Any]], None],
+    ) -> None:
+        """Ask without waiting: ``on_done(result)`` is called from the pipe's thread (or
+        "busy" after :data:`CHECK_REPLY_TIMEOUT_S`). An unknown quantity's ValueError is
+        shown as an error."""
+        future: Future[Any] = Future()
+        with self.lock:
+            job = next(self.ids)
+            self.waiting[job] = future
+
+        def answered(f: Future[Any]) -> None:
+            timer.cancel()
+            with self.lock:
+                self.waiting.pop(job, None)
+            kind, value = f.result()
+            if kind == "ok":
+                on_done(value)
+            else:
+                on_done(_not_checked("error" if kind != "timeout" else "busy", lang))
+
+        def expire() -> None:
+            if not future.done():
+                future.set_result(("timeout", None))
+
+        timer = threading.Timer(CHECK_REPLY_TIMEOUT_S, expire)
+        timer.daemon = True
+        future.add_done_callback(answered)
+        try:
+            with self.send_lock:
+                self.conn.send(("check", job, (question, quantity, answer, lang, client)))
+        except (OSError, ValueError):
+            future.set_result(("timeout", None))
+            return
+        timer.start()
+
     def __call__(
         self, question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
     ) -> dict[str, Any]:
@@ -82,16 +127,7 @@ class RemoteChecker:
                 self.conn.send(("check", job, (question, quantity, answer, lang, client)))
             kind, value = future.result(timeout=CHECK_REPLY_TIMEOUT_S)
         except (TimeoutError, OSError, ValueError):  # no answer: the tab says "busy, retry"
-            from app.check import TIMEOUT_S
-            from app.check.texts import status_message
-
-            return {
-                "status": "busy",
-                "verdict": None,
-                "message": status_message("busy", lang, TIMEOUT_S),
-                "hints": [],
-                "echo": {},
-            }
+            return _not_checked("busy", lang)
         finally:
             with self.lock:
                 self.waiting.pop(job, None)
@@ -107,6 +143,19 @@ class RemoteChecker:
             future = self.waiting.get(job)
         if future is not None and not future.done():
             future.set_result(outcome)
+
+
+def _not_checked(status: str, lang: str) -> dict[str, Any]:
+    from app.check import TIMEOUT_S
+    from app.check.texts import status_message
+
+    return {
+        "status": status,
+        "verdict": None,
+        "message": status_message(status, lang, TIMEOUT_S),
+        "hints": [],
+        "echo": {},
+    }
 
 
 def child_main(conn: Connection, config: GuiConfig) -> None:
@@ -175,7 +224,8 @@ class GuiProcess:
         self._process: Any = None
         self._conn: Connection | None = None
         self._send_lock = threading.Lock()
-        self._checks = ThreadPoolExecutor(max_workers=16, thread_name_prefix="scara-gui-check")
+        #: Only for a checker given in tests; the app's checks go to the pool without a thread.
+        self._checks = ThreadPoolExecutor(max_workers=4, thread_name_prefix="scara-gui-check")
         self._restarts: list[float] = []
         self.restarts = 0
 
@@ -237,7 +287,7 @@ class GuiProcess:
                 elif message[0] == "ready":
                     self._ready.set()
                 elif message[0] == "check":
-                    self._checks.submit(self._check, conn, message[1], message[2])
+                    self._submit(conn, message[1], message[2])
         except (EOFError, OSError):
             pass
         process.join(5.0)
@@ -262,6 +312,28 @@ class GuiProcess:
         )
         self.restarts += 1
         self._spawn()
+
+    def _submit(self, conn: Connection, job: int, args: tuple[Any, ...]) -> None:
+        """A tab's check: to the worker pool without waiting (the pool's share is the
+        student's), or to the given checker in a thread (tests)."""
+        if self._checker is not None:
+            self._checks.submit(self._check, conn, job, args)
+            return
+        from app.check import submit_check
+
+        def reply(outcome: tuple[str, Any]) -> None:
+            with self._send_lock, contextlib.suppress(OSError, ValueError):
+                conn.send(("checked", job, outcome))
+
+        try:
+            question, quantity, answer, lang, client = args
+            submit_check(
+                question, quantity, answer, lang, client, lambda result: reply(("ok", result))
+            )
+        except ValueError as exc:
+            reply(("value_error", str(exc)))
+        except Exception as exc:  # the tab shows an error; the server stays up
+            reply(("error", f"{type(exc).__name__}: {exc}"))
 
     def _check(self, conn: Connection, job: int, args: tuple[Any, ...]) -> None:
         if self._checker is None:

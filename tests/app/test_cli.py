@@ -15,8 +15,8 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.api.main import create_app
-from app.requests import MAX_BATCH
 from app.cli import main, run_panels
+from app.requests import MAX_BATCH
 from models import evaluate
 
 GOOD = {"q": [0.3, -0.8, 0.1, 1.2], "qd": [0.5, 1.0, -0.2, 2.0], "qdd": [1.0, -2.0, 0.5, 0.0]}

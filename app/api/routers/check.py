@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import asyncio
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Query, Request
+from fastapi.responses import JSONResponse
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
 from app import check
+from app.api import heavy
 
 _QUESTION = Literal["1b", "2a", "2c", "3a", "3b", "3c"]
 
@@ -98,19 +101,39 @@ class CheckResponse(BaseModel):
 
 
 @router.post("/check", response_model=CheckResponse)
-def check_answer(request: CheckRequest, http: Request) -> Any:
+async def check_answer(request: CheckRequest, http: Request) -> Any:
     """Right or wrong, with a hint when the mistake is recognised, and the answer typeset.
 
     One check is limited to ``limits.timeout_s`` seconds (the worker running it is killed
     past that, ``status`` is then "timeout"). Each remote address has at most
-    ``limits.per_client`` checks running or waiting; one more gets ``status`` "busy" at
-    once. An unreadable formula gives ``status`` "invalid" with the reason; an unknown
+    ``limits.per_client`` jobs (checks, simulations, batches) running or waiting; one more
+    gets ``status`` "busy" at once, with HTTP 429 and ``Retry-After`` (503 when the server's
+    queue is full). An unreadable formula gives ``status`` "invalid" with the reason; an unknown
     quantity, or one of another question, gives 422.
     """
-    address = http.client.host if http.client else "unknown"
-    return check.check_answer(
-        request.question, request.quantity, request.answer, request.lang, client=f"api:{address}"
+    loop = asyncio.get_running_loop()
+    done: asyncio.Future[dict[str, Any]] = loop.create_future()
+
+    def answered(response: dict[str, Any]) -> None:
+        loop.call_soon_threadsafe(heavy.settle, done, response)
+
+    check.submit_check(
+        request.question,
+        request.quantity,
+        request.answer,
+        request.lang,
+        heavy.client_of(http),
+        answered,
     )
+    body = await done
+    who = body.pop("busy", None)
+    if who is not None:  # the same body, with the status and Retry-After of app.api.heavy
+        return JSONResponse(
+            CheckResponse.model_validate(body).model_dump(mode="json"),
+            status_code=429 if who == "client" else 503,
+            headers={"Retry-After": str(check.RETRY_AFTER_S)},
+        )
+    return body
 
 
 @router.get("/check/quantities")

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from fastapi import APIRouter
-from fastapi.responses import JSONResponse
+from fastapi import APIRouter, Request
 
+from app.api import heavy
 from app.requests import MAX_DURATION, MAX_SAMPLES, SimulateRequest
-from app.values.simulation import simulate as run
 
 router = APIRouter(prefix="/api", tags=["simulation"])
 
@@ -21,5 +20,7 @@ router = APIRouter(prefix="/api", tags=["simulation"])
         "tau_terms, T, V, the integration report and the scenario's own fields, in SI."
     ),
 )
-def simulate(request: SimulateRequest) -> Any:
-    return JSONResponse(run(request))
+async def simulate(request: SimulateRequest, http: Request) -> Any:
+    # In a worker process, within the client's fair share (app.api.heavy).
+    job = (request.model_dump(exclude_unset=True),)
+    return await heavy.run_job(http, "simulate", job, heavy.SIMULATE_CPU_S)

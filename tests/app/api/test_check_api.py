@@ -23,10 +23,12 @@ from fastapi.testclient import TestClient
 from app import check
 from app.api.main import create_app
 from app.check import answer as check_answer_module
+from app.check.pool import WALL_FACTOR, WALL_GRACE_S
 from app.server import readiness
 
-#: Generous bound per request on this shared machine (the enforced limit is check.TIMEOUT_S).
-BOUND_S = 3.0
+#: The bound the pool guarantees in wall-clock time: the limit is check.TIMEOUT_S of the
+#: worker's CPU, and a worker that does not get a core is still stopped after this.
+BOUND_S = check.TIMEOUT_S * WALL_FACTOR + WALL_GRACE_S
 
 TIMINGS: list[float] = []
 

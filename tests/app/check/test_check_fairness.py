@@ -22,7 +22,7 @@ from fastapi.testclient import TestClient
 
 import app.check as check
 from app.api.main import create_app
-from app.check.pool import CheckPool
+from app.check.pool import WorkerPool
 
 SLOW_S = 0.6  # one flooding check (a worker job that sleeps, then answers)
 FLOOD_S = 4.0  # how long the flood lasts
@@ -31,15 +31,15 @@ NORMAL_CHECKS = 4
 
 
 @pytest.fixture(scope="module")
-def small_pool() -> Iterator[CheckPool]:
-    pool = CheckPool(size=2)
+def small_pool() -> Iterator[WorkerPool]:
+    pool = WorkerPool(size=2)
     assert pool.wait_ready(), "the check workers did not start"
     yield pool
     pool.shutdown()
 
 
 def _scenario(
-    pool: CheckPool, flooder: str | None, normal: str | None, slow: float = SLOW_S
+    pool: WorkerPool, flooder: str | None, normal: str | None, slow: float = SLOW_S
 ) -> dict[str, object]:
     """Flood with ``flooder``'s key (checks of ``slow`` seconds) while ``normal`` checks
     answers one at a time (with the app's time limit)."""
@@ -87,7 +87,7 @@ def _report(name: str, run: dict[str, object]) -> None:
     )
 
 
-def test_a_flooding_client_does_not_hold_up_the_others(small_pool: CheckPool) -> None:
+def test_a_flooding_client_does_not_hold_up_the_others(small_pool: WorkerPool) -> None:
     fair = _scenario(small_pool, flooder="api:10.0.0.66", normal="tab:student")
     _report("fair (per-client turns and limit)", fair)
     unfair = _scenario(small_pool, flooder=None, normal=None)
@@ -110,7 +110,7 @@ def test_a_flooding_client_does_not_hold_up_the_others(small_pool: CheckPool) ->
 def test_the_app_pool_size_serves_the_others_at_once() -> None:
     """With the app's pool size (two workers per core, at most 4), a flooder holds at most
     :data:`app.check.CLIENT_LIMIT` workers: the others are served without waiting for it."""
-    pool = CheckPool(size=max(check.POOL_SIZE, check.CLIENT_LIMIT + 1))
+    pool = WorkerPool(size=max(check.POOL_SIZE, check.CLIENT_LIMIT + 1))
     try:
         assert pool.wait_ready()
         run = _scenario(pool, flooder="api:10.0.0.66", normal="tab:student", slow=2.0)
@@ -124,7 +124,7 @@ def test_the_app_pool_size_serves_the_others_at_once() -> None:
     assert max(delays) < 2.0  # never behind one of the flooder's 2 s checks
 
 
-def test_a_client_over_its_share_is_busy_at_once(small_pool: CheckPool) -> None:
+def test_a_client_over_its_share_is_busy_at_once(small_pool: WorkerPool) -> None:
     done = threading.Event()
 
     def hold() -> None:
@@ -148,17 +148,17 @@ def test_a_client_over_its_share_is_busy_at_once(small_pool: CheckPool) -> None:
 def test_the_api_keys_clients_by_address(monkeypatch: pytest.MonkeyPatch) -> None:
     seen: list[str | None] = []
 
-    def fake(question: str, quantity: str, answer: str, lang: str, client: str | None = None):  # type: ignore[no-untyped-def]
+    def fake(question, quantity, answer, lang, client, on_done):  # type: ignore[no-untyped-def]
         seen.append(client)
-        return real(question, quantity, "1", lang, client="unit-test")
+        return real(question, quantity, "1", lang, "unit-test", on_done)
 
-    real = check.check_answer
+    real = check.submit_check
     with TestClient(create_app()) as c:
         assert check.pool().wait_ready()
-        monkeypatch.setattr(check, "check_answer", fake)
+        monkeypatch.setattr(check, "submit_check", fake)
         r = c.post("/api/check", json={"question": "1b", "quantity": "A04[3,3]", "answer": "1"})
     assert r.status_code == 200 and r.json()["verdict"] == "right"
-    assert seen == ["api:testclient"]
+    assert seen == ["addr:testclient"]
 
 
 def test_busy_answer_says_why() -> None:

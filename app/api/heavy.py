@@ -1,0 +1,82 @@
+"""The API's side of the fair scheduler (:mod:`app.check.pool`): who a request is, and a
+heavy job's outcome as an HTTP response.
+
+A request's *client* is the student behind it: the instructor when it carries the private
+link's cookie, else its address. One share per client covers the checks, simulations,
+batches and graded sheets it asks for, from the API and from its tabs alike. Over the
+share: 429 with ``Retry-After``; the server's queue full: 503 with ``Retry-After``. The
+job runs in a worker process and the event loop that relays the class's websockets only
+awaits it.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Any
+
+from fastapi import Request
+from fastapi.responses import JSONResponse, Response
+
+from app.api.schemas import error_body
+from app.check import RETRY_AFTER_S, pool
+from app.server.relay import INSTRUCTOR_COOKIE
+
+#: CPU seconds (in the worker) one simulation or one batch may use.
+SIMULATE_CPU_S = 30.0
+BATCH_CPU_S = 30.0
+
+
+def settle(future: asyncio.Future[Any], value: Any) -> None:
+    """Set ``future``'s result unless it is done (the request went away meanwhile)."""
+    if not future.done():
+        future.set_result(value)
+
+
+def client_of(request: Request) -> str:
+    """``"instructor"`` (the private link's cookie) or ``"addr:<client address>"``."""
+    token = request.cookies.get(INSTRUCTOR_COOKIE, "")
+    policy = getattr(request.app.state, "relay", None)
+    if token and policy is not None and policy.instructor_token_ok(token):
+        return "instructor"
+    return f"addr:{request.client.host if request.client else 'unknown'}"
+
+
+def busy(who: str, message: str | None = None) -> JSONResponse:
+    """429 (this client's share is used) or 503 (the server is full), with ``Retry-After``."""
+    code = 429 if who == "client" else 503
+    text = message or (
+        "busy: you already have work running; try again when it is done"
+        if who == "client"
+        else "busy: the server is full; try again in a moment"
+    )
+    body = {"detail": [{"loc": [], "msg": text, "type": "busy"}]}
+    return JSONResponse(body, status_code=code, headers={"Retry-After": str(RETRY_AFTER_S)})
+
+
+async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: float) -> Response:
+    """Run ``job`` of :mod:`app.check.jobs` for the request's client and answer with its
+    JSON, a 422 (``invalid``, a model's ValueError, or over its CPU limit), or busy."""
+    loop = asyncio.get_running_loop()
+    done: asyncio.Future[tuple[str, Any]] = loop.create_future()
+
+    def answered(outcome: tuple[str, Any]) -> None:
+        loop.call_soon_threadsafe(settle, done, outcome)
+
+    ticket = pool().submit(job, args, cpu_s, client_of(request), on_done=answered)
+    del ticket
+    status, result = await done
+    if status == "limit":
+        return busy("client")
+    if status in ("busy", "error"):
+        return busy("server")
+    if status == "timeout":
+        return JSONResponse(
+            error_body("body", f"body: more than {cpu_s:g} s of computation; ask for less"),
+            status_code=422,
+        )
+    kind, payload = result
+    if kind == "ok":
+        return Response(payload, media_type="application/json")
+    if kind == "invalid":
+        return JSONResponse({"detail": payload}, status_code=422)
+    raise ValueError(str(payload))  # the API's handler: a 422 naming the field
