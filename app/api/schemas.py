@@ -46,8 +46,9 @@ class PanelResponse(BaseModel):
 
 
 class Health(BaseModel):
-    status: Literal["ok", "starting"]
+    status: Literal["ok", "starting", "down"]
     version: str
+    reason: str | None = None
 
 
 def error_body(field: str, message: str) -> dict[str, Any]:

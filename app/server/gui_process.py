@@ -17,8 +17,10 @@ The two talk over one :func:`multiprocessing.Pipe`:
   process submits it to the pool, which answers through the pipe when it is done;
 * ``("stop",)`` (or the pipe closing: the main process is gone) stops the child.
 
-If the child dies, :class:`GuiProcess` starts a new one; the open pages reconnect by
-themselves and restore their state from their address (:mod:`app.values.address`).
+If the child dies, :class:`GuiProcess` starts a new one, always (with a back-off when it
+keeps dying); the open pages reconnect by themselves and restore their state from their
+address (:mod:`app.values.address`). Meanwhile :meth:`GuiProcess.problem` says why no tab
+can connect, and ``/api/health`` answers 503 with it.
 
 The classroom's secrets (the key, the link's token, the relay's secret) reach the child
 through the pipe, never its command line.
@@ -45,8 +47,10 @@ from app.check import Checker
 
 #: Longest wait for a new GUI process to listen, in seconds.
 START_TIMEOUT_S = 120.0
-#: A GUI process that dies is restarted at most this many times a minute.
+#: A GUI process that dies is restarted at once this many times a minute; after that, each
+#: restart waits twice as long as the one before (1, 2, 4… s), at most :data:`MAX_BACKOFF_S`.
 RESTARTS_PER_MINUTE = 5
+MAX_BACKOFF_S = 30.0
 #: Longest a tab waits for the main process's answer to a check, in seconds (the checker
 #: itself answers "busy" after 15 s in the queue and "timeout" after 1 s of CPU).
 CHECK_REPLY_TIMEOUT_S = 30.0
@@ -209,6 +213,12 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
 
 
 # ---- the main process's side ---------------------------------------------------------------------
+def backoff(deaths_in_a_minute: int) -> float:
+    """Seconds before the next restart, after ``deaths_in_a_minute`` deaths (0: at once)."""
+    over = deaths_in_a_minute - RESTARTS_PER_MINUTE
+    return 0.0 if over <= 0 else min(MAX_BACKOFF_S, 2.0 ** (over - 1))
+
+
 class GuiProcess:
     """Starts the GUI process, answers its checks, restarts it if it dies."""
 
@@ -228,6 +238,9 @@ class GuiProcess:
         self._checks = ThreadPoolExecutor(max_workers=4, thread_name_prefix="scara-gui-check")
         self._restarts: list[float] = []
         self.restarts = 0
+        self._wake = threading.Event()  # a stop during a back-off
+        self._down_since: float | None = None
+        self._retry_at: float | None = None
 
     @property
     def port(self) -> int:
@@ -248,17 +261,33 @@ class GuiProcess:
         """Wait until the GUI process's panels are warm (the server's warm-up waits)."""
         return self._ready.wait(timeout)
 
+    def problem(self) -> str | None:
+        """Why tabs cannot connect now (the GUI process is down or starting), else None."""
+        if self._port and self._ready.is_set():
+            return None
+        retry_at = self._retry_at
+        if retry_at is not None:
+            left = max(0.0, retry_at - time.monotonic())
+            return (
+                f"the GUI process stopped {len(self._restarts)} times in a minute; "
+                f"restarting it in {left:.0f} s"
+            )
+        if self._down_since is not None:
+            return "the GUI process stopped; restarting it"
+        return "the GUI process is starting"
+
     def stop(self) -> None:
         self._stopping = True
+        self._wake.set()
         conn, process = self._conn, self._process
         if conn is not None:
             with self._send_lock, contextlib.suppress(OSError, ValueError):
                 conn.send(("stop",))
         if process is not None:
-            process.join(5.0)
+            process.join(2.0)
             if process.is_alive():
                 process.kill()
-                process.join(5.0)
+                process.join(2.0)
         self._checks.shutdown(wait=False, cancel_futures=True)
 
     def _spawn(self) -> None:
@@ -286,30 +315,33 @@ class GuiProcess:
                     self._listening.set()
                 elif message[0] == "ready":
                     self._ready.set()
+                    self._down_since = None
                 elif message[0] == "check":
                     self._submit(conn, message[1], message[2])
         except (EOFError, OSError):
             pass
+        self._port = 0
+        self._ready.clear()
+        self._down_since = time.monotonic()
         process.join(5.0)
         if self._stopping:
             return
-        self._port = 0
         now = time.monotonic()
         self._restarts = [t for t in self._restarts if now - t < 60.0] + [now]
-        if len(self._restarts) > RESTARTS_PER_MINUTE:
-            print(
-                f"scara-lab: the GUI process stopped (exit code {process.exitcode}) "
-                f"{len(self._restarts)} times in a minute; not restarting it",
-                file=sys.stderr,
-                flush=True,
-            )
-            return
+        delay = backoff(len(self._restarts))
         print(
             f"scara-lab: the GUI process stopped (exit code {process.exitcode}); "
-            "starting a new one (open pages reconnect and keep their state)",
+            + (f"starting a new one in {delay:g} s" if delay else "starting a new one")
+            + " (open pages reconnect and keep their state)",
             file=sys.stderr,
             flush=True,
         )
+        if delay:
+            self._retry_at = now + delay
+            self._wake.wait(delay)
+            self._retry_at = None
+            if self._stopping:
+                return
         self.restarts += 1
         self._spawn()
 

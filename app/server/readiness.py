@@ -58,11 +58,22 @@ class WarmUp:
         self._thread: threading.Thread | None = None
         #: Seconds each step took in the last warm-up (name → s).
         self.timings: dict[str, float] = {}
+        #: Once warm, what can still keep students out (each returns a reason, or None).
+        self.probes: list[Callable[[], str | None]] = []
 
     @property
     def ready(self) -> bool:
         with self._cond:
             return self._ready
+
+    def problem(self) -> str | None:
+        """Why students cannot use the app now although it warmed up (the GUI process is
+        down, say), else None."""
+        for probe in self.probes:
+            reason = probe()
+            if reason:
+                return reason
+        return None
 
     def add_step(self, name: str, step: Callable[[], object]) -> None:
         """Warm up ``step`` too, after the others (e.g. waiting for the GUI process)."""

@@ -12,10 +12,13 @@ import asyncio
 import contextlib
 import errno
 import io
+import json
 import os
 import signal
 import socket
 import sys
+import threading
+import time
 from collections.abc import Callable, Iterator
 from functools import partial
 from importlib import resources
@@ -28,6 +31,7 @@ from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
 
 from app.api.main import create_app
 from app.classroom import Classroom, new_key, new_token, token_matches
+from app.i18n import LANGUAGES, t
 from app.server import readiness
 from app.server.gui_process import GuiConfig, GuiProcess
 from app.server.memory import return_freed_memory_on_disconnect
@@ -42,12 +46,20 @@ from app.server.relay import (
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
 #: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
 #: kept from viser's camera controls, the address.
-PAGE_SCRIPTS = ("static/render_quality.js", "static/slider_keys.js", "static/address.js")
+PAGE_SCRIPTS = (
+    "static/connection.js",
+    "static/render_quality.js",
+    "static/slider_keys.js",
+    "static/address.js",
+)
+#: Where ``connection.js`` takes its texts (content/ui.toml, in both languages).
+_CONNECTION_TEXTS = "/*SCARA_CONNECTION_TEXTS*/"
 
 
 def viser_client_html() -> str:
     """viser's self-contained client page (no request leaves the server), with SCARA Lab's
-    scripts (:data:`PAGE_SCRIPTS`: ``render_quality.js``, a lighter canvas where WebGL is
+    scripts (:data:`PAGE_SCRIPTS`: ``connection.js``, a URL with a fragment connects and a
+    lost connection says "reconnecting"; ``render_quality.js``, a lighter canvas where WebGL is
     software; ``slider_keys.js``, an arrow key on a slider does not turn the camera;
     ``address.js``, the address follows the tab's state)."""
     build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
@@ -56,8 +68,12 @@ def viser_client_html() -> str:
     if head < 0:
         return page
     static = resources.files("app")
+    texts = json.dumps({lang: t("connection_reconnecting", lang) for lang in LANGUAGES})
+    texts = texts.replace("<", "\\u003c")  # inside a <script>: never a tag
     scripts = "".join(
-        "<script>\n" + static.joinpath(name).read_text("utf-8") + "\n</script>\n"
+        "<script>\n"
+        + static.joinpath(name).read_text("utf-8").replace(_CONNECTION_TEXTS, texts + " ||")
+        + "\n</script>\n"
         for name in PAGE_SCRIPTS
     )
     return page[:head] + scripts + page[head:]
@@ -173,6 +189,7 @@ def build_split(
     )
     gui.start()
     readiness.current().add_step("GUI process", gui.wait_ready)
+    readiness.current().probes.append(gui.problem)
     api = create_app()
     api.state.relay = policy
     attach_viser(api, lambda: gui.port, policy)
@@ -273,21 +290,46 @@ def serve(
         lifespan="on",
         ws_max_size=1 << 20,  # the page's messages are small; 1 MiB is plenty
         ws="websockets-sansio" if _has_sansio() else "auto",
+        # A stop waits this long for the open requests (the heavy ones were answered at
+        # the signal: the worker pool closed), then closes the rest.
+        timeout_graceful_shutdown=GRACEFUL_S,
     )
     server = _QuietServer(config, ready_message=ready, warm_up=readiness.current())
-    try:
-        server.run()
-    finally:
-        print(f"SCARA Lab: {api.state.relay.summary()}", flush=True)
-        if room is not None:
-            room.stop()
-        if gui is not None:
-            gui.stop()
-        if viser_server is not None:
-            with contextlib.redirect_stdout(io.StringIO()):
-                viser_server.stop()
+    with server.capture_signals():  # also through the cleanup: a second Ctrl-C is no traceback
+        try:
+            server.run()
+        finally:
+            print(f"SCARA Lab: {api.state.relay.summary()}", flush=True)
+            if room is not None:
+                room.stop()
+            if gui is not None:
+                gui.stop()
+            if viser_server is not None:
+                with contextlib.redirect_stdout(io.StringIO()):
+                    viser_server.stop()
     print("SCARA Lab stopped.", flush=True)
     return 0
+
+
+#: Seconds a stop waits for open requests; a stop takes at most :data:`STOP_S` in all.
+GRACEFUL_S = 2
+STOP_S = 5.0
+
+
+def _stop_work() -> None:
+    """At the first Ctrl-C or SIGTERM: answer every heavy job now (the worker pool closes,
+    its workers are killed), and make sure the process is gone within :data:`STOP_S`,
+    whatever a thread is doing (exit code 0: the stop was asked for)."""
+    from app import check
+
+    def watchdog() -> None:
+        time.sleep(STOP_S - 0.5)
+        print("SCARA Lab stopped (work still running was abandoned).", flush=True)
+        sys.stderr.flush()
+        os._exit(0)
+
+    threading.Thread(target=watchdog, daemon=True, name="scara-stop-watchdog").start()
+    threading.Thread(target=check.pool().close, daemon=True, name="scara-stop-pool").start()
 
 
 class _QuietServer(uvicorn.Server):
@@ -309,6 +351,7 @@ class _QuietServer(uvicorn.Server):
         self.ready_message = ready_message
         self.warm_up = warm_up
         self._announcer: asyncio.Task[None] | None = None
+        self._capturing = False
 
     async def startup(self, sockets: list[socket.socket] | None = None) -> None:
         await super().startup(sockets)
@@ -324,15 +367,23 @@ class _QuietServer(uvicorn.Server):
 
     @contextlib.contextmanager
     def capture_signals(self) -> Iterator[None]:
+        if self._capturing:  # already (serve() holds them through its cleanup)
+            yield
+            return
+
         def handle(signum: int, _frame: object) -> None:
             if self.should_exit:
                 self.force_exit = True
+            else:
+                _stop_work()
             self.should_exit = True
 
         previous = {s: signal.signal(s, handle) for s in (signal.SIGINT, signal.SIGTERM)}
+        self._capturing = True
         try:
             yield
         finally:
+            self._capturing = False
             for s, h in previous.items():
                 signal.signal(s, h)
 

@@ -507,6 +507,8 @@ class LabServer:
         try:
             with urllib.request.urlopen(self.http + "/api/health", timeout=timeout) as r:
                 return int(r.status)
+        except urllib.error.HTTPError as exc:  # 503: starting, or the GUI process is down
+            return int(exc.code)
         except OSError:
             return 0
 

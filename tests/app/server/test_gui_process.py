@@ -14,6 +14,7 @@ The real server (a subprocess) and tabs over raw websockets, as a browser connec
 from __future__ import annotations
 
 import contextlib
+import itertools
 import os
 import signal
 import threading
@@ -170,3 +171,26 @@ def test_a_check_the_main_process_never_answers_is_busy_not_a_hang(
     assert result["status"] == "busy" and result["verdict"] is None
     assert result["message"]  # the tab says so, in its language
     assert remote.waiting == {}
+
+
+def test_a_gui_process_that_keeps_dying_is_restarted_forever_with_a_back_off() -> None:
+    from app.server.gui_process import MAX_BACKOFF_S, RESTARTS_PER_MINUTE, backoff
+
+    delays = [backoff(n) for n in range(1, 40)]
+    assert delays[:RESTARTS_PER_MINUTE] == [0.0] * RESTARTS_PER_MINUTE  # at once, at first
+    waits = delays[RESTARTS_PER_MINUTE:]
+    assert all(d > 0 for d in waits)  # never "not restarting it"
+    assert all(b >= a for a, b in itertools.pairwise(waits))
+    assert waits[0] == 1.0 and waits[1] == 2.0 and max(waits) == MAX_BACKOFF_S
+
+
+def test_health_says_why_while_the_gui_process_is_down() -> None:
+    main = GuiProcess(GuiConfig(relay_secret="s"))
+    assert main.problem() == "the GUI process is starting"  # never started: no port
+    main._port, main._down_since = 0, time.monotonic()
+    assert "restarting" in (main.problem() or "")
+    main._retry_at = time.monotonic() + 8
+    assert "restarting it in 8 s" in (main.problem() or "")
+    main._port, main._retry_at = 1234, None
+    main._ready.set()
+    assert main.problem() is None

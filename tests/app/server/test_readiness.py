@@ -66,7 +66,7 @@ def test_the_503_is_in_the_openapi_schema() -> None:
     responses = spec["paths"]["/api/health"]["get"]["responses"]
     assert {"200", "503"} <= set(responses)
     status = spec["components"]["schemas"]["Health"]["properties"]["status"]
-    assert set(status["enum"]) == {"ok", "starting"}
+    assert set(status["enum"]) == {"ok", "starting", "down"}
 
 
 def test_steps_run_once_in_order() -> None:
