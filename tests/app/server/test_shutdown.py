@@ -65,7 +65,9 @@ def test_a_stop_under_long_requests_is_clean_and_quick(stop: signal.Signals) -> 
         t.join(35)
     output = server.output()
     print(
-        f"\n{stop.name} with a simulation and two gradings running: exit {code} after {took:.2f} s; answers {answers}"
+        f"\n{stop.name} with a simulation and two gradings running: exit {code} after "
+        f"{took:.2f} s; answers {answers}"
+        + ("; the watchdog ended it" if "abandoned" in output else "")
     )
     assert code == 0, output
     assert "Traceback" not in output and "KeyboardInterrupt" not in output, output
