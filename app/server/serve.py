@@ -33,6 +33,12 @@ from app.api.main import create_app
 from app.classroom import Classroom, new_key, new_token, token_matches
 from app.i18n import LANGUAGES, t
 from app.server import readiness
+from app.server.connections import (
+    KEEP_ALIVE_S,
+    GuardedH11Protocol,
+    concurrency_limit,
+    raise_open_files_limit,
+)
 from app.server.gui_process import GuiConfig, GuiProcess
 from app.server.memory import return_freed_memory_on_disconnect
 from app.server.relay import (
@@ -282,6 +288,7 @@ def serve(
         )
         print(f"Instructor key: {key}  (or type it in the app's Classroom folder)", flush=True)
     ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
+    concurrency = concurrency_limit(raise_open_files_limit())
     config = uvicorn.Config(
         api,
         host=host,
@@ -293,6 +300,13 @@ def serve(
         # A stop waits this long for the open requests (the heavy ones were answered at
         # the signal: the worker pool closed), then closes the rest.
         timeout_graceful_shutdown=GRACEFUL_S,
+        # No client holds the sockets (app/server/connections.py).
+        http=GuardedH11Protocol,
+        timeout_keep_alive=KEEP_ALIVE_S,
+        limit_concurrency=concurrency,
+        # asyncio accepts up to a backlog's worth of connections before any of them can be
+        # refused: within the open files too.
+        backlog=min(2048, concurrency // 2),
     )
     server = _QuietServer(config, ready_message=ready, warm_up=readiness.current())
     with server.capture_signals():  # also through the cleanup: a second Ctrl-C is no traceback

@@ -421,6 +421,7 @@ class LabServer:
         port: int | None = None,
         env: dict[str, str] | None = None,
         args: tuple[str, ...] = (),
+        prefix: tuple[str, ...] = (),
     ) -> None:
         self.key = key
         self.port = port or free_port()
@@ -435,7 +436,7 @@ class LabServer:
             **(env or {}),
         }
         self.proc = subprocess.Popen(
-            [*scara_lab_command(), "--classroom", "--port", str(self.port), *args],
+            [*prefix, *scara_lab_command(), "--classroom", "--port", str(self.port), *args],
             stdout=self.log,
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
@@ -529,11 +530,13 @@ def start_server(
     attempts: int = 3,
     env: dict[str, str] | None = None,
     args: tuple[str, ...] = (),
+    prefix: tuple[str, ...] = (),
 ) -> LabServer:
-    """A ready server on a free port (retried: a free port can be taken before it binds)."""
+    """A ready server on a free port (retried: a free port can be taken before it binds);
+    ``prefix`` runs it under another command (``prlimit --nofile=1024``)."""
     last = ""
     for _ in range(attempts):
-        server = LabServer(key, env=env, args=args)
+        server = LabServer(key, env=env, args=args, prefix=prefix)
         if server.wait_ready():
             return server
         last = server.output()
@@ -543,11 +546,14 @@ def start_server(
 
 @contextlib.contextmanager
 def running_server(
-    key: str, env: dict[str, str] | None = None, args: tuple[str, ...] = ()
+    key: str,
+    env: dict[str, str] | None = None,
+    args: tuple[str, ...] = (),
+    prefix: tuple[str, ...] = (),
 ) -> Iterator[LabServer]:
     """A ready server for a test module; on leaving, it must stop cleanly: exit code 0 on
     SIGTERM and no traceback in its output."""
-    server = start_server(key, env=env, args=args)
+    server = start_server(key, env=env, args=args, prefix=prefix)
     try:
         yield server
     finally:
