@@ -7,6 +7,7 @@ the GUI's simulation inputs and ``scara-lab panels``/``simulate`` all validate w
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterable, Mapping
 from typing import Annotated, Any, Literal, TypeAlias
 
@@ -19,6 +20,26 @@ from models.derivation.robot import PARAMETERS, Parameter
 MAX_BATCH = 10_000
 #: Most validation errors an error response lists (the rest are counted).
 MAX_ERRORS = 10
+#: Most keys a JSON object of a request may have (the largest request object has 20).
+MAX_KEYS = 64
+
+
+class TooManyKeys(ValueError):
+    """A JSON object with more than :data:`MAX_KEYS` keys: refused while the body is read,
+    before any validation builds one error per unknown key."""
+
+
+def _object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    if len(pairs) > MAX_KEYS:
+        raise TooManyKeys(f"body: an object with {len(pairs):,} keys; at most {MAX_KEYS} are read")
+    return dict(pairs)
+
+
+def loads(body: bytes | str) -> Any:
+    """A request's JSON body, refusing objects of more than :data:`MAX_KEYS` keys
+    (:class:`TooManyKeys`); ``json.JSONDecodeError`` and RecursionError as ``json.loads``."""
+    return json.loads(body, object_pairs_hook=_object)
+
 
 # Strict numbers: JSON numbers only (no "1.0" or "NaN" strings, no booleans), finite and
 # bounded so that every result stays finite.

@@ -26,6 +26,14 @@ SIMULATE_CPU_S = 30.0
 BATCH_CPU_S = 30.0
 
 
+#: The answers of a heavy endpoint besides 200, for its OpenAPI description.
+RESPONSES: dict[int | str, dict[str, Any]] = {
+    422: {"description": "a request that does not validate: the field named in `detail`"},
+    429: {"description": "busy: this client's share is in use (see `Retry-After`)"},
+    503: {"description": "busy: the server's queue is full, or it is stopping (`Retry-After`)"},
+}
+
+
 def settle(future: asyncio.Future[Any], value: Any) -> None:
     """Set ``future``'s result unless it is done (the request went away meanwhile)."""
     if not future.done():

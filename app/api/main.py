@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
-from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.exception_handlers import http_exception_handler
@@ -21,6 +20,7 @@ from app import check as answer_check
 from app.api.limits import BodySizeLimit
 from app.api.routers import check, exercise, grade, health, key, panels, robot, simulate, urdf
 from app.api.schemas import error_body
+from app.requests import TooManyKeys, bounded_errors
 from app.server import readiness
 
 
@@ -32,17 +32,9 @@ def _value_error(_: Request, exc: Exception) -> JSONResponse:
 
 
 def _validation_error(_: Request, exc: Exception) -> JSONResponse:
+    """The first errors (``loc``, ``msg``, ``type``; never the input), the rest counted."""
     assert isinstance(exc, RequestValidationError)
-    errors: list[dict[str, Any]] = []
-    for e in exc.errors():
-        errors.append(
-            {
-                "loc": list(e.get("loc", ())),
-                "msg": str(e.get("msg", "invalid")),
-                "type": str(e.get("type", "value_error")),
-            }
-        )
-    return JSONResponse({"detail": errors}, status_code=422)
+    return JSONResponse({"detail": bounded_errors(exc.errors())}, status_code=422)
 
 
 #: The detail of the 400 FastAPI raises when reading the body fails other than by a
@@ -56,6 +48,8 @@ async def _http_error(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, StarletteHTTPException)
     if exc.status_code == 400 and exc.detail == _BODY_PARSE_ERROR:
         cause = exc.__cause__
+        if isinstance(cause, TooManyKeys):
+            return JSONResponse(error_body("body", str(cause)), status_code=422)
         if isinstance(cause, RecursionError):
             reason = "nested too deeply"
         else:

@@ -14,7 +14,7 @@ from typing import Any
 
 from pydantic import TypeAdapter, ValidationError
 
-from app.requests import PanelBatch, SimulateRequest, bounded_errors
+from app.requests import PanelBatch, SimulateRequest, TooManyKeys, bounded_errors, loads
 from app.values.panels import numbers
 from app.values.simulation import simulate
 
@@ -40,11 +40,13 @@ def job_panels_batch(body: bytes) -> tuple[str, Any]:
     """``POST /api/panels/batch``: ``body`` is the raw JSON body (read here, not in the
     main process: 10,000 states take a second of pydantic and numpy)."""
     try:
-        data = json.loads(body)
+        data = loads(body)
     except json.JSONDecodeError as exc:  # as FastAPI reports it
         return "invalid", [
             {"loc": ["body", exc.pos], "msg": "JSON decode error", "type": "json_invalid"}
         ]
+    except TooManyKeys as exc:
+        return "value_error", str(exc)
     except RecursionError:
         return "value_error", "body: not valid JSON (nested too deeply)"
     except (ValueError, UnicodeDecodeError) as exc:

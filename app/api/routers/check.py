@@ -12,11 +12,12 @@ from pydantic_core import PydanticCustomError
 
 from app import check
 from app.api import heavy
+from app.api.bodies import BoundedJSONRoute
 
 _QUESTION = Literal["1b", "2a", "2c", "3a", "3b", "3c"]
 
 
-router = APIRouter(prefix="/api", tags=["check"])
+router = APIRouter(prefix="/api", tags=["check"], route_class=BoundedJSONRoute)
 
 
 def _bounded(answer: str) -> str:
@@ -100,7 +101,7 @@ class CheckResponse(BaseModel):
     limits: Limits
 
 
-@router.post("/check", response_model=CheckResponse)
+@router.post("/check", response_model=CheckResponse, responses=heavy.RESPONSES)
 async def check_answer(request: CheckRequest, http: Request) -> Any:
     """Right or wrong, with a hint when the mistake is recognised, and the answer typeset.
 

@@ -13,9 +13,10 @@ from starlette.concurrency import run_in_threadpool
 
 from app import check
 from app.api import heavy
+from app.api.bodies import BoundedJSONRoute
 from app.instructor.grading import CheckCache, Incomplete, Sheet, Verdict, grade
 
-router = APIRouter(prefix="/api", tags=["grade"])
+router = APIRouter(prefix="/api", tags=["grade"], route_class=BoundedJSONRoute)
 
 #: Sheets graded at once, all clients together (more: 503 with Retry-After).
 MAX_GRADING = 2
@@ -74,7 +75,7 @@ class _Grading:
 _GRADING = _Grading()
 
 
-@router.post("/grade", response_model=GradeResponse)
+@router.post("/grade", response_model=GradeResponse, responses=heavy.RESPONSES)
 async def grade_sheet(sheet: Sheet, http: Request) -> Any:
     """Check every answer of a sheet ("check my answer", the same CPU-time limit per check)
     and mark it by the marking rule of ``content/marking.toml``: ``items`` in the order sent,

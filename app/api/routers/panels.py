@@ -9,11 +9,12 @@ from fastapi.responses import JSONResponse
 from pydantic import TypeAdapter
 
 from app.api import heavy
+from app.api.bodies import BoundedJSONRoute
 from app.api.schemas import PanelResponse
 from app.requests import MAX_BATCH, PanelBatch, PanelRequest
 from app.values.panels import numbers
 
-router = APIRouter(prefix="/api", tags=["panels"])
+router = APIRouter(prefix="/api", tags=["panels"], route_class=BoundedJSONRoute)
 
 
 @router.post("/panels", response_model=PanelResponse)
@@ -30,6 +31,7 @@ _BATCH_SCHEMA.pop("$defs", None)  # PanelRequest and Params are in the component
     "/panels/batch",
     response_model=list[PanelResponse],
     description=f"The same for a list of states, at most {MAX_BATCH:,} long.",
+    responses=heavy.RESPONSES,
     openapi_extra={
         "requestBody": {
             "required": True,

@@ -7,13 +7,15 @@ from typing import Any
 from fastapi import APIRouter, Request
 
 from app.api import heavy
+from app.api.bodies import BoundedJSONRoute
 from app.requests import MAX_DURATION, MAX_SAMPLES, SimulateRequest
 
-router = APIRouter(prefix="/api", tags=["simulation"])
+router = APIRouter(prefix="/api", tags=["simulation"], route_class=BoundedJSONRoute)
 
 
 @router.post(
     "/simulate",
+    responses=heavy.RESPONSES,
     description=(
         "Simulate the arm from (q0, qd0) for `duration` s (at most "
         f"{MAX_DURATION:g} s, at most {MAX_SAMPLES} samples): returns t, q, qd, qdd, tau, "
