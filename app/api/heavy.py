@@ -17,6 +17,7 @@ from typing import Any
 from fastapi import Request
 from fastapi.responses import JSONResponse, Response
 
+from app.api.limits import LARGE_BYTES, give_memory_back
 from app.api.schemas import error_body
 from app.check import RETRY_AFTER_S, pool
 from app.server.relay import INSTRUCTOR_COOKIE
@@ -84,6 +85,8 @@ async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: floa
         )
     kind, payload = result
     if kind == "ok":
+        if len(payload) > LARGE_BYTES:
+            give_memory_back()  # once it is sent
         return Response(payload, media_type="application/json")
     if kind == "invalid":
         return JSONResponse({"detail": payload}, status_code=422)

@@ -5,8 +5,23 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from app.server.memory import ReturnFreedMemory
+
 #: The largest body accepted (bytes). A full 10,000-state batch is about 1.5 MB.
 MAX_BODY_BYTES = 8 * 1024 * 1024
+#: After a request or a response of this many bytes, the memory freed is given back to the
+#: system (a moment later: :mod:`app.server.memory`), as after a tab closes.
+LARGE_BYTES = 1024 * 1024
+
+_returner: ReturnFreedMemory | None = None
+
+
+def give_memory_back() -> None:
+    """Soon collect and trim this process's freed memory (bursts share one trim)."""
+    global _returner
+    if _returner is None:
+        _returner = ReturnFreedMemory()
+    _returner.poke()
 
 
 class BodySizeLimit:
@@ -53,6 +68,8 @@ class BodySizeLimit:
         await self.app(scope, counted_receive, guarded_send)
         if refused and not started:
             await self._refuse(send)
+        if seen > LARGE_BYTES:
+            give_memory_back()
 
     async def _refuse(self, send: Any) -> None:
         body = json.dumps(

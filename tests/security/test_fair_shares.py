@@ -245,3 +245,57 @@ def test_heavy_api_calls_from_one_address_are_shared_and_the_class_is_not_slowed
     assert result["lost"] == 0
     assert {s for s, _ in result["health"]} == {200}  # type: ignore[union-attr]
     assert result["checks"] and all(c == 200 and v == "right" for c, v, _ in result["checks"])  # type: ignore[union-attr]
+
+
+def _status_kb(pid: int, field: str) -> int:
+    with open(f"/proc/{pid}/status", encoding="ascii") as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    raise AssertionError(f"no {field} in /proc/{pid}/status")
+
+
+def test_bodies_of_400000_unknown_keys_are_refused_early_and_small(lab: LabServer) -> None:
+    """4 bodies of 4.7 MB, each an object of 400,000 unknown keys, at once to /api/panels,
+    then 4 batches of 10,000 states: the main process's peak memory is printed; each body
+    is refused with one short error, and the batches are answered."""
+    keys = ",".join(f'"k{k}":0' for k in range(400_000))
+    body = ('{"q":[0,0,0,0],' + keys + "}").encode()
+    pid = lab.pid
+    peak_before, rss_before = _status_kb(pid, "VmHWM"), _status_kb(pid, "VmRSS")
+    started = time.perf_counter()
+    with ThreadPoolExecutor(4) as pool:
+        answers = list(
+            pool.map(
+                lambda k: post_json(lab.port, "/api/panels", None, f"127.0.0.{20 + k}", raw=body),
+                range(4),
+            )
+        )
+    took = time.perf_counter() - started
+    peak_keys = _status_kb(pid, "VmHWM")
+    with ThreadPoolExecutor(4) as pool:
+        batches = list(
+            pool.map(
+                lambda k: post_json(
+                    lab.port, "/api/panels/batch", None, f"127.0.0.{30 + k}", raw=_batch_body()
+                ),
+                range(4),
+            )
+        )
+    peak_batches = _status_kb(pid, "VmHWM")
+    time.sleep(3.0)  # the server gives memory back a moment after
+    rss_after = _status_kb(pid, "VmRSS")
+    print(
+        f"\n4 bodies of {len(body) / 1e6:.1f} MB (400,000 unknown keys) at once: {took:.1f} s, "
+        f"answers of {[len(d) for _c, _h, d in answers]} bytes"
+        f"\n  main process peak RSS: {peak_before / 1024:.0f} MB before, "
+        f"{peak_keys / 1024:.0f} MB after the 4 bodies, {peak_batches / 1024:.0f} MB after "
+        f"4 batches of 10,000 ({[round(len(d) / 1e6, 1) for _c, _h, d in batches]} MB each)"
+        f"\n  RSS {rss_before / 1024:.0f} MB before, {rss_after / 1024:.0f} MB 3 s after"
+    )
+    for code, _h, data in answers:
+        assert code == 422
+        detail = json.loads(data)["detail"]
+        assert len(detail) == 1 and "at most 64" in detail[0]["msg"], detail
+        assert detail[0]["loc"] == ["body"]
+    assert [code for code, _h, _d in batches] == [200] * 4
