@@ -101,7 +101,38 @@ def symbolic_formulas(theta3: str = "0") -> dict[str, Any]:
     """Every derived formula, typeset (LaTeX and MathML), for one θ3 choice (disk-cached)."""
     value = _theta3_value(theta3)
     return cached(
-        f"formulas-theta3-{'0' if value == 0 else 'half-pi'}", lambda: typeset_formulas(theta3)
+        f"formulas-theta3-{'0' if value == 0 else 'half-pi'}",
+        lambda: typeset_formulas(theta3),
+        valid=_typeset_dict,
+    )
+
+
+def _typeset_dict(value: object) -> bool:
+    """The shape of :func:`typeset_formulas`: a dict of formulas or lists of formulas."""
+
+    def formula(f: object) -> bool:
+        return (
+            isinstance(f, dict)
+            and isinstance(f.get("latex"), str)
+            and isinstance(f.get("mathml"), str)
+        )
+
+    return (
+        isinstance(value, dict)
+        and "tau" in value
+        and all(
+            formula(v) or (isinstance(v, list) and bool(v) and all(formula(x) for x in v))
+            for v in value.values()
+        )
+    )
+
+
+def _comparisons(value: object) -> bool:
+    """The shape of :func:`typeset_comparisons`: a non-empty list of comparisons."""
+    return (
+        isinstance(value, list)
+        and bool(value)
+        and all(isinstance(c, dict) and {"id", "question", "matches"} <= set(c) for c in value)
     )
 
 
@@ -142,7 +173,7 @@ def typeset_formulas(theta3: str = "0") -> dict[str, Any]:
 @lru_cache(maxsize=1)
 def exercise_comparisons() -> list[dict[str, Any]]:
     """Each printed answer next to the derived result, with the verdict (disk-cached)."""
-    return cached("exercise", typeset_comparisons)
+    return cached("exercise", typeset_comparisons, valid=_comparisons)
 
 
 def typeset_comparisons() -> list[dict[str, Any]]:
