@@ -17,6 +17,7 @@ from fastapi_offline import FastAPIOffline
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app import check as answer_check
+from app.api.headers import SecurityHeaders
 from app.api.limits import BodySizeLimit
 from app.api.routers import check, exercise, grade, health, key, panels, robot, simulate, urdf
 from app.api.schemas import error_body
@@ -98,4 +99,5 @@ def create_app() -> FastAPI:
     api.add_exception_handler(StarletteHTTPException, _http_error)
     api.add_exception_handler(Exception, _unexpected)
     api.add_middleware(BodySizeLimit)
+    api.add_middleware(SecurityHeaders)
     return api

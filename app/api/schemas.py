@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import html
 from typing import Any, Literal
 
 from pydantic import BaseModel
@@ -52,6 +53,9 @@ class Health(BaseModel):
 
 
 def error_body(field: str, message: str) -> dict[str, Any]:
-    """The shape of every error the API returns: FastAPI's ``detail`` list."""
+    """The shape of every error the API returns: FastAPI's ``detail`` list. The message may
+    quote what the client sent: its markup characters are escaped (``<``, ``>``, ``&``; quotes
+    stay readable in a sentence)."""
     loc = ["body", *field.split(".")] if field and field != "body" else ["body"]
-    return {"detail": [{"loc": loc, "msg": message, "type": "value_error"}]}
+    text = html.escape(message, quote=False)
+    return {"detail": [{"loc": loc, "msg": text, "type": "value_error"}]}

@@ -155,19 +155,84 @@ def _finite(*values: float) -> bool:
     return all(math.isfinite(v) for v in values)
 
 
+#: Deepest nesting of maps and arrays a page's message may have (the camera: 2).
+MAX_DEPTH = 8
+
+
+def _too_deep(data: bytes) -> bool:
+    """True if the msgpack ``data`` nests maps or arrays deeper than :data:`MAX_DEPTH`
+    (read without decoding: a map nested 2,000 deep would exhaust the decoder's recursion).
+    A frame that is not well-formed msgpack is left to the decoder to refuse."""
+    pending = [1]  # items still to read at each open level
+    i, n = 0, len(data)
+    while i < n and pending:
+        b = data[i]
+        i += 1
+        pending[-1] -= 1
+        size = 0
+        container = 0
+        if b <= 0x7F or b >= 0xE0 or b in (0xC0, 0xC2, 0xC3):
+            pass
+        elif 0x80 <= b <= 0x8F:
+            container = 2 * (b & 0x0F)
+        elif 0x90 <= b <= 0x9F:
+            container = b & 0x0F
+        elif 0xA0 <= b <= 0xBF:
+            size = b & 0x1F
+        elif b in (0xCC, 0xD0):
+            size = 1
+        elif b in (0xCD, 0xD1):
+            size = 2
+        elif b in (0xCA, 0xCE, 0xD2):
+            size = 4
+        elif b in (0xCB, 0xCF, 0xD3):
+            size = 8
+        elif b in (0xD4, 0xD5, 0xD6, 0xD7, 0xD8):
+            size = 1 + (1, 2, 4, 8, 16)[b - 0xD4]
+        elif b in (0xC4, 0xD9):
+            size = 1 + (data[i] if i < n else 0)
+        elif b in (0xC5, 0xDA):
+            size = 2 + int.from_bytes(data[i : i + 2], "big")
+        elif b in (0xC6, 0xDB):
+            size = 4 + int.from_bytes(data[i : i + 4], "big")
+        elif b in (0xC7, 0xC8, 0xC9):
+            width = {0xC7: 1, 0xC8: 2, 0xC9: 4}[b]
+            size = width + 1 + int.from_bytes(data[i : i + width], "big")
+        elif b in (0xDC, 0xDE):
+            count = int.from_bytes(data[i : i + 2], "big")
+            i += 2
+            container = count * (2 if b == 0xDE else 1)
+        elif b in (0xDD, 0xDF):
+            count = int.from_bytes(data[i : i + 4], "big")
+            i += 4
+            container = count * (2 if b == 0xDF else 1)
+        else:
+            return False
+        i += size
+        if container:
+            pending.append(container)
+            if len(pending) > MAX_DEPTH + 1:
+                return True
+        while pending and pending[-1] == 0:
+            pending.pop()
+    return False
+
+
 def judge(data: bytes | str | None) -> str | None:
     """``None`` if the frame may go to viser, else why it is dropped (a counter's name)."""
     if not isinstance(data, bytes):
         return "text frame"
+    if _too_deep(data):
+        return "nested too deeply"
     try:
         kind = _decode_head(data).type
-    except (msgspec.DecodeError, msgspec.ValidationError):
+    except (msgspec.DecodeError, msgspec.ValidationError, RecursionError):
         return "not a viser message"
     if kind not in ALLOWED_MESSAGES:
         return kind if kind in _viser_message_names() else "unknown message type"
     try:
         message = _decode_page(data)
-    except (msgspec.DecodeError, msgspec.ValidationError):
+    except (msgspec.DecodeError, msgspec.ValidationError, RecursionError):
         return f"malformed {kind}"
     if isinstance(message, _GuiUpdate):
         if set(message.updates) != {"value"}:

@@ -536,6 +536,35 @@ def test_messages_before_the_handshake_and_malformed_frames(lab: LabServer) -> N
     run(scenario)
 
 
+def _deep_gui_update(depth: int) -> bytes:
+    """A GuiUpdateMessage whose value is a map nested ``depth`` deep (6 KB for 2,000)."""
+    head = msgspec.msgpack.encode({"type": "GuiUpdateMessage", "uuid": "u"})
+    body = b"\x83" + head[1:] + b"\xa7updates" + b"\x81\xa5value"
+    return body + b"\x81\xa1a" * depth + b"\xc0"
+
+
+def test_a_message_nested_2000_deep_is_dropped_counted_and_logged(lab: LabServer) -> None:
+    async def scenario() -> None:
+        honest = await witness(lab)
+        attacker = await open_tab(lab.ws, "deep")
+        try:
+            frame = _deep_gui_update(2000)
+            assert len(frame) < 7000
+            for _ in range(3):
+                await attacker.ws.send(frame)
+            await asyncio.sleep(QUIET)
+            assert not attacker.closed  # dropped, not a crash of its relay
+            await attacker.move(THETA1, 7.0)  # and the tab still works
+            assert await attacker.wait_until(lambda: attacker.theta1() == 7.0, WAIT)
+            honest.unchanged()
+        finally:
+            await attacker.close()
+            await honest.tab.close()
+
+    run(scenario)
+    assert "nested too deeply" in lab.output()
+
+
 def _viser_version() -> str:
     import viser
 

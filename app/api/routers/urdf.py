@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import html
 import math
+import re
 from typing import Any
 
 from fastapi import APIRouter, Request
@@ -28,11 +30,15 @@ _QUERY = [
 ]
 
 
+#: A number as the query may write it: ASCII digits only, an optional sign, point, exponent.
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
+
+
 def _error(name: str, message: str) -> JSONResponse:
-    return JSONResponse(
-        {"detail": [{"loc": ["query", name], "msg": message, "type": "value_error"}]},
-        status_code=422,
-    )
+    """A 422 naming the query parameter; the text it echoes is escaped as everywhere."""
+    loc = html.escape(name[:40], quote=True)
+    body = {"loc": ["query", loc], "msg": html.escape(message, quote=False), "type": "value_error"}
+    return JSONResponse({"detail": [body]}, status_code=422)
 
 
 @router.get(
@@ -52,10 +58,9 @@ def robot_urdf(request: Request) -> Any:
     for name, text in request.query_params.multi_items():
         if name not in PARAMETERS:
             return _error(name, f"unknown parameter {name!r:.40}; known: {', '.join(PARAMETERS)}")
-        try:
-            value = float(text)
-        except ValueError:
+        if not _NUMBER.fullmatch(text):  # not float(): it reads "١" and full-width digits
             return _error(name, f"{name}: expected a number, got {text!r:.40}")
+        value = float(text)
         if not math.isfinite(value):
             return _error(name, f"{name}: must be finite, got {text!r:.40}")
         values[name] = value
