@@ -20,6 +20,7 @@ from fastapi.responses import JSONResponse, Response
 from app.api.limits import LARGE_BYTES, give_memory_back
 from app.api.schemas import error_body
 from app.check import RETRY_AFTER_S, pool
+from app.check.pool import Ticket
 from app.server.relay import INSTRUCTOR_COOKIE
 
 #: CPU seconds (in the worker) one simulation or one batch may use.
@@ -62,6 +63,19 @@ def busy(who: str, message: str | None = None) -> JSONResponse:
     return JSONResponse(body, status_code=code, headers={"Retry-After": str(RETRY_AFTER_S)})
 
 
+#: How often (s) a request waiting for its job is polled for a client that left.
+DISCONNECT_POLL_S = 0.1
+
+
+async def _cancel_when_gone(request: Request, ticket: Ticket) -> None:
+    """A client that leaves stops its job (its worker is stopped, or its turn given up)."""
+    while not ticket.done.is_set():
+        if await request.is_disconnected():
+            pool().cancel(ticket)
+            return
+        await asyncio.sleep(DISCONNECT_POLL_S)
+
+
 async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: float) -> Response:
     """Run ``job`` of :mod:`app.check.jobs` for the request's client and answer with its
     JSON, a 422 (``invalid``, a model's ValueError, or over its CPU limit), or busy."""
@@ -72,8 +86,11 @@ async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: floa
         loop.call_soon_threadsafe(settle, done, outcome)
 
     ticket = pool().submit(job, args, cpu_s, client_of(request), on_done=answered)
-    del ticket
-    status, result = await done
+    watcher = asyncio.ensure_future(_cancel_when_gone(request, ticket))
+    try:
+        status, result = await done
+    finally:
+        watcher.cancel()
     if status == "limit":
         return busy("client")
     if status in ("busy", "error"):
@@ -90,4 +107,7 @@ async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: floa
         return Response(payload, media_type="application/json")
     if kind == "invalid":
         return JSONResponse({"detail": payload}, status_code=422)
+    if kind == "field_error":
+        field, message = payload
+        return JSONResponse(error_body(str(field), str(message)), status_code=422)
     raise ValueError(str(payload))  # the API's handler: a 422 naming the field

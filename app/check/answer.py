@@ -10,21 +10,21 @@ that derives from the student's text is HTML-escaped.
 from __future__ import annotations
 
 import html
+import threading
 import time
 from collections.abc import Callable
 from typing import Any
 
-from app.check import texts
+from app.check import dh, texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
+from app.check.worker import CHECK_JOB
 from app.html import typeset
-from app.i18n import LANGUAGES
+from content import require_lang
 from models.answers import answer_check as ac
 from models.answers import notation
 
 #: Longest answer read, in characters.
 MAX_LENGTH = notation.MAX_LENGTH
-#: The worker job :func:`check_answer` runs (tests swap in ``"spin"``, a job that never ends).
-CHECK_JOB = "check"
 
 
 def quantity_or_error(question: str | None, quantity: str) -> ac.Quantity:
@@ -60,7 +60,7 @@ Checker = Callable[..., dict[str, Any]]
 
 
 def check_answer(
-    question: str, quantity: str, answer: str, lang: str = "fr", client: str | None = None
+    question: str, quantity: str, answer: Any, lang: str = "fr", client: str | None = None
 ) -> dict[str, Any]:
     """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
 
@@ -74,7 +74,14 @@ def check_answer(
     student's text HTML-escaped), ``error`` (for "invalid": ``kind`` and ``message``, the
     English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
     quantity, a question that does not match, or a language that is not "fr" or "en".
+
+    The quantity "dh_table" (question 1a) takes a table, not a formula: it is answered by
+    :func:`app.check.dh.check_dh_table` (frames at q = 0).
     """
+    if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
+        if question not in (None, dh.QUESTION):
+            raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
+        return dh.check_dh_table(answer, lang, None, client)
     entry, refused = _prepare(question, quantity, answer, lang)
     started = time.perf_counter()
     outcome = refused or pool().call(CHECK_JOB, (entry.id, answer), TIMEOUT_S, client)
@@ -92,6 +99,15 @@ def submit_check(
     """:func:`check_answer` without waiting: ``on_done(response)`` is called from a pool
     thread once it is answered ("busy" at once when the client is over its share). Raises
     ValueError at once, as :func:`check_answer` does."""
+    if quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
+        if question not in (None, dh.QUESTION):
+            raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
+        threading.Thread(
+            target=lambda: on_done(dh.check_dh_table(answer, lang, None, client)),
+            daemon=True,
+            name="scara-check-dh",
+        ).start()
+        return
     entry, refused = _prepare(question, quantity, answer, lang)
     started = time.perf_counter()
     if refused is not None:
@@ -110,8 +126,7 @@ def _prepare(
     question: str, quantity: str, answer: str, lang: str
 ) -> tuple[ac.Quantity, tuple[str, Any] | None]:
     """The catalogue entry, and the outcome when the answer is refused before any worker."""
-    if lang not in LANGUAGES:
-        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
+    require_lang(lang)
     entry = quantity_or_error(question, quantity)
     if not isinstance(answer, str):
         raise ValueError("answer: expected text")
@@ -190,8 +205,7 @@ def _response(
 
 def quantities(lang: str = "fr") -> dict[str, Any]:
     """The checkable quantities per question, with their labels, and the notation's help."""
-    if lang not in LANGUAGES:
-        raise ValueError(f"lang: expected one of {', '.join(LANGUAGES)}, got {lang!r:.20}")
+    require_lang(lang)
     help_ = texts.notation_help(lang)
     return {
         "lang": lang,
@@ -199,10 +213,13 @@ def quantities(lang: str = "fr") -> dict[str, Any]:
         "notation_rules": help_["rules"],
         "limits": _limits(),
         "questions": [
-            {
-                "id": question,
-                "quantities": [{"id": q.id, "label": label(q)} for q in items],
-            }
-            for question, items in ac.quantities_by_question().items()
+            {"id": dh.QUESTION, "quantities": [{"id": dh.QUANTITY, "label": dh.label(lang)}]},
+            *(
+                {
+                    "id": question,
+                    "quantities": [{"id": q.id, "label": label(q)} for q in items],
+                }
+                for question, items in ac.quantities_by_question().items()
+            ),
         ],
     }

@@ -16,7 +16,7 @@ from pydantic import TypeAdapter, ValidationError
 
 from app.requests import PanelBatch, SimulateRequest, TooManyKeys, bounded_errors, loads
 from app.values.panels import numbers
-from app.values.simulation import simulate
+from app.values.simulation import FieldError, simulate
 
 _BATCH = TypeAdapter(PanelBatch)
 
@@ -26,12 +26,16 @@ def to_json(value: Any) -> bytes:
     return json.dumps(value, ensure_ascii=False, allow_nan=False, separators=(",", ":")).encode()
 
 
-def job_simulate(request: dict[str, Any]) -> tuple[str, Any]:
-    """``POST /api/simulate``: ``request`` is the body, already validated by the API."""
+def job_simulate(request: dict[str, Any], stopping: bool = False) -> tuple[str, Any]:
+    """``POST /api/simulate``: ``request`` is the body, already validated by the API; with
+    ``stopping`` (the server stops its runs) the run answers at once as cancelled."""
     try:
-        return "ok", to_json(simulate(SimulateRequest.model_validate(request)))
+        should_stop = (lambda: True) if stopping else None
+        return "ok", to_json(simulate(SimulateRequest.model_validate(request), should_stop))
     except ValidationError as exc:
         return "invalid", bounded_errors(exc.errors(include_input=False))
+    except FieldError as exc:
+        return "field_error", (exc.field, str(exc))
     except ValueError as exc:
         return "value_error", str(exc)
 

@@ -44,7 +44,7 @@ from collections import deque
 from collections.abc import Callable
 from typing import Any
 
-from app.check.worker import worker_main
+from app.check.worker import CHECK_JOB, worker_main
 from models.answers import answer_check as ac
 
 #: CPU-time limit of one check (parse, compare, typeset), in seconds of the worker's CPU.
@@ -110,9 +110,16 @@ class _Worker:
         except (EOFError, OSError):
             return False
 
-    def run(self, job: str, args: tuple[Any, ...], limit_s: float) -> tuple[str, Any]:
+    def run(
+        self,
+        job: str,
+        args: tuple[Any, ...],
+        limit_s: float,
+        cancelled: threading.Event | None = None,
+    ) -> tuple[str, Any]:
         """Send the job and wait for its answer, within ``limit_s`` CPU seconds of this
-        worker: ``("ok", result)``, ``("timeout", None)`` (killed) or ``("error", None)``."""
+        worker: ``("ok", result)``, ``("timeout", None)``, ``("cancelled", None)`` (the
+        caller left) or ``("error", None)``; the worker is to be killed unless "ok"."""
         pid = self.process.pid
         start_cpu = cpu_seconds(pid) if pid is not None else None
         started = time.monotonic()
@@ -120,6 +127,8 @@ class _Worker:
         try:
             self.conn.send((job, args))
             while not self.conn.poll(POLL_S):
+                if cancelled is not None and cancelled.is_set():
+                    return "cancelled", None
                 if time.monotonic() - started > wall_limit:
                     return "timeout", None
                 if start_cpu is not None and pid is not None:
@@ -150,7 +159,17 @@ Outcome = tuple[str, Any]
 class Ticket:
     """One job: waiting, running, or answered (:attr:`outcome`)."""
 
-    __slots__ = ("args", "client", "deadline", "done", "job", "limit_s", "on_done", "outcome")
+    __slots__ = (
+        "args",
+        "cancelled",
+        "client",
+        "deadline",
+        "done",
+        "job",
+        "limit_s",
+        "on_done",
+        "outcome",
+    )
 
     def __init__(
         self,
@@ -165,6 +184,7 @@ class Ticket:
         self.deadline = deadline
         self.on_done = on_done
         self.done = threading.Event()
+        self.cancelled = threading.Event()
         self.outcome: Outcome = ("error", None)
 
     def wait(self, timeout: float | None = None) -> Outcome:
@@ -210,6 +230,7 @@ class WorkerPool:
         self.restarts = 0  # workers killed (timeouts, crashes)
         self.refused = 0  # jobs answered "limit" (a client over its share)
         self.overflowed = 0  # jobs answered "busy" at once (the queue full)
+        self.cancelled = 0  # jobs stopped because their caller left
         #: Closed for good (the server is stopping): every job is answered "error" at once.
         self.closed = False
 
@@ -291,7 +312,7 @@ class WorkerPool:
                     continue
                 if ticket is None:
                     return
-                outcome = worker.run(ticket.job, ticket.args, ticket.limit_s)
+                outcome = worker.run(ticket.job, ticket.args, ticket.limit_s, ticket.cancelled)
                 with self._cond:
                     self._running.discard(worker)
                 if outcome[0] != "ok":
@@ -299,6 +320,7 @@ class WorkerPool:
                     worker = None
                     with self._cond:
                         self.restarts += 1
+                        self.cancelled += outcome[0] == "cancelled"
                 self._finish(ticket, outcome)
         finally:
             if worker is not None:
@@ -383,7 +405,12 @@ class WorkerPool:
                 if not self._runners and not self._queues and not self._orphans:
                     self._sweeper = False
                     return
-                expired = [t for q in self._queues.values() for t in q if t.deadline <= now]
+                # While the first workers start (seconds: the catalogue is derived), nobody
+                # waits behind another client: the wait counts once a worker serves.
+                serving = bool(self._ready or self._running)
+                expired = [
+                    t for q in self._queues.values() for t in q if serving and t.deadline <= now
+                ]
                 for t in expired:
                     self._withdraw_locked(t)
                 orphans, self._orphans = self._orphans, []
@@ -465,6 +492,15 @@ class WorkerPool:
             raise
         return ticket.outcome
 
+    def cancel(self, ticket: Ticket) -> None:
+        """The caller left: a waiting job gives up its turn, a running one is stopped (its
+        worker killed and replaced); either answers "cancelled"."""
+        ticket.cancelled.set()
+        with self._cond:
+            if self._withdraw_locked(ticket):
+                ticket.outcome = ("cancelled", None)
+                self._orphans.append(ticket)
+
     def shutdown(self) -> None:
         """Kill every worker; waiting jobs are answered "busy" and running ones "error"
         (a later :meth:`call` starts new workers)."""
@@ -538,8 +574,6 @@ def pool() -> WorkerPool:
 def warm_up_now() -> None:
     """Derive the results, start every worker and run one check through the pool, before
     returning (the server's warm-up, :mod:`app.server.readiness`); RuntimeError if it fails."""
-    from app.check.answer import CHECK_JOB
-
     _POOL.prepare()
     _catalogue_payload()
     if not _POOL.wait_ready():

@@ -1,7 +1,8 @@
 """A check worker process: load the catalogue, then run jobs from a pipe until it closes.
 
 The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe),
-``simulate`` and ``panels_batch`` (:mod:`app.check.jobs`), and for
+``dh_table`` (a DH table of 1(a), :mod:`app.check.dh_job`), ``simulate`` and
+``panels_batch`` (:mod:`app.check.jobs`), and for
 the tests of the pool ``spin`` (a comparison that never ends and ignores SIGTERM),
 ``sleep`` (a slow check that ends) and ``ping``.
 """
@@ -16,8 +17,9 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from app.check import jobs, render
+from app.check.dh_job import job_dh_table
 from models.answers import answer_check as ac
-from models.answers import notation
+from models.answers import dh_table, notation
 from models.answers.notation import NotationError
 
 #: Memory a worker may allocate beyond what it holds when it starts, in bytes.
@@ -82,8 +84,13 @@ def job_ping(*_args: Any) -> dict[str, Any]:
     return {"status": "pong", "pid": os.getpid()}
 
 
+#: The job :func:`app.check.answer.check_answer` runs (tests swap in ``"spin"``, a job that never
+#: ends).
+CHECK_JOB = "check"
+
 JOBS: dict[str, Callable[..., Any]] = {
-    "check": job_check,
+    CHECK_JOB: job_check,
+    "dh_table": job_dh_table,
     "simulate": jobs.job_simulate,
     "panels_batch": jobs.job_panels_batch,
     "spin": job_spin,
@@ -112,6 +119,7 @@ def worker_main(conn: Connection, catalogue: dict[str, ac.Quantity]) -> None:
     """A worker: load the catalogue, say "ready", then run jobs until the pipe closes."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the server's business
     ac.install(catalogue)  # derived once, in the server
+    dh_table.warm_up()
     _limit_memory()
     conn.send("ready")
     while True:

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 from app.check import TIMEOUT_S, Checker, check_answer, quantities, submit_check
 from app.check.texts import status_message, words
 from app.html.render import BOX, esc
-from app.html.style import BAD, GOOD, WARNING
+from app.html.style import BAD, GOOD, MUTED, WARNING
 
 if TYPE_CHECKING:
     import viser
@@ -45,7 +45,7 @@ def result_html(result: dict[str, Any], lang: str) -> str:
     echo = result.get("echo") or {}
     if echo.get("mathml"):
         parts.append(
-            f'<div style="font-size:0.85em;color:#555">{esc(w["understood"])}</div>'
+            f'<div style="font-size:0.85em;color:{MUTED}">{esc(w["understood"])}</div>'
             f'<div data-testid="check-echo" style="overflow-x:auto">{echo["mathml"]}</div>'
         )
     return f'<div style="{BOX}">' + "".join(parts) + "</div>"
@@ -61,7 +61,8 @@ class CheckControls:
         lang = self.session.state.lang
         listing = quantities(lang)
         catalogue = {q["id"]: q["quantities"] for q in listing["questions"]}
-        items = catalogue.get(question)
+        # The DH table of 1(a) has its own editor (app.gui.dh_table_panel).
+        items = [it for it in catalogue.get(question, []) if it["id"] != "dh_table"]
         if not items:
             return
         w = words(lang)
@@ -72,7 +73,7 @@ class CheckControls:
             button = gui.add_button(w["check"])
             out = gui.add_html("")
             gui.add_html(
-                '<div data-testid="check-notation" style="font-size:0.8em;color:#555">'
+                f'<div data-testid="check-notation" style="font-size:0.8em;color:{MUTED}">'
                 f"{esc(listing['notation'])}</div>"
             )
 

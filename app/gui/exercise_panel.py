@@ -21,6 +21,10 @@ from app.html import render
 from app.html.texts import answer_html, question_texts, words
 from app.i18n import t
 from app.values.address import TABS
+from app.values.state import THETA3_LABELS
+
+#: The θ3 dropdown's labels back to the state's choices.
+_THETA3_BY_LABEL: dict[str, str] = {label: c for c, label in THETA3_LABELS.items()}
 
 
 class Tab(Protocol):
@@ -71,7 +75,8 @@ class ExercisePanel:
         theta3: str,
     ) -> None:
         self.tab = tab
-        #: How the parts that are not questions are built ("cycle", "sim").
+        #: How the parts that are not questions are built ("cycle", "sim"), and the DH
+        #: table editor of 1(a) ("dh_table").
         self.builders = builders
         self.theta3 = theta3
         self.open = "1"
@@ -111,13 +116,15 @@ class ExercisePanel:
         lang = self.tab.lang
         gui.add_html(question_texts(lang).get(qid, render.heading(qid)))
         live = gui.add_html("")
+        if qid == "1a" and "dh_table" in self.builders:
+            self.builders["dh_table"](gui)  # the student's own DH table
         if qid == "1a":
             theta3 = gui.add_dropdown(
-                "θ3 (NB)", ("0", "π/2"), initial_value="0" if self.theta3 == "0" else "π/2"
+                "θ3 (NB)",
+                tuple(THETA3_LABELS.values()),
+                initial_value=THETA3_LABELS[self.theta3],
             )
-            theta3.on_update(
-                lambda _: self.tab.set_theta3("pi/2" if theta3.value == "π/2" else "0")
-            )
+            theta3.on_update(lambda _: self.tab.set_theta3(_THETA3_BY_LABEL.get(theta3.value, "0")))
         reveal = gui.add_button(t("show_answer", lang, question=qid), visible=False)
         reveal.on_click(lambda _: self.tab.reveal_here(qid))
         CheckControls(self.tab).build(gui, qid)  # type: ignore[arg-type]

@@ -31,7 +31,7 @@ from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
 
 from app.api.main import create_app
 from app.classroom import Classroom, new_key, new_token, token_matches
-from app.i18n import LANGUAGES, t
+from app.i18n import t
 from app.server import readiness
 from app.server.connections import (
     KEEP_ALIVE_S,
@@ -48,6 +48,8 @@ from app.server.relay import (
     disable_share_tunnel,
     origins_for,
 )
+from app.server.viser_server import start_viser
+from content import LANGUAGES
 
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
 #: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
@@ -83,13 +85,6 @@ def viser_client_html() -> str:
         for name in PAGE_SCRIPTS
     )
     return page[:head] + scripts + page[head:]
-
-
-def start_viser() -> viser.ViserServer:
-    """A viser server on a free loopback port (its banner is swallowed: it is not the URL)."""
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    return server
 
 
 def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
@@ -156,7 +151,7 @@ def build(
 
     The websocket accepts the page's own origins (``host``'s addresses on ``port``) and
     ``allow_origins`` (e.g. a reverse proxy's ``https://lab.example.org``)."""
-    from app.gui.session import install
+    from app.gui.tabs import install
 
     server = start_viser()
     disable_share_tunnel(server)

@@ -20,6 +20,7 @@ from app.html import typeset
 from app.i18n import t
 from app.values.cache import cached
 from app.values.state import THETA3_CHOICES, StudentState
+from app.values.units import joint_text
 from models import derive, evaluate
 from models.answers.printed_answers import compare_all, display_form
 from models.derivation.derive import Derivation
@@ -61,6 +62,8 @@ DERIVED_LHS: dict[str, str] = {
     )
 }
 
+#: The left-hand side of every result, in LaTeX (the live numbers are labelled with these).
+_LHS: dict[str, str] = {name: label.latex for name, label in LABELS.items()}
 _LHS_A = tuple(LABELS[f"A{i}"].latex for i in range(1, 5))
 _LHS_A0 = tuple(LABELS[f"A0{i}"].latex for i in range(1, 5))
 
@@ -93,7 +96,7 @@ def numbers_of(result: Evaluation) -> dict[str, Any]:
 
 def numbers(state: StudentState) -> dict[str, Any]:
     """The numeric panel values (what ``POST /api/panels`` returns)."""
-    return numbers_of(evaluate(state.q, state.qd, state.qdd, dict(state.params) or None))
+    return numbers_of(evaluate(state.q, state.qd, state.qdd, state.overrides()))
 
 
 @lru_cache(maxsize=2)
@@ -246,16 +249,13 @@ def _readout(result: Evaluation, q: tuple[float, ...]) -> dict[str, str]:
     """Values a person reads: degrees and millimetres, labelled."""
     a04 = result["A04"]
     out = {}
-    for joint, value in zip(JOINTS, q, strict=True):
-        if joint.kind == "revolute":
-            out[joint.name] = f"{math.degrees(value):.1f}°"
-        else:
-            out[joint.name] = f"{value * 1000:.1f} mm"
+    for i, (joint, value) in enumerate(zip(JOINTS, q, strict=True)):
+        out[joint.name] = joint_text(i, value)
     out["E"] = (
         f"x = {a04[0, 3] * 1000:.1f} mm, y = {a04[1, 3] * 1000:.1f} mm, "
         f"z = {a04[2, 3] * 1000:.1f} mm"
     )
-    out["phi"] = f"{math.degrees(math.atan2(a04[1, 0], a04[0, 0])):.1f}°"
+    out["phi"] = f"{round(math.degrees(math.atan2(a04[1, 0], a04[0, 0])), 1) + 0.0:.1f}°"
     return out
 
 
@@ -267,23 +267,23 @@ def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
     return {
         "A04": num(result["A04"], _LHS_A0[3]),
         "A": [num(a, lhs) for a, lhs in zip(elementary, _LHS_A, strict=True)],
-        "J_R0": num(result["J_R0"], r"{}^{0}J"),
-        "J_R2": num(result["J_R2"], r"{}^{2}J"),
-        "det_J_R0": num(result["det_J_R0"], r"\det({}^{0}J)", digits=5, unit="m²"),
-        "det_J_R2": num(result["det_J_R2"], r"\det({}^{2}J)", digits=5, unit="m²"),
-        "v_E": num(result["v_E"], r"\vec{V}_E", unit="m/s"),
-        "omega_4": num(result["omega_4"], r"\vec{\omega}_{4/0}", unit="rad/s"),
+        "J_R0": num(result["J_R0"], _LHS["J_R0"]),
+        "J_R2": num(result["J_R2"], _LHS["J_R2"]),
+        "det_J_R0": num(result["det_J_R0"], _LHS["det_J_R0"], digits=5, unit="m²"),
+        "det_J_R2": num(result["det_J_R2"], _LHS["det_J_R2"], digits=5, unit="m²"),
+        "v_E": num(result["v_E"], _LHS["v_E"], unit="m/s"),
+        "omega_4": num(result["omega_4"], _LHS["omega_4"], unit="rad/s"),
         "T_bodies": [
-            num(2 * x, f"2T_{{{i + 1}}}", digits=4, unit="J")
+            num(2 * x, _LHS[f"2T{i + 1}"], digits=4, unit="J")
             for i, x in enumerate(result["T_bodies"])
         ],
-        "T": num(2 * result["T"], "2T", digits=4, unit="J"),
-        "H": num(result["H"], "H"),
-        "V": num(result["V"], "V", unit="J"),
-        "G": num(result["G"], "G"),
-        "B": num(result["B"], "B"),
-        "C": num(result["C"], "C"),
-        "tau": num(result["tau"], r"\tau"),
+        "T": num(2 * result["T"], _LHS["2T"], digits=4, unit="J"),
+        "H": num(result["H"], _LHS["H"]),
+        "V": num(result["V"], _LHS["V"], unit="J"),
+        "G": num(result["G"], _LHS["G"]),
+        "B": num(result["B"], _LHS["B"]),
+        "C": num(result["C"], _LHS["C"]),
+        "tau": num(result["tau"], _LHS["tau"]),
         "tau_terms": {name: num(v, TERM_SYMBOLS[name]) for name, v in terms.items()},
     }
 
@@ -315,7 +315,7 @@ def compute_panel_values(state: StudentState) -> dict[str, Any]:
     """
     t("match", state.lang)  # validates the language
     _theta3_value(state.theta3)
-    params = dict(state.params) or None
+    params = state.overrides()
     result = evaluate(state.q, state.qd, state.qdd, params)
     live = _live_mathml(result, state.theta3)
     # Statics beside question 2's Jacobian: τ = ⁰Jᵀ F for a 1 N radial force at E (zero

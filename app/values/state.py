@@ -9,6 +9,9 @@ ZERO4: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
 #: The two choices of the constant DH angle θ3 the exercise's NB discusses.
 THETA3_CHOICES: tuple[str, ...] = ("0", "pi/2")
+#: Each choice as the exercise prints it (the NB), and in degrees as the address writes it.
+THETA3_LABELS: dict[str, str] = {"0": "0", "pi/2": "π/2"}
+THETA3_DEGREES: dict[str, str] = {"0": "0", "pi/2": "90"}
 
 
 @dataclass(frozen=True)
@@ -30,6 +33,10 @@ class StudentState:
         object.__setattr__(self, "params", tuple(sorted((str(k), v) for k, v in items)))
         for name in ("q", "qd", "qdd"):
             object.__setattr__(self, name, tuple(getattr(self, name)))
+
+    def overrides(self) -> dict[str, float] | None:
+        """The parameter overrides as the models take them: a dict, or None for none."""
+        return dict(self.params) or None  # type: ignore[arg-type]
 
     def with_(self, **changes: object) -> StudentState:
         """A copy with some fields changed."""

@@ -17,6 +17,7 @@ import sympy as sp
 
 from models.derivation import symbols as s
 from models.derivation.derive import Derivation
+from models.derivation.robot import REDUCED_ROWS
 
 #: The joint efforts τ1…τ4 (N·m, N·m, N, N·m), arguments of the forward dynamics.
 TAU = sp.Matrix(sp.symbols("tau_1:5", real=True))
@@ -35,7 +36,6 @@ def joint_accelerations(d: Derivation) -> sp.Matrix:
 #: A velocity command of E in R0: vx, vy, vz (m/s), ωz (rad/s), the rows the reduced J keeps.
 V_COMMAND = sp.Matrix(sp.symbols("v_x v_y v_z omega_z", real=True))
 #: The rows of ⁰J (vx, vy, vz, ωx, ωy, ωz) that the reduced Jacobian keeps.
-REDUCED_ROWS: tuple[int, ...] = (0, 1, 2, 5)
 
 
 def joint_rates(d: Derivation) -> sp.Matrix:
@@ -47,6 +47,17 @@ def joint_rates(d: Derivation) -> sp.Matrix:
     adjugate = reduced.adjugate().applyfunc(lambda e: sp.factor(sp.trigsimp(e)))
     return (adjugate * V_COMMAND) / d.det_J_R0
 
+
+def reduced_jacobian(d: Derivation) -> list[sp.Expr]:
+    """The reduced ⁰J (rows vx, vy, vz, ωz; columns θ1, θ2, d3, θ4), row by row (16)."""
+    return list(d.J_R0.extract(list(REDUCED_ROWS), list(range(4))))
+
+
+#: Arguments of the generated ``reduced_jacobian``: q, then the parameters.
+REDUCED_JACOBIAN_ARGUMENTS: tuple[tuple[str, sp.Symbol], ...] = (
+    *((f"q{i}", x) for i, x in enumerate(s.q)),
+    *((name, sym) for name, sym in s.PARAMETERS.items()),
+)
 
 #: Arguments of the generated ``mass_and_bias``: q, q̇, then the parameters.
 MASS_AND_BIAS_ARGUMENTS: tuple[tuple[str, sp.Symbol], ...] = (

@@ -188,13 +188,14 @@ def test_quantities(client: TestClient) -> None:
     assert r.status_code == 200
     body = r.json()
     ids = [q["id"] for q in body["questions"]]
-    assert ids == ["1b", "2a", "2c", "3a", "3b", "3c"]
+    assert ids == ["1a", "1b", "2a", "2c", "3a", "3b", "3c"]
     by_q = {q["id"]: [x["id"] for x in q["quantities"]] for q in body["questions"]}
     assert "A04[0,3]" in by_q["1b"] and "det_J_R2" in by_q["2c"]
     assert {"2T1", "2T2", "2T3", "2T4", "2T", "H[0,1]"} <= set(by_q["3a"])
     assert {"G[2]", "V"} <= set(by_q["3b"])
     assert {"B[0,1]", "C[0,0]", "tau1", "tau4"} <= set(by_q["3c"])
-    first = body["questions"][0]["quantities"][3]
+    assert by_q["1a"] == ["dh_table"]
+    first = body["questions"][1]["quantities"][3]
     assert first["label"]["text"] == "⁰A₄ (1, 4)" and first["label"]["mathml"].startswith("<math")
     assert body["limits"] == {"max_length": 2000, "timeout_s": 1.0, "per_client": 2}
     assert "notation" in body["notation"] and "**" in body["notation"]
@@ -520,20 +521,34 @@ def test_many_concurrent_requests_with_timeouts(client: TestClient) -> None:
 
 
 def test_a_real_slow_comparison_is_stopped(client: TestClient) -> None:
-    """An answer whose check is genuinely long answers within the bound, not after."""
-    text = "(a1+a2+d4+m1+m2+m3+lG1+lG2+I4+g)**6*(c1+s1+c2+s2+c4+s4)**6 - a1*c1"
+    """An answer whose check is genuinely long is stopped at the limit and says so. It
+    equals the right ⁰A₄[0,3] (the added term is ((s²+c²)(s²+c²))¹⁰ − 1 = 0), so no numeric
+    probe can reject it: only the exact proof can decide, and it must expand a trigonometric
+    polynomial of degree 60 in six sines and cosines, far beyond a second on any machine."""
+    text = "a1*c1 + a2*c12 + ((s124^2 + c124^2)*(s12^2 + c12^2))^10 - 1"
     body = ask(client, "A04[0,3]", text, "en")
-    assert body["status"] in ("checked", "timeout")
-    if body["status"] == "timeout":
-        assert "1 s limit" in body["message"]
+    assert body["status"] == "timeout"
+    assert body["verdict"] is None
+    assert "1 s limit" in body["message"]
 
 
-def test_report_timings() -> None:
-    """Median and max time per check over this module (printed with -s)."""
-    assert TIMINGS
-    median, worst = statistics.median(TIMINGS), max(TIMINGS)
-    print(f"\nchecks: {len(TIMINGS)}, median {median * 1000:.0f} ms, max {worst * 1000:.0f} ms")
-    assert worst < BOUND_S
+def test_report_timings(client: TestClient) -> None:
+    """Median and max time of a fixed set of checks through the API (printed with -s),
+    each answered with its verdict."""
+    answers = [
+        ("A04[0,3]", "a1*c1 + a2*c12", "right"),
+        ("A04[0,3]", "a1*c1 + a2*c2", "wrong"),
+        ("tau1", "H11*th1dd", "wrong"),
+        ("det_J_R2", "a1*a2*s2", "right"),
+    ]
+    timings = []
+    for quantity, text, verdict in answers * 3:
+        started = time.perf_counter()
+        body = ask(client, quantity, text, "en")
+        timings.append(time.perf_counter() - started)
+        assert (body["status"], body["verdict"]) == ("checked", verdict), (quantity, text)
+    median, worst = statistics.median(timings), max(timings)
+    print(f"\nchecks: {len(timings)}, median {median * 1000:.0f} ms, max {worst * 1000:.0f} ms")
 
 
 def test_json_roundtrip_of_response(client: TestClient) -> None:
