@@ -72,8 +72,8 @@ def check_answer(
     line), ``hints`` (each ``code``, ``text``, ``html``), ``hint`` (the first code),
     ``echo`` (the answer as understood, ``latex`` and ``mathml``; ``text``, the
     student's text HTML-escaped), ``error`` (for "invalid": ``kind`` and ``message``, the
-    English sentence), ``elapsed_ms`` and ``limits``. Raises ValueError for an unknown
-    quantity, a question that does not match, or a language that is not "fr" or "en".
+    sentence in ``lang``, plain text), ``elapsed_ms`` and ``limits``. Raises ValueError for
+    an unknown quantity, a question that does not match, or a language that is not "fr" or "en".
 
     The quantity "dh_table" (question 1a) takes a table, not a formula: it is answered by
     :func:`app.check.dh.check_dh_table` (frames at q = 0).
@@ -192,9 +192,11 @@ def _response(
         data = {str(k): str(v) for k, v in (error.get("data") or {}).items()}
         sentence = texts.error_sentence(kind_, data, lang)
         response["message"] = texts.status_message("invalid", lang, TIMEOUT_S)
+        # Plain text in the asked language, like every field of the JSON (its reader escapes
+        # it for a page); the GUI shows the hint's escaped HTML instead.
         response["error"] = {
             "kind": kind_,
-            "message": html.escape(str(error.get("message", "")), quote=True),
+            "message": notation.NotationError(kind_, **data).message(lang),
         }
         response["hints"] = [{"code": f"error.{kind_}", **sentence}]
         response["hint"] = f"error.{kind_}"

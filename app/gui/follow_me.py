@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from app.gui.controls import shown
 from app.gui.scene import apply_scene, build_scene, show_frames
 from app.values.units import to_display
 
@@ -56,9 +57,9 @@ class FollowMe:
                 values = getattr(tab.state, group)
                 for k, handle in enumerate(tab.controls.sliders(group)):
                     if handle.value == self.written.get((group, k)):
-                        shown = round(to_display(k, values[k]), 6)
-                        handle.value = shown
-                        self.written[(group, k)] = shown
+                        value = shown(to_display(k, values[k]), handle.step)
+                        handle.value = value
+                        self.written[(group, k)] = value
         self.stale = False
 
     # ---- the instructor's side ---------------------------------------------------------------
@@ -93,6 +94,8 @@ class FollowMe:
         sliders and the readout (``readout``) and the live matrices (``live``)."""
         tab = self.tab
         with tab.lock:
+            if tab.closed:
+                return
             if not readout:
                 tab.state = tab.state.with_(q=tuple(q), qd=tuple(qd), qdd=tuple(qdd))
                 self.stale = True
@@ -105,6 +108,8 @@ class FollowMe:
         panels."""
         tab = self.tab
         with tab.lock:
+            if tab.closed:
+                return
             if self.stale:
                 s = tab.state
                 tab.apply_pose(s.q, s.qd, s.qdd)
@@ -115,6 +120,8 @@ class FollowMe:
     def classroom_changed(self) -> None:
         tab = self.tab
         with tab.lock:
+            if tab.closed:
+                return
             if tab.classroom_controls is not None:
                 tab.classroom_controls.update()
             on_stage = self._should_use_stage()

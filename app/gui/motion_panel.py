@@ -18,9 +18,10 @@ from app.gui.player import Player
 from app.gui.plots import Curve, per_joint, time_plot
 from app.gui.quiet import Quiet
 from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
-from app.i18n import table
+from app.i18n import t, table
 from app.values.motion import cycle_state, cycle_values, gizmo_target, workspace_values
 from app.values.units import JOINT_LABELS, SPEED_LABELS, TAU_LABELS, TAU_TERM_SYMBOLS
+from models.motion.inverse_geometric_model import ELBOWS
 
 if TYPE_CHECKING:
     from app.gui.tab import Tab
@@ -51,8 +52,15 @@ class MotionControls:
         )
         self._last_notice = 0.0
         scene = session.client.scene
+        # Large enough to find at the default zoom (the arm is 0.6 m long), drawn over the
+        # arm (no depth test) with thick handles.
         self.gizmo = scene.add_transform_controls(
-            "/gizmo", scale=0.12, disable_sliders=True, depth_test=False, visible=False
+            "/gizmo",
+            scale=0.22,
+            line_width=4.0,
+            disable_sliders=True,
+            depth_test=False,
+            visible=False,
         )
         self.gizmo.on_update(self._gizmo_moved)
         self.cloud = scene.add_point_cloud(
@@ -82,7 +90,9 @@ class MotionControls:
         with gui.add_folder(w["folder"], expand_by_default=False):
             h["gizmo"] = gui.add_checkbox(w["gizmo"], self.gizmo.visible)
             h["gizmo"].on_update(lambda _: self._show_gizmo(bool(h["gizmo"].value)))
-            h["elbow"] = gui.add_dropdown(w["elbow"], ("right", "left"), initial_value="right")
+            elbows = {w[f"elbow_{e}"]: e for e in ELBOWS}
+            h["elbow_by_label"] = elbows
+            h["elbow"] = gui.add_dropdown(w["elbow"], tuple(elbows), initial_value=w["elbow_right"])
             h["workspace"] = gui.add_checkbox(w["workspace"], self.cloud.visible)
             h["workspace"].on_update(lambda _: self._show_workspace(bool(h["workspace"].value)))
             gui.add_markdown(w["cycle"])
@@ -159,7 +169,12 @@ class MotionControls:
         rotation = vtf.SO3(np.asarray(wxyz, dtype=float)).normalize()
         x_axis = rotation.as_matrix()[:, 0]
         phi = math.atan2(float(x_axis[1]), float(x_axis[0]))
-        elbow = one_of(self.h["elbow"].value, ("right", "left"), "right") if self.h else "right"
+        elbow = "right"
+        if self.h:  # the dropdown shows the elbows' names in the tab's language
+            by_label = self.h["elbow_by_label"]
+            elbow = by_label[
+                one_of(self.h["elbow"].value, tuple(by_label), self.words()["elbow_right"])
+            ]
         result = gizmo_target(x, y, z, phi, elbow, self.session.state.overrides())
         if result["ok"]:
             self.session.set_pose(tuple(result["q"]))
@@ -167,9 +182,15 @@ class MotionControls:
             now = time.monotonic()
             if now - self._last_notice > 2.0:
                 self._last_notice = now
+                lang = self.session.state.lang
+                notice = result["notice"]
+                values = dict(notice["values"])
+                for name in ("elbow", "other"):  # the elbows' names in the tab's language
+                    if name in values:
+                        values[name] = t(f"motion_elbow_{values[name]}", lang)
                 self.session.client.add_notification(
                     self.words()["unreachable"],
-                    result["reason"],
+                    t(notice["key"], lang, **values),
                     color="yellow",
                     auto_close_seconds=4.0,
                 )

@@ -37,6 +37,7 @@ from app.gui.controls import (
     Extras,
     Layout,
     build_controls,
+    shown,
 )
 from app.gui.dh_table_panel import DHTablePanel
 from app.gui.exercise_panel import ExercisePanel
@@ -87,9 +88,14 @@ class Session:
         self.session_id = f"{boot_id}-{client.client_id}"
         self.classroom_controls = ClassroomControls(self, classroom) if classroom else None
         self.following = True
+        #: The tab closed: nothing is written to it any more (see :func:`app.gui.tabs.install`).
+        self.closed = False
         self.state = StudentState()
         self.student_mode = False
         self.frames_visible = [True] * 5
+        #: Folders the student worked in: still open when the GUI is built again (a change
+        #: of language), since the browser does not tell which folders are open.
+        self.open_folders: set[str] = set()
         self.lock = threading.RLock()
         self.ranges = address.display_ranges()
         self.quiet = Quiet()
@@ -163,6 +169,7 @@ class Session:
             self.layout,
             student_mode=self.student_mode,
             frames_visible=self.frames_visible,
+            open_folders=self.open_folders,
             extras=extras,
         )
         self.follow_me.remember_sliders()
@@ -221,9 +228,33 @@ class Session:
             auto_close_seconds=5.0,
         )
 
+    def not_a_number(self, text: object) -> None:
+        """The page says a field of this tab was left with text that is not a number (it
+        put the field's value back): the guard's notice. Only this tab's own fields are
+        named; anything else is ignored."""
+        if not isinstance(text, str):
+            return
+        label = text.split("#", 1)[0][:80]
+        c = self.controls
+        fields = [*c.q, *c.qd, *c.qdd, *c.params.values()]
+        if label not in {str(f.label) for f in fields}:
+            return
+        lang = self.state.lang
+        self.client.add_notification(
+            t("value_refused", lang),
+            t("value_not_a_number", lang, control=label),
+            color="yellow",
+            auto_close_seconds=5.0,
+        )
+
+    def options_used(self, student_mode: object) -> None:
+        self.open_folders.add("options")
+        self.set_student_mode(bool(student_mode))
+
     def param_changed(self, name: str, factor: float, handle: Any) -> None:
         if self.quiet:
             return
+        self.open_folders.add("masses")
         with self.lock:
             params = dict(self.state.params)
             params[name] = float(handle.value) / factor
@@ -244,6 +275,7 @@ class Session:
             self.refresh()
 
     def frame_toggled(self, index: int, visible: bool) -> None:
+        self.open_folders.add("options")
         self.frames_visible[index] = visible
         if self.arm is not None:
             show_frames(self.arm, self.frames_visible)
@@ -271,6 +303,7 @@ class Session:
             self.state = read.state
             self.exercise.open = read.tab
             self.exercise.theta3 = self.state.theta3
+            self.exercise.show_theta3()
             if language_changed:
                 self.rebuild()
                 return
@@ -304,10 +337,10 @@ class Session:
                 if values is None:
                     continue
                 for i, handle in enumerate(self.controls.sliders(group)):
-                    shown = round(to_display(i, values[i]), 6)
-                    if handle.value != shown:
-                        handle.value = shown
-                    self.follow_me.written[(group, i)] = shown
+                    value = shown(to_display(i, values[i]), handle.step)
+                    if handle.value != value:
+                        handle.value = value
+                    self.follow_me.written[(group, i)] = value
                 changes[group] = tuple(values)
         return changes
 
@@ -358,13 +391,27 @@ class Session:
     def classroom_changed(self) -> None:
         self.follow_me.classroom_changed()
 
-    def reset(self) -> None:
+    def reset_own(self) -> None:
+        """This tab's Reset button: everything back to the start, student mode too."""
         with self.lock:
-            lang = self.state.lang
-            self.state = StudentState(lang=lang)
+            self.state = StudentState(lang=self.state.lang)
             self.student_mode = False
             self.dh_table.clear()
             self.rebuild()
+        self.follow_me.moved_by_user()
+
+    def reset(self) -> None:
+        """The instructor's "reset everyone": this tab back to q = 0, its student mode kept.
+        A follower stops following, so that its arm (its own again), its numbers and its
+        status all say q = 0, on its own; it can rejoin the instructor."""
+        with self.lock:
+            self.state = StudentState(lang=self.state.lang)
+            self.follow_me.stale = False
+            self.dh_table.clear()
+            self.rebuild()
+            room = self.classroom
+            if room is not None and self.following and not room.is_instructor(self):
+                room.set_following(self, False)  # the tab's own arm, at q = 0
 
     def set_language(self, lang: str) -> None:
         with self.lock:
@@ -380,6 +427,8 @@ class Session:
 
     def set_theta3(self, theta3: str) -> None:
         with self.lock:
+            if theta3 == self.state.theta3 and theta3 == self.exercise.theta3:
+                return  # the dropdown brought up to the state: nothing changed
             self.state = self.state.with_(theta3=theta3)
             self.exercise.theta3 = theta3
             self.refresh(static=True)
@@ -404,7 +453,9 @@ class Session:
         # column's width: size it again once the browser has docked it.
         panel = self.controls.panel
         if panel is not None and self.wide:
-            timer = threading.Timer(0.5, lambda: panel.set_width(EXERCISE_PANEL_WIDTH))
+            timer = threading.Timer(
+                0.5, lambda: None if self.closed else panel.set_width(EXERCISE_PANEL_WIDTH)
+            )
             timer.daemon = True
             timer.start()
 
@@ -426,6 +477,8 @@ class Session:
         ``flush`` writes them later). With ``panels_first`` (a tab's own slider move) the
         panels leave in a websocket frame of their own, before the scene
         (:mod:`app.gui.panels_first`); otherwise both go in one batch."""
+        if self.closed:
+            return
         values = panel_values(self.state)
         write_live = static or live
 

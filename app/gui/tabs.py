@@ -2,18 +2,30 @@
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
+import warnings
 
 import viser
 
 from app.check import Checker, check_answer
 from app.classroom import Classroom
 from app.gui.connection import close_connection, facts_of
+from app.gui.guard import drop_misfit_values
 from app.gui.scene_cache import scene_of
 from app.gui.session import Session
 from app.gui.stage import Stage
 from app.viser_internals import event_loop
+
+_DROPPED: set[str] = set()
+
+
+def _dropped_once(label: str) -> None:
+    """Log the first value dropped for each control (a hostile tab sends many)."""
+    if label not in _DROPPED and len(_DROPPED) < 64:
+        _DROPPED.add(label)
+        print(f"scara-lab: dropped a GUI value that does not fit {label[:40]!r}", file=sys.stderr)
 
 
 def install(
@@ -33,6 +45,10 @@ def install(
     it is remembered as gone and never joins."""
     sessions: dict[int, Session] = {}
     gone: set[int] = set()
+    # A callback of a tab that is running as the tab closes may still write once (a slider
+    # move, a classroom round already under way): viser drops that write and warns. The
+    # writes that can be stopped are (Session.closed); the rest are harmless.
+    warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection")
     lock = threading.Lock()
     server.gui.configure_theme(show_share_button=False)
     loop = event_loop(server)
@@ -47,6 +63,8 @@ def install(
         if not facts.relayed:
             close_connection(server, client.client_id)
             return
+        # A value that cannot be its control's (a string for a slider) never reaches viser.
+        drop_misfit_values(client.gui, _dropped_once)
         session = Session(client, classroom, facts, stage, boot_id, checker)
         with lock:
             if client.client_id in gone:
@@ -61,8 +79,11 @@ def install(
     @server.on_client_disconnect
     def _(client: viser.ClientHandle) -> None:
         with lock:
-            if sessions.pop(client.client_id, None) is None:
+            session = sessions.pop(client.client_id, None)
+            if session is None:
                 gone.add(client.client_id)
+            else:
+                session.closed = True  # its refreshes, timers and the class stop writing
             if classroom is not None:
                 classroom.leave(client.client_id)
 

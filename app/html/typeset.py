@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import html
 import re
+import unicodedata
 from functools import lru_cache
 from typing import Any
 
@@ -15,6 +16,7 @@ import numpy as np
 import sympy as sp
 from latex2mathml.converter import convert
 
+from app.html.linebreak import break_lines
 from models.answers.notation import course_shorthand
 
 
@@ -23,10 +25,36 @@ def latex(obj: Any) -> str:
     return sp.latex(course_shorthand(obj), mat_str="bmatrix", mat_delim="")
 
 
+_ALIGNED = re.compile(r"\\begin\{aligned\}(.*?)\\end\{aligned\}", re.S)
+_CELL_ALIGN = re.compile(r'<mtd columnalign="(right|left)"')
+
+
+def _aligned_as_array(match: re.Match[str]) -> str:
+    """``aligned`` (which latex2mathml does not read) as an ``array`` of right-left pairs."""
+    body = match.group(1)
+    columns = 1 + max(row.count("&") for row in body.split(r"\\"))
+    spec = ("rl" * columns)[:columns]
+    return rf"\begin{{array}}{{{spec}}}{body}\end{{array}}"
+
+
 @lru_cache(maxsize=4096)
 def mathml(tex: str, display: bool = True) -> str:
-    """MathML for trusted LaTeX (from sympy or the content files, never from a user)."""
-    return convert(tex, display="block" if display else "inline")
+    """MathML for trusted LaTeX (from sympy or the content files, never from a user).
+
+    A display formula too wide for the panel is broken over lines, by terms
+    (:func:`app.html.linebreak.break_lines`). ``aligned`` blocks become tables whose cells
+    are aligned on their ``&`` (MathML Core ignores ``columnalign``, so the alignment is
+    also written as a style)."""
+    if display:  # a sum too wide for the panel (or the key's page): lines, by terms
+        tex = break_lines(tex)
+    out = convert(_ALIGNED.sub(_aligned_as_array, tex), display="block" if display else "inline")
+    return _CELL_ALIGN.sub(
+        lambda m: (
+            f'<mtd columnalign="{m.group(1)}" style="text-align:{m.group(1)};'
+            f'padding-left:0;padding-right:0"'
+        ),
+        out,
+    )
 
 
 def formula(obj: Any, lhs: str | None = None, relation: str = "=") -> dict[str, str]:
@@ -35,6 +63,35 @@ def formula(obj: Any, lhs: str | None = None, relation: str = "=") -> dict[str, 
     if lhs:
         tex = f"{lhs} {relation} {tex}"
     return {"latex": tex, "mathml": mathml(tex)}
+
+
+_DOTS = {"": "", "dot": "\u0307", "ddot": "\u0308"}
+_SUPERSCRIPTS = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _plain_name(name: str) -> str:
+    """A sympy symbol's name as the course writes it in plain text: ``thetadot_1`` → θ̇1,
+    ``ddot_3`` → ḋ3 (the velocity of d3), ``l_{G_2}`` → lG2, ``c_{12}`` → c12."""
+    flat = re.sub(r"[{}_]", "", name)
+    joint = re.fullmatch(r"theta(dot|ddot)?(\d)", flat)
+    if joint:
+        return f"θ{_DOTS[joint.group(1) or '']}{joint.group(2)}"
+    # d_3, its velocity ddot_3 and acceleration dddot_3 (d + dot, d + ddot).
+    length = re.fullmatch(r"d(dot|ddot)?(\d)", flat)
+    if length:
+        return f"d{_DOTS[length.group(1) or '']}{length.group(2)}"
+    return flat
+
+
+def plain(obj: Any) -> str:
+    """One line of plain text in the course's notation (a terminal's, not a page's):
+    ``2 a1 s2 (m2 lG2 + m3 a2) θ̇2²``, ``m3 d3² − m3 ḋ3²``."""
+    expr = course_shorthand(obj)
+    names = {x: sp.Symbol(_plain_name(x.name)) for x in getattr(expr, "free_symbols", ())}
+    text = sp.sstr(expr.xreplace(names) if names else expr, order="none")
+    text = re.sub(r"\*\*(\d+)", lambda m: m.group(1).translate(_SUPERSCRIPTS), text)
+    text = text.replace("*", " ").replace(" - ", " − ").replace("-", "−")
+    return unicodedata.normalize("NFC", text)  # ḋ as one character, as the sliders write it
 
 
 def number(x: float, digits: int = 4) -> str:

@@ -29,6 +29,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from app.html.exercise_text import load_exercise
 from app.i18n import t
 from app.instructor.marking import MarkingRule, load_marking_rule, mark
 from content import Lang
@@ -181,10 +182,20 @@ def check_item(
                 raise Incomplete(f"{answer.quantity}: the checker is {r.get('status')}")
             time.sleep(RETRY_PAUSE_S)
     except ValueError:
+        questions = [q.id for q in load_exercise(lang).questions]
+        if answer.question in questions:
+            message = t("grade_unknown", lang, quantity=answer.quantity, question=answer.question)
+        else:
+            message = t(
+                "grade_unknown_question",
+                lang,
+                question=answer.question,
+                questions=", ".join(questions),
+            )
         return {
             "verdict": "unknown",
             "status": "unknown",
-            "message": t("grade_unknown", lang, quantity=answer.quantity, question=answer.question),
+            "message": message,
             "hint": None,
             "hints": [],
             "label": answer.quantity,

@@ -53,12 +53,14 @@ from content import LANGUAGES
 
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
 #: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
-#: kept from viser's camera controls, the address.
+#: kept from viser's camera controls, the address, a number field left with text; and first
+#: the connection (an address with a fragment, "reconnecting").
 PAGE_SCRIPTS = (
     "static/connection.js",
     "static/render_quality.js",
     "static/slider_keys.js",
     "static/address.js",
+    "static/number_guard.js",
 )
 #: Where ``connection.js`` takes its texts (content/ui.toml, in both languages).
 _CONNECTION_TEXTS = "/*SCARA_CONNECTION_TEXTS*/"
@@ -69,7 +71,8 @@ def viser_client_html() -> str:
     scripts (:data:`PAGE_SCRIPTS`: ``connection.js``, a URL with a fragment connects and a
     lost connection says "reconnecting"; ``render_quality.js``, a lighter canvas where WebGL is
     software; ``slider_keys.js``, an arrow key on a slider does not turn the camera;
-    ``address.js``, the address follows the tab's state)."""
+    ``address.js``, the address follows the tab's state; ``number_guard.js``, a number field
+    left with text that is not a number gets its value back, and the tab a notice)."""
     build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
     page = build.read_text(encoding="utf-8")
     head = page.find("</head>")
@@ -281,7 +284,7 @@ def serve(
             f"http://{shown}:{port}/instructor?token={token}",
             flush=True,
         )
-        print(f"Instructor key: {key}  (or type it in the app's Classroom folder)", flush=True)
+        print(f"Instructor passcode: {key}  (or type it in the app's Classroom folder)", flush=True)
     ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
     concurrency = concurrency_limit(raise_open_files_limit())
     config = uvicorn.Config(

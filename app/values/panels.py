@@ -248,12 +248,17 @@ def _status(result: Evaluation, lang: str) -> dict[str, Any]:
 def _readout(result: Evaluation, q: tuple[float, ...]) -> dict[str, str]:
     """Values a person reads: degrees and millimetres, labelled."""
     a04 = result["A04"]
+
+    def one(x: float) -> str:
+        """One decimal, and never "−0.0" (adding 0.0 turns −0.0 into 0.0)."""
+        return f"{round(float(x), 1) + 0.0:.1f}"
+
     out = {}
     for i, (joint, value) in enumerate(zip(JOINTS, q, strict=True)):
         out[joint.name] = joint_text(i, value)
     out["E"] = (
-        f"x = {a04[0, 3] * 1000:.1f} mm, y = {a04[1, 3] * 1000:.1f} mm, "
-        f"z = {a04[2, 3] * 1000:.1f} mm"
+        f"x = {one(a04[0, 3] * 1000)} mm, y = {one(a04[1, 3] * 1000)} mm, "
+        f"z = {one(a04[2, 3] * 1000)} mm"
     )
     out["phi"] = f"{round(math.degrees(math.atan2(a04[1, 0], a04[0, 0])), 1) + 0.0:.1f}°"
     return out
