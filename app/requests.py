@@ -7,6 +7,8 @@ the GUI's simulation inputs and ``scara-lab panels``/``simulate`` all validate w
 
 from __future__ import annotations
 
+import json
+from collections.abc import Iterable, Mapping
 from typing import Annotated, Any, Literal, TypeAlias
 
 from pydantic import BaseModel, ConfigDict, Field, create_model
@@ -28,6 +30,28 @@ from models.simulation.integrators import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULT_ST
 
 #: Longest list ``POST /api/panels/batch`` accepts.
 MAX_BATCH = 10_000
+#: Most validation errors an error response lists (the rest are counted).
+MAX_ERRORS = 10
+#: Most keys a JSON object of a request may have (the largest request object has 20).
+MAX_KEYS = 64
+
+
+class TooManyKeys(ValueError):
+    """A JSON object with more than :data:`MAX_KEYS` keys: refused while the body is read,
+    before any validation builds one error per unknown key."""
+
+
+def _object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    if len(pairs) > MAX_KEYS:
+        raise TooManyKeys(f"body: an object with {len(pairs):,} keys; at most {MAX_KEYS} are read")
+    return dict(pairs)
+
+
+def loads(body: bytes | str) -> Any:
+    """A request's JSON body, refusing objects of more than :data:`MAX_KEYS` keys
+    (:class:`TooManyKeys`); ``json.JSONDecodeError`` and RecursionError as ``json.loads``."""
+    return json.loads(body, object_pairs_hook=_object)
+
 
 # Strict numbers: JSON numbers only (no "1.0" or "NaN" strings, no booleans), finite and
 # bounded so that every result stays finite.
@@ -89,6 +113,32 @@ class PanelRequest(BaseModel):
 
 
 PanelBatch = Annotated[list[PanelRequest], Field(min_length=1, max_length=MAX_BATCH)]
+
+
+def bounded_errors(
+    errors: Iterable[Mapping[str, Any]], prefix: tuple[str, ...] = (), limit: int = MAX_ERRORS
+) -> list[dict[str, Any]]:
+    """The first ``limit`` validation errors as the API's ``detail`` items (``loc``, ``msg``,
+    ``type``; never the input), and one more item counting the rest: a body with 400,000
+    wrong keys gets a short answer, not one line per key."""
+    out: list[dict[str, Any]] = []
+    more = 0
+    for e in errors:
+        if len(out) >= limit:
+            more += 1
+            continue
+        out.append(
+            {
+                "loc": [*prefix, *(str(x) if isinstance(x, str) else x for x in e.get("loc", ()))],
+                "msg": str(e.get("msg", "invalid"))[:300],
+                "type": str(e.get("type", "value_error"))[:60],
+            }
+        )
+    if more:
+        out.append(
+            {"loc": list(prefix), "msg": f"and {more:,} more errors", "type": "too_many_errors"}
+        )
+    return out
 
 
 #: Longest simulated time (s) and most output samples one request may ask for.

@@ -10,6 +10,7 @@ that derives from the student's text is HTML-escaped.
 from __future__ import annotations
 
 import html
+import threading
 import time
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -125,8 +126,8 @@ def check_answer(
 ) -> dict[str, Any]:
     """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
 
-    ``client`` names who asks, for a fair share of the workers (the GUI gives its tab's id,
-    the API the remote address; None, for trusted callers such as grading, has no limit).
+    ``client`` names who asks, for a fair share of the workers (a student's address, or
+    "instructor"; None, for trusted callers such as the CLI's grading, has no limit).
     ``own``: for a τ, a sheet's own answers to the names it may use (``{"H11": text}``),
     read in the worker (see :func:`models.answers.answer_check.with_own_names`).
 
@@ -149,24 +150,79 @@ def check_answer(
         if question not in (None, dh.QUESTION):
             raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
         return dh.check_dh_table(answer, lang, None, client)
+    entry, args, refused = _prepare(question, quantity, answer, lang, own)
+    started = time.perf_counter()
+    outcome = refused or pool().call(CHECK_JOB, args, TIMEOUT_S, client)
+    return _response(entry, answer, lang, outcome, started)
+
+
+def submit_check(
+    question: str,
+    quantity: str,
+    answer: Answer,
+    lang: str,
+    client: str | None,
+    on_done: Callable[[dict[str, Any]], None],
+    own: Mapping[str, Any] | None = None,
+) -> None:
+    """:func:`check_answer` without waiting: ``on_done(response)`` is called from a pool
+    thread once it is answered ("busy" at once when the client is over its share). Raises
+    ValueError at once, as :func:`check_answer` does."""
+    if quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
+        if question not in (None, dh.QUESTION):
+            raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
+        threading.Thread(
+            target=lambda: on_done(dh.check_dh_table(answer, lang, None, client)),
+            daemon=True,
+            name="scara-check-dh",
+        ).start()
+        return
+    entry, args, refused = _prepare(question, quantity, answer, lang, own)
+    started = time.perf_counter()
+    if refused is not None:
+        on_done(_response(entry, answer, lang, refused, started))
+        return
+    pool().submit(
+        CHECK_JOB,
+        args,
+        TIMEOUT_S,
+        client,
+        on_done=lambda outcome: on_done(_response(entry, answer, lang, outcome, started)),
+    )
+
+
+def _prepare(
+    question: str, quantity: str, answer: Answer, lang: str, own: Mapping[str, Any] | None
+) -> tuple[ac.Quantity, tuple[Any, ...], tuple[str, Any] | None]:
+    """The catalogue entry, the worker's arguments, and the outcome when the answer is
+    refused before any worker."""
     require_lang(lang)
     entry = quantity_or_error(question, quantity)
     length = answer_length(answer)
     if not isinstance(answer, str) and entry.shape is None:
         raise ValueError(f"answer: {entry.id} is one formula: expected a text")
     own_texts = _own_names(own)
-    started = time.perf_counter()
-    outcome: tuple[str, Any]
+    args = (entry.id, answer) if own_texts is None else (entry.id, answer, own_texts)
     if length > MAX_LENGTH:  # never sent to a worker
         data = {"length": str(length), "limit": str(MAX_LENGTH)}
         message = notation.NotationError("too_long", **data).message("en")
-        outcome = (
-            "ok",
-            {"status": "invalid", "error": {"kind": "too_long", "data": data, "message": message}},
+        return (
+            entry,
+            args,
+            (
+                "ok",
+                {
+                    "status": "invalid",
+                    "error": {"kind": "too_long", "data": data, "message": message},
+                },
+            ),
         )
-    else:
-        args = (entry.id, answer) if own_texts is None else (entry.id, answer, own_texts)
-        outcome = pool().call(CHECK_JOB, args, TIMEOUT_S, client)
+    return entry, args, None
+
+
+def _response(
+    entry: ac.Quantity, answer: Answer, lang: str, outcome: tuple[str, Any], started: float
+) -> dict[str, Any]:
     elapsed_ms = (time.perf_counter() - started) * 1000
     text = answer if isinstance(answer, str) else "; ".join(", ".join(r) for r in answer)
     shown = text if len(text) <= MAX_LENGTH else text[:MAX_LENGTH] + "…"
@@ -193,6 +249,8 @@ def check_answer(
         response["status"] = status
         key = "busy_client" if kind == "limit" else status
         response["message"] = texts.status_message(key, lang, TIMEOUT_S)
+        if status == "busy":  # who is busy: this client (its share is used) or the server
+            response["busy"] = "client" if kind == "limit" else "server"
         return response
     status = str(result.get("status", "error"))
     if status not in ("checked", "invalid"):

@@ -1,7 +1,8 @@
 """A check worker process: load the catalogue, then run jobs from a pipe until it closes.
 
 The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe),
-``dh_table`` (a DH table of 1(a), :mod:`app.check.dh_job`), and for
+``dh_table`` (a DH table of 1(a), :mod:`app.check.dh_job`), ``simulate`` and
+``panels_batch`` (:mod:`app.check.jobs`), and for
 the tests of the pool ``spin`` (a comparison that never ends and ignores SIGTERM),
 ``sleep`` (a slow check that ends) and ``ping``.
 """
@@ -17,7 +18,7 @@ from typing import Any
 
 import sympy as sp
 
-from app.check import render
+from app.check import jobs, render
 from app.check.dh_job import job_dh_table
 from models.answers import answer_check as ac
 from models.answers import dh_table, notation
@@ -202,9 +203,11 @@ def job_ping(*_args: Any) -> dict[str, Any]:
 #: ends).
 CHECK_JOB = "check"
 
-JOBS: dict[str, Callable[..., dict[str, Any]]] = {
+JOBS: dict[str, Callable[..., Any]] = {
     CHECK_JOB: job_check,
     "dh_table": job_dh_table,
+    "simulate": jobs.job_simulate,
+    "panels_batch": jobs.job_panels_batch,
     "spin": job_spin,
     "sleep": job_sleep,
     "ping": job_ping,

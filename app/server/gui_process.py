@@ -11,12 +11,16 @@ The two talk over one :func:`multiprocessing.Pipe`:
 * the child says ``("port", n)`` once viser listens on its private loopback port, and
   ``("ready",)`` once the panels' derivation and the list of checkable results are warm;
 * "check my answer" in a tab is sent to the main process, ``("check", id, args)``, and
-  answered ``("checked", id, outcome)``: one pool of checker processes, with one fair
-  share per tab, serves the GUI and ``POST /api/check`` alike;
+  answered ``("checked", id, outcome)``: one pool of worker processes, with one fair
+  share per student, serves the GUI and the API alike. Neither side waits for it in a
+  thread: the tab's callback returns at once (:meth:`RemoteChecker.submit`) and the main
+  process submits it to the pool, which answers through the pipe when it is done;
 * ``("stop",)`` (or the pipe closing: the main process is gone) stops the child.
 
-If the child dies, :class:`GuiProcess` starts a new one; the open pages reconnect by
-themselves and restore their state from their address (:mod:`app.values.address`).
+If the child dies, :class:`GuiProcess` starts a new one, always (with a back-off when it
+keeps dying); the open pages reconnect by themselves and restore their state from their
+address (:mod:`app.values.address`). Meanwhile :meth:`GuiProcess.problem` says why no tab
+can connect, and ``/api/health`` answers 503 with it.
 
 The classroom's secrets (the key, the link's token, the relay's secret) reach the child
 through the pipe, never its command line.
@@ -33,6 +37,7 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
@@ -43,10 +48,12 @@ from content import LANGUAGES
 
 #: Longest wait for a new GUI process to listen, in seconds.
 START_TIMEOUT_S = 120.0
-#: A GUI process that dies is restarted at most this many times a minute.
+#: A GUI process that dies is restarted at once this many times a minute; after that, each
+#: restart waits twice as long as the one before (1, 2, 4… s), at most :data:`MAX_BACKOFF_S`.
 RESTARTS_PER_MINUTE = 5
+MAX_BACKOFF_S = 30.0
 #: Longest a tab waits for the main process's answer to a check, in seconds (the checker
-#: itself answers "busy" after 15 s in the queue and "timeout" after 1 s of work).
+#: itself answers "busy" after 15 s in the queue and "timeout" after 1 s of CPU).
 CHECK_REPLY_TIMEOUT_S = 30.0
 
 
@@ -71,6 +78,49 @@ class RemoteChecker:
         self.waiting: dict[int, Future[Any]] = {}
         self.lock = threading.Lock()
 
+    def submit(
+        self,
+        question: str,
+        quantity: str,
+        answer: str,
+        lang: str,
+        client: str | None,
+        on_done: Callable[[dict[str, Any]], None],
+        own: dict[str, Any] | None = None,
+    ) -> None:
+        """Ask without waiting: ``on_done(result)`` is called from the pipe's thread (or
+        "busy" after :data:`CHECK_REPLY_TIMEOUT_S`). An unknown quantity's ValueError is
+        shown as an error."""
+        future: Future[Any] = Future()
+        with self.lock:
+            job = next(self.ids)
+            self.waiting[job] = future
+
+        def answered(f: Future[Any]) -> None:
+            timer.cancel()
+            with self.lock:
+                self.waiting.pop(job, None)
+            kind, value = f.result()
+            if kind == "ok":
+                on_done(value)
+            else:
+                on_done(_not_checked("error" if kind != "timeout" else "busy", lang))
+
+        def expire() -> None:
+            if not future.done():
+                future.set_result(("timeout", None))
+
+        timer = threading.Timer(CHECK_REPLY_TIMEOUT_S, expire)
+        timer.daemon = True
+        future.add_done_callback(answered)
+        try:
+            with self.send_lock:
+                self.conn.send(("check", job, (question, quantity, answer, lang, client, own)))
+        except (OSError, ValueError):
+            future.set_result(("timeout", None))
+            return
+        timer.start()
+
     def __call__(
         self,
         question: str,
@@ -89,16 +139,7 @@ class RemoteChecker:
                 self.conn.send(("check", job, (question, quantity, answer, lang, client, own)))
             kind, value = future.result(timeout=CHECK_REPLY_TIMEOUT_S)
         except (TimeoutError, OSError, ValueError):  # no answer: the tab says "busy, retry"
-            from app.check import TIMEOUT_S
-            from app.check.texts import status_message
-
-            return {
-                "status": "busy",
-                "verdict": None,
-                "message": status_message("busy", lang, TIMEOUT_S),
-                "hints": [],
-                "echo": {},
-            }
+            return _not_checked("busy", lang)
         finally:
             with self.lock:
                 self.waiting.pop(job, None)
@@ -114,6 +155,19 @@ class RemoteChecker:
             future = self.waiting.get(job)
         if future is not None and not future.done():
             future.set_result(outcome)
+
+
+def _not_checked(status: str, lang: str) -> dict[str, Any]:
+    from app.check import TIMEOUT_S
+    from app.check.texts import status_message
+
+    return {
+        "status": status,
+        "verdict": None,
+        "message": status_message(status, lang, TIMEOUT_S),
+        "hints": [],
+        "echo": {},
+    }
 
 
 def child_main(conn: Connection, config: GuiConfig) -> None:
@@ -167,6 +221,12 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
 
 
 # ---- the main process's side ---------------------------------------------------------------------
+def backoff(deaths_in_a_minute: int) -> float:
+    """Seconds before the next restart, after ``deaths_in_a_minute`` deaths (0: at once)."""
+    over = deaths_in_a_minute - RESTARTS_PER_MINUTE
+    return 0.0 if over <= 0 else min(MAX_BACKOFF_S, 2.0 ** (over - 1))
+
+
 class GuiProcess:
     """Starts the GUI process, answers its checks, restarts it if it dies."""
 
@@ -182,9 +242,13 @@ class GuiProcess:
         self._process: Any = None
         self._conn: Connection | None = None
         self._send_lock = threading.Lock()
-        self._checks = ThreadPoolExecutor(max_workers=16, thread_name_prefix="scara-gui-check")
+        #: Only for a checker given in tests; the app's checks go to the pool without a thread.
+        self._checks = ThreadPoolExecutor(max_workers=4, thread_name_prefix="scara-gui-check")
         self._restarts: list[float] = []
         self.restarts = 0
+        self._wake = threading.Event()  # a stop during a back-off
+        self._down_since: float | None = None
+        self._retry_at: float | None = None
 
     @property
     def port(self) -> int:
@@ -205,17 +269,33 @@ class GuiProcess:
         """Wait until the GUI process's panels are warm (the server's warm-up waits)."""
         return self._ready.wait(timeout)
 
+    def problem(self) -> str | None:
+        """Why tabs cannot connect now (the GUI process is down or starting), else None."""
+        if self._port and self._ready.is_set():
+            return None
+        retry_at = self._retry_at
+        if retry_at is not None:
+            left = max(0.0, retry_at - time.monotonic())
+            return (
+                f"the GUI process stopped {len(self._restarts)} times in a minute; "
+                f"restarting it in {left:.0f} s"
+            )
+        if self._down_since is not None:
+            return "the GUI process stopped; restarting it"
+        return "the GUI process is starting"
+
     def stop(self) -> None:
         self._stopping = True
+        self._wake.set()
         conn, process = self._conn, self._process
         if conn is not None:
             with self._send_lock, contextlib.suppress(OSError, ValueError):
                 conn.send(("stop",))
         if process is not None:
-            process.join(5.0)
+            process.join(2.0)
             if process.is_alive():
                 process.kill()
-                process.join(5.0)
+                process.join(2.0)
         self._checks.shutdown(wait=False, cancel_futures=True)
 
     def _spawn(self) -> None:
@@ -243,32 +323,64 @@ class GuiProcess:
                     self._listening.set()
                 elif message[0] == "ready":
                     self._ready.set()
+                    self._down_since = None
                 elif message[0] == "check":
-                    self._checks.submit(self._check, conn, message[1], message[2])
+                    self._submit(conn, message[1], message[2])
         except (EOFError, OSError):
             pass
+        self._port = 0
+        self._ready.clear()
+        self._down_since = time.monotonic()
         process.join(5.0)
         if self._stopping:
             return
-        self._port = 0
         now = time.monotonic()
         self._restarts = [t for t in self._restarts if now - t < 60.0] + [now]
-        if len(self._restarts) > RESTARTS_PER_MINUTE:
-            print(
-                f"scara-lab: the GUI process stopped (exit code {process.exitcode}) "
-                f"{len(self._restarts)} times in a minute; not restarting it",
-                file=sys.stderr,
-                flush=True,
-            )
-            return
+        delay = backoff(len(self._restarts))
         print(
             f"scara-lab: the GUI process stopped (exit code {process.exitcode}); "
-            "starting a new one (open pages reconnect and keep their state)",
+            + (f"starting a new one in {delay:g} s" if delay else "starting a new one")
+            + " (open pages reconnect and keep their state)",
             file=sys.stderr,
             flush=True,
         )
+        if delay:
+            self._retry_at = now + delay
+            self._wake.wait(delay)
+            self._retry_at = None
+            if self._stopping:
+                return
         self.restarts += 1
         self._spawn()
+
+    def _submit(self, conn: Connection, job: int, args: tuple[Any, ...]) -> None:
+        """A tab's check: to the worker pool without waiting (the pool's share is the
+        student's), or to the given checker in a thread (tests)."""
+        if self._checker is not None:
+            self._checks.submit(self._check, conn, job, args)
+            return
+        from app.check import submit_check
+
+        def reply(outcome: tuple[str, Any]) -> None:
+            with self._send_lock, contextlib.suppress(OSError, ValueError):
+                conn.send(("checked", job, outcome))
+
+        try:
+            question, quantity, answer, lang, client, *rest = args
+            own = rest[0] if rest else None
+            submit_check(
+                question,
+                quantity,
+                answer,
+                lang,
+                client,
+                lambda result: reply(("ok", result)),
+                own=own,
+            )
+        except ValueError as exc:
+            reply(("value_error", str(exc)))
+        except Exception as exc:  # the tab shows an error; the server stays up
+            reply(("error", f"{type(exc).__name__}: {exc}"))
 
     def _check(self, conn: Connection, job: int, args: tuple[Any, ...]) -> None:
         if self._checker is None:
@@ -277,7 +389,9 @@ class GuiProcess:
             self._checker = check_answer
         outcome: tuple[str, Any]
         try:
-            outcome = ("ok", self._checker(*args))
+            question, quantity, answer, lang, client, *rest = args
+            kwargs = {"own": rest[0]} if rest and rest[0] else {}
+            outcome = ("ok", self._checker(question, quantity, answer, lang, client, **kwargs))
         except ValueError as exc:
             outcome = ("value_error", str(exc))
         except Exception as exc:  # the tab shows an error; the server stays up

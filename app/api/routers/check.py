@@ -2,20 +2,25 @@
 
 from __future__ import annotations
 
+import asyncio
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Query, Request
+from fastapi.responses import JSONResponse
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 from pydantic_core import PydanticCustomError
+from starlette.concurrency import run_in_threadpool
 
 from app import check
+from app.api import heavy
+from app.api.bodies import BoundedJSONRoute
 from app.check import dh
 from content import Lang
 
 _QUESTION = Literal["1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c"]
 
 
-router = APIRouter(prefix="/api", tags=["check"])
+router = APIRouter(prefix="/api", tags=["check"], route_class=BoundedJSONRoute)
 
 
 def _bounded(answer: str | list[Any]) -> str | list[Any]:
@@ -195,34 +200,53 @@ class DHCheckResponse(BaseModel):
     limits: Limits
 
 
-@router.post("/check", response_model=DHCheckResponse | CheckResponse)
-def check_answer(request: CheckRequest, http: Request) -> Any:
+@router.post("/check", response_model=DHCheckResponse | CheckResponse, responses=heavy.RESPONSES)
+async def check_answer(request: CheckRequest, http: Request) -> Any:
     """Right or wrong, with a hint when the mistake is recognised, and the answer typeset.
 
     One check is limited to ``limits.timeout_s`` seconds (the worker running it is killed
-    past that, ``status`` is then "timeout"). Each remote address has at most
-    ``limits.per_client`` checks running or waiting; one more gets ``status`` "busy" at
-    once. An unreadable formula gives ``status`` "invalid" with the reason; an unknown
-    quantity, or one of another question, gives 422.
+    past that, ``status`` is then "timeout"). Each client (address, or the instructor's
+    cookie) has at most ``limits.per_client`` jobs (checks, simulations, batches) running or
+    waiting; one more gets ``status`` "busy" at once, with HTTP 429 and ``Retry-After``
+    (503 when the server's queue is full). An unreadable formula gives ``status`` "invalid"
+    with the reason; an unknown quantity, or one of another question, gives 422.
 
     The quantity "dh_table" (question 1a) takes a table, 4 rows of 4 strings, and answers
     ``convention``, ``choices``, ``problems`` and the student's ``frames`` at ``q``; a row
     that is not 4 strings, or a cell that cannot be read, gets ``status`` "invalid" with a
     sentence naming the row and the column.
     """
-    address = http.client.host if http.client else "unknown"
+    client = heavy.client_of(http)
     if request.quantity == dh.QUANTITY or request.question == dh.QUESTION:
         if (request.question, request.quantity) != (dh.QUESTION, dh.QUANTITY):
             raise ValueError('quantity: question 1a has one quantity, "dh_table"')
-        return dh.check_dh_table(request.answer, request.lang, request.q, client=f"api:{address}")
-    return check.check_answer(
+        return await run_in_threadpool(
+            dh.check_dh_table, request.answer, request.lang, request.q, client
+        )
+    loop = asyncio.get_running_loop()
+    done: asyncio.Future[dict[str, Any]] = loop.create_future()
+
+    def answered(response: dict[str, Any]) -> None:
+        loop.call_soon_threadsafe(heavy.settle, done, response)
+
+    check.submit_check(
         request.question,
         request.quantity,
         request.answer,
         request.lang,
-        client=f"api:{address}",
-        **({"own": request.own} if request.own else {}),
+        client,
+        answered,
+        own=request.own or None,
     )
+    body = await done
+    who = body.pop("busy", None)
+    if who is not None:  # the same body, with the status and Retry-After of app.api.heavy
+        return JSONResponse(
+            CheckResponse.model_validate(body).model_dump(mode="json"),
+            status_code=429 if who == "client" else 503,
+            headers={"Retry-After": str(check.RETRY_AFTER_S)},
+        )
+    return body
 
 
 @router.get("/check/quantities")

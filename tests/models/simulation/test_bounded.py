@@ -179,19 +179,15 @@ def test_the_budget_counts_cpu_time_and_calls_the_hook() -> None:
     assert stop.value.reason == "cancelled" and len(calls) == 3
 
 
-def test_a_client_that_leaves_stops_its_run(monkeypatch) -> None:
-    """A real server: the client sends a 20 s run that would take minutes, and hangs up."""
+def test_a_client_that_leaves_stops_its_run() -> None:
+    """A real server: the client sends a 20 s run that would take minutes, and hangs up; its
+    worker process is stopped (the run is not left to use its budget)."""
     import uvicorn
 
-    seen: list[dict[str, Any]] = []
-    real = simulate_router.run
+    from app import check
 
-    def recording(body: Any, should_stop: Any) -> Any:
-        out = real(body, should_stop)
-        seen.append(out["integration"])
-        return out
-
-    monkeypatch.setattr(simulate_router, "run", recording)
+    assert check.pool().wait_ready()
+    before = check.pool().cancelled
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -214,15 +210,15 @@ def test_a_client_that_leaves_stops_its_run(monkeypatch) -> None:
         ).encode()
         with socket.create_connection(("127.0.0.1", port)) as conn:
             conn.sendall(head + body)
-            time.sleep(0.3)
+            time.sleep(0.5)
         deadline = time.monotonic() + 60
-        while not seen:
+        while check.pool().cancelled == before:
             assert time.monotonic() < deadline, "the run did not end"
             time.sleep(0.05)
     finally:
         server.should_exit = True
         thread.join(10)
-    assert seen[0]["stopped"]["reason"] == "cancelled"
+    assert check.pool().cancelled == before + 1
 
 
 def test_an_unreachable_pick_is_a_422_naming_params() -> None:
