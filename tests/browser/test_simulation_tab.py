@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from app.i18n import t
 from tests.browser.test_app_in_browser import api_post, expect, readout_parts, set_pose
 
 if TYPE_CHECKING:
@@ -69,12 +70,12 @@ def test_a_free_motion_is_run_played_and_scrubbed_in_the_scene(lab: Lab) -> None
 def test_pd_says_whether_it_compensates_gravity(lab: Lab) -> None:
     set_pose(lab, (0.0, 60.0, 50.0, 0.0))
     choose(lab, "Scénario", "commande du cycle")
-    choose(lab, "Commande", "pd")
+    choose(lab, "Commande", t("sim_controller_pd", "fr"))
     run(lab)
     report = lab.page.get_by_test_id("sim-report")
     expect(report).to_contain_text("sans compensation de la pesanteur", timeout=60_000)
     expect(report).to_contain_text("l'erreur de d3 se fixe à -2.48 mm")
-    choose(lab, "Commande", "pd_gravity")
+    choose(lab, "Commande", t("sim_controller_pd_gravity", "fr"))
     run(lab)
     expect(report).to_contain_text("avec compensation de la pesanteur", timeout=60_000)
     assert not lab.errors, lab.errors

@@ -24,6 +24,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 
+from app.check import quantities
 from app.check.texts import words
 from tests.support.classroom_client import (
     GuiClient,
@@ -48,13 +49,26 @@ def lab() -> Iterator[LabServer]:
         yield server
 
 
-def check_controls(tab: GuiClient) -> tuple[str, str, str]:
-    """The answer field, the button and the result of the first "check my answer" folder."""
+#: The result checked: one formula (⁰A₄'s entry (1, 4)), so that a slow text really takes a
+#: worker's time (a whole matrix typed as one formula is refused at once for its size).
+SCALAR_RESULT = "A04[0,3]"
+
+
+async def check_controls(tab: GuiClient) -> tuple[str, str, str]:
+    """The answer field, the button and the result of the first "check my answer" folder,
+    its result set to :data:`SCALAR_RESULT`."""
     button = tab.find(words("fr")["check"], "GuiButtonMessage")
     folder = tab.gui[button]["container_uuid"]
     inside = [(u, e) for u, e in tab.gui.items() if e.get("container_uuid") == folder]
     answer = next(u for u, e in inside if e["type"] == "GuiTextMessage")
     out = next(u for u, e in inside if e["type"] == "GuiHtmlMessage" and not e.get("content"))
+    choice = next(u for u, e in inside if e["type"] == "GuiDropdownMessage")
+    label = next(
+        it["label"]["text"]
+        for it in quantities("fr")["questions"][1]["quantities"]
+        if it["id"] == SCALAR_RESULT
+    )
+    await tab.set_value(choice, label)
     return answer, button, out
 
 
@@ -68,7 +82,7 @@ async def honest_checks(url: str, until: float, seen: list[str], delays: list[fl
     """Another honest student checking a quick answer again and again (one at a time)."""
     tab = await open_tab(url, "honest-checker", 60.0, local_address=CHECKER)
     try:
-        answer, button, out = check_controls(tab)
+        answer, button, out = await check_controls(tab)
         await tab.set_value(answer, "0")
         while time.monotonic() < until:
             started = time.perf_counter()
@@ -103,7 +117,7 @@ def test_a_check_flood_from_many_tabs_is_busy_and_the_class_is_not_slowed(lab: L
         stop = time.monotonic() + 15.0
 
         async def flood(tab: GuiClient) -> None:
-            answer, button, out = check_controls(tab)
+            answer, button, out = await check_controls(tab)
             await tab.set_value(answer, SLOW_FORMULA)
             while time.monotonic() < stop:
                 await tab.click(button)
@@ -150,7 +164,10 @@ def test_a_check_flood_from_many_tabs_is_busy_and_the_class_is_not_slowed(lab: L
     assert result["recovery"] is not None
     assert {s for s, _ in result["health"]} == {200}  # type: ignore[union-attr]
     assert result["checks"] and set(result["checks"]) <= {"right", "wrong"}  # type: ignore[arg-type]
-    assert result["shown"].get("busy_client", 0) > 0  # type: ignore[union-attr]
+    # Over the student's share, a click is refused at once: by the tab (its own check still
+    # runs: "busy_client") or by the pool (the address's share is used: "busy").
+    refused = result["shown"].get("busy_client", 0) + result["shown"].get("busy", 0)  # type: ignore[union-attr]
+    assert refused > 0
 
 
 def _simulate_body() -> dict[str, object]:

@@ -236,7 +236,7 @@ async def check_answer(request: CheckRequest, http: Request) -> Any:
         request.lang,
         client,
         answered,
-        own=request.own or None,
+        **({"own": request.own} if request.own else {}),
     )
     body = await done
     who = body.pop("busy", None)

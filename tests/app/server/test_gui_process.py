@@ -85,9 +85,22 @@ def test_check_my_answer_in_a_tab_is_answered_by_the_servers_checker(lab: LabSer
                     return None
                 return content.split(marker, 1)[1].split('"', 1)[0]
 
-            # The first folder checks 1(b)'s first result, ⁰A₄[0,0] = cos(θ1 + θ2 + θ4) with
-            # θ3 = 0: "0" is wrong, "((" cannot be read.
-            for typed, expected in (("0", "wrong"), ("((", "invalid")):
+            # The first folder checks 1(b)'s first listed result; the tab must show what the
+            # checker answers in this process for the same text.
+            from app.check import check_answer, quantities
+            from app.gui.check_panel import LISTED_ENTRIES_OF
+
+            first = next(
+                it["id"]
+                for it in quantities("fr")["questions"][1]["quantities"]
+                if it.get("part_of") is None or it.get("part_of") in LISTED_ENTRIES_OF
+            )
+            cases = []
+            for typed in ("0", "(("):
+                direct = check_answer("1b", first, typed, "fr")
+                cases.append((typed, direct["verdict"] or direct["status"]))
+            assert [e for _, e in cases] != [None, None]
+            for typed, expected in cases:
                 await tab.set_value(answer, typed)
                 await tab.click(button)
                 shown = await tab.wait_until(lambda e=expected: verdict() == e, WAIT)
