@@ -125,6 +125,10 @@ def test_a_dead_gui_process_is_replaced_and_the_api_stays_up(lab: LabServer) -> 
         time.sleep(0.2)
     assert new is not None and new != old, "no new GUI process"
     assert "starting a new one" in lab.output()
+    # The new process runs before it serves: health says 503 "down" until it does.
+    while time.monotonic() < deadline and lab.health() != 200:
+        time.sleep(0.2)
+    assert lab.health() == 200
 
     async def scenario() -> None:
         tab = await open_tab(f"ws://127.0.0.1:{lab.port}/", "after-restart", timeout=WAIT)
