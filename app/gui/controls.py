@@ -157,7 +157,8 @@ def build_controls(
     if not layout.phone:  # a phone keeps viser's own layout: a bottom sheet
         gui.main_panel.dock_left()
         gui.main_panel.set_width(CONTROL_PANEL_WIDTH)
-    gui.add_markdown("**SCARA Lab** — Adept Cobra i600")
+    # The page's h1; it carries the words of the page's accessibility script (a11y.js).
+    gui.add_html(render.title_html(lang))
     if extras.classroom is not None:
         extras.classroom()
     language = gui.add_dropdown(

@@ -4,6 +4,7 @@ computed). Every piece of text is escaped; MathML comes from :mod:`app.html.type
 from __future__ import annotations
 
 import html
+import json
 from typing import Any
 
 from app.html.style import (
@@ -22,12 +23,16 @@ from app.html.style import (
 from app.i18n import t
 from app.values.units import TAU_UNITS
 from models.numeric.evaluate import TAU_TERMS
+from app.values.address import TABS
+from models.derivation.labels import LABELS
 
 BOX = (
     "margin:6px 0;padding:6px 8px;border-radius:6px;"
     f"background:{BOX_BACKGROUND};border:1px solid {BOX_BORDER};overflow-x:auto"
 )
-MATH = "overflow-x:auto;font-size:0.92em;margin:3px 0"
+#: A formula's box scrolls sideways only: the ink of some glyphs passes its bottom by a few
+#: pixels, which would make it a (useless) vertical scrolling area too.
+MATH = "overflow-x:auto;overflow-y:hidden;font-size:0.92em;margin:3px 0"
 
 #: The parts of the exercise and the questions in each, in order.
 PARTS: dict[str, tuple[str, ...]] = {
@@ -41,9 +46,54 @@ def esc(value: object) -> str:
     return html.escape(str(value), quote=True)
 
 
-def math_block(mathml: str, testid: str | None = None) -> str:
+def math_block(mathml: str, testid: str | None = None, name: str | None = None) -> str:
+    """A displayed formula in a box that scrolls sideways; ``name`` is what a screen reader
+    says of the box ("⁰A₄ at the current pose"), and the page makes it focusable when it
+    scrolls (``app/static/a11y.js``)."""
     attr = f' data-testid="{esc(testid)}"' if testid else ""
+    if name:
+        attr += f' role="group" aria-label="{esc(name)}"'
     return f'<div style="{MATH}"{attr}>{mathml}</div>'
+
+
+#: The units in the labels of the controls, and the words a screen reader says for each
+#: (content/ui.toml, keys a11y_unit_*).
+UNIT_WORDS: dict[str, str] = {
+    "°": "deg",
+    "mm": "mm",
+    "°/s": "deg_s",
+    "mm/s": "mm_s",
+    "°/s²": "deg_s2",
+    "mm/s²": "mm_s2",
+    "m/s²": "m_s2",
+    "kg": "kg",
+    "kg·m²": "kg_m2",
+    "s": "s",
+    "Hz": "hz",
+    "N": "n",
+    "N·m": "n_m",
+}
+_A11Y_WORDS = ("formula", "scene", "settings", "close")
+
+
+def title_html(lang: str) -> str:
+    """The page's level-1 heading, "SCARA Lab — Adept Cobra i600", carrying the words the
+    page script says in ``lang`` (``data-scara-a11y``: JSON, escaped as an attribute)."""
+    words: dict[str, Any] = {key: t(f"a11y_{key}", lang) for key in _A11Y_WORDS}
+    words["lang"] = lang
+    words["title"] = t("a11y_title", lang)
+    words["units"] = {unit: t(f"a11y_unit_{key}", lang) for unit, key in UNIT_WORDS.items()}
+    words["axes"] = ["x", "y", "z"]
+    words["parts"] = {t(f"part_{part}", lang): part for part in TABS}
+    words["singularity"] = {
+        level: t(f"a11y_singularity_{level}", lang) for level in ("ok", "near", "singular")
+    }
+    brand, _, robot = t("a11y_title", lang).partition(" — ")
+    return (
+        f'<h1 data-testid="app-title" data-scara-a11y="{esc(json.dumps(words))}" '
+        'style="font-size:1em;font-weight:400;margin:0">'
+        f"<b>{esc(brand)}</b> — {esc(robot)}</h1>"
+    )
 
 
 #: A row of small live blocks (2T₁…2T, the terms of τ): a grid of equal columns, whose
@@ -59,7 +109,10 @@ def number_row(blocks: list[str], column_em: float) -> str:
 
 
 def heading(text: str) -> str:
-    return f'<div style="font-weight:600;margin:8px 0 2px 0">{esc(text)}</div>'
+    return (
+        f'<div role="heading" aria-level="5" style="font-weight:600;margin:8px 0 2px 0">'
+        f"{esc(text)}</div>"
+    )
 
 
 def status_html(values: dict[str, Any], address: str = "", session: str = "") -> str:
@@ -126,46 +179,69 @@ def bars_html(values: dict[str, Any]) -> str:
     return f'<div style="{BOX}">' + "".join(rows) + "</div>"
 
 
+def _live_name(label: str, lang: str) -> str:
+    return f"{label} {t('a11y_at_pose', lang)}"
+
+
 def live_html(question: str, values: dict[str, Any]) -> str:
-    """The live numbers of one question, typeset."""
+    """The live numbers of one question, typeset; each block named for a screen reader."""
     live = values["live"]
+    lang = values["lang"]
+
+    def block(mathml: str, testid: str, label: str) -> str:
+        return math_block(mathml, testid, _live_name(label, lang))
+
+    def text(key: str) -> str:
+        return LABELS[key].text
+
     blocks: list[str] = []
     if question == "1a":
         blocks += [
-            math_block(live["A"][2], "live-1a-A3"),
-            math_block(live["A"][3], "live-1a-A4"),
-            math_block(live["A04"], "live-1a-A04"),
+            block(live["A"][2], "live-1a-A3", text("A3")),
+            block(live["A"][3], "live-1a-A4", text("A4")),
+            block(live["A04"], "live-1a-A04", text("A04")),
         ]
     elif question == "1b":
-        blocks.append(math_block(live["A04"], "live-A04"))
-        blocks += [math_block(m, f"live-A{i + 1}") for i, m in enumerate(live["A"])]
+        blocks.append(block(live["A04"], "live-A04", text("A04")))
+        blocks += [block(m, f"live-A{i + 1}", text(f"A{i + 1}")) for i, m in enumerate(live["A"])]
     elif question == "2a":
-        blocks += [math_block(live["omega_4"], "live-omega"), math_block(live["v_E"], "live-vE")]
+        blocks += [
+            block(live["omega_4"], "live-omega", text("omega_4")),
+            block(live["v_E"], "live-vE", text("v_E")),
+        ]
     elif question == "2b":
-        blocks.append(math_block(live["J_R0"], "live-J_R0"))
-        caption = esc(t("statics_radial", values["lang"]))
+        blocks.append(block(live["J_R0"], "live-J_R0", text("J_R0")))
+        caption = esc(t("statics_radial", lang))
         blocks.append(
             f'<div style="font-size:0.85em;margin-top:4px">{caption}</div>'
-            + math_block(live["tau_radial"], "live-tau-radial")
+            + block(live["tau_radial"], "live-tau-radial", "⁰Jᵀ F_ρ")
         )
     elif question == "2c":
-        blocks.append(math_block(live["J_R2"], "live-J_R2"))
-        blocks.append(math_block(live["det_J_R2"], "live-det_J_R2"))
-        blocks.append(math_block(live["det_J_R0"], "live-det_J_R0"))
+        blocks.append(block(live["J_R2"], "live-J_R2", text("J_R2")))
+        blocks.append(block(live["det_J_R2"], "live-det_J_R2", text("det_J_R2")))
+        blocks.append(block(live["det_J_R0"], "live-det_J_R0", text("det_J_R0")))
     elif question == "3a":
-        row = [math_block(m, f"live-2T{i + 1}") for i, m in enumerate(live["T_bodies"])]
-        row.append(math_block(live["T"], "live-2T"))
+        row = [
+            block(m, f"live-2T{i + 1}", text(f"2T{i + 1}")) for i, m in enumerate(live["T_bodies"])
+        ]
+        row.append(block(live["T"], "live-2T", text("2T")))
         blocks.append(number_row(row, column_em=7.0))
-        blocks.append(math_block(live["H"], "live-H"))
+        blocks.append(block(live["H"], "live-H", text("H")))
     elif question == "3b":
-        blocks += [math_block(live["V"], "live-V"), math_block(live["G"], "live-G")]
+        blocks += [
+            block(live["V"], "live-V", text("V")),
+            block(live["G"], "live-G", text("G")),
+        ]
     elif question == "3c":
         blocks += [
-            math_block(live["B"], "live-B"),
-            math_block(live["C"], "live-C"),
-            math_block(live["tau"], "live-tau"),
+            block(live["B"], "live-B", text("B")),
+            block(live["C"], "live-C", text("C")),
+            block(live["tau"], "live-tau", text("tau")),
         ]
-        row = [math_block(m, f"live-tau-{k}") for k, m in live["tau_terms"].items()]
+        row = [
+            block(m, f"live-tau-{k}", f"τ, {t(f'term_{k}', lang)}")
+            for k, m in live["tau_terms"].items()
+        ]
         blocks.append(number_row(row, column_em=8.5))
         blocks.append(bars_html(values))
     if not blocks:
@@ -186,27 +262,46 @@ DERIVED: dict[str, tuple[str, ...]] = {
 }
 
 
-def derived_html(question: str, values: dict[str, Any]) -> str:
+#: The label of each derived formula (the k-th of a list), for a screen reader.
+_DERIVED_LABELS: dict[str, str] = {
+    "A": "A{k}",
+    "A0": "A0{k}",
+    "twice_T_bodies": "2T{k}",
+    "twice_T": "2T",
+    "tau": "tau{k}",
+}
+
+
+def _derived_label(key: str, k: int) -> str:
+    if key == "tau_course_form":
+        return "τ = H q̈ + B [q̇²] + C [q̇ᵢq̇ⱼ] + G"
+    return LABELS[_DERIVED_LABELS.get(key, key).format(k=k + 1)].text
+
+
+def derived_html(question: str, values: dict[str, Any], lang: str) -> str:
     """The app's own derivation for one question (sympy, typeset)."""
     formulas = values["formulas"]
+    derived = t("derived", lang)
     blocks = []
     for key in DERIVED[question]:
         item = formulas[key]
         items = item if isinstance(item, list) else [item]
         for k, f in enumerate(items):
-            blocks.append(math_block(f["mathml"], f"derived-{key}-{k}"))
+            name = f"{_derived_label(key, k)}, {derived}"
+            blocks.append(math_block(f["mathml"], f"derived-{key}-{k}", name))
     return "".join(blocks)
 
 
 def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -> str:
     """One printed answer beside the derived result, with the verdict."""
     testid = f"verdict-{entry['id']}"
+    label = entry["label"]
     if entry["matches"]:
         verdict = (
             f'<span data-testid="{esc(testid)}" data-verdict="match" '
             f'style="color:{GOOD};font-weight:600">{esc(t("match", lang))}</span>'
         )
-        body = math_block(entry["printed"]["mathml"])
+        body = math_block(entry["printed"]["mathml"], name=f"{label}, {t('printed', lang)}")
     else:
         verdict = (
             f'<span data-testid="{esc(testid)}" data-verdict="erratum" '
@@ -214,14 +309,17 @@ def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -
         )
         body = (
             f'<div style="font-size:0.8em;color:{MUTED}">{esc(t("printed", lang))}</div>'
-            + math_block(entry["printed"]["mathml"])
+            + math_block(entry["printed"]["mathml"], name=f"{label}, {t('printed', lang)}")
             + f'<div style="font-size:0.8em;color:{MUTED}">{esc(t("derived", lang))}</div>'
-            + math_block(entry["derived"]["mathml"])
+            + math_block(entry["derived"]["mathml"], name=f"{label}, {t('derived', lang)}")
         )
         if entry["difference"]:
             body += (
                 f'<div style="font-size:0.8em;color:{MUTED}">{esc(t("difference", lang))}'
-                "</div>" + math_block(entry["difference"]["mathml"])
+                "</div>"
+                + math_block(
+                    entry["difference"]["mathml"], name=f"{label}, {t('difference', lang)}"
+                )
             )
         if explanation:
             body += f'<div style="font-size:0.85em;margin-top:4px">{explanation}</div>'

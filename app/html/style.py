@@ -15,9 +15,9 @@ TAU_COLOUR = "#222222"
 STOP_COLOUR = "#c0392b"
 #: One colour per joint θ1, θ2, d3, θ4 in plots of q, q̇, powers.
 JOINT_COLOURS: tuple[str, ...] = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad")
-#: Verdicts and levels.
+#: Verdicts and levels (text on the panels' light boxes: at least 4.5:1, WCAG 2.1 AA).
 GOOD = "#1e7a46"
-WARNING = "#b36b00"
+WARNING = "#8a5300"
 BAD = "#c62828"
 NEUTRAL = "#3b6fb6"
 #: Secondary text (a caption, a unit), the time axis of plots, the zero line of a bar.
@@ -49,3 +49,38 @@ WORKSPACE_RGB: tuple[tuple[int, int, int], ...] = ((214, 40, 40), (235, 190, 40)
 #: The statics force at E in the scene: a colour of its own (the frames' axes are red, green,
 #: blue; V_E orange, ω violet, the ellipse green).
 FORCE_RGB: tuple[int, int, int] = (214, 0, 150)
+
+#: The panels' light backgrounds that text is written on (white, a box, a bar's track).
+LIGHT_BACKGROUNDS: tuple[str, ...] = ("#ffffff", BOX_BACKGROUND, BAR_TRACK)
+#: Secondary text of viser's page (its labels, Mantine's "dimmed" grey #868e96 is 3.3:1).
+DIMMED_TEXT = "#596069"
+#: A filled red button (Mantine's red 6 under white text is 3.3:1; its red 9).
+DANGER = "#c92a2a"
+#: The outline of the focused control.
+FOCUS = "#1c5fa8"
+
+
+def page_css() -> str:
+    """CSS inlined into viser's page (``app/server/serve.py``): contrast at 4.5:1 where
+    viser's theme falls short, a visible focus, and the class of text for screen readers
+    only (``app/static/a11y.js``). The selectors outrank Mantine's own (which its page
+    writes after the head)."""
+    return (
+        'html:root[data-mantine-color-scheme="light"] {'
+        f"--mantine-color-dimmed: {DIMMED_TEXT};"
+        # viser makes the brand colour shade 8 of its palette and Mantine fills with shade
+        # 6, lighter: white text on it, or it as text on white, is 3.5:1. Shade 8 is 5.2:1.
+        "--mantine-color-custom-filled: var(--mantine-color-custom-8);"
+        "--mantine-color-custom-filled-hover: var(--mantine-color-custom-9);"
+        "--mantine-color-custom-outline: var(--mantine-color-custom-8);"
+        "--mantine-color-custom-light-color: var(--mantine-color-custom-8);"
+        "--mantine-color-anchor: var(--mantine-color-custom-8);"
+        f"--mantine-color-red-filled: {DANGER};"
+        "}"
+        "[tabindex]:focus-visible, [role=button]:focus-visible, button:focus-visible, "
+        "input:focus-visible, [role=slider]:focus-visible {"
+        f"outline: 2px solid {FOCUS} !important; outline-offset: 2px;"
+        "}"
+        ".scara-sr-only {position: absolute; width: 1px; height: 1px; margin: -1px; "
+        "padding: 0; overflow: hidden; clip: rect(0 0 0 0); white-space: nowrap; border: 0;}"
+    )

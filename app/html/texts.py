@@ -17,6 +17,8 @@ from app.html.typeset import rich_text
 from app.i18n import table
 
 _WORDS = "text"  # interface strings: content/ui.toml, keys text_*
+#: A heading below a question's (level 4) for a screen reader, drawn as the panel's text.
+_H5 = 'role="heading" aria-level="5"'
 
 
 def words(lang: str) -> dict[str, str]:
@@ -51,7 +53,8 @@ def question_texts(lang: str) -> dict[str, str]:
                 )
         unit = w["point"] if q.points == 1 else w["points"]
         html += (
-            f'<div style="font-weight:600;margin-top:10px" data-testid="question-{q.id}">'
+            f'<div role="heading" aria-level="4" style="font-weight:600;margin-top:10px" '
+            f'data-testid="question-{q.id}">'
             f'{w["question"]} {q.id[0]}({q.id[1]}) <span style="font-weight:400;'
             f'color:{MUTED}">({q.points} {unit})</span></div>'
         )
@@ -115,7 +118,7 @@ def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
     w = words(lang)
     entries = {e["id"]: e for e in values["exercise"]}
     paragraphs = list(q.paragraphs)
-    blocks = [f'<div style="font-weight:600;margin-top:6px">{esc(w["answer"])}</div>']
+    blocks = [f'<div {_H5} style="font-weight:600;margin-top:6px">{esc(w["answer"])}</div>']
     shown: set[str] = set()
     for item in q.layout:
         if item == "text":
@@ -138,12 +141,13 @@ def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
     blocks += [_p(x) for x in paragraphs]
     others = [a for a in q.answers if a not in shown and a in entries]
     if others:
-        blocks.append(f'<div style="font-weight:600;margin-top:6px">{esc(w["other"])}</div>')
+        blocks.append(f'<div {_H5} style="font-weight:600;margin-top:6px">{esc(w["other"])}</div>')
         blocks += [comparison_html(entries[a], lang, _explanation(a, lang)) for a in others]
-    derived = derived_html(qid, values)
+    derived = derived_html(qid, values, lang)
     if derived:
         blocks.append(
-            f'<div style="font-weight:600;margin-top:8px">{esc(w["derivation"])}</div>{derived}'
+            f'<div {_H5} style="font-weight:600;margin-top:8px">{esc(w["derivation"])}</div>'
+            f"{derived}"
         )
     for remark in load_remarks():
         if remark.question == qid:

@@ -31,6 +31,7 @@ from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
 
 from app.api.main import create_app
 from app.classroom import Classroom, new_key, new_token, token_matches
+from app.html.style import page_css
 from app.i18n import t
 from app.server import readiness
 from app.server.connections import (
@@ -53,14 +54,16 @@ from content import LANGUAGES
 
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
 #: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
-#: kept from viser's camera controls, the address, a number field left with text; and first
-#: the connection (an address with a fragment, "reconnecting").
+#: kept from viser's camera controls, the address, a number field left with text, names and
+#: announcements for a keyboard and a screen reader; and first the connection (an address
+#: with a fragment, "reconnecting").
 PAGE_SCRIPTS = (
     "static/connection.js",
     "static/render_quality.js",
     "static/slider_keys.js",
     "static/address.js",
     "static/number_guard.js",
+    "static/a11y.js",
 )
 #: Where ``connection.js`` takes its texts (content/ui.toml, in both languages).
 _CONNECTION_TEXTS = "/*SCARA_CONNECTION_TEXTS*/"
@@ -72,7 +75,9 @@ def viser_client_html() -> str:
     lost connection says "reconnecting"; ``render_quality.js``, a lighter canvas where WebGL is
     software; ``slider_keys.js``, an arrow key on a slider does not turn the camera;
     ``address.js``, the address follows the tab's state; ``number_guard.js``, a number field
-    left with text that is not a number gets its value back, and the tab a notice)."""
+    left with text that is not a number gets its value back, and the tab a notice;
+    ``a11y.js``, names, keyboard and screen reader), and SCARA Lab's CSS
+    (:func:`app.html.style.page_css`: contrast, focus)."""
     build = Path(str(resources.files("viser"))) / "client" / "build" / "index.html"
     page = build.read_text(encoding="utf-8")
     head = page.find("</head>")
@@ -87,7 +92,7 @@ def viser_client_html() -> str:
         + "\n</script>\n"
         for name in PAGE_SCRIPTS
     )
-    return page[:head] + scripts + page[head:]
+    return page[:head] + f"<style>{page_css()}</style>\n" + scripts + page[head:]
 
 
 def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
