@@ -23,6 +23,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from app.html.exercise_text import load_errata, load_exercise
+from app.html.style import FOCUS
 from app.html.texts import answer_html, question_texts
 from app.html.typeset import rich_text
 from app.i18n import t
@@ -45,7 +46,9 @@ body { font-family: "Latin Modern Roman", "CMU Serif", "Times New Roman", serif;
        width: 186mm; margin: 12px auto; padding: 0; color: #111; line-height: 1.35;
        font-size: 10.5pt; }
 math { font-family: "SCARA Lab Math", "Latin Modern Math", "STIX Two Math", math; }
-h1 { font-size: 1.6em; margin: 0.2em 0; }
+h1 { font-size: 1em; font-weight: 400; margin: 0.2em 0; }
+h2.title { font-size: 1.6em; margin: 0.2em 0; }
+[tabindex]:focus-visible { outline: 2px solid FOCUS; outline-offset: 2px; }
 .subtitle { color: #444; margin: 0 0 0.6em 0; }
 .toolbar { position: sticky; top: 0; background: #fff; padding: 6px 0;
            border-bottom: 1px solid #ddd; margin-bottom: 8px; }
@@ -87,7 +90,15 @@ function fitFormulas() {
     }
   }
 }
-window.addEventListener('load', fitFormulas);
+// A formula still wider than its box scrolls sideways: the keyboard must reach it too.
+function focusScrolling() {
+  for (const box of document.querySelectorAll('div[style*="overflow-x:auto"]')) {
+    if (box.scrollWidth > box.clientWidth) box.setAttribute('tabindex', '0');
+    else box.removeAttribute('tabindex');
+  }
+}
+window.addEventListener('load', () => { fitFormulas(); focusScrolling(); });
+window.addEventListener('resize', focusScrolling);
 window.addEventListener('beforeprint', fitFormulas);
 """
 
@@ -163,19 +174,23 @@ def key_html(lang: str) -> str:
         f"{_dh_choices(lang) if q.id == '1a' else ''}</section>"
         for q in exercise.questions
     )
+    brand, _, robot = (html.escape(x) for x in t("a11y_title", lang).partition(" — "))
     font_note = "" if math_font_path() else f"<!-- {html.escape(t('key_font_missing', lang))} -->"
     return (
         f'<!DOCTYPE html>\n<html lang="{lang}"><head><meta charset="utf-8">'
         f"<title>{html.escape(title)}</title>"
         '<meta name="viewport" content="width=device-width, initial-scale=1">'
-        f"<style>{_font_face()}{_STYLE}</style><script>{_FIT_SCRIPT}</script>"
+        f"<style>{_font_face()}{_STYLE.replace('FOCUS', FOCUS)}</style>"
+        f"<script>{_FIT_SCRIPT}</script>"
         f"{font_note}</head><body>"
         f'<div class="toolbar"><button type="button" onclick="window.print()">'
         f"{html.escape(t('key_print', lang))}</button></div>"
-        f'<section class="intro"><h1>{html.escape(title)}</h1>'
+        f"<main>"
+        f'<section class="intro"><h1><b>{brand}</b> — {robot}</h1>'
+        f'<h2 class="title">{html.escape(title)}</h2>'
         f'<p class="subtitle">{html.escape(t("key_subtitle", lang))}</p>'
         f"<p><i>{html.escape(t('key_how', lang))}</i></p>{intro}{_errata_list(lang)}</section>"
-        f"{sections}</body></html>\n"
+        f"{sections}</main></body></html>\n"
     )
 
 
