@@ -16,6 +16,7 @@
 //   (not every step of a drag), and as the text alternative of the 3-D view.
 (() => {
   const SECOND_MS = 1000;
+  const TYPED_MS = 300;
   const FOLDER_HEADER = ".mantine-Paper-root > .mantine-Paper-root:first-child";
   const SCROLL_BOX = 'div[style*="overflow-x: auto"], div[style*="overflow-x:auto"]';
   let words = null;
@@ -47,27 +48,20 @@
     return unit ? `${match[1]} ${unit}` : label;
   }
 
+  // A control's label and its fields share a row (viser's label points at the slider's root,
+  // or at an id its text field does not have): every field of the row gets the label's name.
   function nameControls() {
-    for (const label of document.querySelectorAll("label[for]")) {
-      const target = document.getElementById(label.htmlFor);
-      if (!target) continue;
+    for (const label of document.querySelectorAll("label")) {
+      const row = label.closest(".mantine-Flex-root");
+      if (!row) continue;
       const name = spoken(label.textContent.trim());
-      if (target.matches("input, textarea")) {
-        set(target, "aria-label", name);
-        // Further fields of the same row (a vector's y and z) have no label of their own.
-        const row = target.closest(".mantine-Flex-root") || target.parentElement;
-        const others = [...row.querySelectorAll("input:not([type=hidden])")];
-        if (others.length > 1) {
-          others.forEach((input, i) => set(input, "aria-label", `${name}, ${words.axes[i] || i + 1}`));
-        }
-        continue;
-      }
-      // A slider: the label points at its root; the thumb and the number box are below.
-      const thumb = target.querySelector("[role=slider]");
-      if (!thumb) continue;
-      set(thumb, "aria-label", name);
-      const box = target.parentElement && target.parentElement.querySelector("input:not([type=hidden])");
-      if (box) set(box, "aria-label", name);
+      const thumbs = row.querySelectorAll("[role=slider]");
+      thumbs.forEach((thumb) => set(thumb, "aria-label", name));
+      const fields = [...row.querySelectorAll("input:not([type=hidden]), textarea")];
+      fields.forEach((field, i) => {
+        const several = fields.length > 1 && thumbs.length === 0;
+        set(field, "aria-label", several ? `${name}, ${words.axes[i] || i + 1}` : name);
+      });
     }
     for (const button of document.querySelectorAll("button")) {
       if (button.textContent.trim() || button.hasAttribute("aria-label")) continue;
@@ -92,6 +86,9 @@
   function folders() {
     for (const header of document.querySelectorAll(FOLDER_HEADER)) {
       if (header.style.cursor !== "pointer") continue;
+      // A part's own folder is opened by its part button (a second button of the same
+      // name would only fold it).
+      if (words.parts[header.textContent.trim()]) continue;
       const body = header.nextElementSibling;
       set(header, "role", "button");
       set(header, "tabindex", "0");
@@ -175,6 +172,16 @@
     }
   }
 
+  // A new verdict of "check my answer" is said at once (its box is written anew each time).
+  const verdicts = new WeakSet();
+  function sayVerdicts() {
+    for (const verdict of document.querySelectorAll('[data-testid="check-verdict"]')) {
+      if (verdicts.has(verdict)) continue;
+      verdicts.add(verdict);
+      region.textContent = verdict.textContent;
+    }
+  }
+
   function pass() {
     const found = readWords();
     if (!found) return;
@@ -184,23 +191,42 @@
     partButtons();
     folders();
     scrollBoxes();
+    sayVerdicts();
     if (!announceTimer) announce();
   }
 
-  // Enter or Space on a folder header opens or closes it, as a click does; the key goes no
-  // further (viser's camera keys listen to the document).
+  // The button right below a text field ("Check", "Log in"), which Enter in the field presses.
+  function buttonAfter(field) {
+    const row = field.closest(".mantine-Flex-root");
+    const next = row && row.parentElement && row.parentElement.nextElementSibling;
+    return next ? next.querySelector(":scope > button") : null;
+  }
+
+  // Enter or Space on a folder header opens or closes it, as a click does; Enter in a text
+  // field presses the button below it. The key goes no further (viser's camera keys listen
+  // to the document).
   document.addEventListener(
     "keydown",
     (event) => {
       const target = event.target;
-      if (!(target instanceof Element) || !target.matches(`${FOLDER_HEADER}[role=button]`)) return;
-      if (event.key !== "Enter" && event.key !== " ") return;
+      if (!(target instanceof Element)) return;
+      let press = null;
+      if (target.matches(`${FOLDER_HEADER}[role=button]`)) {
+        if (event.key === "Enter" || event.key === " ") press = target;
+      } else if (target.matches(".mantine-TextInput-input") && event.key === "Enter") {
+        press = buttonAfter(target);
+      }
+      if (!press) return;
       event.preventDefault();
       event.stopImmediatePropagation();
-      target.click();
+      if (press === target) press.click();
+      // viser sends what is typed a little later (throttled): the press waits for it.
+      else setTimeout(() => press.click(), TYPED_MS);
+      setTimeout(pass, 350); // a folder opened: its header's aria-expanded, its new fields
     },
     true,
   );
+  document.addEventListener("click", () => setTimeout(pass, 350), true);
 
   let pending = false;
   const observer = new MutationObserver(() => {

@@ -92,14 +92,14 @@ def _free_port() -> int:
 class RunningApp:
     """A ``scara-lab`` process, its address and everything it printed."""
 
-    def __init__(self, port: int) -> None:
+    def __init__(self, port: int, args: tuple[str, ...] = ()) -> None:
         self.port = port
         self.stderr = tempfile.TemporaryFile(mode="w+", encoding="utf-8")
         # This checkout's code, whichever checkout the ``scara-lab`` script was installed from.
         path = os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))
         env = {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONPATH": path}
         self.proc = subprocess.Popen(
-            [*_scara_lab_command(), "--port", str(port)],
+            [*_scara_lab_command(), "--port", str(port), *args],
             stdout=subprocess.PIPE,
             stderr=self.stderr,
             stdin=subprocess.DEVNULL,
