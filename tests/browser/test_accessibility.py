@@ -14,13 +14,9 @@ from collections.abc import Iterator
 from typing import Any
 
 import pytest
-from playwright.sync_api import expect
 
 from app.i18n import t
 from tests.browser.conftest import VIEWPORT, Lab, RunningApp, _free_port
-
-pytest.importorskip("axe_playwright_python")
-from axe_playwright_python.sync_playwright import Axe  # noqa: E402
 
 #: The rules of WCAG 2.1 levels A and AA (axe-core's tags).
 WCAG_21_AA = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
@@ -46,6 +42,8 @@ _OPEN_FOLDERS = """() => {
 
 def serious_violations(page: Any) -> list[str]:
     """Each critical or serious WCAG 2.1 A/AA violation: its rule, the element and why."""
+    from axe_playwright_python.sync_playwright import Axe  # a test extra, like Playwright
+
     results = Axe().run(page, options={"runOnly": {"type": "tag", "values": WCAG_21_AA}})
     found = []
     for v in results.response["violations"]:
@@ -75,6 +73,8 @@ def open_page(browser: Any, url: str, viewport: dict[str, int] | None = None, **
 
 @pytest.mark.parametrize("lang", ["fr", "en"])
 def test_no_serious_violation_on_any_part(browser: Any, lab_url: str, lang: str) -> None:
+    from playwright.sync_api import expect
+
     lab = open_page(browser, f"{lab_url}?lang={lang}")
     try:
         assert lab.page.title() == t("a11y_title", lang)
