@@ -1,12 +1,15 @@
 """Colours of the panels and plots, in one place (a term of τ has the same colour in the τ
-bars, the cycle's plots and the simulation's). Display units are in :mod:`app.values.units`."""
+bars, the cycle's plots and the simulation's). Display units are in :mod:`app.values.units`.
+
+Against :data:`LIGHT_BACKGROUNDS`, text colours reach 4.5:1 and the colours of bars and
+curves 3:1 (WCAG 2.1 AA; ``tests/app/html/test_style.py``)."""
 
 from __future__ import annotations
 
 #: The four terms of τ = H q̈ + B [q̇²] + C [q̇ᵢq̇ⱼ] + G, and τ itself.
 TERM_COLOURS: dict[str, str] = {
     "inertial": "#3b6fb6",
-    "centrifugal": "#e08a1e",
+    "centrifugal": "#c97512",
     "coriolis": "#8e44ad",
     "gravity": "#2e8b57",
 }
@@ -14,7 +17,7 @@ TAU_COLOUR = "#222222"
 #: The stops' reaction, the fifth term of τ when a joint rests on its stop.
 STOP_COLOUR = "#c0392b"
 #: One colour per joint θ1, θ2, d3, θ4 in plots of q, q̇, powers.
-JOINT_COLOURS: tuple[str, ...] = ("#3b6fb6", "#e08a1e", "#2e8b57", "#8e44ad")
+JOINT_COLOURS: tuple[str, ...] = ("#3b6fb6", "#c97512", "#2e8b57", "#8e44ad")
 #: Verdicts and levels (text on the panels' light boxes: at least 4.5:1, WCAG 2.1 AA).
 GOOD = "#1e7a46"
 WARNING = "#8a5300"
