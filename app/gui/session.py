@@ -92,6 +92,8 @@ class Session:
         self.closed = False
         self.state = StudentState()
         self.student_mode = False
+        #: The page prefers reduced motion (its address says so): nothing plays by itself.
+        self.reduced_motion = False
         self.frames_visible = [True] * 5
         #: Folders the student worked in: still open when the GUI is built again (a change
         #: of language), since the browser does not tell which folders are open.
@@ -300,6 +302,7 @@ class Session:
                     auto_close_seconds=8.0,
                 )
             language_changed = read.state.lang != self.state.lang
+            self.reduced_motion = read.reduced_motion
             self.state = read.state
             self.exercise.open = read.tab
             self.exercise.theta3 = self.state.theta3

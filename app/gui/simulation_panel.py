@@ -276,7 +276,11 @@ class SimulationControls:
             self.session.client.add_notification(
                 self.w("sim_stopped"), stopped, color="yellow", auto_close_seconds=12.0
             )
-        if velocity is not None or result["scenario"] == "resolved_rate":
+        # A jog is a motion asked for; a run plays by itself unless the page prefers
+        # reduced motion (then Play plays it).
+        if velocity is not None or (
+            result["scenario"] == "resolved_rate" and not self.session.reduced_motion
+        ):
             self.play()
 
     def stopped_text(self, r: dict[str, Any]) -> str | None:

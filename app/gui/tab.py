@@ -21,6 +21,8 @@ class Tab(Protocol):
     client: viser.ClientHandle
     #: "Check my answer" (:data:`app.check.Checker`).
     checker: Checker
+    #: The page prefers reduced motion: nothing plays by itself.
+    reduced_motion: bool
 
     @property
     def state(self) -> StudentState: ...

@@ -13,7 +13,10 @@
 //   (the arrow keys then scroll it); its name comes from the server (aria-label).
 // - Screen reader: one main landmark (viser's root), the page's language and title; the pose
 //   readout and the singularity status, in a polite live region, at most once a second
-//   (not every step of a drag), and as the text alternative of the 3-D view.
+//   (not every step of a drag), and as the text alternative of the 3-D view; a verdict of
+//   "check my answer" at once.
+// - prefers-reduced-motion: the address gets motion=reduced, and the server plays nothing
+//   by itself (app/values/address.py).
 (() => {
   const SECOND_MS = 1000;
   const TYPED_MS = 300;
@@ -227,6 +230,15 @@
     true,
   );
   document.addEventListener("click", () => setTimeout(pass, 350), true);
+
+  // prefers-reduced-motion: the address says so (address.js sends it; the server then plays
+  // nothing by itself).
+  const motion = window.matchMedia && window.matchMedia("(prefers-reduced-motion: reduce)");
+  const params = new URLSearchParams(window.location.search);
+  if (motion && motion.matches && params.get("motion") !== "reduced") {
+    params.set("motion", "reduced");
+    window.history.replaceState(null, "", `${window.location.pathname}?${params}`);
+  }
 
   let pending = false;
   const observer = new MutationObserver(() => {

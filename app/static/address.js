@@ -71,9 +71,12 @@
       return; // our address is on its way to the server
     }
     waitUntil = 0;
-    // The 3-D quality asked for in the address (render_quality.js) stays in it.
-    const quality = new URLSearchParams(window.location.search).get("quality");
-    const wanted = quality === "light" || quality === "full" ? `${url}&quality=${quality}` : url;
+    // The page's own settings stay in the address: the 3-D quality (render_quality.js) and
+    // reduced motion (a11y.js).
+    const here = new URLSearchParams(window.location.search);
+    const quality = here.get("quality");
+    let wanted = quality === "light" || quality === "full" ? `${url}&quality=${quality}` : url;
+    if (here.get("motion") === "reduced") wanted += "&motion=reduced";
     if (url.startsWith("?") && wanted !== window.location.search) {
       window.history.replaceState(null, "", window.location.pathname + wanted);
     }

@@ -58,6 +58,9 @@ class Address:
     corrections: tuple[str, ...] = field(default=())
     #: The DH table's 16 cells (α1, a1, θ1, d1, α2…), as text; None when not given.
     dh: tuple[str, ...] | None = None
+    #: The page prefers reduced motion (``motion=reduced``, added by the page itself when
+    #: the browser says ``prefers-reduced-motion``): nothing plays by itself.
+    reduced_motion: bool = False
 
 
 def _number(text: str) -> float | None:
@@ -100,6 +103,8 @@ def read(query: str, base: StudentState | None = None) -> Address:
     ([0.5236, 0.7854, 0.1, 0.1745], 'en', '2', ())
     >>> read("q=500,x,100").corrections
     ('q: 4 values expected', 'q[1] = 500 outside [-105, 105]', 'q[2]: not a number')
+    >>> read("tab=sim&motion=reduced").reduced_motion, read("tab=sim").reduced_motion
+    (True, False)
     """
     state = base or StudentState()
     corrections: list[str] = []
@@ -107,6 +112,7 @@ def read(query: str, base: StudentState | None = None) -> Address:
     changes: dict[str, object] = {}
     tab = "1"
     dh: tuple[str, ...] | None = None
+    reduced_motion = False
     try:
         pairs = urllib.parse.parse_qsl(query, keep_blank_values=True, max_num_fields=16)
     except ValueError:
@@ -133,8 +139,10 @@ def read(query: str, base: StudentState | None = None) -> Address:
                 tab = value
             else:
                 corrections.append(f"tab: one of {', '.join(TABS)}")
+        elif key == "motion":
+            reduced_motion = value == "reduced"  # the page's own setting: never corrected
         # Other keys (viser's own, a tracker's) are left alone.
-    return Address(state.with_(**changes), tab, tuple(corrections), dh)
+    return Address(state.with_(**changes), tab, tuple(corrections), dh, reduced_motion)
 
 
 def _dh_cells(text: str, corrections: list[str]) -> tuple[str, ...]:

@@ -216,3 +216,29 @@ def test_the_keyboard_alone_moves_a_joint_opens_part_3_and_checks_an_answer(
         assert not lab.errors, lab.errors
     finally:
         lab.context.close()
+
+
+def test_with_reduced_motion_a_run_does_not_play_by_itself(browser: Any, lab_url: str) -> None:
+    """prefers-reduced-motion: the page says so in its address, and the simulation of E's
+    velocity, which otherwise plays as soon as it is run, waits for Play."""
+    from playwright.sync_api import expect
+
+    from tests.browser.test_simulation_tab import choose, run
+
+    context = browser.new_context(viewport=VIEWPORT, reduced_motion="reduce")
+    lab = Lab(context, lab_url)
+    try:
+        lab.page.goto(f"{lab_url}?q=0,60,50,0&tab=sim")
+        lab.page.get_by_test_id("sim-report").wait_for(state="attached", timeout=90_000)
+        lab.wait_readout("θ2 = 60.0°")
+        # The server's address comes back, and the page keeps its own setting in it.
+        lab.page.wait_for_url(re.compile(r"\?q=0,60,50,0&tab=sim&motion=reduced$"))
+        choose(lab, "Scénario", "vitesse de E (J⁻¹ V)")
+        run(lab)
+        expect(lab.page.get_by_test_id("sim-report")).to_contain_text("J⁻¹ V", timeout=30_000)
+        lab.page.wait_for_timeout(1500)  # it would have played 0.3 s of motion by now
+        expect(lab.thumb("t simulé (s)")).to_have_attribute("aria-valuenow", "0")
+        assert "θ1 = 0.0°" in lab.readout()
+        assert not lab.errors, lab.errors
+    finally:
+        context.close()
