@@ -244,10 +244,15 @@
   const observer = new MutationObserver(() => {
     if (pending) return;
     pending = true;
-    // At most a few passes a second: a drag changes the panels at every step.
+    // At most a few passes a second, when the page is idle: a drag changes the panels at
+    // every step, and a pass (a few ms on part 3) must not hold up the next step.
     setTimeout(() => {
-      pending = false;
-      pass();
+      const run = () => {
+        pending = false;
+        pass();
+      };
+      if (window.requestIdleCallback) window.requestIdleCallback(run, { timeout: 1000 });
+      else run();
     }, 150);
   });
   const start = () => {
@@ -256,5 +261,5 @@
   };
   if (document.body) start();
   else document.addEventListener("DOMContentLoaded", start);
-  window.scaraLabA11y = { spoken: (label) => (words ? spoken(label) : label), summary };
+  window.scaraLabA11y = { spoken: (label) => (words ? spoken(label) : label), summary, pass };
 })();
