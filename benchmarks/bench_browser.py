@@ -20,7 +20,8 @@ machine, two cores shared with other workers, hits all alike):
 
 the time from an ArrowRight on the slider's thumb to (1) the change of the text it drives
 (``readout-q`` in all), (2) the LAST change of the page the move causes (any DOM mutation
-until 400 ms pass without one), (3) that last change painted. The issue's targets are
+until 400 ms pass without one; what only a screen reader is told is not counted), (3) that
+last change painted. The issue's targets are
 about (3): median ≤ 1.25× and p95 ≤ 1.5× the trivial page's.
 
 How a move is timed (inside the page, the more accurate of the two ways):
@@ -119,7 +120,16 @@ ARM = """(args) => {
       const gaps = inMove.slice(1).map((t, i) => t - inMove[i]);
       resolve({start, dom: first, last, painted, lastWhat, mutations, gaps});
     };
-    const obs = new MutationObserver((list) => {
+    // What a screen reader is told (app/static/a11y.js: the live region, off screen, and the
+    // 3-D view's text alternative) is no change a person sees: not counted.
+    const unseen = (m) => {
+      const node = m.target.nodeType === 1 ? m.target : m.target.parentElement;
+      return !!node && (node.closest('[data-testid="a11y-live"]') !== null
+                        || (m.type === 'attributes' && node.tagName === 'CANVAS'));
+    };
+    const obs = new MutationObserver((all) => {
+      const list = all.filter((m) => !unseen(m));
+      if (!list.length) return;
       const now = performance.now();
       if (first === null) {
         const cur = document.querySelector(`[data-testid="${testid}"]`);

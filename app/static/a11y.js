@@ -2,7 +2,8 @@
 //
 // The words come from the server, in the tab's language: the page's level-1 heading
 // (app/html/render.py, title_html) carries them as JSON in data-scara-a11y (content/ui.toml,
-// keys a11y_*). Nothing here reads what a user typed, and nothing is sent to the server.
+// keys a11y_*). Nothing here reads what a user typed; the one thing told to the server is
+// motion=reduced, in the address (address.js sends the address).
 //
 // - Names: viser's sliders (Mantine) have an empty aria-label and their number box no label;
 //   each gets its label spoken with its unit ("θ1 (°)" -> "θ1 in degrees"), and so do the
