@@ -21,10 +21,10 @@ from app.html.style import (
     ZERO_LINE,
 )
 from app.i18n import t
-from app.values.units import TAU_UNITS
-from models.numeric.evaluate import TAU_TERMS
 from app.values.address import TABS
+from app.values.units import TAU_UNITS
 from models.derivation.labels import LABELS
+from models.numeric.evaluate import TAU_TERMS
 
 BOX = (
     "margin:6px 0;padding:6px 8px;border-radius:6px;"
