@@ -233,11 +233,13 @@ def test_with_reduced_motion_a_run_does_not_play_by_itself(browser: Any, lab_url
         lab.wait_readout("θ2 = 60.0°")
         # The server's address comes back, and the page keeps its own setting in it.
         lab.page.wait_for_url(re.compile(r"\?q=0,60,50,0&tab=sim&motion=reduced$"))
-        choose(lab, "Scénario", "vitesse de E (J⁻¹ V)")
+        choose(lab, t("sim_scenario", "fr"), t("sim_resolved_rate", "fr"))
         run(lab)
-        expect(lab.page.get_by_test_id("sim-report")).to_contain_text("J⁻¹ V", timeout=30_000)
+        integration = t("sim_report_rate", "fr", lam="", method="").split(" (")[0]
+        report = lab.page.get_by_test_id("sim-report")
+        expect(report).to_contain_text(integration, timeout=30_000)
         lab.page.wait_for_timeout(1500)  # it would have played 0.3 s of motion by now
-        expect(lab.thumb("t simulé (s)")).to_have_attribute("aria-valuenow", "0")
+        expect(lab.thumb(t("sim_time", "fr"))).to_have_attribute("aria-valuenow", "0")
         assert "θ1 = 0.0°" in lab.readout()
         assert not lab.errors, lab.errors
     finally:
