@@ -77,8 +77,9 @@ def test_no_serious_violation_on_any_part(browser: Any, lab_url: str, lang: str)
 
     lab = open_page(browser, f"{lab_url}?lang={lang}")
     try:
-        assert lab.page.title() == t("a11y_title", lang)
-        assert lab.page.evaluate("() => document.documentElement.lang") == lang
+        # The tab is built in French, then again in the address's language: wait for it.
+        lab.page.wait_for_function("(lang) => document.documentElement.lang === lang", arg=lang)
+        expect(lab.page).to_have_title(t("a11y_title", lang))
         assert lab.page.locator("main, [role=main]").count() == 1
         # Each slider and its number box are named with the unit, in the tab's language.
         unit = {"fr": "θ1 en degrés", "en": "θ1 in degrees"}[lang]
@@ -93,7 +94,7 @@ def test_no_serious_violation_on_any_part(browser: Any, lab_url: str, lang: str)
             lab.page.locator(PART_READY[part]).first.wait_for(state="attached")
             button = lab.page.get_by_role("button", name=t(f"part_{part}", lang), exact=True)
             open_everything(lab)
-            assert button.get_attribute("aria-pressed") == "true", part
+            expect(button).to_have_attribute("aria-pressed", "true")
             found[part] = serious_violations(lab.page)
         assert found == {part: [] for part in PARTS}
         assert not lab.errors, lab.errors
@@ -175,6 +176,8 @@ def test_the_keyboard_alone_moves_a_joint_opens_part_3_and_checks_an_answer(
 ) -> None:
     """From page load, with Tab, the arrow keys and Enter (and typing the answer): θ1 by 5°,
     part 3 open, a right answer checked and its verdict read, as text."""
+    from playwright.sync_api import expect
+
     lab = open_page(browser, lab_url)
     page = lab.page
     try:
@@ -195,14 +198,26 @@ def test_the_keyboard_alone_moves_a_joint_opens_part_3_and_checks_an_answer(
         page.keyboard.press("Enter")
         page.get_by_test_id("question-3a").wait_for()
         part = page.get_by_role("button", name=t("part_3", "fr"), exact=True)
-        assert part.get_attribute("aria-pressed") == "true"
+        expect(part).to_have_attribute("aria-pressed", "true")
 
         tab_to(lab, "Vérifier ma réponse — 3a")
         page.keyboard.press("Enter")
         page.wait_for_function(
             "() => document.activeElement.getAttribute('aria-expanded') === 'true'"
         )
-        tab_to(lab, "Ma formule")  # the result chosen is the first, 2T₁
+        # The result: 2T₁, chosen in the list with the arrow keys and Enter.
+        tab_to(lab, "Résultat")
+        page.keyboard.press("ArrowDown")  # opens the list
+        for _ in range(60):
+            highlighted = page.evaluate(
+                "() => (document.querySelector('[data-combobox-selected]') || {}).textContent"
+            )
+            if highlighted == "2T₁":
+                break
+            page.keyboard.press("ArrowDown")
+        page.keyboard.press("Enter")
+        expect(page.get_by_label("Résultat").first).to_have_value("2T₁")
+        tab_to(lab, "Ma formule")
         page.keyboard.type("m1*lG1^2*th1d^2")
         page.keyboard.press("Enter")
         verdict = page.get_by_test_id("check-verdict")
