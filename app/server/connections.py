@@ -99,6 +99,9 @@ class GuardedH11Protocol(H11Protocol):
         super().connection_made(transport)
         address = self.client[0] if self.client else ""
         if not LIMIT.admit(address, transport):
+            # A refused connection must not count against uvicorn's concurrency limit while
+            # it closes: with a burst of them, honest requests would get uvicorn's 503.
+            self.connections.discard(self)
             transport.abort()
             return
         self._start_header_timer()
