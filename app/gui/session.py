@@ -98,6 +98,11 @@ class Session:
         #: Folders the student worked in: still open when the GUI is built again (a change
         #: of language), since the browser does not tell which folders are open.
         self.open_folders: set[str] = set()
+        #: The last address the page told and this tab applied. viser runs each callback in a
+        #: thread of its pool, so a callback queued for an earlier address can run after a
+        #: later one, and it reads the channel's current text: that text, applied again after
+        #: the student moved on, would undo the move.
+        self.address_applied: str | None = None
         self.lock = threading.RLock()
         self.ranges = address.display_ranges()
         self.quiet = Quiet()
@@ -292,6 +297,9 @@ class Session:
         if not isinstance(text, str) or not text:
             return
         with self.lock:
+            if text == self.address_applied:
+                return
+            self.address_applied = text
             read = address.read(text, self.state)
             if read.corrections:
                 lang = read.state.lang

@@ -626,15 +626,10 @@ def test_a_hostile_address_through_the_page_channel_is_clamped(lab: LabServer) -
             readout = tab.html("readout-q") or ""
             assert "<img" not in readout and "onerror" not in readout
             assert any("Adresse" in str(n) or "Address" in str(n) for n in tab.notifications)
-            # Still a working tab. In a full run (not alone) the first move after the
-            # addresses was lost twice; until that is explained (an open issue), a second
-            # move is sent if the first is not shown, and the test still requires one.
-            for _attempt in range(2):
-                await tab.move(THETA1, 12.0 + _attempt)
-                if await tab.wait_until(lambda a=_attempt: tab.theta1() == 12.0 + a, WAIT):
-                    break
-            else:
-                raise AssertionError(f"no move applied: {tab.html('readout-q')}")
+            # Still a working tab: the first move after the addresses is applied (a late
+            # callback for an address already applied must not undo it).
+            await tab.move(THETA1, 12.0)
+            assert await tab.wait_until(lambda: tab.theta1() == 12.0, WAIT), tab.html("readout-q")
             never_instructor(tab)
             honest.unchanged()
             assert lab.alive() and lab.health() == 200
