@@ -54,13 +54,15 @@ from content import LANGUAGES
 
 #: SCARA Lab's scripts in the page, run before viser's bundle (which starts at
 #: DOMContentLoaded): the 3-D canvas's quality on software WebGL, arrow keys on a slider
-#: kept from viser's camera controls, the address, a number field left with text, names and
-#: announcements for a keyboard and a screen reader; and first the connection (an address
-#: with a fragment, "reconnecting").
+#: kept from viser's camera controls, the hidden inputs by which the page tells the server
+#: something (``channel.js``, before the two that use it), the address, a number field left
+#: with text, names and announcements for a keyboard and a screen reader; and first the
+#: connection (an address with a fragment, "reconnecting").
 PAGE_SCRIPTS = (
     "static/connection.js",
     "static/render_quality.js",
     "static/slider_keys.js",
+    "static/channel.js",
     "static/address.js",
     "static/number_guard.js",
     "static/a11y.js",
@@ -74,6 +76,7 @@ def viser_client_html() -> str:
     scripts (:data:`PAGE_SCRIPTS`: ``connection.js``, a URL with a fragment connects and a
     lost connection says "reconnecting"; ``render_quality.js``, a lighter canvas where WebGL is
     software; ``slider_keys.js``, an arrow key on a slider does not turn the camera;
+    ``channel.js``, the hidden text inputs that the next two type into;
     ``address.js``, the address follows the tab's state; ``number_guard.js``, a number field
     left with text that is not a number gets its value back, and the tab a notice;
     ``a11y.js``, names, keyboard and screen reader), and SCARA Lab's CSS

@@ -11,31 +11,10 @@
 //   app.values.address.read (numbers only, clamped; never evaluated).
 (() => {
   const CHANNEL = "scara-lab-address";
+  const { input: channelInput, type: send, watch } = window.scaraChannel;
   let session = null; // the session we have told our address
   let waitUntil = 0; // after telling it, leave the address alone until it answers...
   let stale = null; // ...with another address than the one it had
-
-  function channelInput() {
-    for (const label of document.querySelectorAll("label")) {
-      if (label.textContent.trim() !== CHANNEL) continue;
-      let row = label;
-      while (row.parentElement && !row.querySelector("input")) row = row.parentElement;
-      const box = row.parentElement || row;
-      // Out of sight, and kept so (React may rewrite the style). Only when not yet so: a
-      // write of the same value is still a change of the page.
-      if (!box.hidden) box.hidden = true;
-      if (box.style.display !== "none") box.style.display = "none";
-      if (box.getAttribute("aria-hidden") !== "true") box.setAttribute("aria-hidden", "true");
-      return row.querySelector("input");
-    }
-    return null;
-  }
-
-  function send(input, text) {
-    const setter = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
-    setter.call(input, text);
-    input.dispatchEvent(new Event("input", { bubbles: true }));
-  }
 
   // The address without its quality=… (the page's own setting, not the tab's state).
   function withoutQuality(search) {
@@ -49,11 +28,11 @@
   function sync() {
     const readout = document.querySelector("[data-scara-url]");
     if (!readout) return;
-    channelInput(); // keep the channel hidden
+    channelInput(CHANNEL); // keep the channel hidden
     const url = readout.getAttribute("data-scara-url") || "";
     const id = readout.getAttribute("data-scara-session");
     if (id !== session) {
-      const input = channelInput();
+      const input = channelInput(CHANNEL);
       if (!input) return; // its GUI is still arriving
       session = id;
       const query = withoutQuality(window.location.search);
@@ -82,22 +61,10 @@
     }
   }
 
-  let pending = false;
-  const observer = new MutationObserver(() => {
-    if (pending) return;
-    pending = true;
-    requestAnimationFrame(() => {
-      pending = false;
-      sync();
-    });
+  watch(sync, {
+    subtree: true,
+    childList: true,
+    attributes: true,
+    attributeFilter: ["data-scara-url"],
   });
-  const start = () =>
-    observer.observe(document.body, {
-      subtree: true,
-      childList: true,
-      attributes: true,
-      attributeFilter: ["data-scara-url"],
-    });
-  if (document.body) start();
-  else document.addEventListener("DOMContentLoaded", start);
 })();

@@ -4,31 +4,13 @@
 // "scara-lab-invalid"; it only ever names one of the tab's own fields).
 (() => {
   const CHANNEL = "scara-lab-invalid";
+  const { input: channelInput, type, watch } = window.scaraChannel;
   const NUMBER = /^\s*[-+\u2212]?(\d+([.,]\d*)?|[.,]\d+)(e[-+]?\d+)?\s*$/i;
   const last = new WeakMap(); // the value each field had when it got the focus
   let told = 0;
 
   const isNumberField = (el) =>
     el instanceof HTMLInputElement && el.classList.contains("mantine-NumberInput-input");
-
-  function channelInput() {
-    for (const label of document.querySelectorAll("label")) {
-      if (label.textContent.trim() !== CHANNEL) continue;
-      let row = label;
-      while (row.parentElement && !row.querySelector("input")) row = row.parentElement;
-      const box = row.parentElement || row;
-      if (!box.hidden) box.hidden = true;
-      if (box.style.display !== "none") box.style.display = "none";
-      return row.querySelector("input");
-    }
-    return null;
-  }
-
-  function type(input, text) {
-    const setter = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
-    setter.call(input, text);
-    input.dispatchEvent(new Event("input", { bubbles: true }));
-  }
 
   // The label of a field: the <label> of its row (a slider's number box sits beside it).
   function labelOf(input) {
@@ -50,24 +32,13 @@
     }
     const previous = last.get(input);
     if (previous !== undefined && NUMBER.test(previous)) type(input, previous);
-    const channel = channelInput();
+    const channel = channelInput(CHANNEL);
     const label = labelOf(input);
     if (channel && label) type(channel, `${label.slice(0, 80)}#${++told}`);
   }
 
   // Keep the channel out of sight from the moment it arrives (React may rewrite its style).
-  let pending = false;
-  const observer = new MutationObserver(() => {
-    if (pending) return;
-    pending = true;
-    requestAnimationFrame(() => {
-      pending = false;
-      channelInput();
-    });
-  });
-  const start = () => observer.observe(document.body, { subtree: true, childList: true });
-  if (document.body) start();
-  else document.addEventListener("DOMContentLoaded", start);
+  watch(() => channelInput(CHANNEL), { subtree: true, childList: true });
 
   document.addEventListener(
     "focusin",

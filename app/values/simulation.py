@@ -6,11 +6,13 @@ tab all call :func:`simulate`. The numbers come from :mod:`models.simulation.sce
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from pydantic import BaseModel
 
 from app.requests import MAX_STEPS, SimulateRequest
 from models.simulation import scenarios
@@ -47,6 +49,76 @@ def _check_steps(step: float, duration: float, fixed: bool) -> None:
         )
 
 
+def _duration(request: SimulateRequest) -> float:
+    """The simulated time (s) the request asks, or the default."""
+    return request.duration if request.duration is not None else DEFAULT_DURATION
+
+
+def _fields(given: BaseModel | None, defaults: Any) -> dict[str, Any]:
+    """A scenario's fields as the request gives them, else their defaults (a dataclass of
+    :mod:`models.simulation.inputs`, whose fields the request's model repeats by name)."""
+    return given.model_dump() if given is not None else dataclasses.asdict(defaults)
+
+
+def _fixed_step_only(request: SimulateRequest, why: str) -> None:
+    """A scenario that runs at a fixed step takes no other method than rk4."""
+    if request.method not in (None, "rk4"):
+        raise FieldError("method", f"method: {why} at a fixed step (rk4)")
+
+
+def _free(request: SimulateRequest, options: Options) -> dict[str, Any]:
+    """No effort: the arm falls and swings from ``q0``, ``qd0``."""
+    _check_steps(options.step, _duration(request), options.method == "rk4")
+    return scenarios.free(request.q0, request.qd0, _duration(request), options)
+
+
+def _torque(request: SimulateRequest, options: Options) -> dict[str, Any]:
+    """A step or pulse of effort on one joint (``request.torque``)."""
+    _check_steps(options.step, _duration(request), options.method == "rk4")
+    effort = _fields(request.torque, TORQUE)
+    return scenarios.torque(request.q0, request.qd0, _duration(request), **effort, options=options)
+
+
+def _control(request: SimulateRequest, options: Options) -> dict[str, Any]:
+    """The cycle tracked by a controller (``request.control``), at a fixed step."""
+    _fixed_step_only(request, "the control scenario runs its controller")
+    _check_steps(options.step, request.duration or 1.0, True)
+    gains = _fields(request.control, CONTROL)
+    return scenarios.control(request.duration, **gains, options=options)
+
+
+def _statics(request: SimulateRequest, options: Options) -> dict[str, Any]:
+    """The torques that hold ``q0`` against gravity and a wrench (``request.statics``)."""
+    st = request.statics or STATICS
+    return scenarios.statics(request.q0, st.force, st.moment, params=options.params)
+
+
+def _resolved_rate(request: SimulateRequest, options: Options) -> dict[str, Any]:
+    """E driven at a velocity command (``request.resolved_rate``), at a fixed step."""
+    _fixed_step_only(request, "resolved rate integrates its joint rates")
+    _check_steps(options.step, _duration(request), True)
+    rr = request.resolved_rate or RESOLVED_RATE
+    return scenarios.resolved_rate(
+        request.q0,
+        rr.velocity,
+        _duration(request),
+        samples=request.samples,
+        params=options.params,
+        step=options.step,
+        budget=options.budget,
+    )
+
+
+#: How each scenario of a request is run (its fields, checked, to the model's function).
+_RUNS: dict[str, Callable[[SimulateRequest, Options], dict[str, Any]]] = {
+    "free": _free,
+    "torque": _torque,
+    "control": _control,
+    "statics": _statics,
+    "resolved_rate": _resolved_rate,
+}
+
+
 def simulate(
     request: SimulateRequest,
     should_stop: Callable[[], bool] | None = None,
@@ -68,74 +140,19 @@ def simulate(
         (a ``ValueError``) naming the field it is about (``.field``).
     """
     budget = Budget(cpu_seconds, should_stop=should_stop, wall_seconds=wall_seconds)
-    params = request.params.overrides() if request.params else None
-    duration = request.duration if request.duration is not None else DEFAULT_DURATION
-    method = request.method
-    scenario = request.scenario
-    step = request.step or DEFAULT_STEP
     options = Options(
         samples=request.samples,
-        params=params,
-        method=method or "DOP853",
+        params=request.params.overrides() if request.params else None,
+        method=request.method or "DOP853",
         rtol=request.rtol,
         atol=request.atol,
-        step=step,
+        step=request.step or DEFAULT_STEP,
         stops=request.stops,
         budget=budget,
     )
-    if scenario in ("free", "torque"):
-        _check_steps(step, duration, options.method == "rk4")
-        if scenario == "free":
-            out = scenarios.free(request.q0, request.qd0, duration, options)
-        else:
-            t = request.torque or TORQUE
-            out = scenarios.torque(
-                request.q0,
-                request.qd0,
-                duration,
-                joint=t.joint,
-                profile=t.profile,
-                amplitude=t.amplitude,
-                start=t.start,
-                width=t.width,
-                options=options,
-            )
-    elif scenario == "control":
-        if method not in (None, "rk4"):
-            raise FieldError(
-                "method", "method: the control scenario runs its controller at a fixed step (rk4)"
-            )
-        c = request.control or CONTROL
-        _check_steps(step, request.duration or 1.0, True)
-        out = scenarios.control(
-            request.duration,
-            controller=c.controller,
-            bandwidth=c.bandwidth,
-            damping=c.damping,
-            payload=c.payload,
-            options=options,
-        )
-    elif scenario == "statics":
-        st = request.statics or STATICS
-        out = scenarios.statics(request.q0, st.force, st.moment, params=params)
-    else:
-        if method not in (None, "rk4"):
-            raise FieldError(
-                "method", "method: resolved rate integrates its joint rates at a fixed step (rk4)"
-            )
-        _check_steps(step, duration, True)
-        rr = request.resolved_rate or RESOLVED_RATE
-        out = scenarios.resolved_rate(
-            request.q0,
-            rr.velocity,
-            duration,
-            samples=request.samples,
-            params=params,
-            step=step,
-            budget=budget,
-        )
+    out = _RUNS[request.scenario](request, options)
     result = _plain(out)
-    result["scenario"] = scenario
+    result["scenario"] = request.scenario
     result["units"] = UNITS
     result["budget"] = {
         "cpu_seconds": cpu_seconds,
