@@ -275,11 +275,7 @@ def _response(
             )
             response["consistent"] = bool(result.get("consistent"))
     elif status == "invalid":
-        error = result.get("error") or {}
-        kind_ = str(error.get("kind", "not_text"))
-        if kind_ not in texts.error_kinds():
-            kind_ = "not_text"
-        data = {str(k): str(v) for k, v in (error.get("data") or {}).items()}
+        kind_, data = _error_of(result)
         sentence = texts.error_sentence(kind_, data, lang)
         response["message"] = texts.status_message("invalid", lang, TIMEOUT_S)
         # Plain text in the asked language, like every field of the JSON (its reader escapes
@@ -293,6 +289,27 @@ def _response(
     else:
         response["message"] = texts.status_message("error", lang, TIMEOUT_S)
     return response
+
+
+def _error_of(answer: dict[str, Any]) -> tuple[str, dict[str, str]]:
+    """Why a worker did not read an answer (or an entry of a whole).
+
+    Parameters
+    ----------
+    answer : the worker's ``"invalid"`` answer, with its ``error``.
+
+    Returns
+    -------
+    kind : str
+        The error's kind, one of :func:`app.check.texts.error_kinds` (else ``"not_text"``).
+    data : dict
+        The error's values, as text.
+    """
+    error = answer.get("error") or {}
+    kind = str(error.get("kind", "not_text"))
+    if kind not in texts.error_kinds():
+        kind = "not_text"
+    return kind, {str(k): str(v) for k, v in (error.get("data") or {}).items()}
 
 
 def _cell(cell: dict[str, Any], lang: str) -> dict[str, Any]:
@@ -318,11 +335,7 @@ def _cell(cell: dict[str, Any], lang: str) -> dict[str, Any]:
         ]
         out["echo"] = {k: (cell.get("echo") or {}).get(k) for k in ("latex", "mathml")}
     elif status == "invalid":
-        error = cell.get("error") or {}
-        kind = str(error.get("kind", "not_text"))
-        if kind not in texts.error_kinds():
-            kind = "not_text"
-        data = {str(k): str(v) for k, v in (error.get("data") or {}).items()}
+        kind, data = _error_of(cell)
         out["status"] = "invalid"
         out["hints"] = [{"code": f"error.{kind}", **texts.error_sentence(kind, data, lang)}]
     return out

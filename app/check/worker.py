@@ -53,6 +53,31 @@ def _invalid(exc: NotationError) -> dict[str, Any]:
     }
 
 
+#: What reading or comparing an answer may raise: an answer the notation refuses, or one too
+#: large to work out (memory, depth, a number beyond floats).
+UNREADABLE = (NotationError, MemoryError, RecursionError, OverflowError)
+
+
+def _refused(exc: BaseException) -> dict[str, Any]:
+    """The worker's answer to an answer that could not be read or compared.
+
+    Parameters
+    ----------
+    exc : one of :data:`UNREADABLE`.
+
+    Returns
+    -------
+    dict
+        ``status`` ``"invalid"``: the notation's error, or ``too_complex``.
+    """
+    if isinstance(exc, NotationError):
+        return _invalid(exc)
+    return {
+        "status": "invalid",
+        "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
+    }
+
+
 def _issues(issues: Any) -> list[dict[str, Any]]:
     out = []
     for issue in issues:
@@ -69,13 +94,8 @@ def job_check_whole(
     """Read, check, render a whole matrix or vector: a grid of entries' verdicts."""
     try:
         result = ac.check_whole(quantity, answer, own or None)
-    except NotationError as exc:
-        return _invalid(exc)
-    except (MemoryError, RecursionError, OverflowError) as exc:
-        return {
-            "status": "invalid",
-            "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
-        }
+    except UNREADABLE as exc:
+        return _refused(exc)
     grid = []
     for row in result.grid:
         cells = []
@@ -119,13 +139,8 @@ def job_check_condition(entry: ac.Quantity, text: Any) -> dict[str, Any]:
             shown: Any = sp.Symbol(f"{got[0]} \\times {got[1]}")
         else:
             shown, result = conditions.check_set(entry, text)
-    except NotationError as exc:
-        return _invalid(exc)
-    except (MemoryError, RecursionError, OverflowError) as exc:
-        return {
-            "status": "invalid",
-            "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
-        }
+    except UNREADABLE as exc:
+        return _refused(exc)
     return {
         "status": "checked",
         "verdict": result.verdict,
@@ -145,28 +160,13 @@ def job_check(quantity: str, text: Any, own_texts: dict[str, Any] | None = None)
         return job_check_condition(entry, text)
     try:
         expr, result = ac.check_text(quantity, text, own_values(own_texts))
-    except NotationError as exc:
-        data = {key: str(value) for key, value in exc.data.items()}
-        return {
-            "status": "invalid",
-            "error": {"kind": exc.kind, "data": data, "message": exc.message("en")},
-        }
-    except (MemoryError, RecursionError, OverflowError) as exc:
-        return {
-            "status": "invalid",
-            "error": {"kind": "too_complex", "data": {}, "message": type(exc).__name__},
-        }
-    issues = []
-    for issue in result.issues:
-        try:
-            issues.append(render.render_issue(issue))
-        except Exception:  # a hint that cannot be printed is still named
-            issues.append({"code": issue.code, "template": issue.code, "values": {}})
+    except UNREADABLE as exc:
+        return _refused(exc)
     return {
         "status": "checked",
         "verdict": result.verdict,
         "exact": result.exact,
-        "issues": issues,
+        "issues": _issues(result.issues),
         "echo": render.echo(_as_written(quantity, text, expr)),
     }
 
