@@ -21,7 +21,7 @@ True
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import lru_cache
 from typing import Any
 
@@ -54,9 +54,13 @@ class DHTableRow:
 
     def cell(self, key: str) -> str:
         """The cell of column ``key`` (``"i"`` gives the row number as text)."""
-        if key not in {"i", "alpha", "a", "theta", "d", "q_represented"}:
+        if key not in _ROW_KEYS:
             raise KeyError(key)
         return str(getattr(self, key))
+
+
+#: The fields of a row, which are also its keys in ``content/`` and its columns' keys.
+_ROW_KEYS: tuple[str, ...] = tuple(f.name for f in fields(DHTableRow))
 
 
 @dataclass(frozen=True)
@@ -228,17 +232,7 @@ def _paragraphs(text: str) -> tuple[str, ...]:
 def _dh_table(data: dict[str, Any]) -> DHTable:
     return DHTable(
         columns=tuple(DHColumn(key=c["key"], label=c["label"]) for c in data["columns"]),
-        rows=tuple(
-            DHTableRow(
-                i=r["i"],
-                alpha=r["alpha"],
-                a=r["a"],
-                theta=r["theta"],
-                d=r["d"],
-                q_represented=r["q_represented"],
-            )
-            for r in data["row"]
-        ),
+        rows=tuple(DHTableRow(**{key: r[key] for key in _ROW_KEYS}) for r in data["row"]),
     )
 
 

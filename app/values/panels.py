@@ -143,33 +143,25 @@ def typeset_formulas(theta3: str = "0") -> dict[str, Any]:
     """Every derived formula, typeset afresh (LaTeX and MathML), for one θ3 choice."""
     d: Derivation = derive(_theta3_value(theta3))
     f = typeset.formula
+
+    def labelled(*names: str) -> dict[str, Any]:
+        # The fields of the derivation whose label (LABELS) has the field's name.
+        return {name: f(getattr(d, name), LABELS[name].latex) for name in names}
+
+    course_form = r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G"
     return {
         "A": [f(a, lhs) for a, lhs in zip(d.A, _LHS_A, strict=True)],
         "A0": [f(a, lhs) for a, lhs in zip(d.A0, _LHS_A0, strict=True)],
         "A04": f(d.A04, _LHS_A0[3]),
-        "omega_4": f(d.omega_4, LABELS["omega_4"].latex),
-        "v_E": f(d.v_E, LABELS["v_E"].latex),
-        "J_R0": f(d.J_R0, LABELS["J_R0"].latex),
-        "J_R2": f(d.J_R2, LABELS["J_R2"].latex),
-        "det_J_R0": f(d.det_J_R0, LABELS["det_J_R0"].latex),
-        "det_J_R2": f(d.det_J_R2, LABELS["det_J_R2"].latex),
+        **labelled("omega_4", "v_E", "J_R0", "J_R2", "det_J_R0", "det_J_R2"),
         "singular_theta2": f(d.singular_theta2, LABELS["singular_theta2"].latex, relation=r"\in"),
         "twice_T_bodies": [
             f(e, LABELS[f"2T{i + 1}"].latex) for i, e in enumerate(d.twice_T_bodies)
         ],
         "twice_T": f(d.twice_T, LABELS["2T"].latex),
-        "H": f(d.H, LABELS["H"].latex),
-        "V": f(d.V, LABELS["V"].latex),
-        "G": f(d.G, LABELS["G"].latex),
-        "B": f(d.B, LABELS["B"].latex),
-        "C": f(d.C, LABELS["C"].latex),
+        **labelled("H", "V", "G", "B", "C"),
         "tau": [f(e, LABELS[f"tau{i + 1}"].latex) for i, e in enumerate(d.tau)],
-        "tau_course_form": {
-            "latex": r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G",
-            "mathml": typeset.mathml(
-                r"\tau = H\,\ddot{q} + B\,[\dot{q}_j^2] + C\,[\dot{q}_i\dot{q}_j] + G"
-            ),
-        },
+        "tau_course_form": {"latex": course_form, "mathml": typeset.mathml(course_form)},
     }
 
 

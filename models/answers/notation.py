@@ -186,6 +186,29 @@ class _Parser:
         if self.nodes > MAX_NODES:
             raise NotationError("too_large", limit=MAX_NODES, column=token.start + 1)
 
+    def enter(self, depth: int) -> Token:
+        """Take the token that opens a nested part (a bracket, a function, a fraction).
+
+        Parameters
+        ----------
+        depth : the nesting the part opens at.
+
+        Returns
+        -------
+        Token
+            The opening token, counted.
+
+        Raises
+        ------
+        NotationError
+            ``too_large`` past :data:`MAX_NODES`, ``too_deep`` past :data:`MAX_DEPTH`.
+        """
+        token = self.advance()
+        self.count(token)
+        if depth + 1 > MAX_DEPTH:
+            raise NotationError("too_deep", limit=MAX_DEPTH, column=token.start + 1)
+        return token
+
     def fragment(self, start: int, end: int) -> str:
         return self.text[max(0, start) : end].strip()[:40]
 
@@ -468,10 +491,7 @@ class _Parser:
         return sp.Rational(value.numerator, value.denominator)
 
     def group(self, depth: int) -> _Value:
-        opening = self.advance()
-        self.count(opening)
-        if depth + 1 > MAX_DEPTH:
-            raise NotationError("too_deep", limit=MAX_DEPTH, column=opening.start + 1)
+        opening = self.enter(depth)
         if self.tok.kind == "close":
             raise NotationError(
                 "empty_group",
@@ -501,10 +521,7 @@ class _Parser:
         )
 
     def function(self, depth: int) -> _Value:
-        func = self.advance()
-        self.count(func)
-        if depth + 1 > MAX_DEPTH:
-            raise NotationError("too_deep", limit=MAX_DEPTH, column=func.start + 1)
+        func = self.enter(depth)
         name = func.value
         power: Fraction | None = None
         token = self.tok
@@ -557,10 +574,7 @@ class _Parser:
 
     def fraction(self, depth: int) -> _Value:
         """``\\frac{a}{b}`` (also ``\\frac12``: two single digits)."""
-        frac = self.advance()
-        self.count(frac)
-        if depth + 1 > MAX_DEPTH:
-            raise NotationError("too_deep", limit=MAX_DEPTH, column=frac.start + 1)
+        frac = self.enter(depth)
         token = self.tok
         if token.kind == "num" and len(token.value) == 2 and token.value.isdigit():
             self.advance()

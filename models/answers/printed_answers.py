@@ -10,7 +10,7 @@ errata is whatever this comparison finds; nobody types it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import lru_cache
 from typing import Any
 
@@ -58,22 +58,14 @@ class Comparison:
 def printed_answers() -> tuple[PrintedAnswer, ...]:
     """Every printed answer of ``content/printed_answers.toml``, in the exercise's order."""
     data = load("printed_answers.toml")
-    out = []
-    for item in data["answer"]:
-        known = {"id", "question", "quantity", "label", "kind", "latex", "printed"}
-        out.append(
-            PrintedAnswer(
-                id=item["id"],
-                question=item["question"],
-                quantity=item["quantity"],
-                label=item["label"],
-                kind=item["kind"],
-                latex=item["latex"],
-                printed=item["printed"],
-                extra={k: v for k, v in item.items() if k not in known},
-            )
+    named = [f.name for f in fields(PrintedAnswer) if f.name != "extra"]
+    return tuple(
+        PrintedAnswer(
+            **{name: item[name] for name in named},
+            extra={k: v for k, v in item.items() if k not in named},
         )
-    return tuple(out)
+        for item in data["answer"]
+    )
 
 
 def basis_vectors(d: Derivation) -> dict[str, sp.Matrix]:
