@@ -25,6 +25,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
+from app.values.state import Joints
+
 BROADCAST_HZ = 30.0
 #: The class's budget, in tab updates per second, before any slowing down (see
 #: :func:`round_plan`). The shared arm goes to every tab of the class at once: it is
@@ -66,12 +68,7 @@ class Member(Protocol):
     peer: str
 
     def receive_pose(
-        self,
-        q: tuple[float, ...],
-        qd: tuple[float, ...],
-        qdd: tuple[float, ...],
-        readout: bool = True,
-        live: bool = True,
+        self, q: Joints, qd: Joints, qdd: Joints, readout: bool = True, live: bool = True
     ) -> None:
         """The instructor's pose; ``readout``/``live``: also write the sliders and
         readout / the live matrices now (else keep the pose, for :meth:`flush`)."""

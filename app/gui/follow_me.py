@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 from app.gui.controls import shown
 from app.gui.scene import apply_scene, build_scene, show_frames
+from app.values.state import Joints
 from app.values.units import to_display
 
 if TYPE_CHECKING:
@@ -83,12 +84,7 @@ class FollowMe:
 
     # ---- the student's side -----------------------------------------------------------------
     def receive_pose(
-        self,
-        q: tuple[float, ...],
-        qd: tuple[float, ...],
-        qdd: tuple[float, ...],
-        readout: bool = True,
-        live: bool = True,
+        self, q: Joints, qd: Joints, qdd: Joints, readout: bool = True, live: bool = True
     ) -> None:
         """The instructor's pose. The classroom says whether it is also written into the
         sliders and the readout (``readout``) and the live matrices (``live``)."""

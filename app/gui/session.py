@@ -61,7 +61,7 @@ from app.html import render
 from app.i18n import t
 from app.values import address
 from app.values.panels import panel_values
-from app.values.state import StudentState
+from app.values.state import Joints, StudentState
 from app.values.units import to_display, to_si
 from models.numeric.validate import resolve_params
 
@@ -384,12 +384,7 @@ class Session:
         self.follow_me.broadcast_pose()
 
     def receive_pose(
-        self,
-        q: tuple[float, ...],
-        qd: tuple[float, ...],
-        qdd: tuple[float, ...],
-        readout: bool = True,
-        live: bool = True,
+        self, q: Joints, qd: Joints, qdd: Joints, readout: bool = True, live: bool = True
     ) -> None:
         self.follow_me.receive_pose(q, qd, qdd, readout=readout, live=live)
 

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from typing import TypeAlias
 
 ZERO4: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+#: A value per joint: θ1, θ2 (rad), d3 (m), θ4 (rad), or their rates (SI).
+Joints: TypeAlias = tuple[float, ...]
 
 #: The two choices of the constant DH angle θ3 the exercise's NB discusses.
 THETA3_CHOICES: tuple[str, ...] = ("0", "pi/2")
