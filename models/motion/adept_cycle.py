@@ -2,7 +2,7 @@
 place point Q, and back the same way; each pose with its joint values by the inverse
 geometric model (one elbow throughout).
 
->>> [w.name for w in cycle_waypoints()][:3]
+>>> [w.name for w in cycle_waypoints(ADEPT_CYCLE)][:3]
 ['pick', 'above pick', 'above place']
 """
 
@@ -21,6 +21,36 @@ PICK: tuple[float, float, float] = (0.400, -0.1525, -0.170)
 LIFT = 0.025
 ACROSS = 0.305
 DIRECTION: tuple[float, float] = (0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class Cycle:
+    """Where the Adept cycle goes: P, P + lift, Q + lift, Q and back, Q = P + across · direction.
+
+    Attributes
+    ----------
+    pick : sequence of 3 floats
+        The pick point P (m, in R0), where the cycle starts and ends at rest.
+    lift, across : float
+        The vertical lift (m) at both ends and the horizontal distance P → Q (m).
+    direction : sequence of 2 floats
+        The direction of P → Q in R0's xy (normalised where it is used).
+    phi : float
+        The gripper angle in R0 (rad), held at every waypoint.
+    elbow : str
+        ``"right"`` (θ2 ≥ 0) or ``"left"``, used for every waypoint.
+    """
+
+    pick: Sequence[float] = PICK
+    lift: float = LIFT
+    across: float = ACROSS
+    direction: Sequence[float] = DIRECTION
+    phi: float = 0.0
+    elbow: str = "right"
+
+
+#: The Adept cycle of the exercise (its default P, lift, crossing and direction).
+ADEPT_CYCLE = Cycle()
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,31 +75,29 @@ def _unwrap_theta4(theta4: float, previous: float) -> float:
 
 
 def cycle_waypoints(
-    pick: Sequence[float] = PICK,
-    lift: float = LIFT,
-    across: float = ACROSS,
-    direction: Sequence[float] = DIRECTION,
-    phi: float = 0.0,
-    elbow: str = "right",
-    params: Mapping[str, float] | None = None,
+    cycle: Cycle = ADEPT_CYCLE, params: Mapping[str, float] | None = None
 ) -> tuple[Waypoint, ...]:
     """The seven poses of the Adept cycle and their joint values (one elbow throughout).
 
-    P, P + lift, Q + lift, Q, Q + lift, P + lift, P, with Q = P + across · direction
-    (``direction`` is normalised). Raises ValueError, with the inverse geometric
-    model's reason, if a pose is out of reach or outside the chosen elbow's limits.
+    P, P + lift, Q + lift, Q, Q + lift, P + lift, P (:class:`Cycle`), their joint values by
+    the inverse geometric model with ``params`` (overrides of the robot's parameters).
+    Raises ValueError, with the inverse geometric model's reason, if a pose is out of reach
+    or outside the chosen elbow's limits.
     """
+    elbow, lift, across, phi = cycle.elbow, cycle.lift, cycle.across, cycle.phi
     if elbow not in ELBOWS:
         raise ValueError(f"elbow: expected one of {ELBOWS}, got {elbow!r}")
     if not (math.isfinite(lift) and lift > 0):
         raise ValueError(f"lift: expected a positive distance (m), got {lift!r}")
     if not (math.isfinite(across) and across > 0):
         raise ValueError(f"across: expected a positive distance (m), got {across!r}")
-    px, py, pz = (float(v) for v in pick)
-    dx, dy = (float(v) for v in direction)
+    px, py, pz = (float(v) for v in cycle.pick)
+    dx, dy = (float(v) for v in cycle.direction)
     norm = math.hypot(dx, dy)
     if not (math.isfinite(norm) and norm > 0):
-        raise ValueError(f"direction: expected a non-zero horizontal vector, got {direction!r}")
+        raise ValueError(
+            f"direction: expected a non-zero horizontal vector, got {cycle.direction!r}"
+        )
     qx, qy = px + across * dx / norm, py + across * dy / norm
     up = pz + lift
     poses = (

@@ -50,7 +50,7 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from models.motion.adept_cycle import ACROSS, DIRECTION, LIFT, PICK, Waypoint, cycle_waypoints
+from models.motion.adept_cycle import ADEPT_CYCLE, Cycle, Waypoint, cycle_waypoints
 from models.motion.quintic import (
     LIMIT_FRACTION,
     MAX_ACCELERATION,
@@ -294,12 +294,7 @@ _SEGMENT_NAMES = (
 
 
 def plan_pick_and_place(
-    pick: Sequence[float] = PICK,
-    lift: float = LIFT,
-    across: float = ACROSS,
-    direction: Sequence[float] = DIRECTION,
-    phi: float = 0.0,
-    elbow: str = "right",
+    cycle: Cycle = ADEPT_CYCLE,
     dt: float = 0.002,
     params: Mapping[str, float] | None = None,
     max_speed: Sequence[float] = MAX_SPEED,
@@ -310,16 +305,8 @@ def plan_pick_and_place(
 
     Parameters
     ----------
-    pick : sequence of 3 floats
-        The pick point P (m, in R0), where the cycle starts and ends at rest.
-    lift, across : float
-        The vertical lift (m) at both ends and the horizontal distance P → Q (m).
-    direction : sequence of 2 floats
-        The direction of P → Q in R0's xy (normalised here).
-    phi : float
-        The gripper angle in R0 (rad), held at every waypoint.
-    elbow : str
-        ``"right"`` (θ2 ≥ 0) or ``"left"``, used for every waypoint.
+    cycle : Cycle
+        Where the cycle goes (P, lift, crossing, direction, gripper angle, elbow).
     dt : float
         The largest sample step (s).
     params : mapping, optional
@@ -342,7 +329,7 @@ def plan_pick_and_place(
         if len(values) != 4 or not all(math.isfinite(v) and v > 0 for v in values):
             raise ValueError(f"{name}: expected 4 positive numbers, got {values!r}")
     resolved = resolve_params(params)
-    waypoints = cycle_waypoints(pick, lift, across, direction, phi, elbow, resolved)
+    waypoints = cycle_waypoints(cycle, resolved)
     segments: list[Segment] = []
     t0 = 0.0
     for name, a, b in zip(_SEGMENT_NAMES, waypoints[:-1], waypoints[1:], strict=True):
@@ -351,7 +338,9 @@ def plan_pick_and_place(
             raise ValueError(f"{name}: the two waypoints have the same joint values")
         segments.append(Segment(name, a, b, t0, duration))
         t0 = t0 + duration
-    return _sample(tuple(segments), waypoints, elbow, dt, resolved, speeds, accelerations, fraction)
+    return _sample(
+        tuple(segments), waypoints, cycle.elbow, dt, resolved, speeds, accelerations, fraction
+    )
 
 
 def _sample(

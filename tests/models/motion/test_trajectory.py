@@ -10,7 +10,7 @@ import pytest
 import models.motion.trajectory as trajectory_module
 from models import evaluate, evaluate_batch
 from models.derivation.robot import DEFAULT_PARAMS, JOINTS
-from models.motion.adept_cycle import ACROSS, LIFT, PICK
+from models.motion.adept_cycle import ACROSS, LIFT, PICK, Cycle
 from models.motion.quintic import LIMIT_FRACTION, MAX_ACCELERATION, MAX_SPEED, quintic_duration
 from models.motion.trajectory import plan_pick_and_place, sample_cycle
 
@@ -27,7 +27,7 @@ def cycle():
 
 #: A crossing away from the symmetric default, so that θ2 moves as well and the
 #: centrifugal and Coriolis terms do work (in the default cycle θ2 is constant).
-OBLIQUE = {"pick": (0.22, -0.30, -0.17), "direction": (1.0, 0.8)}
+OBLIQUE = Cycle(pick=(0.22, -0.30, -0.17), direction=(1.0, 0.8))
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +42,7 @@ def fine_any(request, fine):
     """The default cycle and the oblique one, finely sampled, with their plot data."""
     if request.param == "centred":
         return fine
-    c = plan_pick_and_place(dt=1e-4, **OBLIQUE)
+    c = plan_pick_and_place(OBLIQUE, dt=1e-4)
     return c, c.evaluate()
 
 
@@ -251,20 +251,25 @@ def test_energy_balance_mid_segment_where_the_kinetic_energy_peaks(fine_any):
 
 def test_unreachable_picks_give_the_reason():
     with pytest.raises(ValueError, match=r"out of reach: .* beyond a1 \+ a2"):
-        plan_pick_and_place(pick=(0.7, 0.0, -0.17))
+        plan_pick_and_place(Cycle(pick=(0.7, 0.0, -0.17)))
     with pytest.raises(ValueError, match=r"out of reach: .* inside \|a1 - a2\|"):
-        plan_pick_and_place(pick=(0.02, -0.01, -0.17), across=0.02, direction=(1, 0))
+        plan_pick_and_place(Cycle(pick=(0.02, -0.01, -0.17), across=0.02, direction=(1, 0)))
     with pytest.raises(ValueError, match="d3"):
-        plan_pick_and_place(pick=(0.4, -0.15, 0.0))  # above the top of the stroke
+        plan_pick_and_place(Cycle(pick=(0.4, -0.15, 0.0)))  # above the top of the stroke
     with pytest.raises(ValueError, match=r"above place at .*: the right elbow .*theta1"):
-        plan_pick_and_place(pick=(0.3, -0.3, -0.17), direction=(-1, 0), across=0.6)
-    for bad in ({"elbow": "up"}, {"lift": 0.0}, {"dt": 0.0}, {"fraction": 1.5}):
+        plan_pick_and_place(Cycle(pick=(0.3, -0.3, -0.17), direction=(-1, 0), across=0.6))
+    for cycle in (Cycle(elbow="up"), Cycle(lift=0.0)):
+        with pytest.raises(ValueError):
+            plan_pick_and_place(cycle)
+    for bad in ({"dt": 0.0}, {"fraction": 1.5}):
         with pytest.raises(ValueError):
             plan_pick_and_place(**bad)
 
 
 def test_the_left_elbow_mirrors_the_right(cycle):
-    left = plan_pick_and_place(elbow="left", pick=(0.4, 0.1525, -0.17), direction=(0, -1), dt=0.001)
+    left = plan_pick_and_place(
+        Cycle(elbow="left", pick=(0.4, 0.1525, -0.17), direction=(0, -1)), dt=0.001
+    )
     assert all(w.q[1] < 0 for w in left.waypoints)
     assert math.isclose(left.cycle_time, cycle.cycle_time, rel_tol=1e-12)
     assert np.allclose(left.q[:, 0], -cycle.q[:, 0]) and np.allclose(left.q[:, 1], -cycle.q[:, 1])
