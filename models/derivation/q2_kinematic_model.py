@@ -41,6 +41,22 @@ def reduced(jacobian: sp.Matrix) -> sp.Matrix:
     return jacobian.extract(list(REDUCED_ROWS), list(range(4)))
 
 
+def reduced_determinant(jacobian: sp.Matrix) -> sp.Expr:
+    """The determinant of :func:`reduced` ``(jacobian)``, simplified and factored.
+
+    Parameters
+    ----------
+    jacobian : Matrix shape(6, 4)
+        The Jacobian at E, in any frame.
+
+    Returns
+    -------
+    Expr
+        ``det`` of its rows vx, vy, vz, ωz (zero where the arm is singular).
+    """
+    return sp.factor(sp.simplify(reduced(jacobian).det()))
+
+
 def singular_set(determinant: sp.Expr) -> sp.Set:
     """Values of θ2 in [-π, π] where the determinant vanishes."""
     return sp.solveset(determinant, s.theta2, sp.Interval(-sp.pi, sp.pi))
