@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from pydantic import BaseModel
@@ -17,9 +17,19 @@ from pydantic import BaseModel
 from app.requests import MAX_STEPS, SimulateRequest
 from models.simulation import scenarios
 from models.simulation.budget import DEFAULT_CPU_SECONDS, DEFAULT_WALL_SECONDS, Budget
-from models.simulation.inputs import CONTROL, DEFAULT_DURATION, RESOLVED_RATE, STATICS, TORQUE
+from models.simulation.inputs import (
+    CONTROL,
+    DEFAULT_DURATION,
+    RESOLVED_RATE,
+    STATICS,
+    TORQUE,
+    ControlDefaults,
+    TorqueDefaults,
+)
 from models.simulation.inputs import FieldError as FieldError
 from models.simulation.integrators import DEFAULT_STEP, Options
+
+_Settings = TypeVar("_Settings", TorqueDefaults, ControlDefaults)
 
 
 def _plain(value: Any) -> Any:
@@ -54,10 +64,10 @@ def _duration(request: SimulateRequest) -> float:
     return request.duration if request.duration is not None else DEFAULT_DURATION
 
 
-def _fields(given: BaseModel | None, defaults: Any) -> dict[str, Any]:
-    """A scenario's fields as the request gives them, else their defaults (a dataclass of
-    :mod:`models.simulation.inputs`, whose fields the request's model repeats by name)."""
-    return given.model_dump() if given is not None else dataclasses.asdict(defaults)
+def _given(given: BaseModel | None, defaults: _Settings) -> _Settings:
+    """A scenario's settings: ``defaults`` (a dataclass of :mod:`models.simulation.inputs`)
+    with the fields the request gives (its model has the dataclass's fields, by name)."""
+    return defaults if given is None else dataclasses.replace(defaults, **given.model_dump())
 
 
 def _fixed_step_only(request: SimulateRequest, why: str) -> None:
@@ -75,16 +85,15 @@ def _free(request: SimulateRequest, options: Options) -> dict[str, Any]:
 def _torque(request: SimulateRequest, options: Options) -> dict[str, Any]:
     """A step or pulse of effort on one joint (``request.torque``)."""
     _check_steps(options.step, _duration(request), options.method == "rk4")
-    effort = _fields(request.torque, TORQUE)
-    return scenarios.torque(request.q0, request.qd0, _duration(request), **effort, options=options)
+    effort = _given(request.torque, TORQUE)
+    return scenarios.torque(request.q0, request.qd0, _duration(request), effort, options)
 
 
 def _control(request: SimulateRequest, options: Options) -> dict[str, Any]:
     """The cycle tracked by a controller (``request.control``), at a fixed step."""
     _fixed_step_only(request, "the control scenario runs its controller")
     _check_steps(options.step, request.duration or 1.0, True)
-    gains = _fields(request.control, CONTROL)
-    return scenarios.control(request.duration, **gains, options=options)
+    return scenarios.control(request.duration, _given(request.control, CONTROL), options)
 
 
 def _statics(request: SimulateRequest, options: Options) -> dict[str, Any]:

@@ -36,7 +36,16 @@ from models.numeric.evaluate import evaluate, evaluate_batch
 from models.numeric.validate import param_values, resolve_params, vector4
 from models.simulation import controllers
 from models.simulation.controllers import gains
-from models.simulation.inputs import CONTROL, CONTROLLERS, PROFILES, SCENARIOS, TORQUE, FieldError
+from models.simulation.inputs import (
+    CONTROL,
+    CONTROLLERS,
+    PROFILES,
+    SCENARIOS,
+    TORQUE,
+    ControlDefaults,
+    FieldError,
+    TorqueDefaults,
+)
 from models.simulation.integrators import Options, Run, integrate
 from models.simulation.resolved_rate import resolved_rate
 from models.simulation.rk4 import dominant, stable_step, step_count
@@ -188,18 +197,16 @@ def torque(
     q0: Sequence[float],
     qd0: Sequence[float] | None = None,
     duration: float = 2.0,
-    joint: int | str = TORQUE.joint,
-    profile: str = TORQUE.profile,
-    amplitude: float = TORQUE.amplitude,
-    start: float = TORQUE.start,
-    width: float = TORQUE.width,
+    effort: TorqueDefaults = TORQUE,
     options: Options | None = None,
 ) -> dict[str, Any]:
-    """A step or pulse of effort (N·m, or N on d3) on one joint; the others react through
-    H₁₂, H₁₄, B and C."""
+    """A step or pulse of effort (N·m, or N on d3) on one joint (``effort``: which, its
+    shape, amplitude, start and width); the others react through H₁₂, H₁₄, B and C."""
     options = options or Options()
-    j = _joint(joint, "torque.joint")
-    law, breaks = torque_profile(j, profile, float(amplitude), float(start), float(width))
+    j = _joint(effort.joint, "torque.joint")
+    law, breaks = torque_profile(
+        j, effort.profile, float(effort.amplitude), float(effort.start), float(effort.width)
+    )
     qv, qdv = vector4(q0, "q0"), vector4(qd0, "qd0")
     p = param_values(options.params)
     run = integrate(law, qv, qdv, duration, p, options, breakpoints=breaks)
@@ -231,10 +238,7 @@ def _reference(plan: Any, total: float, step: float) -> Any:
 
 def control(
     duration: float | None = None,
-    controller: str = CONTROL.controller,
-    bandwidth: float = CONTROL.bandwidth,
-    damping: float = CONTROL.damping,
-    payload: float = CONTROL.payload,
+    tracking: ControlDefaults = CONTROL,
     options: Options | None = None,
 ) -> dict[str, Any]:
     """The pick-and-place cycle (:func:`models.motion.trajectory.plan_pick_and_place`)
@@ -245,7 +249,10 @@ def control(
     ``payload`` kg more on m3, which the controller does not know. Before the run, the
     loop's modes at the start pose give the longest stable step (``stable_step``); a
     longer step is run all the same, and its divergence reported with what to change.
+    ``tracking``: the controller, its bandwidth (Hz) and damping, and the payload (kg).
     """
+    controller, payload = tracking.controller, tracking.payload
+    bandwidth, damping = tracking.bandwidth, tracking.damping
     options = replace(options or Options(), method="rk4")
     controllers.check_controller(controller)
     if not (math.isfinite(payload) and 0 <= payload):

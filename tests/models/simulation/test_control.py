@@ -4,12 +4,14 @@ unit, PD with and without gravity compensation, and an error estimate that bound
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from models.derivation.robot import PARAMETERS
 from models.simulation import scenarios as sc
+from models.simulation.inputs import CONTROL
 from models.simulation.integrators import Options
 
 
@@ -17,10 +19,12 @@ from models.simulation.integrators import Options
 def runs() -> dict[str, dict]:
     quick = Options(estimate_error=False)
     return {
-        "ct": sc.control(controller="computed_torque", options=quick),
-        "pd": sc.control(controller="pd", options=quick),
-        "pd_gravity": sc.control(controller="pd_gravity", options=quick),
-        "ct_payload": sc.control(controller="computed_torque", payload=3.0, options=quick),
+        "ct": sc.control(tracking=replace(CONTROL, controller="computed_torque"), options=quick),
+        "pd": sc.control(tracking=replace(CONTROL, controller="pd"), options=quick),
+        "pd_gravity": sc.control(tracking=replace(CONTROL, controller="pd_gravity"), options=quick),
+        "ct_payload": sc.control(
+            tracking=replace(CONTROL, controller="computed_torque", payload=3.0), options=quick
+        ),
     }
 
 
@@ -65,7 +69,10 @@ def test_gravity_compensation_removes_the_offset_and_halves_the_quill_error(runs
 
 
 def test_with_an_unknown_payload_the_offset_is_the_missing_weight() -> None:
-    out = sc.control(controller="pd_gravity", payload=3.0, options=Options(estimate_error=False))
+    out = sc.control(
+        tracking=replace(CONTROL, controller="pd_gravity", payload=3.0),
+        options=Options(estimate_error=False),
+    )
     kp = out["gains"]["Kp"]
     m3 = PARAMETERS["m3"].default
     h33 = m3  # the controller's model

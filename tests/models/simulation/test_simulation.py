@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from app.requests import MAX_DURATION, MAX_SAMPLES
 from models import evaluate, evaluate_batch
 from models.derivation.robot import JOINTS
 from models.simulation import scenarios as sc
+from models.simulation.inputs import CONTROL, TORQUE
 from models.simulation.integrators import Options
 
 client = TestClient(create_app())
@@ -65,10 +67,7 @@ def test_energy_balance_with_stops_closes_the_work_and_the_energy_lost(method: s
         [0.3, 1.0, 0.1, 0.0],
         [1.5, -2.0, 0.2, 3.0],
         2.0,
-        1,
-        "step",
-        -8.0,
-        0.0,
+        replace(TORQUE, joint=1, profile="step", amplitude=-8.0, start=0.0),
         options=Options(method=method),
     )
     kinds = {c["kind"] for c in out["integration"]["contacts"]}
@@ -95,7 +94,9 @@ def test_rk4_and_dop853_agree_and_rk4_reports_its_error_estimate() -> None:
 
 
 def test_the_four_terms_sum_to_the_applied_torque_plus_the_stops_reaction() -> None:
-    out = sc.torque([0.3, 1.0, 0.1, 0.0], None, 1.0, joint=2, profile="step", amplitude=-5.0)
+    out = sc.torque(
+        [0.3, 1.0, 0.1, 0.0], None, 1.0, replace(TORQUE, joint=2, profile="step", amplitude=-5.0)
+    )
     total = sum(out["tau_terms"][k] for k in ("inertial", "centrifugal", "coriolis", "gravity"))
     np.testing.assert_allclose(total, out["tau"] + out["tau_stop"], atol=1e-8)
     on = out["t"] >= 0.1
@@ -107,9 +108,7 @@ def test_a_torque_on_joint_1_swings_joint_2_through_the_coupling() -> None:
         [0.0, 1.0, 0.1, 0.0],
         None,
         0.3,
-        joint=1,
-        profile="pulse",
-        amplitude=10.0,
+        replace(TORQUE, joint=1, profile="pulse", amplitude=10.0),
         options=Options(params={"g": 0.0}, stops=False),
     )
     assert abs(out["q"][-1, 1] - 1.0) > 1e-3  # θ2 moved without any torque of its own
@@ -120,9 +119,11 @@ def test_a_torque_on_joint_1_swings_joint_2_through_the_coupling() -> None:
 @pytest.fixture(scope="module")
 def tracking() -> dict[str, dict]:
     runs = {
-        "ct": sc.control(controller="computed_torque"),
-        "pd": sc.control(controller="pd"),
-        "ct_payload": sc.control(controller="computed_torque", payload=3.0),
+        "ct": sc.control(tracking=replace(CONTROL, controller="computed_torque")),
+        "pd": sc.control(tracking=replace(CONTROL, controller="pd")),
+        "ct_payload": sc.control(
+            tracking=replace(CONTROL, controller="computed_torque", payload=3.0)
+        ),
     }
     return runs
 
@@ -141,8 +142,13 @@ def test_an_unknown_payload_degrades_computed_torque(tracking) -> None:
 
 
 def test_higher_bandwidth_tracks_better_under_model_error() -> None:
-    low = sc.control(bandwidth=5.0, payload=3.0, options=Options(estimate_error=False))
-    high = sc.control(bandwidth=20.0, payload=3.0, options=Options(estimate_error=False))
+    low = sc.control(
+        tracking=replace(CONTROL, bandwidth=5.0, payload=3.0), options=Options(estimate_error=False)
+    )
+    high = sc.control(
+        tracking=replace(CONTROL, bandwidth=20.0, payload=3.0),
+        options=Options(estimate_error=False),
+    )
     assert np.max(high["tracking_error_max"]) < np.max(low["tracking_error_max"])
 
 
