@@ -15,6 +15,7 @@ from typing import Any, Protocol
 import viser
 
 from app.html import render
+from app.html.style import PHONE_MAX_WIDTH_PX
 from app.i18n import t
 from app.instructor.key_page import key_link_html
 from app.values.state import StudentState
@@ -25,10 +26,16 @@ from models.numeric.validate import resolve_params
 #: Width (px) of the browser's canvas at connection below which the exercise goes into the
 #: one control panel (phones, tablets), instead of a wide panel of its own on the right.
 WIDE_LAYOUT_MIN_WIDTH = 1280
-#: Below this width (px) the page is a phone's: viser's own bottom sheet holds both panels.
-PHONE_LAYOUT_MAX_WIDTH = 700
+#: Below this width (px) the page is a phone's: viser's own bottom sheet holds both panels
+#: (viser's breakpoint; the page's CSS lays the sheet out below the scene).
+PHONE_LAYOUT_MAX_WIDTH = PHONE_MAX_WIDTH_PX
 EXERCISE_PANEL_WIDTH = 640
 CONTROL_PANEL_WIDTH = 330
+#: A tablet's one column: the controls, then the exercise, read at the column's full height;
+#: wide enough for the live 4×6 C matrix, and the scene keeps more than half the screen.
+TABLET_PANEL_WIDTH = 440
+#: A phone's camera, as a share of a larger screen's distance to the arm.
+PHONE_CAMERA_DISTANCE = 0.6
 #: The label of the hidden text input by which the page tells its address (address.js).
 ADDRESS_CHANNEL = "scara-lab-address"
 #: The label of the hidden text input by which the page names a number field left with text
@@ -156,7 +163,7 @@ def build_controls(
     gui.configure_theme(show_share_button=False, control_width="medium", brand_color=(38, 110, 190))
     if not layout.phone:  # a phone keeps viser's own layout: a bottom sheet
         gui.main_panel.dock_left()
-        gui.main_panel.set_width(CONTROL_PANEL_WIDTH)
+        gui.main_panel.set_width(CONTROL_PANEL_WIDTH if layout.wide else TABLET_PANEL_WIDTH)
     # The page's h1; it carries the words of the page's accessibility script (a11y.js).
     gui.add_html(render.title_html(lang))
     if extras.classroom is not None:
@@ -178,7 +185,8 @@ def build_controls(
             s = gui.add_slider(label, min=lo, max=hi, step=step, initial_value=value)
             s.on_update(lambda _: events.slider_moved("q"))
             c.q.append(s)
-    c.qd = _rate_sliders(gui, state, events, ranges, "q̇", "qd", SPEED_LABELS, expand=True)
+    # On a phone or a tablet the exercise follows the controls: q̇ opens on request.
+    c.qd = _rate_sliders(gui, state, events, ranges, "q̇", "qd", SPEED_LABELS, expand=layout.wide)
     c.qdd = _rate_sliders(gui, state, events, ranges, "q̈", "qdd", ACC_LABELS, expand=False)
     if extras.motion is not None:
         extras.motion(gui)
@@ -236,10 +244,16 @@ def _exercise_panel(
     lang: str,
     layout: Layout,
     build: Callable[[viser.GuiApi], None] | None,
-) -> viser.PanelHandle:
-    """The exercise in a panel of its own: a wide column on the right of a wide screen;
-    below the controls on a tablet (the scene keeps most of the screen); a section of the
-    bottom sheet, open, on a phone."""
+) -> viser.PanelHandle | None:
+    """The exercise in a panel of its own: a wide column on the right of a wide screen; a
+    section of the bottom sheet, open, on a phone. On a tablet, an open folder after the
+    controls in their one column, which it fills when scrolled to (a panel docked below the
+    controls got half the column's height: a window of 330×330 px)."""
+    if not layout.wide and not layout.phone:
+        with gui.add_folder(t("exercise_panel", lang)):
+            if build is not None:
+                build(gui)
+        return None
     panel = gui.add_panel()
     with panel.add_tab(t("exercise_panel", lang)):
         if build is not None:
@@ -247,8 +261,6 @@ def _exercise_panel(
     if layout.wide:
         panel.dock_right()
         panel.set_width(EXERCISE_PANEL_WIDTH)
-    elif not layout.phone:
-        panel.dock_below(gui.main_panel)
     else:
         panel.expand()
     return panel

@@ -32,6 +32,7 @@ from app.gui.connection import Facts
 from app.gui.controls import (
     EXERCISE_PANEL_WIDTH,
     GROUPS,
+    PHONE_CAMERA_DISTANCE,
     PRESETS,
     Controls,
     Extras,
@@ -119,8 +120,13 @@ class Session:
         self.simulation = SimulationControls(self)
         self.dh_table = DHTablePanel(self)
         self.exercise = self._new_exercise_panel()
-        client.camera.position = (0.55, -1.05, 0.45)
-        client.camera.look_at = (0.3, 0.0, -0.12)
+        look_at = (0.3, 0.0, -0.12)
+        # A phone's scene is a short strip (the top 40 % of the screen): closer, the arm
+        # fills it as it fills a desktop's tall column.
+        closer = PHONE_CAMERA_DISTANCE if self.layout.phone else 1.0
+        x, y, z = (a + closer * (p - a) for a, p in zip(look_at, (0.55, -1.05, 0.45), strict=True))
+        client.camera.position = (x, y, z)
+        client.camera.look_at = look_at
         client.camera.up_direction = (0.0, 0.0, 1.0)
         # Built under the tab's lock: a control moved while the GUI is still being built
         # runs its callback once the build is over, on the complete handles.

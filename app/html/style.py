@@ -61,6 +61,14 @@ DIMMED_TEXT = "#596069"
 DANGER = "#c92a2a"
 #: The outline of the focused control.
 FOCUS = "#1c5fa8"
+#: The shade at the edge of a formula's box that scrolls sideways, where more of it lies.
+SCROLL_SHADE = "rgba(0, 0, 0, 0.28)"
+
+#: Below this width (px) viser 1.1.1 shows its controls in a bottom sheet, not in panels:
+#: Mantine's breakpoint ``xs`` (36em). The page is then a phone's (:func:`phone_css`).
+PHONE_MAX_WIDTH_PX = 576
+#: A phone's screen: the scene above, the sheet below (viser's sheet is at most 60 % high).
+PHONE_SCENE_SHARE = 40
 
 
 def page_css() -> str:
@@ -86,4 +94,50 @@ def page_css() -> str:
         "}"
         ".scara-sr-only {position: absolute; width: 1px; height: 1px; margin: -1px; "
         "padding: 0; overflow: hidden; clip: rect(0 0 0 0); white-space: nowrap; border: 0;}"
+        + scroll_cue_css()
+        + phone_css()
+    )
+
+
+def scroll_cue_css() -> str:
+    """A box marked ``scara-scrolls`` (``app/static/a11y.js``: its formula is wider than it)
+    shows a shade at each edge beyond which more of it lies: covers that scroll with the
+    content hide the shade at an end that is reached. A phone shows no scrollbar at rest."""
+    cover = f"{BOX_BACKGROUND} 40%, rgba(246, 248, 251, 0)"
+    return (
+        ".scara-scrolls {background:"
+        f"linear-gradient(to right, {cover}) left center / 28px 100% no-repeat local,"
+        f"linear-gradient(to left, {cover}) right center / 28px 100% no-repeat local,"
+        f"radial-gradient(farthest-side at 0 50%, {SCROLL_SHADE}, rgba(0, 0, 0, 0))"
+        " left center / 12px 100% no-repeat scroll,"
+        f"radial-gradient(farthest-side at 100% 50%, {SCROLL_SHADE}, rgba(0, 0, 0, 0))"
+        " right center / 12px 100% no-repeat scroll;}"
+    )
+
+
+def phone_css() -> str:
+    """A phone's page (narrower than :data:`PHONE_MAX_WIDTH_PX`): the scene in the top
+    :data:`PHONE_SCENE_SHARE` % of the screen, viser's bottom sheet across the whole width
+    below it (viser makes it a 20em card at the lower right, over the scene), and in it each
+    slider on a line of its own under its label, its number field beside it, wide enough
+    for "−105.5", its thumb big enough for a finger. The selectors are viser 1.1.1's: the
+    sheet is its one fixed paper at most 60 % high (``tests/browser/test_phone_and_tablet.py``
+    measures the result)."""
+    sheet = '.mantine-Paper-root[style*="position: fixed"][style*="max-height: 60%"]'
+    row = f"{sheet} .mantine-Flex-root:has(> div > .mantine-Flex-root > .mantine-Slider-root)"
+    return (
+        f"@media (max-width: {PHONE_MAX_WIDTH_PX - 0.02}px) {{"
+        f"#root {{height: {PHONE_SCENE_SHARE}% !important;}}"
+        f"{sheet} {{left: 0 !important; width: 100% !important;"
+        f" max-height: {100 - PHONE_SCENE_SHARE}% !important;}}"
+        f'{sheet} div[style*="width: 20em"] {{width: 100% !important;}}'
+        # Mantine's scroll area grows to its widest formula (min-content): the sheet would
+        # scroll sideways as a whole, its text cut. A formula's own box scrolls instead.
+        f"{sheet} .mantine-ScrollArea-content {{min-width: 0 !important;}}"
+        f"{row} {{flex-wrap: wrap;}}"
+        f"{row} > div:first-child {{width: 100% !important;}}"
+        f"{sheet} .mantine-Slider-root + .mantine-NumberInput-root {{width: 4.6rem !important;}}"
+        f"{sheet} .mantine-Slider-root {{padding-top: 8px; padding-bottom: 8px;}}"
+        f"{sheet} .mantine-Slider-thumb {{width: 1rem !important; height: 1.4rem !important;}}"
+        "}"
     )

@@ -11,7 +11,8 @@
 //   viser's logo an alt text; the part buttons say which part is open (aria-pressed).
 // - Keyboard: viser's folder headers are clickable divs; each becomes a button (Tab, then
 //   Enter or Space), with aria-expanded. A formula box that scrolls sideways is focusable
-//   (the arrow keys then scroll it); its name comes from the server (aria-label).
+//   (the arrow keys then scroll it); its name comes from the server (aria-label). It shows
+//   a shade at the edge where more of it lies (sighted readers, a phone with no scrollbar).
 // - Screen reader: one main landmark (viser's root), the page's language and title; the pose
 //   readout and the singularity status, in a polite live region, at most once a second
 //   (not every step of a drag), and as the text alternative of the 3-D view; a verdict of
@@ -106,6 +107,9 @@
     const style = getComputedStyle(box);
     const across = box.scrollWidth > box.clientWidth;
     const down = style.overflowY !== "hidden" && box.scrollHeight > box.clientHeight;
+    // The shaded edges of a box that scrolls sideways (app/html/style.py, scroll_cue_css):
+    // a phone shows no scrollbar at rest, and a cut column would read as the whole matrix.
+    box.classList.toggle("scara-scrolls", box.scrollWidth > box.clientWidth + 1);
     if (across || down) {
       set(box, "tabindex", "0");
       if (!box.hasAttribute("aria-label")) {
