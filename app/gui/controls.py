@@ -32,8 +32,10 @@ PHONE_LAYOUT_MAX_WIDTH = PHONE_MAX_WIDTH_PX
 EXERCISE_PANEL_WIDTH = 640
 CONTROL_PANEL_WIDTH = 330
 #: A tablet's one column: the controls, then the exercise, read at the column's full height;
-#: wide enough for the live 4×6 C matrix, and the scene keeps more than half the screen.
-TABLET_PANEL_WIDTH = 440
+#: at 1024 px wide enough for the live 4×6 C matrix, and the scene keeps more than half the
+#: screen (the column takes at most this share of it).
+TABLET_PANEL_WIDTH = 470
+TABLET_PANEL_SHARE = 0.46
 #: A phone's camera, as a share of a larger screen's distance to the arm.
 PHONE_CAMERA_DISTANCE = 0.6
 #: The label of the hidden text input by which the page tells its address (address.js).
@@ -91,10 +93,18 @@ class Layout:
 
     wide: bool
     phone: bool
+    #: The width (px) of the control panel's column when it is docked (not on a phone).
+    column: int = CONTROL_PANEL_WIDTH
 
     @classmethod
     def for_width(cls, width: int) -> Layout:
-        return cls(wide=width >= WIDE_LAYOUT_MIN_WIDTH, phone=0 < width < PHONE_LAYOUT_MAX_WIDTH)
+        wide = width >= WIDE_LAYOUT_MIN_WIDTH
+        column = CONTROL_PANEL_WIDTH
+        if not wide and width > 0:
+            column = round(
+                min(TABLET_PANEL_WIDTH, max(CONTROL_PANEL_WIDTH, width * TABLET_PANEL_SHARE))
+            )
+        return cls(wide=wide, phone=0 < width < PHONE_LAYOUT_MAX_WIDTH, column=column)
 
 
 @dataclass
@@ -163,7 +173,7 @@ def build_controls(
     gui.configure_theme(show_share_button=False, control_width="medium", brand_color=(38, 110, 190))
     if not layout.phone:  # a phone keeps viser's own layout: a bottom sheet
         gui.main_panel.dock_left()
-        gui.main_panel.set_width(CONTROL_PANEL_WIDTH if layout.wide else TABLET_PANEL_WIDTH)
+        gui.main_panel.set_width(layout.column)
     # The page's h1; it carries the words of the page's accessibility script (a11y.js).
     gui.add_html(render.title_html(lang))
     if extras.classroom is not None:

@@ -62,7 +62,7 @@ DANGER = "#c92a2a"
 #: The outline of the focused control.
 FOCUS = "#1c5fa8"
 #: The shade at the edge of a formula's box that scrolls sideways, where more of it lies.
-SCROLL_SHADE = "rgba(0, 0, 0, 0.28)"
+SCROLL_SHADE = "rgba(0, 0, 0, 0.4)"
 
 #: Below this width (px) viser 1.1.1 shows its controls in a bottom sheet, not in panels:
 #: Mantine's breakpoint ``xs`` (36em). The page is then a phone's (:func:`phone_css`).
@@ -109,9 +109,9 @@ def scroll_cue_css() -> str:
         f"linear-gradient(to right, {cover}) left center / 28px 100% no-repeat local,"
         f"linear-gradient(to left, {cover}) right center / 28px 100% no-repeat local,"
         f"radial-gradient(farthest-side at 0 50%, {SCROLL_SHADE}, rgba(0, 0, 0, 0))"
-        " left center / 12px 100% no-repeat scroll,"
+        " left center / 14px 100% no-repeat scroll,"
         f"radial-gradient(farthest-side at 100% 50%, {SCROLL_SHADE}, rgba(0, 0, 0, 0))"
-        " right center / 12px 100% no-repeat scroll;}"
+        " right center / 14px 100% no-repeat scroll;}"
     )
 
 
@@ -128,6 +128,9 @@ def phone_css() -> str:
     return (
         f"@media (max-width: {PHONE_MAX_WIDTH_PX - 0.02}px) {{"
         f"#root {{height: {PHONE_SCENE_SHARE}% !important;}}"
+        # The sheet closed (a tap on its handle) leaves the whole screen to the scene.
+        f'#root:has({sheet} div[style*="width: 20em"] > [aria-hidden="true"])'
+        " {height: 100% !important;}"
         f"{sheet} {{left: 0 !important; width: 100% !important;"
         f" max-height: {100 - PHONE_SCENE_SHARE}% !important;}}"
         f'{sheet} div[style*="width: 20em"] {{width: 100% !important;}}'
