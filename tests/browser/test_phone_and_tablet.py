@@ -151,6 +151,33 @@ def check_parts(lab: Lab, name: str, lang: str, artefacts: Any) -> None:
         page.screenshot(path=str(artefacts / f"{name}-part-{n}.png"))
 
 
+#: Each plot's size (px): its box, and uPlot's canvas in it (the axes and curves).
+PLOTS = """() => [...document.querySelectorAll('.uplot-container')].map((c) => {
+  const canvas = c.querySelector('canvas');
+  const r = c.getBoundingClientRect(), k = canvas ? canvas.getBoundingClientRect() : r;
+  return { box: [Math.round(r.width), Math.round(r.height)],
+    canvas: [Math.round(k.width), Math.round(k.height)] };
+})"""
+
+
+def check_plots(lab: Lab, name: str, artefacts: Any) -> None:
+    """The cycle's plots take the sheet's width and are tall enough for several ticks on
+    their value axis (in a 20em card they were 230×105 px, and showed a single "0")."""
+    page = lab.page
+    button = page.get_by_role("button", name="Cycle", exact=True)
+    button.scroll_into_view_if_needed()
+    button.click()
+    page.locator(".uplot-container canvas").first.wait_for()
+    plots = page.evaluate(PLOTS)
+    print(f"[{name} cycle] plots (box, canvas) {plots}")
+    assert plots
+    for plot in plots:
+        assert plot["canvas"][0] >= 0.85 * PHONE["width"], plot
+        assert plot["canvas"][1] >= 120, plot
+    page.locator(".uplot-container").first.scroll_into_view_if_needed()
+    page.screenshot(path=str(artefacts / f"{name}-cycle.png"))
+
+
 @pytest.mark.parametrize("lang", ["fr", "en"])
 def test_a_phone_shows_the_scene_above_a_sheet_of_controls_and_the_exercise(
     browser: Any, lab_url: str, artefacts: Any, lang: str
@@ -178,6 +205,7 @@ def test_a_phone_shows_the_scene_above_a_sheet_of_controls_and_the_exercise(
         assert sliders["θ1 (°)"]["px_per_unit"] >= 1.2, sliders["θ1 (°)"]
         assert sliders["d3 (mm)"]["px_per_unit"] >= 1.2, sliders["d3 (mm)"]
         check_parts(lab, name, lang, artefacts)
+        check_plots(lab, name, artefacts)
         assert not lab.errors, lab.errors
     finally:
         lab.context.close()
