@@ -12,15 +12,17 @@ awaits it.
 from __future__ import annotations
 
 import asyncio
+from collections.abc import AsyncIterator
 from typing import Any
 
 from fastapi import Request
-from fastapi.responses import JSONResponse, Response
+from fastapi.responses import JSONResponse, Response, StreamingResponse
 
 from app.api.limits import LARGE_BYTES, give_memory_back
 from app.api.schemas import error_body
 from app.check import RETRY_AFTER_S, pool
-from app.check.pool import Ticket
+from app.check.fair import Ticket
+from app.check.spool import Spooled
 from app.server.relay import INSTRUCTOR_COOKIE
 
 #: CPU seconds (in the worker) one simulation or one batch may use.
@@ -37,9 +39,26 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
 
 
 def settle(future: asyncio.Future[Any], value: Any) -> None:
-    """Set ``future``'s result unless it is done (the request went away meanwhile)."""
+    """Set ``future``'s result unless it is done (the request went away meanwhile: a
+    spooled answer's file is closed)."""
     if not future.done():
         future.set_result(value)
+        return
+    answer = value[1][1] if value[0] == "ok" and isinstance(value[1], tuple) else None
+    if isinstance(answer, Spooled):
+        answer.close()
+
+
+async def _streamed(answer: Spooled) -> AsyncIterator[bytes]:
+    """A spooled answer, chunk by chunk: the main process never holds it whole (a read of
+    a file the worker has just written, from the page cache: microseconds)."""
+    try:
+        for chunk in answer.chunks():
+            yield chunk
+    finally:
+        answer.close()
+        if answer.size > LARGE_BYTES:
+            give_memory_back()
 
 
 def client_of(request: Request) -> str:
@@ -101,6 +120,9 @@ async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: floa
             status_code=422,
         )
     kind, payload = result
+    if kind == "ok" and isinstance(payload, Spooled):
+        headers = {"Content-Length": str(payload.size)}
+        return StreamingResponse(_streamed(payload), media_type="application/json", headers=headers)
     if kind == "ok":
         if len(payload) > LARGE_BYTES:
             give_memory_back()  # once it is sent

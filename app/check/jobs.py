@@ -2,9 +2,10 @@
 of panels, each read, computed and serialised in the worker (the main process, which relays
 the class's websockets, only passes bytes on).
 
-Each returns ``("ok", json_bytes)``, ``("invalid", errors)`` (a request that does not
-validate: the first errors of :func:`app.requests.bounded_errors`) or ``("value_error",
-message)`` (a model's ValueError, whose message names its field).
+Each returns ``("ok", json_bytes)`` (a batch: ``("ok", Spooled)``, its bytes in a file that
+the main process streams, :mod:`app.check.spool`), ``("invalid", errors)`` (a request that
+does not validate: the first errors of :func:`app.requests.bounded_errors`) or
+``("value_error", message)`` (a model's ValueError, whose message names its field).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import Any
 
 from pydantic import TypeAdapter, ValidationError
 
+from app.check.spool import spooled
 from app.requests import PanelBatch, SimulateRequest, TooManyKeys, bounded_errors, loads
 from app.values.panels import numbers
 from app.values.simulation import FieldError, simulate
@@ -61,6 +63,6 @@ def job_panels_batch(body: bytes) -> tuple[str, Any]:
     except ValidationError as exc:
         return "invalid", bounded_errors(exc.errors(include_input=False), prefix=("body",))
     try:
-        return "ok", to_json([numbers(r.to_state()) for r in requests])
+        return "ok", spooled(to_json([numbers(r.to_state()) for r in requests]))
     except ValueError as exc:
         return "value_error", str(exc)

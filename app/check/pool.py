@@ -6,45 +6,34 @@ Reading and comparing a formula can take arbitrarily long (``expand`` of a large
 ``simplify``…), a simulation or a batch of 10,000 states takes seconds, and a thread cannot
 be stopped; in the process that relays the class's websockets such work also holds the
 interpreter (the GIL) while every tab waits. So each job runs in one of :data:`POOL_SIZE`
-worker processes, started from a ``multiprocessing`` *forkserver* (safe in a
-multi-threaded server, unlike a bare fork). Workers run under a memory limit.
+worker processes (:mod:`app.check.process`: CPU-time limits, SIGKILL past them), shared
+by the clients in turn (:mod:`app.check.fair`: at most :data:`CLIENT_LIMIT` jobs per
+client, :data:`QUEUE_LIMIT` waiting in all, "busy" at once beyond). A job that waited
+:data:`QUEUE_WAIT_S` for a worker is answered "busy".
 
-**Time limits are CPU time in the worker.** A job's limit counts the worker's own CPU
-seconds (``/proc/<pid>/stat``), not the time it waited for a worker or for a core: a
-check that takes 0.4 s alone gets the same verdict on a busy server. A worker over its
-limit is killed (SIGKILL), a fresh one is started, and the job answers "timeout". A job
-that does not use the CPU (stuck) is killed after :data:`WALL_FACTOR` times its limit.
-
-**Fair shares.** Each job names its *client*: a student (the client's address), or the
-instructor (the private link's cookie):
-
-* a client has at most :data:`CLIENT_LIMIT` jobs running or waiting, whatever their kind
-  and however many tabs it has open; one more is answered "limit" at once (the app says
-  "busy", the API 429 with ``Retry-After``), never queued;
-* at most :data:`QUEUE_LIMIT` jobs wait in all; beyond, "busy" at once (503);
-* a free worker goes to the clients in turn (round robin over the clients that wait),
-  not to whoever asked first, so a client waits for at most one job per other client
-  ahead of it, each bounded by its limit;
-* a job that waited :data:`QUEUE_WAIT_S` for a worker is answered "busy".
-
-Each worker has a runner thread that takes the next client's job; callers either wait
-(:meth:`WorkerPool.call`) or are called back (:meth:`WorkerPool.submit`), so that no
-viser callback thread waits for a check. Calls without a client (``client=None``: scripts
-in the same process, the CLI's grading) have no limit and take their turn as one client.
+A job is a name of :data:`app.check.worker.JOBS` and its arguments. Each worker has a
+runner thread that takes the next client's job; callers either wait (:meth:`WorkerPool.call`)
+or are called back (:meth:`WorkerPool.submit`), so that no viser callback thread waits for
+a check.
 """
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import sys
 import threading
 import time
-from collections import deque
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Concatenate, ParamSpec
 
-from app.check.worker import CHECK_JOB, worker_main
+from app.check.fair import FairQueue
+from app.check.fair import Ticket as Ticket  # where callers found it
+from app.check.process import POLL_S as POLL_S  # these four: where callers found them
+from app.check.process import STARTUP_TIMEOUT_S, Outcome, Worker, context
+from app.check.process import WALL_FACTOR as WALL_FACTOR
+from app.check.process import WALL_GRACE_S as WALL_GRACE_S
+from app.check.process import cpu_seconds as cpu_seconds
+from app.check.worker import CHECK_JOB
 from models.answers import answer_check as ac
 
 #: CPU-time limit of one check (parse, compare, typeset), in seconds of the worker's CPU.
@@ -58,138 +47,21 @@ CLIENT_LIMIT = 2
 QUEUE_LIMIT = 64
 #: Longest wait for a free worker before answering "busy", in seconds.
 QUEUE_WAIT_S = 15.0
-#: Longest wait for a new worker to be ready, in seconds.
-STARTUP_TIMEOUT_S = 120.0
-#: A job is killed after this many times its CPU limit in wall-clock time, even if it did
-#: not use the CPU (a stuck worker), plus :data:`WALL_GRACE_S`.
-WALL_FACTOR = 10.0
-WALL_GRACE_S = 5.0
-#: How often a running job's CPU time is read, in seconds.
-POLL_S = 0.02
 #: Seconds a client told "busy" is advised to wait (``Retry-After``).
 RETRY_AFTER_S = 2
 
-_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+_P = ParamSpec("_P")
 
 
-def _context() -> Any:
-    methods = multiprocessing.get_all_start_methods()
-    if "forkserver" in methods:
-        ctx = multiprocessing.get_context("forkserver")
-        # Workers fork from a server that already imported sympy, the checker and the
-        # numeric model: they start in milliseconds. (Only takes effect if the forkserver
-        # is not running yet.)
-        ctx.set_forkserver_preload(["app.check", "app.check.jobs"])
-        return ctx
-    return multiprocessing.get_context("spawn")
+def _then_wait(
+    submit: Callable[Concatenate[WorkerPool, _P], Ticket],
+) -> Callable[Concatenate[WorkerPool, _P], Outcome]:
+    def call(self: WorkerPool, *args: _P.args, **kwargs: _P.kwargs) -> Outcome:
+        return self.wait(submit(self, *args, **kwargs))
 
-
-def cpu_seconds(pid: int) -> float | None:
-    """User + system CPU seconds of process ``pid`` (None where /proc cannot tell)."""
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-    except (OSError, IndexError):
-        return None
-    return (int(fields[11]) + int(fields[12])) / _TICKS
-
-
-class _Worker:
-    def __init__(self, ctx: Any, catalogue: dict[str, ac.Quantity], generation: int) -> None:
-        self.generation = generation
-        self.conn, child = ctx.Pipe(duplex=True)
-        self.process = ctx.Process(
-            target=worker_main, args=(child, catalogue), daemon=True, name="scara-check"
-        )
-        self.process.start()
-        child.close()
-
-    def wait_ready(self, timeout: float) -> bool:
-        try:
-            return bool(self.conn.poll(timeout)) and self.conn.recv() == "ready"
-        except (EOFError, OSError):
-            return False
-
-    def run(
-        self,
-        job: str,
-        args: tuple[Any, ...],
-        limit_s: float,
-        cancelled: threading.Event | None = None,
-    ) -> tuple[str, Any]:
-        """Send the job and wait for its answer, within ``limit_s`` CPU seconds of this
-        worker: ``("ok", result)``, ``("timeout", None)``, ``("cancelled", None)`` (the
-        caller left) or ``("error", None)``; the worker is to be killed unless "ok"."""
-        pid = self.process.pid
-        start_cpu = cpu_seconds(pid) if pid is not None else None
-        started = time.monotonic()
-        wall_limit = limit_s * WALL_FACTOR + WALL_GRACE_S if start_cpu is not None else limit_s
-        try:
-            self.conn.send((job, args))
-            while not self.conn.poll(POLL_S):
-                if cancelled is not None and cancelled.is_set():
-                    return "cancelled", None
-                if time.monotonic() - started > wall_limit:
-                    return "timeout", None
-                if start_cpu is not None and pid is not None:
-                    used = cpu_seconds(pid)
-                    if used is None:  # the process is gone
-                        return "error", None
-                    if used - start_cpu > limit_s:
-                        return "timeout", None
-            return "ok", self.conn.recv()
-        except (EOFError, OSError, ValueError):
-            return "error", None
-
-    def kill(self) -> None:
-        try:
-            self.process.kill()
-            self.process.join(5)
-        except (OSError, ValueError, AssertionError):
-            pass
-        try:
-            self.conn.close()
-        except OSError:
-            pass
-
-
-Outcome = tuple[str, Any]
-
-
-class Ticket:
-    """One job: waiting, running, or answered (:attr:`outcome`)."""
-
-    __slots__ = (
-        "args",
-        "cancelled",
-        "client",
-        "deadline",
-        "done",
-        "job",
-        "limit_s",
-        "on_done",
-        "outcome",
-    )
-
-    def __init__(
-        self,
-        job: str,
-        args: tuple[Any, ...],
-        limit_s: float,
-        client: str | None,
-        deadline: float,
-        on_done: Callable[[Outcome], None] | None,
-    ) -> None:
-        self.job, self.args, self.limit_s, self.client = job, args, limit_s, client
-        self.deadline = deadline
-        self.on_done = on_done
-        self.done = threading.Event()
-        self.cancelled = threading.Event()
-        self.outcome: Outcome = ("error", None)
-
-    def wait(self, timeout: float | None = None) -> Outcome:
-        self.done.wait(timeout)
-        return self.outcome
+    call.__doc__ = ":meth:`submit`, then :meth:`wait` for its outcome (the same arguments)."
+    return call
 
 
 class WorkerPool:
@@ -212,27 +84,30 @@ class WorkerPool:
         queue_limit: int = QUEUE_LIMIT,
     ) -> None:
         self.size = size
-        self.client_limit = client_limit
-        self.queue_limit = queue_limit
         self._cond = threading.Condition()
         self._generation = 0
         self._runners = 0  # runner threads of the current generation
-        self._ready: set[_Worker] = set()  # idle workers, ready for a job
-        self._running: set[_Worker] = set()
+        self._ready: set[Worker] = set()  # idle workers, ready for a job
+        self._running: set[Worker] = set()
         self._ctx: Any = None
         self._failed_at: float | None = None  # last failure to start a worker
-        self._pending: dict[str | None, int] = {}  # jobs running or waiting, per client
-        self._queues: dict[str | None, deque[Ticket]] = {}  # waiting jobs, per client
-        self._turns: deque[str | None] = deque()  # clients that wait, in turn order
-        self._waiting = 0
+        self._fair = FairQueue(client_limit, queue_limit)
         self._sweeper = False
         self._orphans: list[Ticket] = []  # answered in bulk, to be called back by the sweeper
         self.restarts = 0  # workers killed (timeouts, crashes)
-        self.refused = 0  # jobs answered "limit" (a client over its share)
-        self.overflowed = 0  # jobs answered "busy" at once (the queue full)
         self.cancelled = 0  # jobs stopped because their caller left
         #: Closed for good (the server is stopping): every job is answered "error" at once.
         self.closed = False
+
+    @property
+    def refused(self) -> int:
+        """Jobs answered "limit" (a client over its share)."""
+        return self._fair.refused
+
+    @property
+    def overflowed(self) -> int:
+        """Jobs answered "busy" at once (the queue full)."""
+        return self._fair.overflowed
 
     # -- workers ---------------------------------------------------------------------------
 
@@ -241,7 +116,7 @@ class WorkerPool:
         process, alongside the derivation of the catalogue in this one."""
         with self._cond:
             if self._ctx is None:
-                self._ctx = _context()
+                self._ctx = context()
             ctx = self._ctx
         if ctx.get_start_method() == "forkserver":
             from multiprocessing import forkserver
@@ -263,23 +138,23 @@ class WorkerPool:
             self._sweeper = True
             threading.Thread(target=self._sweep, daemon=True, name="scara-check-sweep").start()
 
-    def _new_worker(self, generation: int) -> _Worker | None:
+    def _new_worker(self, generation: int) -> Worker | None:
         while True:
             with self._cond:
                 if generation != self._generation:
                     return None
                 failed = self._failed_at
                 if self._ctx is None:
-                    self._ctx = _context()
+                    self._ctx = context()
                 ctx = self._ctx
             if failed is not None:
                 wait = self.RETRY_AFTER_S - (time.monotonic() - failed)
                 if wait > 0:
                     time.sleep(min(wait, 0.5))
                     continue
-            worker: _Worker | None = None
+            worker: Worker | None = None
             try:
-                worker = _Worker(ctx, _catalogue_payload(), generation)
+                worker = Worker(ctx, _catalogue_payload(), generation)
                 if worker.wait_ready(STARTUP_TIMEOUT_S):
                     with self._cond:
                         self._failed_at = None
@@ -295,7 +170,7 @@ class WorkerPool:
                 self._cond.notify_all()
 
     def _runner(self, generation: int) -> None:
-        worker: _Worker | None = None
+        worker: Worker | None = None
         try:
             while True:
                 if worker is None:
@@ -333,7 +208,7 @@ class WorkerPool:
                     self._runners -= 1
                 self._cond.notify_all()
 
-    def _next_ticket(self, worker: _Worker, generation: int) -> Ticket | None:
+    def _next_ticket(self, worker: Worker, generation: int) -> Ticket | None:
         with self._cond:
             self._ready.add(worker)
             self._cond.notify_all()
@@ -343,15 +218,8 @@ class WorkerPool:
                         return None
                     if not worker.process.is_alive():
                         raise _Dead
-                    if self._turns:
-                        client = self._turns.popleft()
-                        queue = self._queues[client]
-                        ticket = queue.popleft()
-                        if queue:
-                            self._turns.append(client)  # its next job waits for its next turn
-                        else:
-                            del self._queues[client]
-                        self._waiting -= 1
+                    ticket = self._fair.pop()
+                    if ticket is not None:
                         self._running.add(worker)
                         return ticket
                     self._cond.wait(1.0)
@@ -360,11 +228,7 @@ class WorkerPool:
 
     def _finish(self, ticket: Ticket, outcome: Outcome) -> None:
         with self._cond:
-            left = self._pending.get(ticket.client, 1) - 1
-            if left > 0:
-                self._pending[ticket.client] = left
-            else:
-                self._pending.pop(ticket.client, None)
+            self._fair.done(ticket)
         ticket.outcome = outcome
         ticket.done.set()
         if ticket.on_done is not None:
@@ -373,22 +237,8 @@ class WorkerPool:
             except Exception as exc:  # a caller's callback must not stop a runner
                 print(f"scara-lab check: a callback failed: {exc!r}"[:300], file=sys.stderr)
 
-    def _withdraw_locked(self, ticket: Ticket) -> bool:
-        """Take a waiting ticket out of its queue (False if a runner has it already)."""
-        queue = self._queues.get(ticket.client)
-        if queue is None or ticket not in queue:
-            return False
-        queue.remove(ticket)
-        self._waiting -= 1
-        if not queue:
-            del self._queues[ticket.client]
-            self._turns.remove(ticket.client)
-        return True
-
     def _fail_waiting_locked(self, status: str) -> list[Ticket]:
-        failed = [t for q in self._queues.values() for t in q]
-        for t in failed:
-            self._withdraw_locked(t)
+        failed = self._fair.withdraw_all()
         # Answered outside the lock by the sweeper: mark them now.
         for t in failed:
             t.outcome = (status, None)
@@ -402,17 +252,12 @@ class WorkerPool:
             time.sleep(0.1)
             now = time.monotonic()
             with self._cond:
-                if not self._runners and not self._queues and not self._orphans:
+                if not self._runners and not self._fair and not self._orphans:
                     self._sweeper = False
                     return
                 # While the first workers start (seconds: the catalogue is derived), nobody
                 # waits behind another client: the wait counts once a worker serves.
-                serving = bool(self._ready or self._running)
-                expired = [
-                    t for q in self._queues.values() for t in q if serving and t.deadline <= now
-                ]
-                for t in expired:
-                    self._withdraw_locked(t)
+                expired = self._fair.withdraw_all(now) if self._ready or self._running else []
                 orphans, self._orphans = self._orphans, []
             for t in expired:
                 self._finish(t, ("busy", None))
@@ -425,41 +270,31 @@ class WorkerPool:
         self,
         job: str,
         args: tuple[Any, ...],
-        limit_s: float = TIMEOUT_S,
+        timeout: float = TIMEOUT_S,
         client: str | None = None,
         on_done: Callable[[Outcome], None] | None = None,
         wait_s: float = QUEUE_WAIT_S,
     ) -> Ticket:
-        """Queue ``job(*args)`` for ``client`` and return at once; ``on_done(outcome)`` is
-        called (from a pool thread) when it is answered, as :meth:`call` describes. A job
-        refused at once is answered before this returns."""
-        ticket = Ticket(job, args, limit_s, client, time.monotonic() + wait_s, on_done)
-        refusal: str | None = None
+        """Queue ``job(*args)`` (a job of :data:`app.check.worker.JOBS`) for ``client``,
+        within ``timeout`` CPU seconds, and return at once; ``on_done(outcome)`` is called
+        (from a pool thread) when it is answered: ``("ok", result)``, ``("timeout",
+        None)``, ``("limit", None)`` (the client already has :attr:`client_limit` jobs
+        running or waiting), ``("busy", None)`` (the queue is full, or no worker was free
+        within ``wait_s``), ``("cancelled", None)`` or ``("error", None)`` (no worker, or
+        the pool stopped). A job refused at once is answered before this returns."""
+        ticket = Ticket(job, args, timeout, client, time.monotonic() + wait_s, on_done)
         with self._cond:
-            if self.closed:
-                refusal = "error"
-            elif client is not None and self._pending.get(client, 0) >= self.client_limit:
-                self.refused += 1
-                refusal = "limit"
-            elif self._waiting >= self.queue_limit:
-                self.overflowed += 1
-                refusal = "busy"
-            elif (
+            refusal = "error" if self.closed else self._fair.refusal(client)
+            if refusal is None and (
                 self._failed_at is not None
                 and not self._ready
                 and not self._running
                 and time.monotonic() - self._failed_at < self.RETRY_AFTER_S
             ):
                 refusal = "error"  # no worker can start now: do not make anyone wait
-            else:
+            if refusal is None:
                 self._start_locked()
-                self._pending[client] = self._pending.get(client, 0) + 1
-                queue = self._queues.get(client)
-                if queue is None:
-                    queue = self._queues[client] = deque()
-                    self._turns.append(client)
-                queue.append(ticket)
-                self._waiting += 1
+                self._fair.push(ticket)
                 self._cond.notify()
         if refusal is not None:
             ticket.outcome = (refusal, None)
@@ -468,36 +303,28 @@ class WorkerPool:
                 on_done(ticket.outcome)
         return ticket
 
-    def call(
-        self,
-        job: str,
-        args: tuple[Any, ...],
-        timeout: float = TIMEOUT_S,
-        client: str | None = None,
-        wait_s: float = QUEUE_WAIT_S,
-    ) -> Outcome:
-        """Run ``job(*args)`` in a worker for ``client``, within ``timeout`` CPU seconds:
-        ``("ok", result)``, ``("timeout", None)``, ``("limit", None)`` (the client already
-        has :attr:`client_limit` jobs running or waiting), ``("busy", None)`` (the queue is
-        full, or no worker was free within ``wait_s``) or ``("error", None)`` (no worker,
-        or the pool stopped)."""
-        ticket = self.submit(job, args, timeout, client, wait_s=wait_s)
+    def wait(self, ticket: Ticket) -> Outcome:
+        """``ticket``'s outcome, once answered; a caller interrupted while it waits gives
+        back its place."""
         try:
             while not ticket.done.wait(0.5):
                 pass
-        except BaseException:  # interrupted while waiting: give back what was taken
+        except BaseException:
             with self._cond:
-                if self._withdraw_locked(ticket):
+                if self._fair.withdraw(ticket):
                     self._orphans.append(ticket)
             raise
         return ticket.outcome
+
+    #: :meth:`submit`, then :meth:`wait` for its outcome (the same arguments).
+    call = _then_wait(submit)
 
     def cancel(self, ticket: Ticket) -> None:
         """The caller left: a waiting job gives up its turn, a running one is stopped (its
         worker killed and replaced); either answers "cancelled"."""
         ticket.cancelled.set()
         with self._cond:
-            if self._withdraw_locked(ticket):
+            if self._fair.withdraw(ticket):
                 ticket.outcome = ("cancelled", None)
                 self._orphans.append(ticket)
 
@@ -545,9 +372,9 @@ class WorkerPool:
         """Jobs waiting and running, and the clients with jobs (for health and tests)."""
         with self._cond:
             return {
-                "waiting": self._waiting,
+                "waiting": self._fair.waiting,
                 "running": len(self._running),
-                "clients": len(self._pending),
+                "clients": self._fair.clients,
             }
 
 

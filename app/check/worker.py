@@ -5,6 +5,11 @@ The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe),
 ``panels_batch`` (:mod:`app.check.jobs`), and for
 the tests of the pool ``spin`` (a comparison that never ends and ignores SIGTERM),
 ``sleep`` (a slow check that ends) and ``ping``.
+
+A job is registered by its name in :data:`JOBS`: a function of plain, picklable arguments
+that returns plain data (it crosses a pipe), or ``(status, spool.spooled(data))`` for a
+large answer that the main process streams without holding it (:mod:`app.check.spool`).
+The pool runs one by its name: ``pool().call(name, args, cpu_s, client)``.
 """
 
 from __future__ import annotations
@@ -18,7 +23,7 @@ from typing import Any
 
 import sympy as sp
 
-from app.check import jobs, render
+from app.check import jobs, render, spool
 from app.check.dh_job import job_dh_table
 from models.answers import answer_check as ac
 from models.answers import dh_table, notation
@@ -255,6 +260,6 @@ def worker_main(conn: Connection, catalogue: dict[str, ac.Quantity]) -> None:
                 "error": {"kind": "internal", "data": {}, "message": type(exc).__name__},
             }
         try:
-            conn.send(result)
+            spool.send(conn, result)
         except (OSError, ValueError):
             return

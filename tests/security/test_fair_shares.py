@@ -316,3 +316,49 @@ def test_bodies_of_400000_unknown_keys_are_refused_early_and_small(lab: LabServe
         assert len(detail) == 1 and "at most 64" in detail[0]["msg"], detail
         assert detail[0]["loc"] == ["body"]
     assert [code for code, _h, _d in batches] == [200] * 4
+
+
+def _reset_peak(pid: int) -> bool:
+    """Reset the process's peak RSS (``VmHWM``) to its current RSS (Linux, as its owner)."""
+    try:
+        with open(f"/proc/{pid}/clear_refs", "w", encoding="ascii") as f:
+            f.write("5")
+        return True
+    except OSError:
+        return False
+
+
+def test_four_largest_batches_at_once_are_streamed_not_held_by_the_main_process(
+    lab: LabServer,
+) -> None:
+    """4 batches of 10,000 states at once (the largest): each answer is whole and right, and
+    the main process, which only passes the workers' answers on in chunks, never holds one
+    whole: its peak RSS rises by less than one answer's size (printed, with the answers')."""
+    body = _batch_body()
+    pid = lab.pid
+    time.sleep(3.0)  # what earlier tests freed is given back
+    rss_before = _status_kb(pid, "VmRSS")
+    reset = _reset_peak(pid)
+    with ThreadPoolExecutor(4) as pool:
+        batches = list(
+            pool.map(
+                lambda k: post_json(
+                    lab.port, "/api/panels/batch", None, f"127.0.0.{40 + k}", raw=body
+                ),
+                range(4),
+            )
+        )
+    peak = _status_kb(pid, "VmHWM")
+    sizes = [len(d) for _c, _h, d in batches]
+    print(
+        f"\n4 batches of 10,000 states at once ({[round(s / 1e6, 1) for s in sizes]} MB each): "
+        f"main process RSS {rss_before / 1024:.0f} MB before, peak {peak / 1024:.0f} MB "
+        f"(+{(peak - rss_before) / 1024:.0f} MB)" + ("" if reset else " (peak not reset)")
+    )
+    assert [code for code, _h, _d in batches] == [200] * 4
+    one = json.loads(batches[0][2])
+    assert len(one) == 10_000 and all(d == batches[0][2] for _c, _h, d in batches)
+    _code, _h, single = post_json(lab.port, "/api/panels", json.loads(body)[7], "127.0.0.44")
+    assert one[7] == json.loads(single)  # the batch's item is the single request's answer
+    if reset:
+        assert (peak - rss_before) * 1024 < min(sizes), "the main process held a whole answer"

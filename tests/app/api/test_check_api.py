@@ -23,7 +23,7 @@ from fastapi.testclient import TestClient
 from app import check
 from app.api.main import create_app
 from app.check import answer as check_answer_module
-from app.check.pool import WALL_FACTOR, WALL_GRACE_S
+from app.check.process import WALL_FACTOR, WALL_GRACE_S
 from app.server import readiness
 
 #: The bound the pool guarantees in wall-clock time: the limit is check.TIMEOUT_S of the
