@@ -104,11 +104,6 @@ class WorkerPool:
         """Jobs answered "limit" (a client over its share)."""
         return self._fair.refused
 
-    @property
-    def overflowed(self) -> int:
-        """Jobs answered "busy" at once (the queue full)."""
-        return self._fair.overflowed
-
     # -- workers ---------------------------------------------------------------------------
 
     def prepare(self) -> None:

@@ -11,8 +11,10 @@ import argparse
 import csv
 import html
 import sys
+import threading
 import time
 import unicodedata
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -191,10 +193,11 @@ def run_grade(args: argparse.Namespace) -> int:
         sheets.append(sf)
     answers = [check for sf in sheets for check in sheet_checks(sf.sheet)]
     cache = CheckCache()
-    with tqdm(
-        total=len(answers), unit="answer", file=sys.stderr, disable=None, desc="grading"
-    ) as bar:
-        cache.run(answers, on_done=lambda: bar.update(1))
+    if sys.stderr.isatty():
+        with tqdm(total=len(answers), unit="answer", file=sys.stderr, desc="grading") as bar:
+            cache.run(answers, on_done=lambda: bar.update(1))
+    else:  # a log, not a terminal: a line at each tenth
+        cache.run(answers, on_done=_progress_lines(len(answers)))
     questions = [q.id for q in rule.questions]
     width = max([len(sf.name) for sf in sheets] + [7])
     print(f"{'student':{width}s}  " + "  ".join(f"{q:>6s}" for q in questions) + "     total")
@@ -231,6 +234,24 @@ def run_grade(args: argparse.Namespace) -> int:
     )
     _shutdown_checker()
     return 2 if failed else 0
+
+
+def _progress_lines(total: int) -> Callable[[], None]:
+    """A step counter that prints ``grading: n of N answers`` on standard error at each
+    tenth of ``total`` and at the end (called from the grading threads)."""
+    lock = threading.Lock()
+    done = 0
+    tenths = 0
+
+    def step() -> None:
+        nonlocal done, tenths
+        with lock:
+            done += 1
+            if done * 10 >= (tenths + 1) * total or done == total:
+                tenths = done * 10 // total
+                print(f"grading: {done} of {_count(total, 'answer')}", file=sys.stderr)
+
+    return step
 
 
 def _shutdown_checker() -> None:

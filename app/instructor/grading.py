@@ -397,8 +397,10 @@ def grade(
     rule: MarkingRule | None = None,
     checker: Checker | None = None,
     cache: CheckCache | None = None,
+    on_done: Callable[[], None] | None = None,
 ) -> dict[str, Any]:
-    """Check and mark one sheet.
+    """Check and mark one sheet; ``on_done()`` is called after each answer is checked (one
+    call per answer of the sheet: progress).
 
     Returns ``items`` (in the sheet's order: ``question``, ``quantity``, ``label``,
     ``answer`` (HTML-escaped), ``verdict`` (right, wrong, invalid, unknown or unchecked),
@@ -411,5 +413,5 @@ def grade(
     rule = rule or load_marking_rule()
     mark([], dict(sheet.by_hand), rule)  # refuse bad by-hand points before checking
     cache = cache or CheckCache(checker)
-    cache.run(sheet_checks(sheet))
+    cache.run(sheet_checks(sheet), on_done)
     return graded(sheet, cache, rule)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import html
 import threading
+from collections.abc import Callable
 from functools import partial
 from typing import Any
 
@@ -12,9 +13,10 @@ from pydantic import BaseModel, Field
 from starlette.concurrency import run_in_threadpool
 
 from app import check
-from app.api import heavy
+from app.api import heavy, progress
 from app.api.bodies import BoundedJSONRoute
 from app.instructor.grading import CheckCache, Incomplete, Sheet, Verdict, grade
+from app.instructor.marking import load_marking_rule, mark
 
 router = APIRouter(prefix="/api", tags=["grade"], route_class=BoundedJSONRoute)
 
@@ -75,7 +77,45 @@ class _Grading:
 _GRADING = _Grading()
 
 
-@router.post("/grade", response_model=GradeResponse, responses=heavy.RESPONSES)
+_BUSY_SHEET = "busy: a sheet is being graded; try again when it is done"
+_INCOMPLETE = "busy: the sheet could not be checked completely now"
+
+
+def _escaped(graded: dict[str, Any]) -> dict[str, Any]:
+    for name in ("student", "student_id"):  # escaped as each answer is
+        if graded[name] is not None:
+            graded[name] = html.escape(graded[name], quote=True)
+    return graded
+
+
+def _cache(client: str, gone: threading.Event | None = None) -> CheckCache:
+    """The checks of one sheet, within ``client``'s share; they stop with the server, or
+    when the client that asked for a progress stream leaves."""
+    checker = partial(check.check_answer, client=client)
+    return CheckCache(
+        checker,
+        parallel=check.CLIENT_LIMIT,
+        stopping=lambda: check.pool().closed or (gone is not None and gone.is_set()),
+    )
+
+
+@router.post(
+    "/grade",
+    response_model=GradeResponse,
+    responses={
+        **heavy.RESPONSES,
+        200: {
+            "content": {
+                progress.NDJSON: {
+                    "schema": {"type": "string"},
+                    "example": '{"progress":{"done":0,"total":60}}\n…\n{"result":{…}}\n',
+                }
+            },
+            "description": "the marks; with `Accept: application/x-ndjson`, the progress as "
+            "JSON lines, then the marks (`result`) or an `error`",
+        },
+    },
+)
 async def grade_sheet(sheet: Sheet, http: Request) -> Any:
     """Check every answer of a sheet ("check my answer", the same CPU-time limit per check)
     and mark it by the marking rule of ``content/marking.toml``: ``items`` in the order sent,
@@ -87,22 +127,39 @@ async def grade_sheet(sheet: Sheet, http: Request) -> Any:
     A sheet is graded completely or not at all: when the server is too busy to check every
     answer, the answer is 503 with ``Retry-After``, never a mark with answers left unchecked.
     One sheet per client at a time (another: 429), within the client's fair share of the
-    checker."""
+    checker.
+
+    With ``Accept: application/x-ndjson`` the answer is a stream of JSON lines:
+    ``{"progress": {"done": n, "total": N}}`` as the answers are checked (``N``: the sheet's
+    answers), then ``{"result": …}`` (the marks, as above) or ``{"error": {"status": 503,
+    "detail": …}}``. A client that leaves stops its grading."""
     client = heavy.client_of(http)
     who = _GRADING.admit(client)
     if who is not None:
-        return heavy.busy(who, "busy: a sheet is being graded; try again when it is done")
+        return heavy.busy(who, _BUSY_SHEET)
+    if progress.wants_progress(http):
+        try:
+            mark([], dict(sheet.by_hand), load_marking_rule())  # a 422 before any 200
+        except ValueError:
+            _GRADING.leave(client)
+            raise
+        gone = threading.Event()
+
+        def work(step: Callable[[], None]) -> dict[str, Any]:
+            try:
+                graded = grade(sheet, None, None, _cache(client, gone), step)
+            except Incomplete:
+                detail = [{"loc": [], "msg": _INCOMPLETE, "type": "busy"}]
+                return {"error": {"status": 503, "detail": detail}}
+            finally:
+                _GRADING.leave(client)
+            return {"result": GradeResponse.model_validate(_escaped(graded)).model_dump()}
+
+        return progress.progress_response(work, len(sheet.answers), gone)
     try:
-        checker = partial(check.check_answer, client=client)
-        cache = CheckCache(
-            checker, parallel=check.CLIENT_LIMIT, stopping=lambda: check.pool().closed
-        )
-        graded = await run_in_threadpool(grade, sheet, None, None, cache)
+        graded = await run_in_threadpool(grade, sheet, None, None, _cache(client))
     except Incomplete:
-        return heavy.busy("server", "busy: the sheet could not be checked completely now")
+        return heavy.busy("server", _INCOMPLETE)
     finally:
         _GRADING.leave(client)
-    for name in ("student", "student_id"):  # escaped as each answer is
-        if graded[name] is not None:
-            graded[name] = html.escape(graded[name], quote=True)
-    return graded
+    return _escaped(graded)

@@ -354,6 +354,66 @@ def test_api_grades_the_example_sheet_in_order(client: TestClient) -> None:
     }
 
 
+NDJSON = {"Accept": "application/x-ndjson"}
+
+
+def _lines(text: str) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in text.splitlines()]
+
+
+def test_api_streams_the_progress_of_a_sheet_then_the_same_marks(client: TestClient) -> None:
+    sheet = example_sheet()
+    total = len(sheet["answers"])
+    r = client.post("/api/grade", json=sheet, headers=NDJSON)
+    assert r.status_code == 200, r.text
+    assert r.headers["content-type"].startswith("application/x-ndjson")
+    lines = _lines(r.text)
+    steps = [line["progress"] for line in lines[:-1]]
+    print(f"\n{total} answers: {len(lines)} lines, {len(steps)} of progress")
+    assert steps[0] == {"done": 0, "total": total} and steps[-1] == {"done": total, "total": total}
+    assert [s["done"] for s in steps] == list(range(total + 1))  # one line per answer
+    plain = client.post("/api/grade", json=sheet)
+    assert plain.status_code == 200
+    assert lines[-1] == {"result": plain.json()}  # the marks, as the plain answer gives them
+
+
+def test_api_progress_ends_with_an_error_when_a_sheet_cannot_be_checked(
+    client: TestClient, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The server stopping mid-sheet: 200 is sent already, so the last line says 503 and
+    there are no marks; the client's share is given back."""
+    with monkeypatch.context() as m:
+        m.setattr(check.pool(), "closed", True)
+        r = client.post("/api/grade", json=example_sheet(), headers=NDJSON)
+    assert r.status_code == 200
+    lines = _lines(r.text)
+    assert lines[0] == {"progress": {"done": 0, "total": len(example_sheet()["answers"])}}
+    assert lines[-1]["error"]["status"] == 503 and "result" not in lines[-1]
+    assert lines[-1]["error"]["detail"][0]["type"] == "busy"
+    again = client.post("/api/grade", json={"answers": []}, headers=NDJSON)
+    assert _lines(again.text)[-1]["result"]["total"] == 0  # not 429: the share is back
+
+
+def test_api_progress_refuses_bad_points_by_hand_before_any_line(client: TestClient) -> None:
+    r = client.post("/api/grade", json={"answers": [], "by_hand": {"1a": 5}}, headers=NDJSON)
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "by_hand", "1a"]
+    again = client.post("/api/grade", json={"answers": []}, headers=NDJSON)
+    assert again.status_code == 200  # not 429: the share is back
+
+
+def test_cli_prints_progress_lines_when_standard_error_is_a_log(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["grade", str(EXAMPLE), "--details", str(tmp_path)]) == 0
+    _out, err = capsys.readouterr()
+    total = len(example_sheet()["answers"])
+    steps = [line for line in err.splitlines() if line.startswith("grading: ")]
+    print("\n" + "\n".join(steps))
+    counts = [int(line.split()[1]) for line in steps]
+    assert counts == sorted(set(counts)) and counts[-1] == total  # rising, to the end
+    assert len(counts) <= 10 and all(line.endswith(f"of {total} answers") for line in steps)
+
+
 @pytest.mark.parametrize(
     ("body", "loc"),
     [
