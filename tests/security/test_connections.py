@@ -15,14 +15,16 @@ import asyncio
 import contextlib
 import shutil
 import socket
+import threading
 import time
 from collections.abc import Iterator
 
 import pytest
 
+from app.api.limits import BODY_TIMEOUT_S
 from app.server.connections import HEADER_TIMEOUT_S, PER_ADDRESS
 from tests.support.classroom_client import LabServer, open_tab, run_in_thread, running_server
-from tests.support.load import HealthProbe, HonestStudent, figures
+from tests.support.load import HealthProbe, HonestStudent, figures, post_json
 
 KEY = "ci-connections-key-k2"
 ATTACKER = "127.0.0.66"
@@ -121,3 +123,97 @@ def test_a_thousand_slow_connections_from_one_machine_do_not_lock_the_class_out(
     output = lab.output()
     assert "Too many open files" not in output and "Errno 24" not in output, output
     assert "refused a connection from 127.0.0.66" in output
+
+
+#: Connections that send their headers, then their body a byte every half second.
+TRICKLERS = 10
+
+
+def _trickle(port: int, path: str, source: str, out: list[tuple[str, float, bool]]) -> None:
+    """Headers of a 100,000-byte body, then a space every 0.5 s until the server answers;
+    records the status line, the seconds from the headers to it, and whether the server
+    closed the connection after it."""
+    s = socket.create_connection(("127.0.0.1", port), timeout=5.0, source_address=(source, 0))
+    try:
+        s.sendall(
+            f"POST {path} HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            "Content-Length: 100000\r\n\r\n[".encode()
+        )
+        s.settimeout(None)  # blocking: MSG_DONTWAIT alone says when nothing came yet
+        started = time.monotonic()
+        while time.monotonic() - started < BODY_TIMEOUT_S + 30:
+            try:
+                head = s.recv(65536, socket.MSG_DONTWAIT)
+            except BlockingIOError:
+                head = None
+            except OSError:
+                head = b""
+            if head is not None:
+                took = time.monotonic() - started
+                data = head
+                with contextlib.suppress(OSError):
+                    while chunk := s.recv(65536):
+                        data += chunk
+                out.append((data.split(b"\r\n", 1)[0].decode(errors="replace"), took, True))
+                return
+            with contextlib.suppress(OSError):
+                s.sendall(b" ")
+            time.sleep(0.5)
+        out.append(("still open", time.monotonic() - started, False))
+    finally:
+        s.close()
+
+
+def test_bodies_trickled_a_byte_at_a_time_are_cut_off_and_hold_no_worker(lab: LabServer) -> None:
+    """10 connections send their headers, then their body a byte every half second, to the
+    heavy endpoints: each is answered 408 and closed once the body timeout has passed;
+    meanwhile another student's batch is answered (no worker waits for a body), health
+    stays 200 and every honest move is answered."""
+    cut: list[tuple[str, float, bool]] = []
+    result: dict[str, object] = {}
+
+    async def scenario() -> None:
+        student = await HonestStudent(lab.ws).open()
+        with HealthProbe(lab.port) as health:
+            moving = asyncio.create_task(student.keep_moving())
+            threads = [
+                threading.Thread(
+                    target=_trickle,
+                    args=(lab.port, path, f"127.0.0.{70 + k}", cut),
+                    daemon=True,
+                )
+                for k, path in enumerate(["/api/panels/batch", "/api/grade"] * (TRICKLERS // 2))
+            ]
+            for t in threads:
+                t.start()
+            await asyncio.sleep(2.0)
+            started = time.perf_counter()
+            batch = await asyncio.to_thread(
+                post_json,
+                lab.port,
+                "/api/panels/batch",
+                [{"q": [0, 0.5, 0.1, 0]}] * 100,
+                "127.0.0.4",
+            )
+            result["batch"] = (batch[0], time.perf_counter() - started)
+            for t in threads:
+                await asyncio.to_thread(t.join, BODY_TIMEOUT_S + 40)
+            student.stop()
+            await moving
+        result.update(during=student.latencies, lost=student.lost, health=health.answers)
+        await student.close()
+
+    run_in_thread(scenario, limit=BODY_TIMEOUT_S + 120)
+    took = [t for _s, t, _c in cut]
+    print(
+        f"\n{TRICKLERS} bodies trickled a byte every 0.5 s (body timeout {BODY_TIMEOUT_S:g} s):"
+        f"\n  answers {sorted({s for s, _t, _c in cut})}, after {min(took):.1f}-{max(took):.1f} s"
+        f"\n  another student's batch meanwhile: {result['batch']}"
+        f"\n  honest readout: {figures(result['during'])}, lost {result['lost']}"  # type: ignore[arg-type]
+        f"\n  health: {figures([t for _, t in result['health']])}"  # type: ignore[union-attr]
+    )
+    assert len(cut) == TRICKLERS
+    assert all(status.startswith("HTTP/1.1 408") and closed for status, _t, closed in cut), cut
+    assert result["batch"][0] == 200  # type: ignore[index]
+    assert result["lost"] == 0
+    assert {s for s, _ in result["health"]} == {200}  # type: ignore[union-attr]
