@@ -401,11 +401,12 @@ def free_port() -> int:
 SOURCE_ROOT = Path(__file__).resolve().parents[2]
 
 
-def scara_lab_command() -> list[str]:
+def scara_lab_command(module: str = "app.cli") -> list[str]:
     """``scara-lab`` of this source tree: ``python -m app.cli`` (the script's entry point,
     ``app.cli:main``), run from :data:`SOURCE_ROOT`. Not the installed script: in a second
-    checkout (a git worktree) that one runs the code of the checkout it was installed from."""
-    return [sys.executable, "-m", "app.cli"]
+    checkout (a git worktree) that one runs the code of the checkout it was installed from.
+    ``module``: another entry point taking the same arguments (a test's variant)."""
+    return [sys.executable, "-m", module]
 
 
 class LabServer:
@@ -422,6 +423,7 @@ class LabServer:
         env: dict[str, str] | None = None,
         args: tuple[str, ...] = (),
         prefix: tuple[str, ...] = (),
+        module: str = "app.cli",
     ) -> None:
         self.key = key
         self.port = port or free_port()
@@ -436,7 +438,7 @@ class LabServer:
             **(env or {}),
         }
         self.proc = subprocess.Popen(
-            [*prefix, *scara_lab_command(), "--classroom", "--port", str(self.port), *args],
+            [*prefix, *scara_lab_command(module), "--classroom", "--port", str(self.port), *args],
             stdout=self.log,
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
@@ -531,12 +533,14 @@ def start_server(
     env: dict[str, str] | None = None,
     args: tuple[str, ...] = (),
     prefix: tuple[str, ...] = (),
+    module: str = "app.cli",
 ) -> LabServer:
     """A ready server on a free port (retried: a free port can be taken before it binds);
-    ``prefix`` runs it under another command (``prlimit --nofile=1024``)."""
+    ``prefix`` runs it under another command (``prlimit --nofile=1024``), ``module`` is its
+    entry point (see :func:`scara_lab_command`)."""
     last = ""
     for _ in range(attempts):
-        server = LabServer(key, env=env, args=args, prefix=prefix)
+        server = LabServer(key, env=env, args=args, prefix=prefix, module=module)
         if server.wait_ready():
             return server
         last = server.output()
