@@ -249,7 +249,8 @@ def _progress_lines(total: int) -> Callable[[], None]:
             done += 1
             if done * 10 >= (tenths + 1) * total or done == total:
                 tenths = done * 10 // total
-                print(f"grading: {done} of {_count(total, 'answer')}", file=sys.stderr)
+                noun = "answer" if total == 1 else "answers"
+                print(f"grading: {done} of {total} {noun}", file=sys.stderr)
 
     return step
 
