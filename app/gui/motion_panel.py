@@ -13,8 +13,8 @@ import numpy as np
 import viser
 import viser.transforms as vtf
 
-from app.gui.guard import clamp, finite, one_of
-from app.gui.player import Player
+from app.gui.guard import finite, one_of
+from app.gui.player import Player, add_timeline
 from app.gui.plots import Curve, per_joint, time_plot
 from app.gui.quiet import Quiet
 from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
@@ -79,6 +79,8 @@ class MotionControls:
             visible=False,
         )
         self._workspace_key: tuple[Any, ...] | None = None
+        #: The time slider of the Cycle part, above its plots (None until it is opened).
+        self.plots_time: Any = None
 
     def words(self) -> dict[str, str]:
         return table(_WORDS, self.session.state.lang)
@@ -96,16 +98,11 @@ class MotionControls:
             h["workspace"] = gui.add_checkbox(w["workspace"], self.cloud.visible)
             h["workspace"].on_update(lambda _: self._show_workspace(bool(h["workspace"].value)))
             gui.add_markdown(w["cycle"])
-            h["play"] = gui.add_button_group("", (w["play"], w["pause"]))
-            h["play"].on_click(
-                lambda e: self.player.play() if e.target.value == w["play"] else self.player.pause()
+            top = self.cycle_time()
+            h["play"], h["time"] = add_timeline(
+                gui, self.player, self._timeline_words(), top, self._scrubbed
             )
             h["speed"] = gui.add_dropdown(w["speed"], tuple(_SPEEDS), initial_value="×0.25")
-            top = self.cycle_time()
-            h["time"] = gui.add_slider(
-                w["time"], 0.0, round(top, 3), 0.001, round(self.player.t, 3)
-            )
-            h["time"].on_update(lambda _: None if self.quiet else self._scrubbed())
             h["cycle_time"] = gui.add_html(
                 f'<div data-testid="cycle-time" style="font-size:0.85em">'
                 f"{w['cycle_time'].format(t=top)}</div>"
@@ -120,10 +117,15 @@ class MotionControls:
         colours = JOINT_COLOURS
 
         def plot(title: str, curves: Sequence[Curve], aspect: float) -> None:
-            time_plot(gui, t, title, curves, aspect)
+            time_plot(gui, t, title, curves, aspect, sync="cycle")
 
         text = w["cycle_time"].format(t=data["cycle_time"])
         gui.add_html(f'<div style="font-size:0.85em">{text}</div>')
+        # The cycle's own time slider above its plots too (the same player): its time is
+        # the one the plots' cursors are read at.
+        _, self.plots_time = add_timeline(
+            gui, self.player, self._timeline_words(), float(data["cycle_time"]), self._scrubbed
+        )
         names = JOINT_LABELS
         plot("q(t)", per_joint(names, colours, data["q_display"]), 2.2)
         plot("q̇(t)", per_joint(SPEED_LABELS, colours, data["qd_display"]), 2.2)
@@ -246,18 +248,20 @@ class MotionControls:
     def _speed(self) -> float:
         return _SPEEDS.get(str(self.h["speed"].value), 0.25) if self.h else 0.25
 
-    def _write_time(self, t: float) -> None:
-        if self.h:
-            self.h["time"].value = round(t, 3)
+    def _timeline_words(self) -> tuple[str, str, str]:
+        w = self.words()
+        return w["play"], w["pause"], w["time"]
 
-    def _scrubbed(self) -> None:
-        """The time slider moved (its value checked: the browser's word is not trusted)."""
-        handle = self.h["time"]
-        checked = clamp(handle.value, 0.0, self.cycle_time(), self.player.t)
-        if checked.changed:
-            with self.quiet():
-                handle.value = round(checked.value, 3)
-        self.scrub(checked.value)
+    def _write_time(self, t: float) -> None:
+        for handle in (self.h.get("time"), self.plots_time):
+            if handle is not None:
+                handle.value = round(t, 3)
+
+    def _scrubbed(self, handle: Any) -> None:
+        """One of the cycle's time sliders moved (its value checked by the player)."""
+        self._go_to(self.player.scrubbed(handle, self.cycle_time()))
+        with self.quiet():
+            self._write_time(self.player.t)
 
     def scrub(self, t: float) -> None:
         self.player.t = t

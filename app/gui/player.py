@@ -12,7 +12,11 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
+from typing import Any
 
+import viser
+
+from app.gui.guard import clamp
 from app.gui.quiet import Quiet
 
 #: Frames shown per second while playing.
@@ -62,6 +66,17 @@ class Player:
         with self.quiet():
             self._write_time(t)
 
+    def scrubbed(self, handle: Any, end: float) -> float:
+        """The time a time slider (``handle``) was moved to, checked: the browser's word is
+        not trusted, so a value outside ``[0, end]`` (or not a number) is clamped and written
+        back. The player's time becomes it; the caller shows it."""
+        checked = clamp(handle.value, 0.0, end, self.t)
+        if checked.changed:
+            with self.quiet():
+                handle.value = round(checked.value, 3)
+        self.t = checked.value
+        return checked.value
+
     def _run(self) -> None:
         period = 1.0 / FPS
         last = time.monotonic()
@@ -82,3 +97,22 @@ class Player:
                 break
             time.sleep(max(0.0, period - (time.monotonic() - now)))
         self.playing = False
+
+
+def add_timeline(
+    gui: viser.GuiApi,
+    player: Player,
+    words: tuple[str, str, str],
+    end: float,
+    scrubbed: Callable[[Any], None],
+    group_label: str = "",
+) -> tuple[Any, Any]:
+    """Play and Pause buttons and a time slider over ``[0, end]`` (s) for ``player``; the
+    slider's moves (not the player's own writes) call ``scrubbed(slider)``. ``words`` are
+    the Play, Pause and time labels. Returns (buttons, slider)."""
+    play, pause, label = words
+    buttons = gui.add_button_group(group_label, (play, pause))
+    buttons.on_click(lambda e: player.play() if e.target.value == play else player.pause())
+    slider = gui.add_slider(label, 0.0, round(max(end, 0.001), 3), 0.001, round(player.t, 3))
+    slider.on_update(lambda _: None if player.quiet else scrubbed(slider))
+    return buttons, slider

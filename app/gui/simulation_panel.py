@@ -13,8 +13,7 @@ import numpy as np
 import viser
 from pydantic import ValidationError
 
-from app.gui.guard import clamp
-from app.gui.player import Player
+from app.gui.player import Player, add_timeline
 from app.gui.plots import Curve, per_joint, time_plot
 from app.gui.quiet import Quiet
 from app.html import render
@@ -178,11 +177,10 @@ class SimulationControls:
         h["jog"].on_click(lambda e: self._jog(str(e.target.value)))
         h["run"] = gui.add_button(self.w("sim_run"))
         h["run"].on_click(lambda _: self.run())
-        play = self.w("sim_play")
-        h["play"] = gui.add_button_group("×0.25", (play, self.w("sim_pause")))
-        h["play"].on_click(lambda e: self.play() if e.target.value == play else self.pause())
-        h["time"] = gui.add_slider(self.w("sim_time"), 0.0, 1.0, 0.001, 0.0)
-        h["time"].on_update(lambda _: None if self.quiet else self._scrubbed())
+        words = (self.w("sim_play"), self.w("sim_pause"), self.w("sim_time"))
+        h["play"], h["time"] = add_timeline(
+            gui, self.player, words, 1.0, lambda _: self._scrubbed(), "×0.25"
+        )
         h["report"] = gui.add_html('<div data-testid="sim-report"></div>')
         h["bars"] = gui.add_html("")
         h["plots"] = gui.add_folder(self.w("sim_plots"), expand_by_default=True)
@@ -382,9 +380,9 @@ class SimulationControls:
         if len(tt) < 2:
             return
 
-        def plot(title: str, curves: Sequence[Curve]) -> None:
+        def plot(title: str, curves: Sequence[Curve], unit: str | None = None) -> None:
             with self.h["plots"]:
-                self.plots.append(time_plot(gui, tt, title, curves))
+                self.plots.append(time_plot(gui, tt, title, curves, unit=unit, sync="sim"))
 
         q = np.asarray(r["q"]) * _DISPLAY
         qd = np.asarray(r["qd"]) * _DISPLAY
@@ -407,7 +405,7 @@ class SimulationControls:
             plot(f"τ{j + 1}(t)", curves)
         T, V = np.asarray(r["T"]), np.asarray(r["V"])
         energies = {"T": T, "V": V, "T + V": T + V}
-        plot("T, V, T + V (J)", [(n, ENERGY_COLOURS[n], e) for n, e in energies.items()])
+        plot("T, V, T + V (J)", [(n, ENERGY_COLOURS[n], e) for n, e in energies.items()], "J")
 
     def _draw_arrow(self) -> None:
         if not self.h:
@@ -497,15 +495,8 @@ class SimulationControls:
 
     def _scrubbed(self) -> None:
         """The time slider moved (its value checked: the browser's word is not trusted)."""
-        if self.result is None:
-            return
-        handle = self.h["time"]
-        checked = clamp(handle.value, 0.0, float(self.result["t"][-1]), self.player.t)
-        if checked.changed:
-            with self.quiet():
-                handle.value = round(checked.value, 3)
-        self.player.t = checked.value
-        self.scrub(checked.value)
+        if self.result is not None:
+            self.scrub(self.player.scrubbed(self.h["time"], float(self.result["t"][-1])))
 
     def _write_time(self, t: float) -> None:
         self.h["time"].value = round(t, 3)
