@@ -68,7 +68,8 @@ def test_the_cycle_plots_share_one_time_cursor(lab: Lab) -> None:
     assert box is not None
     lab.page.mouse.move(box["x"] + box["width"] * 0.5, box["y"] + box["height"] * 0.5)
     lab.page.wait_for_function(
-        "() => Object.values(window.__viserTestpoints.uplots).every(({chart}) => chart.cursor.left > 0)"
+        "() => Object.values(window.__viserTestpoints.uplots)"
+        ".every(({chart}) => chart.cursor.left > 0)"
     )
     fractions = [c["cursor"] / c["width"] for c in charts(lab)]
     assert max(fractions) - min(fractions) < 0.02, fractions
