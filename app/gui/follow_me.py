@@ -144,12 +144,7 @@ class FollowMe:
         if on:
             if tab.arm is not None:  # this tab's variant goes: the shared one shows through
                 tab.arm.frames[0].remove()
-                for node in (
-                    tab.arm.velocity,
-                    tab.arm.omega,
-                    tab.arm.ellipse,
-                    tab.arm.singular_label,
-                ):
+                for node in tab.arm.world_nodes():
                     node.remove()
                 tab.arm = None
         else:

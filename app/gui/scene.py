@@ -7,14 +7,27 @@ only: poses and vectors come from the panel values.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from typing import Any, Literal
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import viser
 import viser.transforms as vtf
 
-from app.html.style import ELLIPSE_RGB, OMEGA_RGB, VELOCITY_RGB
+from app.gui.scene_labels import (
+    A1_LABEL,
+    A2_LABEL,
+    D3_LABEL,
+    FRAME_LABELS,
+    FRAME_NAMES,
+    SINGULAR_LABEL,
+    SINGULAR_LIFT,
+    LabelSpec,
+    PlacedLabel,
+    leader_segments,
+    scene_labels,
+)
+from app.html.style import ELLIPSE_RGB, LEADER_RGB, OMEGA_RGB, VELOCITY_RGB
 from app.i18n import t
 from models.derivation.robot import DEFAULT_PARAMS
 from models.motion.manipulability import ellipse_points
@@ -23,118 +36,12 @@ FLOOR_Z = -0.35  # m, below R0 (the plane of the links)
 FLOOR_X = (-0.55, 1.05)  # m, the floor's extent around the base
 FLOOR_Y = (-0.8, 0.8)
 FLOOR_CELL = 0.1  # m between two floor lines
-FRAME_NAMES = ("/R0", "/R0/R1", "/R0/R1/R2", "/R0/R1/R2/R3", "/R0/R1/R2/R3/R4")
 LINK_GREY = (205, 210, 218)
 ACCENT = (38, 110, 190)
 WARN = (214, 40, 40)
 VELOCITY_SCALE = 0.25  # s: an arrow of length 0.25 m stands for 1 m/s
 OMEGA_SCALE = 0.02  # m per rad/s
 ELLIPSE_SCALE = 0.35  # m per (m/rad)
-
-
-_A1_MM = DEFAULT_PARAMS["a1"] * 1000
-_A2_MM = DEFAULT_PARAMS["a2"] * 1000
-_D4_MM = DEFAULT_PARAMS["d4"] * 1000
-_Anchor = Literal[
-    "top-left",
-    "top-center",
-    "top-right",
-    "center-left",
-    "center-center",
-    "center-right",
-    "bottom-left",
-    "bottom-center",
-    "bottom-right",
-]
-
-
-@dataclass(frozen=True)
-class LabelSpec:
-    """One label of the scene: where it hangs and how it is drawn (a screen-size label of
-    12 × ``scale`` CSS px, its box's ``anchor`` point on ``position``)."""
-
-    name: str  # scene node name
-    frame: int | None  # the frame it hangs in (index into FRAME_NAMES), None: the world
-    text: str
-    position: tuple[float, float, float]  # m, in that frame
-    anchor: _Anchor
-    scale: float  # viser's font_screen_scale
-
-
-def _frame_labels(
-    i: int,
-    origin: tuple[str, tuple[float, float, float], _Anchor],
-    x: tuple[float, _Anchor],
-    z: tuple[float, _Anchor],
-) -> tuple[LabelSpec, ...]:
-    """A frame's origin label, and its x and z labels near the tips of the axes."""
-    name = FRAME_NAMES[i]
-    return (
-        LabelSpec(f"{name}/origin_label", i, origin[0], origin[1], origin[2], 0.8),
-        LabelSpec(f"{name}/x_label", i, f"x{i}", (x[0], 0.0, 0.0), x[1], 0.7),
-        LabelSpec(f"{name}/z_label", i, f"z{i}", (0.0, 0.0, z[0]), z[1], 0.7),
-    )
-
-
-#: Each frame's labels (origin, x, z). O2, O3 and O4 stand on one vertical line (and
-#: O2 = O3 at d3 = 0), so their labels are spread out along it and to either side of it:
-#: R2's above the link (z2 points down), R3's below the link (z3 points up), R4's beside
-#: the quill, above (z4 points down). The places are chosen so that no two labels
-#: overlap at the presets, on the 1440 × 900 layout (tests/app/gui/test_scene_labels.py).
-FRAME_LABELS: tuple[tuple[LabelSpec, ...], ...] = (
-    _frame_labels(
-        0,
-        ("R0 · O0", (0.012, -0.014, 0.0), "center-left"),
-        (0.1, "center-left"),
-        (0.1, "center-left"),
-    ),
-    _frame_labels(
-        1,
-        ("R1 · O1", (0.012, 0.014, 0.0), "center-left"),
-        (0.1, "center-left"),
-        (0.1, "top-center"),
-    ),
-    _frame_labels(
-        2,
-        ("R2 · O2", (0.0, 0.0, -0.07), "center-left"),
-        (0.12, "bottom-center"),
-        (0.1, "center-left"),
-    ),
-    _frame_labels(
-        3,
-        ("R3 · O3  (α3 = π, θ3 = 0)", (0.0, 0.0, -0.14), "top-center"),
-        (0.1, "center-right"),
-        (0.1, "center-left"),
-    ),
-    _frame_labels(
-        4,
-        (f"R4 · O4 = E  (d4 = {_D4_MM:.0f} mm, α4 = π)", (0.0, 0.0, 0.2), "center-right"),
-        (0.1, "top-center"),
-        (0.1, "center-right"),
-    ),
-)
-A1_LABEL = LabelSpec(
-    "/R0/R1/a1_label",
-    1,
-    f"a1 = {_A1_MM:.0f} mm",
-    (-DEFAULT_PARAMS["a1"] / 2, 0.0, 0.07),
-    "center-left",
-    0.75,
-)
-#: R2's z points down (α2 = π): -z2 is above the link.
-A2_LABEL = LabelSpec(
-    "/R0/R1/R2/a2_label",
-    2,
-    f"a2 = {_A2_MM:.0f} mm  ·  α2 = π",
-    (-DEFAULT_PARAMS["a2"] / 2, 0.0, -0.08),
-    "bottom-center",
-    0.75,
-)
-#: Beside the quill, halfway between O2 and O3 (the height follows d3).
-D3_LABEL = LabelSpec("/R0/R1/R2/R3/d3_label", 3, "d3 = 0 mm", (-0.02, 0.0, 0.0), "top-right", 0.75)
-#: Above E, left of the quill (shown near a singularity).
-SINGULAR_LABEL = LabelSpec("/singular_label", None, "", (0.0, 0.0, 0.0), "center-right", 1.0)
-SINGULAR_LIFT = np.array([0.0, 0.0, 0.16])  # m above E
 
 
 @dataclass
@@ -144,13 +51,24 @@ class ArmScene:
     frames: list[viser.FrameHandle]
     frame_labels: list[list[viser.LabelHandle]]
     link2: viser.BoxHandle
-    d3_label: viser.LabelHandle
+    #: Every label by its node name (the frames', the links', d3's and the singular cue).
+    labels: dict[str, viser.LabelHandle]
+    leaders: viser.LineSegmentsHandle
     velocity: viser.ArrowsHandle
     omega: viser.ArrowsHandle
     ellipse: viser.LineSegmentsHandle
-    singular_label: viser.LabelHandle
     #: The geometry last written (None: nothing yet), so that only what changed is sent.
     shown: SceneGeometry | None = None
+
+    def world_nodes(self) -> tuple[Any, ...]:
+        """The moving nodes that are not under R0 (removing R0 removes the others)."""
+        return (
+            self.velocity,
+            self.omega,
+            self.ellipse,
+            self.labels[SINGULAR_LABEL.name],
+            self.leaders,
+        )
 
 
 def _cyl_z(
@@ -173,15 +91,18 @@ def _cyl_z(
     )
 
 
-def _arrow(scene: viser.SceneApi, name: str, colour: tuple[int, int, int]) -> viser.ArrowsHandle:
-    """A hidden arrow at the origin, moved by :func:`apply_scene`."""
+def hidden_arrow(
+    scene: viser.SceneApi, name: str, colour: tuple[int, int, int], radius: float = 0.004
+) -> viser.ArrowsHandle:
+    """A hidden arrow at the origin (shaft ``radius``, its head in proportion), moved by
+    its owner (:func:`apply_scene`, the statics' force)."""
     return scene.add_arrows(
         name,
         points=np.zeros((1, 2, 3), np.float32),
         colors=colour,
-        shaft_radius=0.004,
-        head_radius=0.01,
-        head_length=0.02,
+        shaft_radius=radius,
+        head_radius=2.5 * radius,
+        head_length=5 * radius,
         visible=False,
     )
 
@@ -212,6 +133,24 @@ def _floor(scene: viser.SceneApi) -> None:
         colors=(196, 198, 204),
         thickness=1.0,
         thickness_units="screen",
+    )
+
+
+def _box(
+    scene: viser.SceneApi,
+    name: str,
+    colour: tuple[int, int, int],
+    dimensions: tuple[float, float, float],
+    position: tuple[float, float, float],
+) -> viser.BoxHandle:
+    """A box that casts and receives no shadow (none is drawn: see :func:`_light`)."""
+    return scene.add_box(
+        name,
+        color=colour,
+        dimensions=dimensions,
+        position=position,
+        cast_shadow=False,
+        receive_shadow=False,
     )
 
 
@@ -248,56 +187,48 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
         frames.append(frame)
         labels.append([_add_label(scene, spec) for spec in FRAME_LABELS[i]])
     # Link 1 lies along x1 from O0 (at -a1) to O1, just above the plane of the links.
-    scene.add_box(
-        "/R0/R1/link1",
-        color=LINK_GREY,
-        dimensions=(a1, 0.08, 0.05),
-        position=(-a1 / 2, 0, 0.03),
-        cast_shadow=False,
-        receive_shadow=False,
-    )
+    _box(scene, "/R0/R1/link1", LINK_GREY, (a1, 0.08, 0.05), (-a1 / 2, 0, 0.03))
     _cyl_z(scene, "/R0/R1/joint1", 0.06, 0.06, (-a1, 0, 0.03), (150, 156, 166))
     _cyl_z(scene, "/R0/R1/joint2", 0.05, 0.07, (0, 0, 0.0), (150, 156, 166))
-    _add_label(scene, A1_LABEL)
+    a1_label = _add_label(scene, A1_LABEL)
     # Link 2 along x2 from O1 to O2; R2's z points down (α2 = π), so +z2 is below.
-    link2 = scene.add_box(
-        "/R0/R1/R2/link2",
-        color=LINK_GREY,
-        dimensions=(a2, 0.07, 0.045),
-        position=(-a2 / 2, 0, 0.03),
-        cast_shadow=False,
-        receive_shadow=False,
-    )
-    _add_label(scene, A2_LABEL)
+    link2 = _box(scene, "/R0/R1/R2/link2", LINK_GREY, (a2, 0.07, 0.045), (-a2 / 2, 0, 0.03))
+    a2_label = _add_label(scene, A2_LABEL)
     _cyl_z(scene, "/R0/R1/R2/quill_guide", 0.03, 0.08, (0, 0, 0.02), (150, 156, 166))
     # The quill moves with R3 (z3 up): from O3 up past the top of its 210 mm stroke.
     _cyl_z(scene, "/R0/R1/R2/R3/quill", 0.011, 0.29, (0, 0, 0.145), (90, 96, 108))
     d3_label = _add_label(scene, D3_LABEL)
     # The gripper on R4 (z4 down): a palm from O3 to O4, two fingers below E.
-    scene.add_box(
-        "/R0/R1/R2/R3/R4/palm",
-        color=ACCENT,
-        dimensions=(0.05, 0.025, -d4),
-        position=(0, 0, d4 / 2),
-        cast_shadow=False,
-        receive_shadow=False,
-    )
+    _box(scene, "/R0/R1/R2/R3/R4/palm", ACCENT, (0.05, 0.025, -d4), (0, 0, d4 / 2))
     for side in (-1, 1):
-        scene.add_box(
+        _box(
+            scene,
             f"/R0/R1/R2/R3/R4/finger{side}",
-            color=ACCENT,
-            dimensions=(0.006, 0.018, 0.03),
-            position=(side * 0.018, 0, 0.015),
-            cast_shadow=False,
-            receive_shadow=False,
+            ACCENT,
+            (0.006, 0.018, 0.03),
+            (side * 0.018, 0, 0.015),
         )
-    velocity = _arrow(scene, "/velocity", VELOCITY_RGB)
-    omega = _arrow(scene, "/omega", OMEGA_RGB)
+    velocity = hidden_arrow(scene, "/velocity", VELOCITY_RGB)
+    omega = hidden_arrow(scene, "/omega", OMEGA_RGB)
     ellipse = scene.add_line_segments(
         "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=ELLIPSE_RGB, thickness=0.003
     )
     singular_label = _add_label(scene, SINGULAR_LABEL, visible=False)
-    return ArmScene(frames, labels, link2, d3_label, velocity, omega, ellipse, singular_label)
+    leaders = scene.add_line_segments(
+        "/label_leaders",
+        points=np.zeros((1, 2, 3), np.float32),
+        colors=LEADER_RGB,
+        thickness=1.0,
+        thickness_units="screen",
+        visible=False,
+    )
+    by_name = {h.name: h for h in (a1_label, a2_label, d3_label, singular_label)}
+    by_name |= {
+        spec.name: h
+        for specs, hs in zip(FRAME_LABELS, labels, strict=True)
+        for spec, h in zip(specs, hs, strict=True)
+    }
+    return ArmScene(frames, labels, link2, by_name, leaders, velocity, omega, ellipse)
 
 
 def _blend(a: tuple[int, int, int], b: tuple[int, int, int], t: float) -> tuple[int, int, int]:
@@ -321,9 +252,8 @@ class SceneGeometry:
     ellipse_colour: np.ndarray
     singular_text: str | None
     singular_position: np.ndarray
-    d3_text: str
-    d3_position: tuple[float, float, float]
-    r3_text: str
+    labels: tuple[PlacedLabel, ...]  # every label shown, placed so that none overlap
+    leaders: np.ndarray  # (n, 2, 3): a line from each moved label back to its point
 
 
 def scene_geometry(
@@ -352,6 +282,8 @@ def scene_geometry(
     if status["singularity_level"] != "ok":
         singular = status["singular"]
         singular_text = t("singular_label", lang) if singular else f"|sin θ2| = {index:.3f}"
+    cue = None if singular_text is None else (singular_text, e + SINGULAR_LIFT)
+    labels = scene_labels(tuple(frames), q[2], theta3, cue)
     return SceneGeometry(
         frames=tuple(frames),
         velocity=np.array([[e, e + VELOCITY_SCALE * v]], np.float32) if moving else None,
@@ -361,10 +293,8 @@ def scene_geometry(
         ellipse_colour=np.array(_blend(ELLIPSE_RGB, WARN, danger), np.uint8),
         singular_text=singular_text,
         singular_position=e + SINGULAR_LIFT,
-        # Halfway between O2 and O3, on the quill (R3's z is up, so O2 is at +d3).
-        d3_text=f"d3 = {q[2] * 1000:.0f} mm",
-        d3_position=(D3_LABEL.position[0], D3_LABEL.position[1], q[2] / 2),
-        r3_text=f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})",
+        labels=labels,
+        leaders=leader_segments(labels),
     )
 
 
@@ -374,10 +304,11 @@ def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
     return a.shape == b.shape and bool(np.array_equal(a, b))
 
 
-def _singular_cue(g: SceneGeometry) -> tuple[str, bytes] | None:
-    """What the singularity label shows: nothing while it is hidden (a hidden label is
-    not moved along with E on every move)."""
-    return None if g.singular_text is None else (g.singular_text, g.singular_position.tobytes())
+def _drawn(g: SceneGeometry | None) -> dict[str, tuple[str, tuple[float, float, float], str]]:
+    """Each label's (text, position, anchor) as drawn, by node name."""
+    if g is None:
+        return {}
+    return {p.spec.name: (p.spec.text, p.position, p.spec.anchor) for p in g.labels}
 
 
 def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
@@ -403,40 +334,26 @@ def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
         arm.link2.color = g.link2_colour
     if old is None or not _same(old.ellipse_colour, g.ellipse_colour):
         arm.ellipse.colors = g.ellipse_colour
-    if old is None or _singular_cue(old) != _singular_cue(g):
-        arm.singular_label.visible = g.singular_text is not None
-        if g.singular_text is not None:
-            arm.singular_label.text = g.singular_text
-            arm.singular_label.position = g.singular_position
-    if old is None or (old.d3_text, old.d3_position) != (g.d3_text, g.d3_position):
-        arm.d3_label.text = g.d3_text
-        arm.d3_label.position = g.d3_position
-    if old is None or old.r3_text != g.r3_text:
-        arm.frame_labels[3][0].text = g.r3_text
+    before, now = _drawn(old), _drawn(g)
+    for name, drawn in now.items():
+        if before.get(name) != drawn:
+            handle: Any = arm.labels[name]
+            handle.text, handle.position, handle.anchor = drawn
+    singular = SINGULAR_LABEL.name
+    if old is None or (singular in before) != (singular in now):
+        arm.labels[singular].visible = singular in now
+    if old is None or not _same(old.leaders, g.leaders):
+        arm.leaders.visible = len(g.leaders) > 0
+        if len(g.leaders):
+            arm.leaders.points = g.leaders
     arm.shown = g
 
 
 def placed_labels(g: SceneGeometry) -> list[tuple[LabelSpec, np.ndarray]]:
     """The labels drawn for one state (texts that move included, the hidden singularity
-    label left out), each with its anchor point in R0, i.e. the scene's world."""
-    poses = [vtf.SE3.identity()]
-    for wxyz, position in g.frames:
-        local = vtf.SE3.from_rotation_and_translation(vtf.SO3(np.asarray(wxyz)), position)
-        poses.append(poses[-1] @ local)
-    r3_origin = FRAME_LABELS[3][0]
-    specs = [
-        replace(spec, text=g.r3_text) if spec is r3_origin else spec
-        for labels in FRAME_LABELS
-        for spec in labels
-    ]
-    specs += [A1_LABEL, A2_LABEL, replace(D3_LABEL, text=g.d3_text, position=g.d3_position)]
-    placed = []
-    for spec in specs:
-        assert spec.frame is not None
-        placed.append((spec, poses[spec.frame].apply(np.asarray(spec.position, dtype=float))))
-    if g.singular_text is not None:
-        placed.append((replace(SINGULAR_LABEL, text=g.singular_text), g.singular_position))
-    return placed
+    label left out), each as drawn (its anchor) with the point it is drawn at in R0, i.e.
+    the scene's world."""
+    return [(p.spec, p.drawn) for p in g.labels]
 
 
 def show_frames(arm: ArmScene, visible: list[bool]) -> None:

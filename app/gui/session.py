@@ -56,6 +56,7 @@ from app.gui.scene import (
     show_frames,
 )
 from app.gui.scene_cache import scene_of
+from app.gui.scene_labels import CAMERA
 from app.gui.simulation_panel import SimulationControls
 from app.gui.stage import Stage
 from app.html import render
@@ -120,14 +121,15 @@ class Session:
         self.simulation = SimulationControls(self)
         self.dh_table = DHTablePanel(self)
         self.exercise = self._new_exercise_panel()
-        look_at = (0.3, 0.0, -0.12)
-        # A phone's scene is a short strip (the top 40 % of the screen): closer, the arm
-        # fills it as it fills a desktop's tall column.
+        # The camera the labels are laid out for (app.gui.scene_labels.CAMERA). A phone's
+        # scene is a short strip (the top 40 % of the screen): closer, the arm fills it as
+        # it fills a desktop's tall column.
+        look_at = CAMERA.look_at
         closer = PHONE_CAMERA_DISTANCE if self.layout.phone else 1.0
-        x, y, z = (a + closer * (p - a) for a, p in zip(look_at, (0.55, -1.05, 0.45), strict=True))
+        x, y, z = (a + closer * (p - a) for a, p in zip(look_at, CAMERA.position, strict=True))
         client.camera.position = (x, y, z)
         client.camera.look_at = look_at
-        client.camera.up_direction = (0.0, 0.0, 1.0)
+        client.camera.up_direction = CAMERA.up
         # Built under the tab's lock: a control moved while the GUI is still being built
         # runs its callback once the build is over, on the complete handles.
         with self.lock:

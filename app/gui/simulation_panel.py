@@ -16,6 +16,7 @@ from pydantic import ValidationError
 from app.gui.player import Player, add_timeline
 from app.gui.plots import Curve, per_joint, time_plot
 from app.gui.quiet import Quiet
+from app.gui.scene import hidden_arrow
 from app.html import render
 from app.html.style import (
     BAD,
@@ -97,15 +98,7 @@ class SimulationControls:
             loop=False,
             quiet=self.quiet,
         )
-        self.arrow = session.client.scene.add_arrows(
-            "/simulation_force",
-            points=np.zeros((1, 2, 3), np.float32),
-            colors=FORCE_RGB,
-            shaft_radius=0.005,
-            head_radius=0.012,
-            head_length=0.025,
-            visible=False,
-        )
+        self.arrow = hidden_arrow(session.client.scene, "/simulation_force", FORCE_RGB, 0.005)
         self.arrow_label = session.client.scene.add_label(
             "/simulation_force_label", "F", position=(0.0, 0.0, 0.0), visible=False
         )

@@ -47,6 +47,8 @@ GHOST_BROKEN_RGB: tuple[int, int, int] = (255, 120, 0)
 VELOCITY_RGB: tuple[int, int, int] = (230, 120, 20)
 OMEGA_RGB: tuple[int, int, int] = (140, 60, 200)
 ELLIPSE_RGB: tuple[int, int, int] = (30, 160, 90)
+#: A leader line from a label moved aside back to the point it names (scene).
+LEADER_RGB: tuple[int, int, int] = (120, 124, 132)
 #: The workspace's colours by |sin θ2| (app/values/motion.py): singular, middle, well inside.
 WORKSPACE_RGB: tuple[tuple[int, int, int], ...] = ((214, 40, 40), (235, 190, 40), (40, 160, 90))
 #: The statics force at E in the scene: a colour of its own (the frames' axes are red, green,

@@ -12,6 +12,7 @@ import math
 from typing import Any
 
 from app.gui.scene import ArmScene, apply_scene, scene_geometry
+from app.gui.scene_labels import SINGULAR_LABEL
 from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.values.state import StudentState
 
@@ -27,16 +28,29 @@ class Node:
         self.log.append(f"{self.name}.{key}")
 
 
+class Labels(dict[str, Node]):
+    """Label stand-ins, made as they are asked for (named as the singular cue is named)."""
+
+    def __init__(self, log: list[str]) -> None:
+        super().__init__()
+        self.log = log
+
+    def __missing__(self, name: str) -> Node:
+        short = "singular_label" if name == SINGULAR_LABEL.name else name
+        self[name] = node = Node(short, self.log)
+        return node
+
+
 def fake_arm(log: list[str]) -> ArmScene:
     return ArmScene(
         frames=[Node(f"R{i}", log) for i in range(5)],
         frame_labels=[[Node(f"R{i}_label{k}", log) for k in range(3)] for i in range(5)],
         link2=Node("link2", log),
-        d3_label=Node("d3_label", log),
-        velocity=Node("velocity", log),
-        omega=Node("omega", log),
-        ellipse=Node("ellipse", log),
-        singular_label=Node("singular_label", log),
+        labels=Labels(log),  # type: ignore[arg-type]
+        leaders=Node("leaders", log),  # type: ignore[arg-type]
+        velocity=Node("velocity", log),  # type: ignore[arg-type]
+        omega=Node("omega", log),  # type: ignore[arg-type]
+        ellipse=Node("ellipse", log),  # type: ignore[arg-type]
     )
 
 
@@ -58,15 +72,29 @@ def written_by_step(before: Any, after: Any) -> set[str]:
 
 
 def test_a_theta1_step_far_from_singular_moves_r1_and_the_ellipse_only() -> None:
-    written = written_by_step(geometry(10.0, 60.0), geometry(10.5, 60.0))
-    assert written == {"R1.wxyz", "R1.position", "ellipse.points"}
+    """... and, of the labels, only those whose place the layout changed."""
+    before, after = geometry(10.0, 60.0), geometry(10.5, 60.0)
+    moved = {
+        p.spec.name
+        for p, q in zip(before.labels, after.labels, strict=True)
+        if (p.spec, p.position) != (q.spec, q.position)
+    }
+    labels = {f"{name}.{k}" for name in moved for k in ("text", "position", "anchor")}
+    leaders = {"leaders.points", "leaders.visible"} if moved else set()
+    written = written_by_step(before, after)
+    assert written - labels - leaders == {
+        "R1.wxyz",
+        "R1.position",
+        "ellipse.points",
+    }
 
 
 def test_a_step_near_the_singularity_moves_its_label() -> None:
     before, after = geometry(10.0, 0.0), geometry(10.5, 0.0)
     assert before.singular_text is not None  # θ2 = 0: the label is shown
     written = written_by_step(before, after)
-    assert {"singular_label.position", "singular_label.visible"} <= written
+    assert "singular_label.position" in written
+    assert "singular_label.visible" not in written  # shown before and after: not rewritten
 
 
 def test_the_label_hides_when_the_arm_leaves_the_singularity() -> None:

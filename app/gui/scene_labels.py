@@ -1,0 +1,353 @@
+"""The scene's labels: what each says, where it hangs, and where it is drawn so that no two
+of them overlap, computed for every state from the known geometry.
+
+viser draws a label as a screen-size text box whose ``anchor`` point sits on the label's
+position. At the tab's camera (:data:`CAMERA`) each label's point is projected onto the
+canvas and its box estimated (the text's width in Liberation Sans, the font Chromium uses
+for the label font stack here, padded as viser pads it). The labels are then placed one by
+one (:func:`layout`), in the order of :data:`PRIORITY`: each takes the first of its
+candidate places that overlaps no label placed before and stays inside the canvas (a label
+whose point is off the canvas stays off it): its own place first, then its box turned
+around the point, then further and further away along eight directions of the screen. A
+label moved away from its point gets a leader line back to it. The rule holds at every
+pose (a place is always found or, failing that, the least overlapping one), for the camera
+the tab starts with and the 1440 × 900 layout; a student who turns the camera sees the same
+places from another side.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+import viser.transforms as vtf
+
+from models.derivation.robot import DEFAULT_PARAMS
+
+FRAME_NAMES = ("/R0", "/R0/R1", "/R0/R1/R2", "/R0/R1/R2/R3", "/R0/R1/R2/R3/R4")
+
+Anchor = Literal[
+    "top-left",
+    "top-center",
+    "top-right",
+    "center-left",
+    "center-center",
+    "center-right",
+    "bottom-left",
+    "bottom-center",
+    "bottom-right",
+]
+
+
+@dataclass(frozen=True)
+class Camera:
+    """The tab's starting camera (viser's default vertical field of view) and the canvas
+    the layout is computed for (CSS px): 1440 × 900 less the two docked panels."""
+
+    position: tuple[float, float, float] = (0.55, -1.05, 0.45)
+    look_at: tuple[float, float, float] = (0.3, 0.0, -0.12)
+    up: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    fov_y: float = math.radians(75.0)
+    width: int = 462
+    height: int = 900
+
+    def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The camera's forward, right and up unit vectors."""
+        forward = np.subtract(self.look_at, self.position).astype(float)
+        forward /= np.linalg.norm(forward)
+        right = np.cross(forward, self.up)
+        right /= np.linalg.norm(right)
+        return forward, right, np.cross(right, forward)
+
+    def project(self, point: np.ndarray) -> tuple[float, float, float]:
+        """Canvas pixel (x right, y down) and depth of a world point, as three.js projects it."""
+        forward, right, up = self.basis()
+        d = np.asarray(point, dtype=float) - np.asarray(self.position)
+        depth = float(d @ forward)
+        t = math.tan(self.fov_y / 2)
+        x = self.width / 2 * (1 + float(d @ right) / (depth * t * self.width / self.height))
+        y = self.height / 2 * (1 - float(d @ up) / (depth * t))
+        return x, y, depth
+
+    def metres_per_px(self, depth: float) -> float:
+        """World length of one canvas pixel at ``depth`` in front of the camera."""
+        return 2 * depth * math.tan(self.fov_y / 2) / self.height
+
+
+CAMERA = Camera()
+
+
+@dataclass(frozen=True)
+class LabelSpec:
+    """One label of the scene: where it hangs and how it is drawn (a screen-size label of
+    12 × ``scale`` CSS px, its box's ``anchor`` point on ``position``)."""
+
+    name: str  # scene node name
+    frame: int | None  # the frame it hangs in (index into FRAME_NAMES), None: the world
+    text: str
+    position: tuple[float, float, float]  # m, in that frame
+    anchor: Anchor
+    scale: float  # viser's font_screen_scale
+
+
+def _frame_labels(
+    i: int, origin: tuple[str, tuple[float, float, float], Anchor], x: float, z: float
+) -> tuple[LabelSpec, ...]:
+    """A frame's origin label, and its x and z labels beyond the tips of the axes."""
+    name = FRAME_NAMES[i]
+    return (
+        LabelSpec(f"{name}/origin_label", i, origin[0], origin[1], origin[2], 0.8),
+        LabelSpec(f"{name}/x_label", i, f"x{i}", (x, 0.0, 0.0), "center-left", 0.7),
+        LabelSpec(f"{name}/z_label", i, f"z{i}", (0.0, 0.0, z), "bottom-center", 0.7),
+    )
+
+
+_A1_MM = DEFAULT_PARAMS["a1"] * 1000
+_A2_MM = DEFAULT_PARAMS["a2"] * 1000
+_D4_MM = DEFAULT_PARAMS["d4"] * 1000
+
+#: Each frame's labels (origin, x, z), at their own places: where :func:`layout` tries them
+#: first. R2's z points down (α2 = π), R3's up, R4's down.
+FRAME_LABELS: tuple[tuple[LabelSpec, ...], ...] = (
+    _frame_labels(0, ("R0 · O0", (0.012, -0.014, 0.0), "center-left"), 0.1, 0.1),
+    _frame_labels(1, ("R1 · O1", (0.012, 0.014, 0.0), "center-left"), 0.1, 0.1),
+    _frame_labels(2, ("R2 · O2", (0.0, 0.0, -0.07), "center-left"), 0.12, 0.1),
+    _frame_labels(3, ("R3 · O3  (α3 = π, θ3 = 0)", (0.0, 0.0, -0.14), "top-center"), 0.1, 0.1),
+    _frame_labels(
+        4,
+        (f"R4 · O4 = E  (d4 = {_D4_MM:.0f} mm, α4 = π)", (0.0, 0.0, 0.2), "center-right"),
+        0.1,
+        0.1,
+    ),
+)
+A1_LABEL = LabelSpec(
+    "/R0/R1/a1_label",
+    1,
+    f"a1 = {_A1_MM:.0f} mm",
+    (-DEFAULT_PARAMS["a1"] / 2, 0.0, 0.07),
+    "bottom-center",
+    0.75,
+)
+#: R2's z points down (α2 = π): -z2 is above the link.
+A2_LABEL = LabelSpec(
+    "/R0/R1/R2/a2_label",
+    2,
+    f"a2 = {_A2_MM:.0f} mm  ·  α2 = π",
+    (-DEFAULT_PARAMS["a2"] / 2, 0.0, -0.08),
+    "bottom-center",
+    0.75,
+)
+#: Beside the quill, halfway between O2 and O3 (the height follows d3).
+D3_LABEL = LabelSpec(
+    "/R0/R1/R2/R3/d3_label", 3, "d3 = 0 mm", (-0.02, 0.0, 0.0), "center-right", 0.75
+)
+#: Above E (shown near a singularity).
+SINGULAR_LABEL = LabelSpec("/singular_label", None, "", (0.0, 0.0, 0.0), "bottom-center", 1.0)
+SINGULAR_LIFT = np.array([0.0, 0.0, 0.16])  # m above E
+
+#: The order in which labels take their places: the frames' names first, then the links'
+#: parameters, then the axes' names (short, easiest to move), the singularity cue last.
+PRIORITY: tuple[LabelSpec, ...] = (
+    *(labels[0] for labels in FRAME_LABELS),
+    A1_LABEL,
+    A2_LABEL,
+    D3_LABEL,
+    *(spec for labels in FRAME_LABELS for spec in labels[1:]),
+)
+
+# ---- a label's box -----------------------------------------------------------------------
+EM_PX = 12.0  # CSS px per em at font_screen_scale 1
+PADDING = 0.2  # of the line height, around the text block
+LINE_EM = (1854 + 434) / 2048  # Liberation Sans: ascent + descent of its hhea table
+#: Liberation Sans's advance widths (em), by groups of characters; others count as 0.6 em.
+_ADVANCES = {
+    "'": 0.191,
+    "ijl": 0.222,
+    "|": 0.26,
+    " !,./:;I[\\]ft·": 0.278,
+    "()-`r²{}": 0.333,
+    '"': 0.355,
+    "₀₁₂₃₄": 0.365,
+    "*": 0.389,
+    "^": 0.469,
+    "Jcksvxyz": 0.5,
+    "#$0123456789?L_abdeghnopquθ": 0.556,
+    "α": 0.578,
+    "+<=>~−": 0.584,
+    "FTZ": 0.611,
+    "&ABEKPSVXY": 0.667,
+    "π": 0.69,
+    "CDHNRUw": 0.722,
+    "GOQ": 0.778,
+    "Mm": 0.833,
+    "%": 0.889,
+    "W": 0.944,
+    "@": 1.015,
+}
+ADVANCE: dict[str, float] = {c: w for chars, w in _ADVANCES.items() for c in chars}
+#: Two boxes are kept at least this far apart (CSS px), and this far inside the canvas.
+GAP_PX = 3.0
+#: How far a label may be moved from its point (CSS px), in steps, and in which directions
+#: of the screen (right, then round).
+STEPS_PX = (12.0, 24.0, 38.0, 54.0, 72.0)
+DIRECTIONS = tuple((math.cos(k * math.pi / 4), -math.sin(k * math.pi / 4)) for k in range(8))
+_ANCHORS: tuple[Anchor, ...] = (
+    "center-left",
+    "bottom-left",
+    "bottom-center",
+    "bottom-right",
+    "center-right",
+    "top-right",
+    "top-center",
+    "top-left",
+)
+
+
+def box_size(spec: LabelSpec) -> tuple[float, float]:
+    """Width and height (CSS px) of a label's padded box."""
+    size = EM_PX * spec.scale
+    lines = spec.text.split("\n")
+    line = LINE_EM * size
+    width = max(sum(ADVANCE.get(c, 0.6) for c in text) for text in lines) * size
+    return width + PADDING * line, line * len(lines) + PADDING * line
+
+
+def box_at(spec: LabelSpec, x: float, y: float, anchor: Anchor) -> np.ndarray:
+    """(left, top, right, bottom) of the label's box with its ``anchor`` point at (x, y)."""
+    w, h = box_size(spec)
+    vertical, horizontal = anchor.split("-")
+    left = x - {"left": 0.0, "center": w / 2, "right": w}[horizontal]
+    top = y - {"top": 0.0, "center": h / 2, "bottom": h}[vertical]
+    return np.array([left, top, left + w, top + h])
+
+
+@dataclass(frozen=True)
+class PlacedLabel:
+    """A label as drawn: its spec (text and anchor as shown), its position in its frame,
+    the world point it names and the world point it is drawn at."""
+
+    spec: LabelSpec
+    position: tuple[float, float, float]
+    point: np.ndarray
+    drawn: np.ndarray
+
+
+def _candidates(
+    spec: LabelSpec, x: float, y: float
+) -> list[tuple[float, float, Anchor, tuple[float, float]]]:
+    """(x, y, anchor, offset in px) of each place tried, nearest first."""
+    out: list[tuple[float, float, Anchor, tuple[float, float]]] = [(x, y, spec.anchor, (0, 0))]
+    out += [(x, y, a, (0.0, 0.0)) for a in _ANCHORS if a != spec.anchor]
+    for step in STEPS_PX:
+        for (dx, dy), anchor in zip(DIRECTIONS, _ANCHORS, strict=True):
+            out.append((x + step * dx, y + step * dy, anchor, (step * dx, step * dy)))
+    return out
+
+
+def _overlap(box: np.ndarray, placed: np.ndarray) -> np.ndarray:
+    """Overlap area of ``box`` (grown by the gap) with each of ``placed`` (shape (n, 4))."""
+    if placed.size == 0:
+        return np.zeros(0)
+    w = np.minimum(box[2] + GAP_PX, placed[:, 2]) - np.maximum(box[0] - GAP_PX, placed[:, 0])
+    h = np.minimum(box[3] + GAP_PX, placed[:, 3]) - np.maximum(box[1] - GAP_PX, placed[:, 1])
+    return np.clip(w, 0, None) * np.clip(h, 0, None)
+
+
+def _outside(box: np.ndarray, camera: Camera) -> float:
+    """How far (px) a box reaches outside the canvas less the gap."""
+    return float(
+        max(0.0, GAP_PX - box[0])
+        + max(0.0, GAP_PX - box[1])
+        + max(0.0, box[2] - camera.width + GAP_PX)
+        + max(0.0, box[3] - camera.height + GAP_PX)
+    )
+
+
+def layout(labels: list[tuple[LabelSpec, vtf.SE3]], camera: Camera = CAMERA) -> list[PlacedLabel]:
+    """Each label placed (see the module's docstring); ``labels`` in priority order, each
+    with the pose in R0 of the frame it hangs in."""
+    placed_boxes = np.zeros((0, 4))
+    out = []
+    _, right, up = camera.basis()
+    for spec, pose in labels:
+        point = pose.apply(np.asarray(spec.position, dtype=float))
+        x, y, depth = camera.project(point)
+        # A point off the canvas keeps its label off it too (not pinned to the edge, where
+        # it would name nothing), but out of the others' way.
+        on_canvas = 0 <= x <= camera.width and 0 <= y <= camera.height
+        best: tuple[float, np.ndarray, Anchor, tuple[float, float]] | None = None
+        for cx, cy, anchor, offset in _candidates(spec, x, y):
+            box = box_at(spec, cx, cy, anchor)
+            cost = float(_overlap(box, placed_boxes).sum())
+            if on_canvas:
+                cost += 1e3 * _outside(box, camera)
+            if best is None or cost < best[0]:
+                best = (cost, box, anchor, offset)
+            if cost == 0.0:
+                break
+        assert best is not None
+        _, box, anchor, (dx, dy) = best
+        moved = point + camera.metres_per_px(depth) * (dx * right - dy * up)
+        # To the millimetre (0.6 px here): a small move of the arm rewrites no label that
+        # stays in the same place.
+        local = np.round(pose.inverse().apply(moved), 3)
+        drawn = np.asarray(pose.apply(local), dtype=float)
+        placed_boxes = np.vstack([placed_boxes, box])
+        out.append(
+            PlacedLabel(
+                replace(spec, anchor=anchor),
+                (float(local[0]), float(local[1]), float(local[2])),
+                point,
+                drawn,
+            )
+        )
+    return out
+
+
+def frame_poses(frames: tuple[tuple[np.ndarray, np.ndarray], ...]) -> list[vtf.SE3]:
+    """The poses in R0 of R0…R4, from each frame's (wxyz, position) in its parent."""
+    poses = [vtf.SE3.identity()]
+    for wxyz, position in frames:
+        local = vtf.SE3.from_rotation_and_translation(vtf.SO3(np.asarray(wxyz)), position)
+        poses.append(poses[-1] @ local)
+    return poses
+
+
+def scene_labels(
+    frames: tuple[tuple[np.ndarray, np.ndarray], ...],
+    d3: float,
+    theta3: str,
+    singular: tuple[str, np.ndarray] | None,
+) -> tuple[PlacedLabel, ...]:
+    """Every label shown for one state (d3 in m; ``singular``: the cue's text and point, or
+    None), placed by :func:`layout`."""
+    poses = frame_poses(frames)
+    texts = {
+        FRAME_LABELS[3][0].name: f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})",
+        D3_LABEL.name: f"d3 = {d3 * 1000:.0f} mm",
+    }
+    # Halfway between O2 and O3, on the quill (R3's z is up, so O2 is at +d3).
+    positions = {D3_LABEL.name: (D3_LABEL.position[0], D3_LABEL.position[1], d3 / 2)}
+    specs = [
+        replace(
+            spec,
+            text=texts.get(spec.name, spec.text),
+            position=positions.get(spec.name, spec.position),
+        )
+        for spec in PRIORITY
+    ]
+    labels = [(spec, poses[spec.frame if spec.frame is not None else 0]) for spec in specs]
+    if singular is not None:
+        text, point = singular
+        x, y, z = (float(v) for v in point)
+        spec = replace(SINGULAR_LABEL, text=text, position=(x, y, z))
+        labels.append((spec, vtf.SE3.identity()))
+    return tuple(layout(labels))
+
+
+def leader_segments(placed: tuple[PlacedLabel, ...]) -> np.ndarray:
+    """(n, 2, 3) segments from each moved label's point to where it is drawn."""
+    moved = [(p.point, p.drawn) for p in placed if float(np.linalg.norm(p.drawn - p.point)) > 1e-6]
+    return np.array(moved, dtype=np.float32).reshape(-1, 2, 3)
