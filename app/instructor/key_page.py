@@ -10,8 +10,8 @@ sources (``content/``, :func:`app.values.panels.symbolic_formulas`,
 
 The page holds its styles and, when it is installed here, the Latin Modern Math font
 (base64, about 1 MB; GUST Font License, which allows embedding), so it opens offline.
-Its print stylesheet is for A4: no controls, a page break before each question, no
-formula or answer box split across two pages.
+Its print stylesheet is for A4: no controls, a page break before each part, no formula,
+table or result (verdict, printed and derived) split across two pages.
 """
 
 from __future__ import annotations
@@ -59,13 +59,19 @@ section.question { border-top: 1px solid #ccc; padding-top: 6px; margin-top: 14p
 @media print {
   .toolbar { display: none; }
   body { margin: 0; }
-  section.question { break-before: page; border-top: none; margin-top: 0; }
-  section.intro { break-after: avoid; }
+  /* Each part on a new page; its questions follow one another (a page per question
+     left most pages half empty, and a page of a few lines where a question spilled). */
+  section.question { break-before: auto; }
+  section.question.part { break-before: page; border-top: none; margin-top: 0; }
   /* The panels' boxes scroll sideways on screen; on paper everything is shown. */
   div { overflow: visible !important; }
-  math, math[display="block"], table, li, h3, p { break-inside: avoid; }
-  div[style*="border-radius"] { break-inside: avoid; }
-  h2, h3, div[style*="font-weight:600"] { break-after: avoid; }
+  /* Never split: a formula, a table, a list item. A paragraph, a remark or a result may
+     split between its lines or formulas, leaving 3 lines at least; a heading, a result's
+     verdict and the label over each of its formulas stay with what follows them. */
+  math, math[display="block"], [role="group"], table, li, h3 { break-inside: avoid; }
+  p, div { orphans: 3; widows: 3; }
+  h2, h3, [role="heading"], div[style*="font-weight:600"] { break-after: avoid; }
+  div:has(> div > [data-verdict]) > div:not([role="group"]) { break-after: avoid; }
   math[display="block"] { font-size: 0.92em; }
 }
 """
@@ -168,11 +174,13 @@ def key_html(lang: str) -> str:
     statements = question_texts(lang)
     title = f"{exercise.number} {exercise.title} — {t('key_title', lang)}"
     intro = "".join(f"<p>{rich_text(p)}</p>" for p in exercise.introduction)
+    parts = [q.id[0] for q in exercise.questions]
     sections = "".join(
-        f'<section class="question" data-question="{q.id}">'
+        f'<section class="question{" part" if k == 0 or parts[k - 1] != parts[k] else ""}" '
+        f'data-question="{q.id}">'
         f"{statements[q.id]}{answer_html(q.id, lang, values)}"
         f"{_dh_choices(lang) if q.id == '1a' else ''}</section>"
-        for q in exercise.questions
+        for k, q in enumerate(exercise.questions)
     )
     brand, _, robot = (html.escape(x) for x in t("a11y_title", lang).partition(" — "))
     font_note = "" if math_font_path() else f"<!-- {html.escape(t('key_font_missing', lang))} -->"

@@ -115,3 +115,16 @@ def test_no_latex_shows_through_in_the_key(lang: str) -> None:
     text = "".join(parser.parts)  # as the page shows it: MathML's tokens side by side
     assert "&=" not in text and "\\" not in text
     assert "Vérifier le calcul" in text or "Check the result" in text
+
+
+def test_the_print_stylesheet_keeps_formulas_whole_and_breaks_only_before_parts() -> None:
+    """What Chromium's pagination relies on (tests/browser/test_key_pdf.py prints it)."""
+    page = key_html("fr")
+    style = page[page.index("@media print") :]
+    assert re.search(
+        r"math\[display=\"block\"\], \[role=\"group\"\][^{]*\{ break-inside: avoid;", style
+    )
+    assert "section.question { break-before: auto; }" in style
+    assert "section.question.part { break-before: page;" in style
+    parts = re.findall(r'<section class="question( part)?" data-question="(\w+)"', page)
+    assert [q for part, q in parts if part] == ["1a", "2a", "3a"]
