@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from html import escape
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -17,14 +16,12 @@ from app.gui.player import Player, add_timeline
 from app.gui.plots import Curve, per_joint, time_plot
 from app.gui.quiet import Quiet
 from app.gui.scene import hidden_arrow
+from app.gui.simulation_report import JOINTS, report_html, speed_bars_html, stopped_text
 from app.html import render
 from app.html.style import (
-    BAD,
-    BAR_TRACK,
     ENERGY_COLOURS,
     FORCE_RGB,
     JOINT_COLOURS,
-    NEUTRAL,
     STOP_COLOUR,
     TAU_COLOUR,
     TERM_COLOURS,
@@ -35,12 +32,10 @@ from app.values.simulation import simulate
 from app.values.units import (
     DISPLAY_FACTORS,
     JOINT_LABELS,
-    JOINT_NAMES,
     SPEED_LABELS,
     TAU_LABELS,
     TAU_TERM_SYMBOLS,
 )
-from models.simulation.budget import DEFAULT_CPU_SECONDS
 from models.simulation.inputs import (
     CONTROL,
     CONTROLLERS,
@@ -55,7 +50,7 @@ if TYPE_CHECKING:
     from app.gui.tab import Tab
 
 _SCENARIOS = SCENARIOS
-_JOINTS = ("θ1", "θ2", "d3", "θ4")
+_JOINTS = JOINTS
 _COLOURS = JOINT_COLOURS
 _TERMS = tuple((symbol, name) for name, symbol in TAU_TERM_SYMBOLS.items())
 _TERM_COLOURS = TERM_COLOURS
@@ -69,14 +64,6 @@ _FORCE_SCALE = 0.005  # m of arrow per N
 
 def _per_joint(labels: tuple[str, ...], values: np.ndarray) -> list[tuple[str, str, Any]]:
     return [(n, c, values[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))]
-
-
-def _fmt(values: Any, digits: int = 3) -> str:
-    """(+1.234, +0.000, …), with no "-0.000" for a rounding residue."""
-    tiny = 0.5 * 10.0**-digits
-    return (
-        "(" + ", ".join(f"{0.0 if abs(v) < tiny else float(v):+.{digits}f}" for v in values) + ")"
-    )
 
 
 class SimulationControls:
@@ -276,26 +263,7 @@ class SimulationControls:
 
     def stopped_text(self, r: dict[str, Any]) -> str | None:
         """What the tab says when the run did not complete (None when it did)."""
-        report = r["integration"]
-        step, longest = report.get("step"), report.get("stable_step")
-        beyond = bool(step and longest and step > longest)
-        if report.get("completed", True) or not report.get("stopped"):
-            if not beyond:
-                return None
-            return self.w(
-                "sim_stopped_unstable", h=f"{step * 1000:.3g}", hs=f"{longest * 1000:.3g}"
-            )
-        reason = report["stopped"]["reason"]
-        if reason == "diverged" and beyond:
-            return self.w(
-                "sim_stopped_unstable", h=f"{step * 1000:.3g}", hs=f"{longest * 1000:.3g}"
-            )
-        return self.w(
-            f"sim_stopped_{reason}",
-            t=f"{report['t_reached']:.3f}",
-            duration=f"{float(r['t'][-1]) if r['t'] else 0.0:.3f}",
-            cpu=f"{r.get('budget', {}).get('cpu_seconds', DEFAULT_CPU_SECONDS):g}",
-        )
+        return stopped_text(r, self.lang())
 
     def _refused(self, message: str) -> None:
         self.session.client.add_notification(
@@ -311,58 +279,7 @@ class SimulationControls:
 
     # ---- writing ----------------------------------------------------------------------------
     def _write_report(self, r: dict[str, Any]) -> None:
-        lines = []
-        integration = r["integration"]
-        if r["scenario"] == "statics":
-            lines.append(
-                self.w("sim_statics_result", tau=_fmt(r["tau_F"]), total=_fmt(r["tau"][0]))
-            )
-            if r["singular"]:
-                lines.append(self.w("sim_radial", tau=_fmt(r["tau_radial"], 6)))
-        elif r["scenario"] == "resolved_rate":
-            step = f"{integration['method']}, {integration['step'] * 1000:g} ms"
-            lam = f"{integration['damping_max'] * 1000:g}"
-            lines.append(self.w("sim_report_rate", method=step, lam=lam))
-        else:
-            error = self._error_text(integration)
-            lost = r["energy_lost"][-1] if r.get("energy_lost") else 0.0
-            lines.append(
-                self.w(
-                    "sim_report",
-                    method=integration["method"],
-                    error=error or "—",
-                    lost=f"{lost:.4f}",
-                    contacts=len(integration.get("contacts", [])),
-                )
-            )
-        if r["scenario"] == "control":
-            offset = f"{r['static_offset'][2] * 1000:+.2f}"
-            lines.append(self.w(f"sim_law_{r['controller']}", offset=offset))
-            worst = np.asarray(r["tracking_error_max"]) * _DISPLAY
-            text = ", ".join(
-                f"{n} {v:.3g} {'mm' if n == 'd3' else '°'}"
-                for n, v in zip(_JOINTS, worst, strict=True)
-            )
-            lines.append(self.w("sim_tracking", errors=text))
-        body = "".join(f"<div>{escape(x)}</div>" for x in lines)
-        self.h[
-            "report"
-        ].content = f'<div data-testid="sim-report" style="font-size:0.85em">{body}</div>'
-
-    def _error_text(self, integration: dict[str, Any]) -> str:
-        """The error estimate and how it was obtained (rk4), or the tolerances (adaptive)."""
-        error = integration.get("error_estimate")
-        if integration.get("rtol") is not None and integration.get("method") != "rk4":
-            rtol, atol = f"{integration['rtol']:g}", f"{integration['atol']:g}"
-            return self.w("sim_tolerances", rtol=rtol, atol=atol)
-        if error is None:
-            return self.w("sim_error_estimate", error=self.w("sim_error_unavailable"))
-        if integration.get("error_order") is not None:
-            order = f"{integration['error_order']:.2f}"
-            text = self.w("sim_error_order", error=f"{error:.1e}", order=order)
-        else:
-            text = self.w("sim_error_as_is", error=f"{error:.1e}")
-        return self.w("sim_error_estimate", error=text)
+        self.h["report"].content = report_html(r, self.lang())
 
     def _draw_plots(self, r: dict[str, Any]) -> None:
         gui = self.session.client.gui
@@ -427,39 +344,8 @@ class SimulationControls:
         values = {"numbers": numbers, "lang": self.lang()}
         html = render.bars_html(values).replace('data-testid="tau-bars-', 'data-testid="sim-bars-')
         if r["scenario"] == "resolved_rate":
-            html += self._speed_bars(np.asarray(r["speed_ratio"][k]), k)
+            html += speed_bars_html(r, k, self.lang())
         self.h["bars"].content = html
-
-    def _speed_bars(self, ratio: np.ndarray, k: int) -> str:
-        cells = []
-        for name, x in zip(_JOINTS, ratio, strict=True):
-            red = x >= 0.999
-            colour = BAD if red else NEUTRAL
-            cells.append(
-                f'<div style="display:flex;align-items:center;height:14px;font-size:0.75em">'
-                f'<span style="width:30px">{name}</span>'
-                f'<span style="flex:1;height:9px;background:{BAR_TRACK}">'
-                f'<span data-testid="speed-bar-{name}" data-at-limit="{str(red).lower()}" '
-                f'style="display:block;width:{min(x, 1.0) * 100:.1f}%;height:9px;'
-                f'background:{colour}"></span></span>'
-                f'<span style="width:50px;text-align:right">{x * 100:.0f} %</span></div>'
-            )
-        r = self.result or {}
-        v = np.asarray(r["v_achieved"][k]) * np.array([1000, 1000, 1000, 180 / math.pi])
-        joint = r["saturating"][k] if r.get("saturating") else None
-        lam = float(r["damping"][k]) if r.get("damping") else 0.0
-        if lam > 0:
-            note = self.w("sim_singular_damped", lam=f"{lam * 1000:.1f}", v=_fmt(v, 1))
-        elif joint is not None:
-            name = JOINT_NAMES.get(joint, joint)
-            note = self.w("sim_saturation", joint=name, scale=f"{r['scale'][k]:.3f}", v=_fmt(v, 1))
-        else:
-            note = self.w("sim_no_saturation")
-        return (
-            '<div data-testid="sim-speeds">'
-            + "".join(cells)
-            + f'<div style="font-size:0.8em">{escape(note)}</div></div>'
-        )
 
     # ---- playback ---------------------------------------------------------------------------
     def scrub(self, t: float) -> None:
