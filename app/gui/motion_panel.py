@@ -14,7 +14,7 @@ import viser
 import viser.transforms as vtf
 
 from app.gui.guard import finite, one_of
-from app.gui.player import Player, add_timeline
+from app.gui.player import Player, Plays, add_timeline
 from app.gui.plots import Curve, per_joint, time_plot
 from app.gui.quiet import Quiet
 from app.html.style import BAD, JOINT_COLOURS, NEUTRAL, TAU_COLOUR, TERM_COLOURS
@@ -32,7 +32,7 @@ _WORDS = "motion"  # interface strings: content/ui.toml, keys motion_*
 _SPEEDS = {"×0.1": 0.1, "×0.25": 0.25, "×1": 1.0}
 
 
-class MotionControls:
+class MotionControls(Plays):
     """The motion controls, scene nodes and plots of one tab."""
 
     def __init__(self, session: Tab) -> None:
@@ -234,16 +234,6 @@ class MotionControls:
             overrides = self.session.state.overrides()
             self._cycle_times[key] = float(cycle_values(overrides)["cycle_time"])  # type: ignore[index]
         return self._cycle_times[key]  # type: ignore[index]
-
-    def play(self) -> None:
-        self.player.play()
-
-    def pause(self) -> None:
-        self.player.pause()
-
-    @property
-    def playing(self) -> bool:
-        return self.player.playing
 
     def _speed(self) -> float:
         return _SPEEDS.get(str(self.h["speed"].value), 0.25) if self.h else 0.25

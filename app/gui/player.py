@@ -99,6 +99,23 @@ class Player:
         self.playing = False
 
 
+class Plays:
+    """Play, Pause and whether it plays, for an owner of a :class:`Player` (``self.player``):
+    the cycle's controls and the simulation's."""
+
+    player: Player
+
+    def play(self) -> None:
+        self.player.play()
+
+    def pause(self) -> None:
+        self.player.pause()
+
+    @property
+    def playing(self) -> bool:
+        return self.player.playing
+
+
 def add_timeline(
     gui: viser.GuiApi,
     player: Player,

@@ -12,7 +12,7 @@ import numpy as np
 import viser
 from pydantic import ValidationError
 
-from app.gui.player import Player, add_timeline
+from app.gui.player import Player, Plays, add_timeline
 from app.gui.plots import Curve, per_joint, time_plot
 from app.gui.quiet import Quiet
 from app.gui.scene import hidden_arrow
@@ -66,7 +66,7 @@ def _per_joint(labels: tuple[str, ...], values: np.ndarray) -> list[tuple[str, s
     return [(n, c, values[:, j]) for j, (n, c) in enumerate(zip(labels, _COLOURS, strict=True))]
 
 
-class SimulationControls:
+class SimulationControls(Plays):
     """The widgets, plots, playback and scene arrow of the Simulation tab."""
 
     def __init__(self, session: Tab) -> None:
@@ -357,16 +357,6 @@ class SimulationControls:
         self.session.set_pose(tuple(r["q"][k]), tuple(r["qd"][k]), tuple(r["qdd"][k]))
         self._bars(k)
         self._draw_arrow()
-
-    def play(self) -> None:
-        self.player.play()
-
-    def pause(self) -> None:
-        self.player.pause()
-
-    @property
-    def playing(self) -> bool:
-        return self.player.playing
 
     @property
     def t(self) -> float:

@@ -78,7 +78,8 @@ def test_tick_labels_all_differ_and_cover_the_range(lo: float, span: float) -> N
     none is "−0…", and the ticks bracket the data."""
     hi = lo + span
     (top_lo, top_hi), splits, labels = ticks(lo, hi)
-    assert top_lo <= lo + 1e-9 * max(1.0, abs(lo)) and top_hi >= hi - 1e-9 * max(1.0, abs(hi))
+    slack = 1e-8 * span  # a bound within 1e-9 of a step of a round value is that value
+    assert top_lo <= lo + slack and top_hi >= hi - slack
     assert 2 <= len(splits) <= 8
     assert len(set(labels)) == len(labels)
     assert not any(s.startswith(MINUS) and float(s.replace(MINUS, "-")) == 0 for s in labels)
