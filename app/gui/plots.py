@@ -42,10 +42,11 @@ UNIT_LADDERS: dict[str, tuple[tuple[float, str], ...]] = {
     "m²": ((1.0, "m²"), (1e6, "mm²")),
 }
 #: The smallest span a value axis shows, in the plot's unscaled units: a signal flatter than
-#: this is drawn flat, in the middle of an axis of this span (not magnified noise, and not
-#: uPlot's 0–100).
-MIN_SPAN: dict[str, float] = {"°": 0.01, "°/s": 0.01, "mm": 0.01, "mm/s": 0.01, "m²": 1e-4}
-DEFAULT_MIN_SPAN = 0.01
+#: this (a zero torque, a rounding residue) is drawn flat, in the middle of an axis of this
+#: span, not magnified noise, and not uPlot's 0–100. Small enough for a tracking error of
+#: a tenth of a micrometre to show as a curve.
+MIN_SPAN: dict[str, float] = {"m²": 1e-6}
+DEFAULT_MIN_SPAN = 1e-4
 #: ... and at least this fraction of the signal's largest magnitude (a constant 0.089 m² is
 #: shown on an axis of about 0.01 m², not 1e-4).
 RELATIVE_MIN_SPAN = 0.1
