@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property, lru_cache
 from typing import Literal
 
 import numpy as np
@@ -53,13 +54,17 @@ class Camera:
     width: int = 462
     height: int = 900
 
-    def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The camera's forward, right and up unit vectors."""
+    @cached_property
+    def _basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         forward = np.subtract(self.look_at, self.position).astype(float)
         forward /= np.linalg.norm(forward)
         right = np.cross(forward, self.up)
         right /= np.linalg.norm(right)
         return forward, right, np.cross(right, forward)
+
+    def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The camera's forward, right and up unit vectors."""
+        return self._basis
 
     def project(self, point: np.ndarray) -> tuple[float, float, float]:
         """Canvas pixel (x right, y down) and depth of a world point, as three.js projects it."""
@@ -207,10 +212,15 @@ _ANCHORS: tuple[Anchor, ...] = (
 
 def box_size(spec: LabelSpec) -> tuple[float, float]:
     """Width and height (CSS px) of a label's padded box."""
-    size = EM_PX * spec.scale
-    lines = spec.text.split("\n")
+    return _text_box(spec.text, spec.scale)
+
+
+@lru_cache(maxsize=1024)
+def _text_box(text: str, scale: float) -> tuple[float, float]:
+    size = EM_PX * scale
+    lines = text.split("\n")
     line = LINE_EM * size
-    width = max(sum(ADVANCE.get(c, 0.6) for c in text) for text in lines) * size
+    width = max(sum(ADVANCE.get(c, 0.6) for c in row) for row in lines) * size
     return width + PADDING * line, line * len(lines) + PADDING * line
 
 
@@ -234,67 +244,103 @@ class PlacedLabel:
     drawn: np.ndarray
 
 
-def _candidates(
-    spec: LabelSpec, x: float, y: float
-) -> list[tuple[float, float, Anchor, tuple[float, float]]]:
-    """(x, y, anchor, offset in px) of each place tried, nearest first."""
-    out: list[tuple[float, float, Anchor, tuple[float, float]]] = [(x, y, spec.anchor, (0, 0))]
-    out += [(x, y, a, (0.0, 0.0)) for a in _ANCHORS if a != spec.anchor]
-    for step in STEPS_PX:
-        for (dx, dy), anchor in zip(DIRECTIONS, _ANCHORS, strict=True):
-            out.append((x + step * dx, y + step * dy, anchor, (step * dx, step * dy)))
-    return out
+#: The places tried beyond a label's own point: (offset x, offset y) in px, with the anchor
+#: that turns the box away from the point.
+_STEP_OFFSETS = np.array([(step * dx, step * dy) for step in STEPS_PX for dx, dy in DIRECTIONS])
+_STEP_ANCHORS: tuple[Anchor, ...] = _ANCHORS * len(STEPS_PX)
+#: Where each anchor puts the box's left and top, in box widths and heights.
+_ANCHOR_SHIFT = {
+    a: (
+        {"left": 0.0, "center": 0.5, "right": 1.0}[a.split("-")[1]],
+        {"top": 0.0, "center": 0.5, "bottom": 1.0}[a.split("-")[0]],
+    )
+    for a in (*_ANCHORS, "center-center")
+}
 
 
-def _overlap(box: np.ndarray, placed: np.ndarray) -> np.ndarray:
-    """Overlap area of ``box`` (grown by the gap) with each of ``placed`` (shape (n, 4))."""
+def _candidates(spec: LabelSpec, x: float, y: float) -> tuple[list[Anchor], np.ndarray, np.ndarray]:
+    """The anchor, the offset (px) of the anchor point from (x, y) and the (left, top,
+    right, bottom) box of each place tried, nearest first: the label's own place, its box
+    turned around the point, then further and further along eight directions."""
+    around = [spec.anchor, *(a for a in _ANCHORS if a != spec.anchor)]
+    anchors = around + list(_STEP_ANCHORS)
+    offsets = np.vstack([np.zeros((len(around), 2)), _STEP_OFFSETS])
+    w, h = box_size(spec)
+    shift = np.array([_ANCHOR_SHIFT[a] for a in anchors])
+    left = x + offsets[:, 0] - shift[:, 0] * w
+    top = y + offsets[:, 1] - shift[:, 1] * h
+    return anchors, offsets, np.column_stack([left, top, left + w, top + h])
+
+
+def _overlaps(boxes: np.ndarray, placed: np.ndarray) -> np.ndarray:
+    """Total overlap area of each of ``boxes`` (grown by the gap) with ``placed``."""
     if placed.size == 0:
-        return np.zeros(0)
-    w = np.minimum(box[2] + GAP_PX, placed[:, 2]) - np.maximum(box[0] - GAP_PX, placed[:, 0])
-    h = np.minimum(box[3] + GAP_PX, placed[:, 3]) - np.maximum(box[1] - GAP_PX, placed[:, 1])
-    return np.clip(w, 0, None) * np.clip(h, 0, None)
+        return np.zeros(len(boxes))
+    w = np.minimum(boxes[:, None, 2] + GAP_PX, placed[None, :, 2]) - np.maximum(
+        boxes[:, None, 0] - GAP_PX, placed[None, :, 0]
+    )
+    h = np.minimum(boxes[:, None, 3] + GAP_PX, placed[None, :, 3]) - np.maximum(
+        boxes[:, None, 1] - GAP_PX, placed[None, :, 1]
+    )
+    return (np.clip(w, 0, None) * np.clip(h, 0, None)).sum(axis=1)
 
 
-def _outside(box: np.ndarray, camera: Camera) -> float:
-    """How far (px) a box reaches outside the canvas less the gap."""
-    return float(
-        max(0.0, GAP_PX - box[0])
-        + max(0.0, GAP_PX - box[1])
-        + max(0.0, box[2] - camera.width + GAP_PX)
-        + max(0.0, box[3] - camera.height + GAP_PX)
+def _free(box: np.ndarray, placed: list[tuple[float, float, float, float]]) -> bool:
+    """Whether ``box`` (grown by the gap) overlaps none of ``placed``."""
+    left, top, right, bottom = (float(v) for v in box)
+    return all(
+        left - GAP_PX >= r or right + GAP_PX <= lft or top - GAP_PX >= b or bottom + GAP_PX <= t
+        for lft, t, r, b in placed
     )
 
 
-def layout(labels: list[tuple[LabelSpec, vtf.SE3]], camera: Camera = CAMERA) -> list[PlacedLabel]:
+def _outside(boxes: np.ndarray, camera: Camera) -> np.ndarray:
+    """How far (px) each box reaches outside the canvas less the gap."""
+    return (
+        np.clip(GAP_PX - boxes[:, 0], 0, None)
+        + np.clip(GAP_PX - boxes[:, 1], 0, None)
+        + np.clip(boxes[:, 2] - camera.width + GAP_PX, 0, None)
+        + np.clip(boxes[:, 3] - camera.height + GAP_PX, 0, None)
+    )
+
+
+def layout(
+    labels: list[tuple[LabelSpec, np.ndarray]], camera: Camera = CAMERA
+) -> list[PlacedLabel]:
     """Each label placed (see the module's docstring); ``labels`` in priority order, each
-    with the pose in R0 of the frame it hangs in."""
-    placed_boxes = np.zeros((0, 4))
+    with the pose in R0 (a 4 × 4 matrix) of the frame it hangs in."""
+    placed: list[tuple[float, float, float, float]] = []
     out = []
     _, right, up = camera.basis()
     for spec, pose in labels:
-        point = pose.apply(np.asarray(spec.position, dtype=float))
+        rotation, origin = pose[:3, :3], pose[:3, 3]
+        point = rotation @ np.asarray(spec.position, dtype=float) + origin
         x, y, depth = camera.project(point)
         # A point off the canvas keeps its label off it too (not pinned to the edge, where
         # it would name nothing), but out of the others' way.
         on_canvas = 0 <= x <= camera.width and 0 <= y <= camera.height
-        best: tuple[float, np.ndarray, Anchor, tuple[float, float]] | None = None
-        for cx, cy, anchor, offset in _candidates(spec, x, y):
-            box = box_at(spec, cx, cy, anchor)
-            cost = float(_overlap(box, placed_boxes).sum())
+        own = box_at(spec, x, y, spec.anchor)
+        inside = (
+            min(own[0], own[1]) >= GAP_PX
+            and own[2] <= camera.width - GAP_PX
+            and own[3] <= camera.height - GAP_PX
+        )
+        if _free(own, placed) and (inside or not on_canvas):
+            anchor, (dx, dy), box = spec.anchor, (0.0, 0.0), own  # most labels: their own place
+        else:
+            anchors, offsets, boxes = _candidates(spec, x, y)
+            cost = _overlaps(boxes, np.array(placed).reshape(-1, 4))
             if on_canvas:
-                cost += 1e3 * _outside(box, camera)
-            if best is None or cost < best[0]:
-                best = (cost, box, anchor, offset)
-            if cost == 0.0:
-                break
-        assert best is not None
-        _, box, anchor, (dx, dy) = best
+                cost = cost + 1e3 * _outside(boxes, camera)
+            free = np.flatnonzero(cost == 0.0)
+            k = int(free[0]) if free.size else int(np.argmin(cost))
+            anchor, (dx, dy), box = anchors[k], offsets[k], boxes[k]
         moved = point + camera.metres_per_px(depth) * (dx * right - dy * up)
         # To the millimetre (0.6 px here): a small move of the arm rewrites no label that
         # stays in the same place.
-        local = np.round(pose.inverse().apply(moved), 3)
-        drawn = np.asarray(pose.apply(local), dtype=float)
-        placed_boxes = np.vstack([placed_boxes, box])
+        local = np.round(rotation.T @ (moved - origin), 3)
+        drawn = rotation @ local + origin
+        placed.append((float(box[0]), float(box[1]), float(box[2]), float(box[3])))
         out.append(
             PlacedLabel(
                 replace(spec, anchor=anchor),
@@ -306,11 +352,13 @@ def layout(labels: list[tuple[LabelSpec, vtf.SE3]], camera: Camera = CAMERA) -> 
     return out
 
 
-def frame_poses(frames: tuple[tuple[np.ndarray, np.ndarray], ...]) -> list[vtf.SE3]:
-    """The poses in R0 of R0…R4, from each frame's (wxyz, position) in its parent."""
-    poses = [vtf.SE3.identity()]
+def frame_poses(frames: tuple[tuple[np.ndarray, np.ndarray], ...]) -> list[np.ndarray]:
+    """The poses in R0 (4 × 4) of R0…R4, from each frame's (wxyz, position) in its parent."""
+    poses = [np.eye(4)]
     for wxyz, position in frames:
-        local = vtf.SE3.from_rotation_and_translation(vtf.SO3(np.asarray(wxyz)), position)
+        local = np.eye(4)
+        local[:3, :3] = vtf.SO3(np.asarray(wxyz, dtype=float)).as_matrix()
+        local[:3, 3] = position
         poses.append(poses[-1] @ local)
     return poses
 
@@ -343,7 +391,7 @@ def scene_labels(
         text, point = singular
         x, y, z = (float(v) for v in point)
         spec = replace(SINGULAR_LABEL, text=text, position=(x, y, z))
-        labels.append((spec, vtf.SE3.identity()))
+        labels.append((spec, np.eye(4)))
     return tuple(layout(labels))
 
 
