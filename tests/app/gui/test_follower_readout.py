@@ -38,8 +38,21 @@ def throttled_pose(session: Any, q: tuple[float, ...]) -> None:
 
 
 def test_a_throttled_pose_is_the_state_and_reaches_the_tab_on_flush(
-    sessions_built: list[weakref.ref[Any]],
+    sessions_built: list[weakref.ref[Any]], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    from app.gui.session import Session
+
+    # A change in the classroom writes a pose left behind (the tab is not on the shared
+    # arm); the tab's own joining is one. Wait for it, so that it cannot come after the
+    # throttled pose, as it could on a busy machine.
+    told: set[int] = set()
+    original = Session.classroom_changed
+
+    def classroom_changed(self: Any) -> None:
+        original(self)
+        told.add(id(self))
+
+    monkeypatch.setattr(Session, "classroom_changed", classroom_changed)
     with in_process_server("follower-readout-key-0123") as (url, _room, _viser):
 
         async def scenario() -> None:
@@ -47,6 +60,7 @@ def test_a_throttled_pose_is_the_state_and_reaches_the_tab_on_flush(
             try:
                 session = sessions_built[-1]()
                 assert session is not None and tab.theta1() == 0.0
+                assert await tab.wait_until(lambda: id(session) in told, WAIT)
                 throttled_pose(session, (math.radians(25.0), 0.0, 0.0, 0.0))
                 assert session.state.q[0] == pytest.approx(math.radians(25.0))
                 await asyncio.sleep(0.5)
