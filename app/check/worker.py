@@ -1,7 +1,8 @@
 """A check worker process: load the catalogue, then run jobs from a pipe until it closes.
 
 The jobs: ``check`` (read, compare, render: plain data only, it crosses a pipe),
-``dh_table`` (a DH table of 1(a), :mod:`app.check.dh_job`), ``simulate`` and
+``dh_table`` (a DH table of 1(a), :mod:`app.check.dh_job`), ``run_model`` (a student's τ run
+as a model, :mod:`app.check.run_model_job`), ``simulate`` and
 ``panels_batch`` (:mod:`app.check.jobs`), and for
 the tests of the pool ``spin`` (a comparison that never ends and ignores SIGTERM),
 ``sleep`` (a slow check that ends) and ``ping``.
@@ -23,10 +24,10 @@ from typing import Any
 
 import sympy as sp
 
-from app.check import jobs, render, spool
+from app.check import jobs, render, run_model_job, spool
 from app.check.dh_job import job_dh_table
 from models.answers import answer_check as ac
-from models.answers import dh_table, notation
+from models.answers import dh_table, notation, student_model
 from models.answers.answer_check import conditions
 from models.answers.notation import NotationError
 
@@ -211,6 +212,7 @@ CHECK_JOB = "check"
 JOBS: dict[str, Callable[..., Any]] = {
     CHECK_JOB: job_check,
     "dh_table": job_dh_table,
+    run_model_job.JOB: run_model_job.job_run_model,
     "simulate": jobs.job_simulate,
     "panels_batch": jobs.job_panels_batch,
     "spin": job_spin,
@@ -240,6 +242,7 @@ def worker_main(conn: Connection, catalogue: dict[str, ac.Quantity]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the server's business
     ac.install(catalogue)  # derived once, in the server
     dh_table.warm_up()
+    student_model.warm_up()
     _limit_memory()
     conn.send("ready")
     while True:

@@ -1,0 +1,247 @@
+""" "Run my model" (3c): a student's τ₁…τ₄ become a forward model, run in free motion with
+g = 0 beside the true model; the answer is the energy T + V of both (true H) and its drift.
+
+:func:`run_model` (``POST /api/check/run-model``) and :func:`submit_run_model` (the GUI,
+without waiting) send the job to the checker's pool (:mod:`app.check.pool`): one worker
+process, the check's CPU limit (:data:`app.check.pool.TIMEOUT_S`) and the student's fair
+share. The model is built and run by :mod:`models.answers.student_model`; this module only
+words its answer. Every sentence is HTML-escaped (a reader fragment may come from the
+student's text).
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from app.check import texts
+from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
+from app.check.run_model_job import JOB
+from app.i18n import table
+from content import require_lang
+from models.answers.notation import MAX_LENGTH
+from models.answers.notation_errors import NotationError
+from models.answers.student_model import DURATION_S
+
+#: The question and the pseudo-quantity through which the GUI process asks for a run (the
+#: same pipe as its checks).
+QUESTION = "3c"
+QUANTITY = "run_model"
+#: Largest |q_i|, |q̇_i| accepted (rad, m, per s).
+MAX_VALUE = 1e4
+
+
+def vector_or_error(value: Any, name: str, default: Sequence[float] | None) -> list[float] | None:
+    """4 finite numbers (``default`` for None), else ValueError naming ``name``."""
+    if value is None:
+        return None if default is None else list(default)
+    if not isinstance(value, (list, tuple)) or len(value) != 4:
+        raise ValueError(f"{name}: expected 4 numbers [θ1, θ2, d3, θ4] (rad, rad, m, rad)")
+    out = []
+    for i, x in enumerate(value):
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+            raise ValueError(f"{name}.{i}: expected a finite number")
+        if abs(x) > MAX_VALUE:
+            raise ValueError(f"{name}.{i}: at most {MAX_VALUE:g} in size")
+        out.append(float(x))
+    return out
+
+
+def texts_or_error(tau: Any) -> list[str]:
+    """The four τ texts, else ValueError naming ``tau``."""
+    if not isinstance(tau, (list, tuple)) or len(tau) != 4:
+        raise ValueError("tau: expected 4 texts τ1 … τ4")
+    for i, text in enumerate(tau):
+        if not isinstance(text, str):
+            raise ValueError(f"tau.{i}: expected a text")
+        if len(text) > MAX_LENGTH:
+            raise ValueError(f"tau.{i}: at most {MAX_LENGTH} characters")
+    return list(tau)
+
+
+def _prepare(tau: Any, q: Any, qd: Any, lang: str) -> tuple[list[str], list[float], Any]:
+    require_lang(lang)
+    q_ok = vector_or_error(q, "q", (0.0, 0.0, 0.0, 0.0))
+    assert q_ok is not None
+    return texts_or_error(tau), q_ok, vector_or_error(qd, "qd", None)
+
+
+def run_model(
+    tau: Any, q: Any = None, qd: Any = None, lang: str = "fr", client: str | None = None
+) -> dict[str, Any]:
+    """Run the student's τ₁…τ₄ (four texts) from (q, q̇) beside the true model, in a worker
+    for ``client``'s share; the answer as :func:`response` says. ValueError (naming the
+    field) for a request that is not 4 texts, or a q or q̇ that is not 4 finite numbers."""
+    texts_, q_, qd_ = _prepare(tau, q, qd, lang)
+    started = time.perf_counter()
+    outcome = pool().call(JOB, (texts_, q_, qd_), TIMEOUT_S, client)
+    return response(outcome, lang, started)
+
+
+def submit_run_model(
+    tau: Any,
+    q: Any,
+    qd: Any,
+    lang: str,
+    client: str | None,
+    on_done: Callable[[dict[str, Any]], None],
+) -> None:
+    """:func:`run_model` without waiting: ``on_done(answer)`` from a pool thread. Raises
+    ValueError at once, as :func:`run_model` does."""
+    texts_, q_, qd_ = _prepare(tau, q, qd, lang)
+    started = time.perf_counter()
+    pool().submit(
+        JOB,
+        (texts_, q_, qd_),
+        TIMEOUT_S,
+        client,
+        on_done=lambda outcome: on_done(response(outcome, lang, started)),
+    )
+
+
+def _escaped(text: str) -> str:
+    return html.escape(text, quote=True)
+
+
+def _finite(values: Sequence[Any]) -> list[float | None]:
+    return [float(v) if v is not None and math.isfinite(v) else None for v in values]
+
+
+def _number(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def response(outcome: tuple[str, Any], lang: str, started: float) -> dict[str, Any]:
+    """The answer of a run.
+
+    ``status``: "ran", "invalid" (a τ that cannot make a model: ``error`` names it, ``kind``,
+    ``field`` such as ``tau.2``, ``message``), "timeout", "busy" or "error"; ``message``:
+    the sentence to show (escaped); ``conserves`` (whether the student's model keeps
+    T + V as the true one does); ``notes`` (each ``code`` and escaped ``text``: the default
+    q̇, a joint the model does not drive, θ̈₃ read as 0, a run that stopped early); ``t``
+    (s), ``energy`` (``student``, ``true``: T + V in J with the true H, V = 0), ``work``
+    (J), ``drift`` (``student``, ``true``: the largest |E(t) − E(0)|, J; ``relative``: the
+    student's over the start energy), ``q0``, ``qd0``, ``default_qd``, ``held``,
+    ``elapsed_ms`` and ``limits``.
+    """
+    w = table("run_model", lang)
+    out: dict[str, Any] = {
+        "status": "error",
+        "message": "",
+        "conserves": None,
+        "notes": [],
+        "error": None,
+        "t": None,
+        "energy": None,
+        "work": None,
+        "drift": None,
+        "q0": None,
+        "qd0": None,
+        "default_qd": None,
+        "held": None,
+        "elapsed_ms": round((time.perf_counter() - started) * 1000, 1),
+        "limits": {"timeout_s": TIMEOUT_S, "per_client": CLIENT_LIMIT, "duration_s": DURATION_S},
+    }
+    kind, result = outcome
+    if kind != "ok" or not isinstance(result, dict):
+        status = {"timeout": "timeout", "busy": "busy", "limit": "busy"}.get(kind, "error")
+        out["status"] = status
+        if status == "timeout":
+            out["message"] = _escaped(w["timeout"].format(seconds=f"{TIMEOUT_S:g}"))
+        else:
+            key = "busy_client" if kind == "limit" else status
+            out["message"] = texts.status_message(key, lang, TIMEOUT_S)
+        if status == "busy":
+            out["busy"] = "client" if kind == "limit" else "server"
+        return out
+    if result.get("status") == "invalid":
+        return _invalid(out, result.get("error") or {}, lang)
+    if result.get("status") != "ran":
+        out["message"] = texts.status_message("error", lang, TIMEOUT_S)
+        return out
+    run = result["run"]
+    e_student, e_true = run["energy"]["student"], run["energy"]["true"]
+    drift_s, drift_t = run["drift"]["student"], run["drift"]["true"]
+    relative, conserves = run["drift"]["relative"], bool(run["conserves"])
+    values = {
+        "seconds": f"{DURATION_S:g}",
+        "student": _number(drift_s) if math.isfinite(drift_s) else "∞",
+        "true": _number(drift_t) if math.isfinite(drift_t) else "∞",
+        "percent": _number(100 * relative) if relative is not None else "∞",
+    }
+    out.update(
+        status="ran",
+        message=_escaped(w["conserves" if conserves else "drifts"].format(**values)),
+        conserves=conserves,
+        notes=_notes(run, w),
+        t=_finite(run["t"]),
+        energy={"student": _finite(e_student), "true": _finite(e_true)},
+        work=_finite(run["work"]),
+        drift={
+            "student": drift_s if math.isfinite(drift_s) else None,
+            "true": drift_t if math.isfinite(drift_t) else None,
+            "relative": relative,
+        },
+        q0=run["q0"],
+        qd0=run["qd0"],
+        default_qd=run["default_qd"],
+        held=run["held"],
+    )
+    return out
+
+
+def _notes(run: dict[str, Any], w: dict[str, str]) -> list[dict[str, str]]:
+    notes = []
+    if run["default_qd"]:
+        qd = run["qd0"]
+        text = w["default_qd"].format(qd1=f"{qd[0]:g}", qd2=f"{qd[1]:g}")
+        notes.append({"code": "default_qd", "text": _escaped(text)})
+    for j in run["held"]:
+        text = w["held"].format(row=j + 1, acceleration=_ACCELERATIONS[j])
+        notes.append({"code": "held", "text": _escaped(text)})
+    if "theta3_derivative" in run["notes"]:
+        notes.append({"code": "theta3", "text": _escaped(w["theta3"])})
+    stopped = (run.get("stopped") or {}).get("student")
+    if stopped:
+        reason = w.get(f"stopped_{stopped.get('reason')}", str(stopped.get("message", "")))
+        t_end = run["t"][-1] if run["t"] else 0.0
+        text = w["stopped"].format(t=f"{t_end:.3g}", reason=reason)
+        notes.append({"code": "stopped", "text": _escaped(text)})
+    return notes
+
+
+#: The joints' accelerations as the course writes them.
+_ACCELERATIONS = ("θ̈1", "θ̈2", "d̈3", "θ̈4")
+
+
+def _invalid(out: dict[str, Any], error: dict[str, Any], lang: str) -> dict[str, Any]:
+    w = table("run_model", lang)
+    kind = str(error.get("kind", "unreadable"))
+    row = error.get("row")
+    field = "tau" if row is None else f"tau.{int(row)}"
+    number = "" if row is None else str(int(row) + 1)
+    if kind == "unreadable":
+        inner = error.get("notation") or {}
+        inner_kind = str(inner.get("kind", "not_text"))
+        if inner_kind not in texts.error_kinds():
+            inner_kind = "not_text"
+        data = {str(k): str(v) for k, v in (inner.get("data") or {}).items()}
+        sentence = texts.error_sentence(inner_kind, data, lang)["text"]  # escaped
+        message = _escaped(w["unreadable"].format(row=number, sentence="\0")).replace(
+            "\0", sentence
+        )
+        plain = NotationError(inner_kind, **data).message(lang)
+        api_message = w["unreadable"].format(row=number, sentence=plain)
+    else:
+        key = kind if kind in ("not_affine", "vector", "singular", "too_complex") else "vector"
+        plain = w[key].format(row=number)
+        message, api_message = _escaped(plain), plain
+    out.update(
+        status="invalid",
+        message=message,
+        error={"kind": kind, "field": field, "message": api_message},
+    )
+    return out
