@@ -19,7 +19,18 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from app import check as answer_check
 from app.api.headers import SecurityHeaders
 from app.api.limits import BodySizeLimit
-from app.api.routers import check, exercise, grade, health, key, panels, robot, simulate, urdf
+from app.api.routers import (
+    check,
+    exercise,
+    grade,
+    health,
+    key,
+    panels,
+    robot,
+    run_model,
+    simulate,
+    urdf,
+)
 from app.api.schemas import error_body
 from app.requests import TooManyKeys, bounded_errors
 from app.server import readiness
@@ -89,7 +100,7 @@ def create_app() -> FastAPI:
         description="Every value the SCARA Lab panels show, in SI units. "
         "Masses and inertia defaults are illustrative.",
     )
-    routers = (panels, robot, exercise, health, check, simulate)
+    routers = (panels, robot, exercise, health, check, run_model, simulate)
     for r in (m.router for m in routers):
         api.include_router(r)
     for r in (urdf.router, grade.router, key.router):  # the instructor's toolkit

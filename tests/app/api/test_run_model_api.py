@@ -1,0 +1,88 @@
+"""``POST /api/check/run-model``: the printed τ drifts, a right τ conserves T + V, a τ that
+cannot make a model is named, a bad body is a 422 naming its field."""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+from app import check
+from app.api.main import create_app
+from app.server import readiness
+from models.answers.student_model import DEFAULT_QD
+from tests.support.run_model import RIGHT, printed_tau
+
+
+@pytest.fixture(scope="module")
+def client() -> Iterator[TestClient]:
+    with TestClient(create_app()) as c:
+        assert readiness.current().wait(check.STARTUP_TIMEOUT_S), "not warm"
+        assert check.pool().wait_ready(), "the check workers did not start"
+        yield c
+
+
+def post(client: TestClient, **body: Any) -> dict[str, Any]:
+    r = client.post("/api/check/run-model", json={"lang": "en", **body})
+    assert r.status_code == 200, r.text
+    return r.json()  # type: ignore[no-any-return]
+
+
+def test_the_printed_tau_drifts_beside_the_conserving_true_model(client: TestClient) -> None:
+    body = post(client, tau=printed_tau(), q=[0.0, 0.0, 0.1, 0.0])
+    assert body["status"] == "ran" and body["conserves"] is False
+    assert body["qd0"] == list(DEFAULT_QD) and body["default_qd"] is True
+    assert body["held"] == [2]
+    codes = [n["code"] for n in body["notes"]]
+    assert codes == ["default_qd", "held", "theta3"]
+    e_student, e_true = body["energy"]["student"], body["energy"]["true"]
+    assert len(body["t"]) == len(e_student) == len(e_true) == 201
+    assert body["t"][-1] == pytest.approx(2.0)
+    start = e_true[0]
+    assert max(abs(e - start) for e in e_true) < 1e-7 * start
+    assert max(abs(e - start) for e in e_student) > 0.1 * start
+    assert body["drift"]["relative"] > 0.1
+    assert "creates or destroys energy" in body["message"]
+
+
+def test_a_right_tau_conserves_energy_from_a_given_velocity(client: TestClient) -> None:
+    body = post(client, tau=RIGHT, q=[0.3, 1.0, 0.1, 0.2], qd=[0.5, -1.0, 0.0, 2.0], lang="fr")
+    assert body["status"] == "ran" and body["conserves"] is True
+    assert body["default_qd"] is False and body["notes"] == []
+    assert body["drift"]["relative"] < 1e-6
+    assert "conserve l'énergie" in html.unescape(body["message"])  # escaped: for a page
+
+
+def test_a_tau_that_cannot_be_read_is_named_and_escaped(client: TestClient) -> None:
+    body = post(client, tau=["0", "<b>", "0", "0"])
+    assert body["status"] == "invalid" and body["energy"] is None
+    assert body["error"]["field"] == "tau.1" and body["error"]["kind"] == "unreadable"
+    assert body["message"].startswith("τ2: ") and "<b>" not in body["message"]
+    body = post(client, tau=["th1dd^2", "0", "0", "0"])
+    assert body["error"] == {
+        "kind": "not_affine",
+        "field": "tau.0",
+        "message": body["error"]["message"],
+    }
+
+
+@pytest.mark.parametrize(
+    ("body", "field"),
+    [
+        ({"tau": ["0", "0", "0"]}, ["body", "tau"]),
+        ({"tau": ["0", "0", "0", 1]}, ["body", "tau", 3]),
+        ({"tau": ["0"] * 4, "q": [0, 0, "x", 0]}, ["body", "q", 2]),
+        ({"tau": ["0"] * 4, "qd": [0, 0, 0, 1e300]}, ["body", "qd", 3]),
+        ({"tau": ["x" * 2001, "0", "0", "0"]}, ["body", "tau", 0]),
+        ({"tau": ["0"] * 4, "extra": 1}, ["body", "extra"]),
+    ],
+)
+def test_a_bad_body_is_a_422_naming_the_field(
+    client: TestClient, body: dict[str, Any], field: list[Any]
+) -> None:
+    r = client.post("/api/check/run-model", json=body)
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"][0]["loc"] == field
