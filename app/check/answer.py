@@ -15,7 +15,7 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from app.check import dh, texts
+from app.check import dh, run_model, texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
 from app.check.worker import CHECK_JOB
 from app.html import typeset
@@ -144,8 +144,13 @@ def check_answer(
     language that is not "fr" or "en".
 
     The quantity "dh_table" (question 1a) takes a table, not a formula: it is answered by
-    :func:`app.check.dh.check_dh_table` (frames at q = 0).
+    :func:`app.check.dh.check_dh_table` (frames at q = 0). The pseudo-quantity "run_model"
+    (3c) takes ``{"tau": [4 texts], "q", "qd"}`` and is answered by
+    :func:`app.check.run_model.run_model` (the GUI asks for a run as it asks for a check).
     """
+    if quantity == run_model.QUANTITY:
+        tau, q, qd = _run_model_args(answer)
+        return run_model.run_model(tau, q, qd, lang, client)
     if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
         if question not in (None, dh.QUESTION):
             raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
@@ -168,6 +173,10 @@ def submit_check(
     """:func:`check_answer` without waiting: ``on_done(response)`` is called from a pool
     thread once it is answered ("busy" at once when the client is over its share). Raises
     ValueError at once, as :func:`check_answer` does."""
+    if quantity == run_model.QUANTITY:
+        tau, q, qd = _run_model_args(answer)
+        run_model.submit_run_model(tau, q, qd, lang, client, on_done)
+        return
     if quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
         if question not in (None, dh.QUESTION):
             raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
@@ -189,6 +198,13 @@ def submit_check(
         client,
         on_done=lambda outcome: on_done(_response(entry, answer, lang, outcome, started)),
     )
+
+
+def _run_model_args(answer: Any) -> tuple[Any, Any, Any]:
+    """``(tau, q, qd)`` of a run asked as a check, else ValueError naming ``answer``."""
+    if not isinstance(answer, dict) or "tau" not in answer:
+        raise ValueError('answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"}')
+    return answer["tau"], answer.get("q"), answer.get("qd")
 
 
 def _prepare(

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 from app.check import TIMEOUT_S, Checker, check_answer, quantities, submit_check
 from app.check.answer import FACTORS, OWN_WHOLES
 from app.check.texts import status_message, words
+from app.gui.run_model_panel import RunModelControls
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, MUTED, WARNING
 
@@ -81,6 +82,9 @@ def grid_html(grid: list[list[dict[str, Any]]]) -> str:
     )
 
 
+#: The τ of 3(c), in order (each checked fills its field of "run my model").
+TAUS = ("tau1", "tau2", "tau3", "tau4")
+
 #: The entries shown in the result menu, besides the quantities checked whole (the other
 #: entries are checked in the whole, or one by one through the API).
 LISTED_ENTRIES_OF = ("A04", "omega_4", "v_E")
@@ -120,6 +124,12 @@ class CheckControls:
                 f"{esc(listing['notation'])}</div>"
             )
 
+        # 3(c): the τ checked here fill "run my model"'s fields.
+        runner: RunModelControls | None = None
+        if question == "3c":
+            runner = RunModelControls(self.session, self.client, submit)
+            runner.build(gui)
+
         running = threading.Lock()  # one check of this question's panel at a time
 
         def show(result: dict[str, Any]) -> None:
@@ -141,6 +151,9 @@ class CheckControls:
             def checked(result: dict[str, Any]) -> None:
                 if quantity in OWN_WHOLES and result.get("status") == "checked":
                     own[quantity] = text
+                if runner is not None and quantity in TAUS and result.get("status") == "checked":
+                    with contextlib.suppress(Exception):  # the tab may have closed
+                        runner.set_tau(TAUS.index(quantity), text)
                 done(result)
 
             args = (question, quantity, text, lang, self.client())

@@ -1,0 +1,35 @@
+""" "Run my model" in 3(c): the printed τ typed in its four fields, run, and the energy drift
+plotted beside the true model's flat T + V."""
+
+from __future__ import annotations
+
+from tests.browser.conftest import ARTEFACTS, Lab
+from tests.support.run_model import printed_tau
+
+
+def test_run_my_model_on_the_printed_tau_plots_the_drift(lab: Lab) -> None:
+    page = lab.page
+    lab.tab("3 · Dynamique")
+    page.get_by_text("Exécuter mon modèle — 3c", exact=True).click()
+    for i, text in enumerate(printed_tau()):
+        field = lab.slider_id(f"τ{i + 1}")
+        box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
+        box.locator("input").first.fill(text)
+    page.get_by_role("button", name="Exécuter mon modèle", exact=True).click()
+    verdict = page.locator("[data-testid=run-model-verdict][data-verdict=drifts]")
+    verdict.wait_for()
+    assert "crée ou détruit de l'énergie" in verdict.inner_text()
+    drift = page.get_by_test_id("run-model-drift")
+    student = float(drift.get_attribute("data-student") or "nan")
+    true = float(drift.get_attribute("data-true") or "nan")
+    assert student > 1.0 and true < 1e-6  # J: the printed signs of B12 and C112
+    notes = page.get_by_test_id("run-model-note").all_inner_texts()
+    assert any("q̇ actuel est nul" in n for n in notes)
+    plot = page.locator(".uplot", has_text="T + V (J), mouvement libre, g = 0")
+    plot.wait_for()
+    assert "votre modèle (J)" in plot.inner_text() and "vrai modèle (J)" in plot.inner_text()
+    assert plot.locator("canvas").count() >= 1
+    ARTEFACTS.mkdir(exist_ok=True)
+    plot.scroll_into_view_if_needed()
+    page.screenshot(path=str(ARTEFACTS / "run_model.png"))
+    assert not lab.errors
