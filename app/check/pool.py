@@ -400,7 +400,7 @@ def warm_up_now() -> None:
     _catalogue_payload()
     if not _POOL.wait_ready():
         raise RuntimeError("the check workers did not start")
-    entry = next(iter(ac.catalogue().values()))
+    entry = next(e for e in ac.catalogue().values() if e.kind == "expr")  # "0" is one formula
     status, result = _POOL.call(CHECK_JOB, (entry.id, "0"))
     if status != "ok" or not isinstance(result, dict) or result.get("status") != "checked":
         raise RuntimeError(f"a first check did not answer: {status} {result!r:.100}")

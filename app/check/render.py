@@ -83,6 +83,11 @@ def _template(issue: Issue) -> str:
         return "wrong_variable_term"
     if code == "set_missing" and list(data.get("values", ())) == [sp.pi]:
         return "set_missing_folded"
+    if code == "wrong_shape":  # "1 row of 1 entry", not "1 rows of 1 entries"
+        one_row, one_col = data.get("got_rows") == 1, data.get("got_cols") == 1
+        return code + ("_one_row" if one_row else "") + ("_one_entry" if one_col else "")
+    if code == "entries_wrong" and data.get("count") == 1:
+        return "entry_wrong"
     if code in ("factor", "factor_terms") and data.get("factor") in (2, sp.Rational(1, 2)):
         return f"{code}_{'double' if data['factor'] == 2 else 'half'}"
     return code

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 from app.check import TIMEOUT_S, Checker, check_answer, quantities, submit_check
 from app.check.answer import FACTORS, OWN_WHOLES
 from app.check.texts import status_message, words
+from app.gui.entry_grid import EntryGrid
 from app.gui.run_model_panel import RunModelControls
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, MUTED, WARNING
@@ -97,7 +98,7 @@ class CheckControls:
         self.session = session
         #: This tab's last answers to the factors of ⁰A₂, ⁰A₃, ⁰A₄ checked in this section
         #: (for the carried-forward hint: "consistent with your ⁰A₁ and ¹A₂").
-        self.own: dict[str, str] = {}
+        self.own: dict[str, Any] = {}
 
     def build(self, gui: viser.GuiApi, question: str) -> None:
         lang = self.session.state.lang
@@ -114,9 +115,17 @@ class CheckControls:
             if it.get("part_of") is None or it.get("part_of") in LISTED_ENTRIES_OF
         }
         own = self.own
+        shapes = {
+            it["id"]: (it["shape"][0], it["shape"][1])
+            for it in items
+            if it.get("shape") and it.get("kind") in ("matrix", "vector")
+        }
         with gui.add_folder(f"{w['title']} — {question}", expand_by_default=False):
             choice = gui.add_dropdown(w["result"], tuple(labels))
             answer = gui.add_text(w["answer"], "")
+            grid = EntryGrid(gui, shapes, lang)
+            grid.show(labels[str(choice.value)])
+            choice.on_update(lambda _: grid.show(labels.get(str(choice.value))))
             button = gui.add_button(w["check"])
             out = gui.add_html("")
             gui.add_html(
@@ -145,7 +154,9 @@ class CheckControls:
                 show(_status("busy_client", lang))
                 return
             show(_status("checking", lang))
-            quantity, text = labels[str(choice.value)], str(answer.value)
+            quantity = labels[str(choice.value)]
+            entries = grid.answer() if quantity in shapes else None
+            text: Any = entries if entries is not None else str(answer.value)
             given = {k: v for k, v in own.items() if k in FACTORS.get(quantity, ())}
 
             def checked(result: dict[str, Any]) -> None:

@@ -246,6 +246,9 @@ def check_whole(
             issue = Issue("wrong_size", {"label": _label(q), "rows": rows_n, "got_rows": read.rows})
             return WholeResult(q.id, "wrong", (), (issue,))
     else:
+        if q.kind == "matrix" and len(read) == 1 and len(read[0]) == 1:
+            # One formula for a whole matrix: not a matrix of the wrong size, but no matrix.
+            raise NotationError("matrix_expected", label=q.label, rows=rows_n, cols=cols_n)
         shape = _shape_issue(q, len(read), [len(r) for r in read])
         if shape is not None:
             return WholeResult(q.id, "wrong", (), (shape,))

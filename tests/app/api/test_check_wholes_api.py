@@ -52,7 +52,7 @@ def test_a_whole_a04_as_a_json_array_with_one_wrong_entry(client: TestClient) ->
     assert verdicts[1][3] == "wrong" and sum(v == "right" for r in verdicts for v in r) == 15
     cell = body["grid"][1][3]
     assert cell["quantity"] == "A04[1,3]" and cell["hints"][0]["code"] == "sign_terms"
-    assert body["hints"][0]["text"] == "Wrong entries (1): ⁰A₄ (2, 4)."
+    assert body["hints"][0]["text"] == "Wrong entry: ⁰A₄ (2, 4)."
     html = result_html(body, "en")
     assert html.count('data-testid="check-cell"') == 16
     assert 'data-quantity="A04[1,3]" data-verdict="wrong"' in html
@@ -68,6 +68,40 @@ def test_a_wrong_size_is_a_sentence(client: TestClient) -> None:
     body = post(client, question="1b", quantity="A04", answer="c124, s124, 0; s124, -c124, 0")
     assert body["verdict"] == "wrong" and body["grid"] is None
     assert body["hints"][0]["text"] == "⁰A₄ is 4×4; you gave 2 rows of 3 entries."
+
+
+@pytest.mark.parametrize(
+    ("answer", "sentence"),
+    [
+        ("c124, s124, 0, a1 c1 + a2 c12", "⁰A₄ is 4×4; you gave 1 row of 4 entries."),
+        ("c124; s124", "⁰A₄ is 4×4; you gave 2 rows of 1 entry."),
+        ("c124, s124; s124, c124", "⁰A₄ is 4×4; you gave 2 rows of 2 entries."),
+    ],
+)
+def test_the_sizes_sentence_counts_rows_and_entries_in_the_singular_or_plural(
+    client: TestClient, answer: str, sentence: str
+) -> None:
+    body = post(client, question="1b", quantity="A04", answer=answer)
+    assert body["verdict"] == "wrong" and body["hints"][0]["text"] == sentence
+
+
+def test_two_wrong_entries_are_counted_in_the_plural(client: TestClient) -> None:
+    rows = [list(r) for r in A04]
+    rows[1][3], rows[2][3] = "a1 s1 - a2 s12", "d3 - d4"
+    body = post(client, question="1b", quantity="A04", answer=rows, lang="fr")
+    assert body["hints"][0]["text"] == "Coefficients faux (2) : ⁰A₄ (2, 4), ⁰A₄ (3, 4)."
+
+
+@pytest.mark.parametrize("lang", ["fr", "en"])
+def test_one_formula_for_a_whole_matrix_is_invalid_with_a_sentence(
+    client: TestClient, lang: str
+) -> None:
+    body = post(client, question="1b", quantity="A04", answer="a1 c1 + a2 c12", lang=lang)
+    assert body["status"] == "invalid" and body["verdict"] is None
+    assert body["error"]["kind"] == "matrix_expected"
+    sentence = body["hints"][0]["text"]
+    assert sentence.startswith("⁰A₄ " + ("est une matrice 4×4" if lang == "fr" else "is a 4×4"))
+    assert "1 coefficients" not in sentence and "1 entries" not in sentence
 
 
 def test_the_students_own_factors_make_a_carried_forward_hint(client: TestClient) -> None:

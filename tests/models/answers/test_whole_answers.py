@@ -180,3 +180,14 @@ def test_the_vector_jacobian_cell_by_cell() -> None:
     assert ac.check_whole("J_vec", [["0", "0"], ["0", "0"]]).codes == ("wrong_shape",)
     r = ac.check_whole("J_vec", [["a1", "0", "0", "0"], ["0", "0", "0", "0"]])
     assert r.grid[0][0].error is not None and r.grid[0][0].error.kind == "vector_expected"
+
+
+def test_one_formula_for_a_whole_matrix_is_not_a_matrix() -> None:
+    from models.answers.notation import NotationError
+
+    with pytest.raises(NotationError) as info:
+        ac.check_whole("A04", "a1 c1 + a2 c12")
+    assert info.value.kind == "matrix_expected"
+    assert info.value.message("en").startswith("⁰A₄ is a 4×4 matrix, not one formula")
+    # A vector's components, or one row, are still a size to discuss, not a refusal.
+    assert ac.check_whole("A04", "c124; s124").codes == ("wrong_shape",)
