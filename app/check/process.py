@@ -45,10 +45,11 @@ def context() -> Any:
     methods = multiprocessing.get_all_start_methods()
     if "forkserver" in methods:
         ctx = multiprocessing.get_context("forkserver")
-        # Workers fork from a server that already imported sympy, the checker and the
-        # numeric model: they start in milliseconds. (Only takes effect if the forkserver
-        # is not running yet.)
-        ctx.set_forkserver_preload(["app.check", "app.check.jobs"])
+        # Workers fork from a server that already imported sympy, the checker, the
+        # numeric model and scipy's integrators (a run's first import would eat its CPU
+        # budget): they start in milliseconds. (Only takes effect if the forkserver is not
+        # running yet.)
+        ctx.set_forkserver_preload(["app.check", "app.check.jobs", "scipy.integrate"])
         return ctx
     return multiprocessing.get_context("spawn")
 

@@ -324,8 +324,8 @@ def run_beside_true(
 
 
 def warm_up() -> None:
-    """Import and compile what a first run needs (scipy's integrator, the printer of
+    """Import what a first run needs (scipy's integrator, the printer behind
     :func:`sympy.lambdify`), so that a worker's first run spends its CPU on the run."""
     from scipy.integrate import DOP853  # noqa: F401
 
-    run_beside_true(true_model(), (0.0, 0.5, 0.0, 0.0), DEFAULT_QD, cpu_seconds=0.05)
+    sp.lambdify((s.theta2,), [sp.cos(s.theta2)], "math", cse=True)(0.0)
