@@ -36,11 +36,10 @@ import numpy.typing as npt
 import sympy as sp
 
 from models.answers import notation
-from models.answers.answer_check.catalogue import course_names
+from models.answers.answer_check.catalogue import catalogue
 from models.answers.answer_check.exact import exact_zero
 from models.answers.notation_errors import NotationError
 from models.derivation import symbols as s
-from models.derivation.derive import derive
 from models.numeric.dynamics import mass_and_bias
 from models.numeric.evaluate import evaluate_batch
 from models.numeric.validate import param_values, resolve_params, vector4
@@ -73,6 +72,8 @@ CONSERVED = 1e-6
 CPU_SECONDS = 0.8
 
 _QDD_ZERO = {x: sp.S.Zero for x in s.qdd}
+#: The catalogue's τ₁…τ₄.
+TAUS = ("tau1", "tau2", "tau3", "tau4")
 
 
 class ModelError(Exception):
@@ -120,7 +121,9 @@ def read_model(texts: Sequence[str]) -> StudentModel:
     """
     if len(texts) != 4:
         raise ValueError(f"tau: expected 4 texts τ1 … τ4, got {len(texts)}")
-    names = course_names()
+    # The names τ may use, with their derived values, from the catalogue (a check worker
+    # is given it: it does not derive).
+    names = catalogue()[TAUS[0]].names
     tau: list[sp.Expr] = []
     notes: set[str] = set()
     for i, text in enumerate(texts):
@@ -137,7 +140,7 @@ def read_model(texts: Sequence[str]) -> StudentModel:
 
 def true_model() -> StudentModel:
     """The derivation's own τ split the same way (what a right answer gives)."""
-    return _split(list(derive().tau))
+    return _split([catalogue()[qid].expr for qid in TAUS])
 
 
 def _numbers() -> dict[sp.Symbol, sp.Float]:

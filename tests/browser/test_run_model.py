@@ -16,8 +16,9 @@ def test_run_my_model_on_the_printed_tau_plots_the_drift(lab: Lab) -> None:
         box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
         box.locator("input").first.fill(text)
     page.get_by_role("button", name="Exécuter mon modèle", exact=True).click()
-    verdict = page.locator("[data-testid=run-model-verdict][data-verdict=drifts]")
-    verdict.wait_for()
+    verdict = page.locator("[data-testid=run-model-verdict]:not([data-verdict=running])")
+    verdict.wait_for(timeout=60_000)  # a run is 0.2 s of CPU; the machine may be busy
+    assert verdict.get_attribute("data-verdict") == "drifts", verdict.inner_text()
     assert "crée ou détruit de l'énergie" in verdict.inner_text()
     drift = page.get_by_test_id("run-model-drift")
     student = float(drift.get_attribute("data-student") or "nan")
