@@ -25,6 +25,7 @@ from app.check.answer import FACTORS, OWN_WHOLES
 from app.check.texts import status_message, words
 from app.gui.entry_grid import EntryGrid
 from app.gui.run_model_panel import RunModelControls
+from app.gui.scene_links import SceneLinks
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, MUTED, WARNING
 
@@ -128,6 +129,7 @@ class CheckControls:
             choice.on_update(lambda _: grid.show(labels.get(str(choice.value))))
             button = gui.add_button(w["check"])
             out = gui.add_html("")
+            links = SceneLinks(gui, self.session, lang)
             gui.add_html(
                 f'<div data-testid="check-notation" style="font-size:0.8em;color:{MUTED}">'
                 f"{esc(listing['notation'])}</div>"
@@ -162,6 +164,7 @@ class CheckControls:
             def checked(result: dict[str, Any]) -> None:
                 if quantity in OWN_WHOLES and result.get("status") == "checked":
                     own[quantity] = text
+                links.show(quantity if result.get("status") == "checked" else None)
                 if runner is not None and quantity in TAUS and result.get("status") == "checked":
                     with contextlib.suppress(Exception):  # the tab may have closed
                         runner.set_tau(TAUS.index(quantity), text)

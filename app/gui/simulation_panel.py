@@ -261,6 +261,17 @@ class SimulationControls(Plays):
         ):
             self.play()
 
+    def run_statics(self, force: tuple[float, float, float]) -> None:
+        """Choose the statics scenario with ``force`` (N, in R0) and no moment, and run it
+        (a hint's link to the statics dual of a singularity)."""
+        with self.quiet():
+            self.h["scenario"].value = self.w("sim_statics")
+            self.h["force"].value = force
+            self.h["moment"].value = (0.0, 0.0, 0.0)
+        self._show_inputs()
+        self._draw_arrow()
+        self.run()
+
     def stopped_text(self, r: dict[str, Any]) -> str | None:
         """What the tab says when the run did not complete (None when it did)."""
         return stopped_text(r, self.lang())
