@@ -10,18 +10,14 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from app import check
-from app.api.main import create_app
-from app.server import readiness
 from models.answers.student_model import DEFAULT_QD
+from tests.support.api import warm_api
 from tests.support.run_model import RIGHT, printed_tau
 
 
 @pytest.fixture(scope="module")
 def client() -> Iterator[TestClient]:
-    with TestClient(create_app()) as c:
-        assert readiness.current().wait(check.STARTUP_TIMEOUT_S), "not warm"
-        assert check.pool().wait_ready(), "the check workers did not start"
+    with warm_api() as c:
         yield c
 
 
