@@ -46,7 +46,9 @@ ROOT = Path(__file__).resolve().parents[2]
 ARTEFACTS = Path(__file__).resolve().parents[1] / "artefacts"
 #: The line ``scara-lab`` prints once it serves; what the tests wait for.
 READY = re.compile(r"SCARA Lab is running\. Open (http://\S+)")
-START_TIMEOUT_S = 60.0
+#: The warm-up takes 18–43 s on a quiet machine and over 60 s at a load average above 10:
+#: the bound is for a server that never starts, not for a slow one.
+START_TIMEOUT_S = 180.0
 STOP_TIMEOUT_S = 20.0
 #: Playwright's timeout for one wait. Generous: two shared cores, other workers, and
 #: SwiftShader drawing the 3-D scene in software.
