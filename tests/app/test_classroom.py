@@ -239,7 +239,7 @@ def test_connect_disconnect_cycles_leave_nothing_behind():
         room.leave(tab.client_id)
     assert set(room.members) == {0}
     assert room.instructors == {0}
-    assert set(room._attempts) <= {0}
+    assert room.keys.tabs_counted() <= {0}
 
 
 def test_generated_keys_are_readable_and_random():
@@ -355,3 +355,54 @@ def test_in_a_large_class_followers_are_written_in_turn_and_all_after_a_pause():
         shown = sum(1 for s in students if s.written[r][0])
         assert abs(shown - 200 / plan.readout_every) <= 1, (r, shown)
     room.stop()
+
+
+# ---- the broadcast runs on the classroom's clock -----------------------------------------------
+class SlowTab(FakeTab):
+    """A follower whose pose takes ``cost`` seconds of the fake clock to write."""
+
+    def __init__(self, client_id, clock, cost):
+        super().__init__(client_id)
+        self.clock, self.cost = clock, cost
+
+    def receive_pose(self, q, qd, qdd, readout=True, live=True):
+        self.clock.now += self.cost
+        super().receive_pose(q, qd, qdd, readout, live)
+
+
+def test_the_broadcast_is_timed_by_the_injected_clock_and_sleep():
+    """Rounds are paced and pauses detected on the classroom's clock, never the wall clock:
+    a fake clock that moves only when a tab is written or the loop sleeps drives it all."""
+    clock = Clock()
+    sleeps: list[float] = []
+
+    def fake_sleep(seconds):
+        sleeps.append(seconds)
+        clock.now += seconds
+
+    room = Classroom("k3y-for-test", clock=clock, sleep=fake_sleep)
+    teacher = FakeTab(0)
+    students = [SlowTab(1, clock, 0.004), SlowTab(2, clock, 0.006)]
+    for tab in (teacher, *students):
+        room.join(tab)
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    plan = round_plan(3, 2)
+
+    def move_and_wait(x, rounds):
+        room.instructor_moved(teacher, (x, 0.0, 0.0, 0.0), (0.0,) * 4, (0.0,) * 4)
+        assert wait_for(lambda: len(sleeps) == rounds)
+
+    move_and_wait(0.1, 1)
+    move_and_wait(0.2, 2)  # at once, on the fake clock: not a pause
+    clock.now += 10.0  # a pause of 10 s on the fake clock only
+    move_and_wait(0.3, 3)
+    room.stop()
+    # Each round sleeps what is left of its period after the 10 ms its tabs took.
+    assert sleeps == [pytest.approx(plan.period - 0.010)] * 3
+    # The first round and the one after the pause write everyone's live matrices; the one
+    # in between writes them only on a follower's turn (every live_every rounds).
+    assert plan.live_every > 2
+    for s in students:
+        assert [w[1] for w in s.written] == [True, False, True]
+        assert [p[0] for p in s.poses] == pytest.approx([0.1, 0.2, 0.3])

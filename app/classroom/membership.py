@@ -1,62 +1,33 @@
-"""Classroom mode: one server for a whole class, led by an instructor who holds a key.
+"""Who is in a class, who leads it, who follows, and the follow-me broadcast.
 
-The instructor opens the private link printed at start (it carries a long random
-token, so there is nothing to guess, and no student action can lock it out), or
-types the key in the app. The key is compared in constant time; repeated wrong
-keys slow down the tab *and the client address* that typed them, never anyone
-else, and never the link.
-Instructor actions — follow me, reveal an answer for everyone, reset everyone —
-are methods of :class:`Classroom` that check, on the server, that the calling
-session is an instructor; hiding the buttons in students' pages is only
-cosmetic. "Follow me" sends the instructor's pose to every following student
-from one background thread, at most :data:`BROADCAST_HZ` times a second, the
-latest pose always winning; a student can leave and rejoin.
+Instructor actions (follow me, reveal an answer for everyone, reset everyone) are
+methods of :class:`Classroom` that check, on the server, that the calling session is
+an instructor; hiding the buttons in students' pages is only cosmetic. "Follow me"
+sends the instructor's pose to every following student from one background thread,
+at most :data:`~app.classroom.plan.BROADCAST_HZ` times a second, the latest pose
+always winning; a student can leave and rejoin.
 """
 
 from __future__ import annotations
 
 import contextlib
-import hmac
-import math
-import secrets
 import threading
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol
+from typing import Protocol
 
+from app.classroom.access import KeyGuard, Login, NotInstructor, new_token, token_matches
+from app.classroom.plan import (
+    FLUSH_AFTER_S,
+    YIELD_PER_ROUND_S,
+    RoundPlan,
+    next_slowdown,
+    round_plan,
+)
 from app.values.state import Joints
 
-BROADCAST_HZ = 30.0
-#: The class's budget, in tab updates per second, before any slowing down (see
-#: :func:`round_plan`). The shared arm goes to every tab of the class at once: it is
-#: redrawn at most STAGE_BUDGET / tabs times a second (30 up to 80 tabs, 12 for 200).
-STAGE_BUDGET = 2400.0
-#: A follower's sliders and readout: READOUT_BUDGET / followers times a second at most
-#: (every pose up to 40 followers, 6 a second for 200), the followers in turn.
-READOUT_BUDGET = 1200.0
-#: A follower's live matrices, at most this often (Hz), the followers in turn.
-LIVE_HZ = 1.0
-#: How late the GUI's event loop may run a callback (s) before the class is served more
-#: slowly (fewer poses, never stale ones), and below which it is served faster again:
-#: the plan adapts to the machine (a round's messages are sent by that loop).
-LAG_HIGH_S = 0.04
-LAG_LOW_S = 0.012
-#: The slowest the plan goes: this many times fewer rounds and readouts than the budget.
-MAX_SLOWDOWN = 8.0
-#: Longest a round of the broadcast waits, in all, for students' own moves being refreshed
-#: (the students exploring go first; the class's round is that much later).
-YIELD_PER_ROUND_S = 0.02
-#: After this long without a new pose, followers' throttled panels are brought up to date.
-FLUSH_AFTER_S = 0.3
-#: After the n-th consecutive wrong key, a tab (and its client address) waits
-#: min(2**(n-1), 60) s before trying again.
-MAX_LOCKOUT_S = 60.0
-#: Wrong keys from one client address, in a sliding minute, before that address waits a
-#: minute (a student opening fresh tabs does not reset it; other addresses are not touched).
-ADDRESS_FAILURES_PER_MINUTE = 10
-#: Longest key compared; anything longer is wrong without being compared (and not stored).
-MAX_KEY_LENGTH = 256
+__all__ = ["Classroom", "Member", "Stage"]
 
 
 class Member(Protocol):
@@ -94,91 +65,31 @@ class Stage(Protocol):
         ...
 
 
-class Login(NamedTuple):
-    """What a key typed in a tab gave: ``ok``, and ``kind``: ``"instructor"``, ``"wrong_key"``,
-    ``"wait"`` (this tab or address is locked out for ``wait_s`` more seconds, rounded up)
-    or ``"address_locked"`` (too many wrong keys from the address in the last minute)."""
-
-    ok: bool
-    kind: str
-    wait_s: int = 0
-
-
-class NotInstructor(PermissionError):
-    """An instructor action asked by a session that is not an instructor."""
-
-
-def new_token() -> str:
-    """The secret of the private instructor link: 256 random bits."""
-    return secrets.token_urlsafe(32)
-
-
-def token_matches(secret: str, given: object) -> bool:
-    """Is ``given`` the private link's ``secret``? (constant time; long texts are not compared)"""
-    if not isinstance(given, str) or len(given) > MAX_KEY_LENGTH:
-        return False
-    return hmac.compare_digest(given.encode("utf-8"), secret.encode("utf-8"))
-
-
-def new_key() -> str:
-    """A fresh instructor key: 8 characters, easy to read aloud (no 0/O, 1/l)."""
-    alphabet = "abcdefghjkmnpqrstuvwxyz23456789"
-    return "".join(secrets.choice(alphabet) for _ in range(8))
-
-
-@dataclass(frozen=True)
-class RoundPlan:
-    """How a class is served: a round every ``period`` s (the shared arm moves), and each
-    follower's readout every ``readout_every`` rounds and live matrices every
-    ``live_every`` rounds, the followers in turn (so that each round writes about as many)."""
-
-    period: float
-    readout_every: int
-    live_every: int
-
-
-def round_plan(tabs: int, followers: int, slowdown: float = 1.0) -> RoundPlan:
-    """The plan for a class of ``tabs`` tabs, ``followers`` of them following (see
-    :data:`STAGE_BUDGET`, :data:`READOUT_BUDGET`, :data:`LIVE_HZ`), served ``slowdown``
-    times more slowly than the budget allows (:func:`next_slowdown`)."""
-    period = max(1.0 / BROADCAST_HZ, tabs / STAGE_BUDGET * slowdown)
-    readout_period = followers / READOUT_BUDGET * slowdown
-    return RoundPlan(
-        period=period,
-        readout_every=max(1, math.ceil(readout_period / period - 1e-9)),
-        live_every=max(1, math.ceil(1.0 / (LIVE_HZ * period) - 1e-9)),
-    )
-
-
-def next_slowdown(slowdown: float, lag: float) -> float:
-    """The plan's next slowdown, from the event loop's ``lag`` (s) after a round: more
-    slowly as soon as the loop falls behind, faster again, gently, once it keeps up."""
-    if lag > LAG_HIGH_S:
-        return min(MAX_SLOWDOWN, slowdown * 1.25)
-    if lag < LAG_LOW_S:
-        return max(1.0, slowdown / 1.05)
-    return slowdown
-
-
-@dataclass
-class _Attempts:
-    failures: int = 0
-    locked_until: float = 0.0
-
-
 @dataclass
 class Classroom:
-    """The shared state of a class: members, instructors, the key, follow-me."""
+    """The shared state of a class: members, instructors, the key, follow-me.
+
+    Parameters
+    ----------
+    key : str
+        The instructor's key, typed in the app.
+    token : str
+        The private instructor link's secret.
+    clock : callable
+        Seconds, monotonic: the lockouts and the broadcast's rounds are timed by it.
+    sleep : callable
+        Waits that many seconds between the broadcast's rounds (a test passes a fake
+        one that moves its fake ``clock``).
+    """
 
     key: str
     token: str = field(default_factory=new_token)
     clock: Callable[[], float] = time.monotonic
+    sleep: Callable[[float], None] = time.sleep
     members: dict[int, Member] = field(default_factory=dict)
     instructors: set[int] = field(default_factory=set)
     follow: bool = False
-    _attempts: dict[int, _Attempts] = field(default_factory=dict)
-    _address_failures: dict[str, list[float]] = field(default_factory=dict)
-    _address_attempts: dict[str, _Attempts] = field(default_factory=dict)
+    keys: KeyGuard = field(init=False)
     _lock: threading.RLock = field(default_factory=threading.RLock)
     _pending: tuple[int, tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
     _last_pose: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
@@ -194,6 +105,9 @@ class Classroom:
     #: The shared arm the followers see (None: each follower's own arm is moved).
     stage: Stage | None = None
 
+    def __post_init__(self) -> None:
+        self.keys = KeyGuard(self.key)
+
     # ---- membership ------------------------------------------------------------------------
     def join(self, member: Member) -> None:
         with self._lock:
@@ -205,7 +119,7 @@ class Classroom:
             self.members.pop(client_id, None)
             was_instructor = client_id in self.instructors
             self.instructors.discard(client_id)
-            self._attempts.pop(client_id, None)
+            self.keys.forget(client_id)
             if was_instructor and not self.instructors:
                 self.follow = False  # nobody left to follow
         self._notify_all()
@@ -231,35 +145,18 @@ class Classroom:
         self._notify_all()
 
     def login(self, member: Member, key: object) -> Login:
-        """Try ``key``. Wrong keys slow down this tab and its client address, nobody else."""
+        """Try ``key`` typed in ``member``'s tab (see :meth:`KeyGuard.try_key`).
+
+        Wrong keys slow down this tab and its client address, nobody else.
+        """
         now = self.clock()
-        text = key.strip() if isinstance(key, str) else ""
         with self._lock:
-            attempts = self._attempts.setdefault(member.client_id, _Attempts())
-            address = member.peer or f"tab-{member.client_id}"
-            by_address = self._address_attempts.setdefault(address, _Attempts())
-            locked_until = max(attempts.locked_until, by_address.locked_until)
-            if now < locked_until:
-                return Login(False, "wait", max(1, math.ceil(locked_until - now)))
-            recent = [t for t in self._address_failures.get(address, []) if now - t < 60.0]
-            self._address_failures[address] = recent
-            if len(recent) >= ADDRESS_FAILURES_PER_MINUTE:
-                return Login(False, "address_locked")
-            ok = len(text) <= MAX_KEY_LENGTH and hmac.compare_digest(
-                text.encode("utf-8"), self.key.encode("utf-8")
-            )
-            if ok:
-                attempts.failures = 0
+            result = self.keys.try_key(member.client_id, member.peer, key, now)
+            if result.ok:
                 self.instructors.add(member.client_id)
-            else:
-                for a in (attempts, by_address):
-                    a.failures += 1
-                    a.locked_until = now + min(2.0 ** (a.failures - 1), MAX_LOCKOUT_S)
-                recent.append(now)
-        self._notify_all()
-        if ok:
-            return Login(True, "instructor")
-        return Login(False, "wrong_key")
+        if result.kind in ("instructor", "wrong_key"):
+            self._notify_all()
+        return result
 
     def logout(self, member: Member) -> None:
         with self._lock:
@@ -414,7 +311,7 @@ class Classroom:
                     pass
             self.slowdown = slowdown
             last_round = self.clock()
-            time.sleep(max(0.0, plan.period - (self.clock() - started)))
+            self.sleep(max(0.0, plan.period - (self.clock() - started)))
 
     def _send_round(
         self,
