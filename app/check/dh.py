@@ -21,10 +21,11 @@ from content import require_lang
 from models.answers import dh_texts
 from models.answers.dh_cells import COLUMNS, MAX_CELL_LENGTH, DHCellError, check_shape
 from models.answers.dh_table import Choice, DHVerdict, Problem
+from models.answers.questions import DH_TABLE_QUESTION
 
 #: The quantity id of the table, and its question.
 QUANTITY = "dh_table"
-QUESTION = "1a"
+QUESTION = DH_TABLE_QUESTION
 #: The worker job (:func:`app.check.dh_job.job_dh_table`).
 DH_JOB = "dh_table"
 #: Largest |q_i| accepted for the frames (rad or m): the ghost frames are only drawn.

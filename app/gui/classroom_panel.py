@@ -6,8 +6,9 @@ from typing import TYPE_CHECKING, Any
 
 from app.classroom import Classroom, NotInstructor
 from app.gui.guard import one_of
-from app.html.render import PARTS, esc
+from app.html.render import esc
 from app.i18n import table
+from models.answers.questions import QUESTION_IDS
 
 if TYPE_CHECKING:
     from app.gui.tab import ClassroomTab
@@ -35,13 +36,12 @@ class ClassroomControls:
             h["login"].on_click(lambda _: self.login())
             h["follow"] = gui.add_checkbox(w["follow"], self.classroom.follow)
             h["follow"].on_update(lambda _: self.action(self._follow_changed))
-            questions = tuple(q for qs in PARTS.values() for q in qs)
-            h["question"] = gui.add_dropdown(w["question"], questions, initial_value="1b")
+            h["question"] = gui.add_dropdown(w["question"], QUESTION_IDS, initial_value="1b")
             h["reveal"] = gui.add_button(w["reveal"])
             h["reveal"].on_click(
                 lambda _: self.action(
                     lambda: self.classroom.reveal_all(
-                        self.session, one_of(h["question"].value, questions, "1b")
+                        self.session, one_of(h["question"].value, QUESTION_IDS, "1b")
                     )
                 )
             )

@@ -27,6 +27,7 @@ from app.i18n import t
 from models.answers import dh_texts
 from models.answers.dh_cells import COLUMNS, MAX_CELL_LENGTH, DHCellError, StudentTable, read_table
 from models.answers.dh_table import student_frames
+from models.answers.questions import DH_TABLE_QUESTION
 
 if TYPE_CHECKING:
     from app.values.state import StudentState
@@ -195,7 +196,9 @@ class DHTablePanel:
 
     def _ask_about(self, rows: list[list[str]]) -> dict[str, Any]:
         client = f"tab:{self.tab.client.client_id}"
-        return self.tab.checker("1a", "dh_table", rows, self.tab.state.lang, client=client)
+        return self.tab.checker(
+            DH_TABLE_QUESTION, "dh_table", rows, self.tab.state.lang, client=client
+        )
 
     def _judge_quietly(self) -> None:
         """While typing: colour the axis that breaks a rule (no verdict shown).

@@ -22,6 +22,7 @@ from app.html.texts import answer_html, question_texts, statement_after_html, wo
 from app.i18n import t
 from app.values.address import TABS
 from app.values.state import THETA3_LABELS
+from models.answers.questions import DH_TABLE_QUESTION, PARTS
 
 #: The θ3 dropdown's labels back to the state's choices.
 _THETA3_BY_LABEL: dict[str, str] = {label: c for c, label in THETA3_LABELS.items()}
@@ -114,7 +115,7 @@ class ExercisePanel:
             if part in self.builders:
                 self.builders[part](gui)
             else:
-                for qid in render.PARTS[part]:
+                for qid in PARTS[part]:
                     p.questions[qid] = self._build_question(gui, qid)
         p.built = True
 
@@ -122,9 +123,9 @@ class ExercisePanel:
         lang = self.tab.lang
         gui.add_html(question_texts(lang).get(qid, render.heading(qid)))
         live = gui.add_html("")
-        if qid == "1a" and "dh_table" in self.builders:
+        if qid == DH_TABLE_QUESTION and "dh_table" in self.builders:
             self.builders["dh_table"](gui)  # the student's own DH table
-        if qid == "1a":
+        if qid == DH_TABLE_QUESTION:
             theta3 = gui.add_dropdown(
                 "θ3 (NB)",
                 tuple(THETA3_LABELS.values()),

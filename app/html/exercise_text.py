@@ -10,9 +10,10 @@ Every string may hold LaTeX between ``$...$``; paragraphs are separated by a bla
 
 Examples
 --------
+>>> from models.answers.questions import QUESTION_IDS
 >>> ex = load_exercise("en")
->>> [q.id for q in ex.questions]
-['1a', '1b', '2a', '2b', '2c', '3a', '3b', '3c']
+>>> tuple(q.id for q in ex.questions) == QUESTION_IDS
+True
 >>> ex.question("3c").points
 2
 >>> load_erratum("3c.tau3").text("fr").startswith("$")

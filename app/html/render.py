@@ -34,13 +34,6 @@ BOX = (
 #: pixels, which would make it a (useless) vertical scrolling area too.
 MATH = "overflow-x:auto;overflow-y:hidden;font-size:0.92em;margin:3px 0"
 
-#: The parts of the exercise and the questions in each, in order.
-PARTS: dict[str, tuple[str, ...]] = {
-    "1": ("1a", "1b"),
-    "2": ("2a", "2b", "2c"),
-    "3": ("3a", "3b", "3c"),
-}
-
 
 def esc(value: object) -> str:
     return html.escape(str(value), quote=True)

@@ -35,6 +35,7 @@ from app.instructor.marking import MarkingRule, load_marking_rule, mark
 from content import Lang
 from models.answers.answer_check import CHAINS
 from models.answers.notation import MAX_LENGTH
+from models.answers.questions import QUESTION_IDS
 
 #: Most answers one sheet may hold (the catalogue has 94 results).
 MAX_ANSWERS = 300
@@ -79,7 +80,7 @@ class AnswerIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     question: Annotated[str, Field(min_length=1, max_length=10, strict=True)] = Field(
-        description='"1a", "1b", "2a", "2c", "3a", "3b" or "3c"'
+        description="the question: " + ", ".join(QUESTION_IDS)
     )
     quantity: Annotated[str, Field(min_length=1, max_length=40, strict=True)] = Field(
         description='the result, e.g. "A04[0,3]" (see GET /api/check/quantities)'

@@ -30,6 +30,7 @@ from app.i18n import t
 from app.values.panels import exercise_comparisons, symbolic_formulas
 from models.answers import dh_texts
 from models.answers.dh_table import printed_cells
+from models.answers.questions import DH_TABLE_QUESTION
 
 #: Where the Latin Modern Math font is looked for (``$SCARA_LAB_MATH_FONT`` first).
 MATH_FONT_PATHS: tuple[str, ...] = (
@@ -179,7 +180,7 @@ def key_html(lang: str) -> str:
         f'<section class="question{" part" if k == 0 or parts[k - 1] != parts[k] else ""}" '
         f'data-question="{q.id}">'
         f"{statements[q.id]}{answer_html(q.id, lang, values)}"
-        f"{_dh_choices(lang) if q.id == '1a' else ''}</section>"
+        f"{_dh_choices(lang) if q.id == DH_TABLE_QUESTION else ''}</section>"
         for k, q in enumerate(exercise.questions)
     )
     brand, _, robot = (html.escape(x) for x in t("a11y_title", lang).partition(" — "))

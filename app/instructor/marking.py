@@ -6,11 +6,12 @@ the checked answers into points.
 
 Examples
 --------
+>>> from models.answers.questions import QUESTION_IDS
 >>> rule = load_marking_rule()
->>> rule.out_of, [q.id for q in rule.questions]
-(16, ['1a', '1b', '2a', '2b', '2c', '3a', '3b', '3c'])
->>> float(rule.question("2c").by_hand)
-1.0
+>>> rule.out_of, tuple(q.id for q in rule.questions) == QUESTION_IDS
+(16, True)
+>>> float(rule.question("2c").points), float(rule.question("2c").by_hand)
+(2.0, 0.0)
 """
 
 from __future__ import annotations

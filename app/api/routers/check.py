@@ -16,9 +16,7 @@ from app.api import heavy
 from app.api.bodies import BoundedJSONRoute
 from app.check import dh
 from content import Lang
-
-_QUESTION = Literal["1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c"]
-
+from models.answers.questions import QUESTION_IDS, QuestionId
 
 router = APIRouter(prefix="/api", tags=["check"], route_class=BoundedJSONRoute)
 
@@ -47,7 +45,7 @@ class CheckRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    question: _QUESTION = Field(description="the question: 1a, 1b, 2a, 2b, 2c, 3a, 3b or 3c")
+    question: QuestionId = Field(description=f"the question: {', '.join(QUESTION_IDS)}")
     quantity: Annotated[str, Field(min_length=1, max_length=40)] = Field(
         description='the result checked, e.g. "A04[0,3]", "A04" (whole), "v_E", "2T3", '
         '"C[0,0]", "dh_table" (see GET /api/check/quantities)'

@@ -25,13 +25,14 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from models.answers.questions import RESULT_QUESTIONS
 from models.derivation import symbols as s
 from models.derivation.derive import derive
 from models.derivation.labels import LABELS, Label, entry
 from models.derivation.q3_dynamic_model import centres_of_gravity
 
 #: The questions that ask for results, in the exercise's order.
-QUESTIONS: tuple[str, ...] = ("1b", "2a", "2b", "2c", "3a", "3b", "3c")
+QUESTIONS: tuple[str, ...] = RESULT_QUESTIONS
 
 
 @dataclass(frozen=True)
