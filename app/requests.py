@@ -7,11 +7,14 @@ the GUI's simulation inputs and ``scara-lab panels``/``simulate`` all validate w
 
 from __future__ import annotations
 
+import html
 import json
+import re
 from collections.abc import Iterable, Mapping
 from typing import Annotated, Any, Literal, TypeAlias
 
-from pydantic import BaseModel, ConfigDict, Field, create_model
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, create_model
+from pydantic_core import PydanticCustomError
 
 from app.values.state import StudentState
 from models.derivation.robot import PARAMETERS, Parameter
@@ -60,11 +63,30 @@ Speed = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e4, le=1e4
 Acceleration = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e6, le=1e6)]
 
 
-def _bounded(spec: Parameter) -> Any:
-    """The JSON number type of one parameter, with the bounds written on its Parameter."""
+def _bounded(spec: Parameter, query: bool = False) -> Any:
+    """The number type of one parameter, with the bounds written on its Parameter: a JSON
+    number (strict), or with ``query`` a URL query's plain ASCII number."""
     low = {"gt": spec.minimum} if spec.exclusive_minimum else {"ge": spec.minimum}
-    field = Field(strict=True, allow_inf_nan=False, le=spec.maximum, **low)  # type: ignore[call-overload]
+    field = Field(strict=not query, allow_inf_nan=False, le=spec.maximum, **low)  # type: ignore[call-overload]
+    if query:
+        return Annotated[float, BeforeValidator(_query_number), field]
     return Annotated[float, field]
+
+
+#: A number as a query may write it: ASCII digits only, an optional sign, point, exponent.
+_QUERY_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
+
+
+def _query_number(text: Any, info: ValidationInfo) -> Any:
+    """A query's text as a float when it is a plain ASCII number (not ``float()``, which
+    reads "١", full-width digits, "1_000" and "infinity")."""
+    if isinstance(text, str) and _QUERY_NUMBER.fullmatch(text):
+        return float(text)
+    raise PydanticCustomError(
+        "float_parsing",
+        "{field}: expected a number, got {text}",
+        {"field": info.field_name, "text": html.escape(repr(text)[:40], quote=False)},
+    )
 
 
 def _description(spec: Parameter) -> str:
@@ -79,16 +101,23 @@ class _ParamsBase(BaseModel):
         return {k: v for k, v in self.model_dump().items() if v is not None}
 
 
-#: Overrides of the model's parameters (SI); any omitted keeps its default. Built from
-#: :data:`models.derivation.robot.PARAMETERS`, so the bounds are those the evaluator applies.
-Params: TypeAlias = create_model(  # type: ignore[call-overload, valid-type]
-    "Params",
-    __base__=_ParamsBase,
-    __doc__="Overrides of the model's parameters (SI); any omitted keeps its default.",
-    **{
-        name: (_bounded(spec) | None, Field(None, description=_description(spec)))
-        for name, spec in PARAMETERS.items()
-    },
+def _params_model(name: str, doc: str, query: bool) -> Any:
+    """A model of every parameter of :data:`models.derivation.robot.PARAMETERS`, each
+    optional, so that the bounds are those the evaluator applies."""
+    fields = {
+        p: (_bounded(spec, query) | None, Field(None, description=_description(spec)))
+        for p, spec in PARAMETERS.items()
+    }
+    return create_model(name, __base__=_ParamsBase, __doc__=doc, **fields)  # type: ignore[call-overload]
+
+
+#: Overrides of the model's parameters (SI); any omitted keeps its default.
+Params: TypeAlias = _params_model(  # type: ignore[valid-type]
+    "Params", "Overrides of the model's parameters (SI); any omitted keeps its default.", False
+)
+#: :data:`Params` as a URL's query writes them (``?m3=3.5&a1=0.3``): the same names and bounds.
+ParamsQuery: TypeAlias = _params_model(  # type: ignore[valid-type]
+    "ParamsQuery", "The parameters' overrides (SI) in a query, as :data:`Params`.", True
 )
 
 
@@ -115,6 +144,11 @@ class PanelRequest(BaseModel):
 PanelBatch = Annotated[list[PanelRequest], Field(min_length=1, max_length=MAX_BATCH)]
 
 
+def _echoed(part: Any) -> Any:
+    """A part of an error's ``loc`` as the client may have written it (a key): escaped."""
+    return html.escape(part[:100], quote=True) if isinstance(part, str) else part
+
+
 def bounded_errors(
     errors: Iterable[Mapping[str, Any]], prefix: tuple[str, ...] = (), limit: int = MAX_ERRORS
 ) -> list[dict[str, Any]]:
@@ -129,7 +163,7 @@ def bounded_errors(
             continue
         out.append(
             {
-                "loc": [*prefix, *(str(x) if isinstance(x, str) else x for x in e.get("loc", ()))],
+                "loc": [*prefix, *(_echoed(x) for x in e.get("loc", ()))],
                 "msg": str(e.get("msg", "invalid"))[:300],
                 "type": str(e.get("type", "value_error"))[:60],
             }

@@ -132,4 +132,4 @@ async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: floa
     if kind == "field_error":
         field, message = payload
         return JSONResponse(error_body(str(field), str(message)), status_code=422)
-    raise ValueError(str(payload))  # the API's handler: a 422 naming the field
+    return JSONResponse(error_body("body", str(payload)), status_code=422)

@@ -34,13 +34,13 @@ from app.api.routers import (
 from app.api.schemas import error_body
 from app.requests import TooManyKeys, bounded_errors
 from app.server import readiness
+from models.errors import FieldError
 
 
 def _value_error(_: Request, exc: Exception) -> JSONResponse:
-    """A ValueError from the model names its field first ("params.m1: must be positive")."""
-    message = str(exc)
-    field = message.split(":", 1)[0] if ":" in message else "body"
-    return JSONResponse(error_body(field, message), status_code=422)
+    """A 422 at the field a :class:`~models.errors.FieldError` names, else at the body."""
+    field = exc.field if isinstance(exc, FieldError) else "body"
+    return JSONResponse(error_body(field, str(exc)), status_code=422)
 
 
 def _validation_error(_: Request, exc: Exception) -> JSONResponse:

@@ -22,6 +22,7 @@ from app.html import typeset
 from content import require_lang
 from models.answers import answer_check as ac
 from models.answers import notation
+from models.errors import FieldError
 
 #: Longest answer read, in characters.
 MAX_LENGTH = notation.MAX_LENGTH
@@ -31,12 +32,14 @@ def quantity_or_error(question: str | None, quantity: str) -> ac.Quantity:
     """The catalogue entry of ``quantity`` (checked against ``question``), else ValueError."""
     entry = ac.catalogue().get(quantity)
     if entry is None:
-        raise ValueError(
-            f"quantity: unknown {quantity!r:.60}; see GET /api/check/quantities for the list"
+        raise FieldError(
+            "quantity",
+            f"quantity: unknown {quantity!r:.60}; see GET /api/check/quantities for the list",
         )
     if question is not None and question != entry.question:
-        raise ValueError(
-            f"question: {quantity} belongs to question {entry.question}, not {question!r:.20}"
+        raise FieldError(
+            "question",
+            f"question: {quantity} belongs to question {entry.question}, not {question!r:.20}",
         )
     return entry
 
@@ -88,9 +91,10 @@ def answer_length(answer: Any, where: str = "answer") -> int:
         and all(isinstance(e, str) for r in answer for e in r)
     ):
         return sum(len(e) for r in answer for e in r)
-    raise ValueError(
+    raise FieldError(
+        where,
         f"{where}: expected a text or an array of at most {MAX_GRID} arrays of at most "
-        f"{MAX_GRID} texts"
+        f"{MAX_GRID} texts",
     )
 
 
@@ -100,18 +104,19 @@ def _own_names(own: Mapping[str, Any] | None) -> dict[str, Any] | None:
     if not own:
         return None
     if len(own) > MAX_OWN_NAMES:
-        raise ValueError(f"own: at most {MAX_OWN_NAMES} names")
+        raise FieldError("own", f"own: at most {MAX_OWN_NAMES} names")
     out = {}
     for name, text in own.items():
         if not isinstance(name, str) or (ac.name_quantity(name) is None and name not in OWN_WHOLES):
-            raise ValueError(
+            raise FieldError(
+                "own",
                 f"own: {name!r:.20} is not a name of τ (H11 … H44, G1 … G4) nor a factor "
-                f"({', '.join(OWN_WHOLES)})"
+                f"({', '.join(OWN_WHOLES)})",
             )
         if name not in OWN_WHOLES and not isinstance(text, str):
-            raise ValueError(f"own.{name}: expected a text")
+            raise FieldError(f"own.{name}", f"own.{name}: expected a text")
         if answer_length(text, f"own.{name}") > MAX_LENGTH:
-            raise ValueError(f"own.{name}: at most {MAX_LENGTH} characters")
+            raise FieldError(f"own.{name}", f"own.{name}: at most {MAX_LENGTH} characters")
         out[name] = text
     return out
 
@@ -153,7 +158,9 @@ def check_answer(
         return run_model.run_model(tau, q, qd, lang, client)
     if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
         if question not in (None, dh.QUESTION):
-            raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
+            raise FieldError(
+                "question", f"question: {quantity} belongs to question 1a, not {question!r:.20}"
+            )
         return dh.check_dh_table(answer, lang, None, client)
     entry, args, refused = _prepare(question, quantity, answer, lang, own)
     started = time.perf_counter()
@@ -179,7 +186,9 @@ def submit_check(
         return
     if quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
         if question not in (None, dh.QUESTION):
-            raise ValueError(f"question: {quantity} belongs to question 1a, not {question!r:.20}")
+            raise FieldError(
+                "question", f"question: {quantity} belongs to question 1a, not {question!r:.20}"
+            )
         threading.Thread(
             target=lambda: on_done(dh.check_dh_table(answer, lang, None, client)),
             daemon=True,
@@ -216,7 +225,7 @@ def _prepare(
     entry = quantity_or_error(question, quantity)
     length = answer_length(answer)
     if not isinstance(answer, str) and entry.shape is None:
-        raise ValueError(f"answer: {entry.id} is one formula: expected a text")
+        raise FieldError("answer", f"answer: {entry.id} is one formula: expected a text")
     own_texts = _own_names(own)
     args = (entry.id, answer) if own_texts is None else (entry.id, answer, own_texts)
     if length > MAX_LENGTH:  # never sent to a worker

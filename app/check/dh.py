@@ -22,6 +22,7 @@ from models.answers import dh_texts
 from models.answers.dh_cells import COLUMNS, MAX_CELL_LENGTH, DHCellError, check_shape
 from models.answers.dh_table import Choice, DHVerdict, Problem
 from models.answers.questions import DH_TABLE_QUESTION
+from models.errors import FieldError
 
 #: The quantity id of the table, and its question.
 QUANTITY = "dh_table"
@@ -36,13 +37,13 @@ def _q_or_error(q: Any) -> tuple[float, float, float, float]:
     if q is None:
         return (0.0, 0.0, 0.0, 0.0)
     if not isinstance(q, (list, tuple)) or len(q) != 4:
-        raise ValueError("q: expected 4 numbers [θ1, θ2, d3, θ4] (rad, rad, m, rad)")
+        raise FieldError("q", "q: expected 4 numbers [θ1, θ2, d3, θ4] (rad, rad, m, rad)")
     out = []
     for i, x in enumerate(q):
         if isinstance(x, bool) or not isinstance(x, (int, float)):
-            raise ValueError(f"q.{i}: expected a number")
+            raise FieldError(f"q.{i}", f"q.{i}: expected a number")
         if not math.isfinite(x) or abs(x) > MAX_Q:
-            raise ValueError(f"q.{i}: expected a finite number of at most {MAX_Q:g}")
+            raise FieldError(f"q.{i}", f"q.{i}: expected a finite number of at most {MAX_Q:g}")
         out.append(float(x))
     return (out[0], out[1], out[2], out[3])
 

@@ -4,8 +4,9 @@ the class's websockets, only passes bytes on).
 
 Each returns ``("ok", json_bytes)`` (a batch: ``("ok", Spooled)``, its bytes in a file that
 the main process streams, :mod:`app.check.spool`), ``("invalid", errors)`` (a request that
-does not validate: the first errors of :func:`app.requests.bounded_errors`) or
-``("value_error", message)`` (a model's ValueError, whose message names its field).
+does not validate: the first errors of :func:`app.requests.bounded_errors`),
+``("field_error", (field, message))`` (a model's :class:`~models.errors.FieldError`) or
+``("value_error", message)`` (a body that cannot be read).
 """
 
 from __future__ import annotations
@@ -64,5 +65,7 @@ def job_panels_batch(body: bytes) -> tuple[str, Any]:
         return "invalid", bounded_errors(exc.errors(include_input=False), prefix=("body",))
     try:
         return "ok", spooled(to_json([numbers(r.to_state()) for r in requests]))
+    except FieldError as exc:
+        return "field_error", (exc.field, str(exc))
     except ValueError as exc:
         return "value_error", str(exc)

@@ -27,6 +27,7 @@ from models.derivation.derive import Derivation
 from models.derivation.labels import LABELS
 from models.derivation.robot import JOINTS, PARAMETERS
 from models.derivation.symbols import C_PAIRS
+from models.errors import FieldError
 from models.numeric.evaluate import UNITS_OF_FIELDS, Evaluation
 from models.simulation.scenarios import statics
 
@@ -70,7 +71,9 @@ _LHS_A0 = tuple(LABELS[f"A0{i}"].latex for i in range(1, 5))
 
 def _theta3_value(choice: str) -> sp.Expr:
     if choice not in THETA3_CHOICES:
-        raise ValueError(f"theta3: expected one of {', '.join(THETA3_CHOICES)}, got {choice!r}")
+        raise FieldError(
+            "theta3", f"theta3: expected one of {', '.join(THETA3_CHOICES)}, got {choice!r}"
+        )
     return sp.S.Zero if choice == "0" else sp.pi / 2
 
 

@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from models.derivation.robot import JOINTS
+from models.errors import FieldError
 from models.motion.inverse_geometric_model import ELBOWS, inverse_geometric_model
 
 #: Default pick point P (m, in R0): in front of the robot, 400 mm out, 152.5 mm to the right.
@@ -86,17 +87,18 @@ def cycle_waypoints(
     """
     elbow, lift, across, phi = cycle.elbow, cycle.lift, cycle.across, cycle.phi
     if elbow not in ELBOWS:
-        raise ValueError(f"elbow: expected one of {ELBOWS}, got {elbow!r}")
+        raise FieldError("elbow", f"elbow: expected one of {ELBOWS}, got {elbow!r}")
     if not (math.isfinite(lift) and lift > 0):
-        raise ValueError(f"lift: expected a positive distance (m), got {lift!r}")
+        raise FieldError("lift", f"lift: expected a positive distance (m), got {lift!r}")
     if not (math.isfinite(across) and across > 0):
-        raise ValueError(f"across: expected a positive distance (m), got {across!r}")
+        raise FieldError("across", f"across: expected a positive distance (m), got {across!r}")
     px, py, pz = (float(v) for v in cycle.pick)
     dx, dy = (float(v) for v in cycle.direction)
     norm = math.hypot(dx, dy)
     if not (math.isfinite(norm) and norm > 0):
-        raise ValueError(
-            f"direction: expected a non-zero horizontal vector, got {cycle.direction!r}"
+        raise FieldError(
+            "direction",
+            f"direction: expected a non-zero horizontal vector, got {cycle.direction!r}",
         )
     qx, qy = px + across * dx / norm, py + across * dy / norm
     up = pz + lift

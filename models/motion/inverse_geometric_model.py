@@ -26,6 +26,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from models.derivation.robot import JOINTS
+from models.errors import FieldError
 from models.numeric.evaluate import joints_outside_limits
 from models.numeric.validate import resolve_params
 
@@ -90,7 +91,7 @@ def inverse_geometric_model(
             or not isinstance(value, (int, float))
             or not math.isfinite(value)
         ):
-            raise ValueError(f"{name}: expected a finite number, got {value!r}")
+            raise FieldError(name, f"{name}: expected a finite number, got {value!r}")
     p = resolve_params(params)
     a1, a2, d4 = p["a1"], p["a2"], p["d4"]
     target = (float(x), float(y), float(z), float(phi))

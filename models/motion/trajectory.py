@@ -50,6 +50,7 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
+from models.errors import FieldError
 from models.motion.adept_cycle import ADEPT_CYCLE, Cycle, Waypoint, cycle_waypoints
 from models.motion.quintic import (
     LIMIT_FRACTION,
@@ -267,7 +268,7 @@ def sample_cycle(
     """
     tv = np.asarray(t, dtype=float)
     if not np.isfinite(tv).all():
-        raise ValueError("t: every entry must be finite")
+        raise FieldError("t", "t: every entry must be finite")
     period = trajectory.cycle_time
     tv = np.mod(tv, period) if wrap else np.clip(tv, 0.0, period)
     starts = trajectory.boundaries[:-1]
@@ -322,12 +323,12 @@ def plan_pick_and_place(
         Six rest-to-rest quintic segments, each of the shortest duration the limits allow.
     """
     if not (0 < fraction <= 1):
-        raise ValueError(f"fraction: expected a number in (0, 1], got {fraction!r}")
+        raise FieldError("fraction", f"fraction: expected a number in (0, 1], got {fraction!r}")
     speeds = tuple(float(v) for v in max_speed)
     accelerations = tuple(float(a) for a in max_acceleration)
     for name, values in (("max_speed", speeds), ("max_acceleration", accelerations)):
         if len(values) != 4 or not all(math.isfinite(v) and v > 0 for v in values):
-            raise ValueError(f"{name}: expected 4 positive numbers, got {values!r}")
+            raise FieldError(name, f"{name}: expected 4 positive numbers, got {values!r}")
     resolved = resolve_params(params)
     waypoints = cycle_waypoints(cycle, resolved)
     segments: list[Segment] = []
@@ -335,7 +336,7 @@ def plan_pick_and_place(
     for name, a, b in zip(_SEGMENT_NAMES, waypoints[:-1], waypoints[1:], strict=True):
         duration = quintic_duration(np.subtract(b.q, a.q), speeds, accelerations, fraction)
         if duration <= 0:
-            raise ValueError(f"{name}: the two waypoints have the same joint values")
+            raise FieldError(name, f"{name}: the two waypoints have the same joint values")
         segments.append(Segment(name, a, b, t0, duration))
         t0 = t0 + duration
     return _sample(
@@ -354,7 +355,7 @@ def _sample(
     fraction: float,
 ) -> Trajectory:
     if not (math.isfinite(dt) and dt > 0):
-        raise ValueError(f"dt: expected a positive step (s), got {dt!r}")
+        raise FieldError("dt", f"dt: expected a positive step (s), got {dt!r}")
     ts, qs, qds, qdds = [], [], [], []
     indices = [0]
     for k, seg in enumerate(segments):

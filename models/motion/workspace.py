@@ -37,6 +37,7 @@ import numpy as np
 import numpy.typing as npt
 
 from models.derivation.robot import JOINTS, LOWER, UPPER
+from models.errors import FieldError
 from models.motion.inverse_geometric_model import ELBOWS
 from models.numeric.evaluate import evaluate_batch
 from models.numeric.validate import resolve_params
@@ -243,14 +244,16 @@ def workspace_grid(
         Arrays of shape (n, n) (``q``: (2, n, n, 4)).
     """
     if isinstance(n, bool) or not isinstance(n, int) or n < 2:
-        raise ValueError(f"n: expected an integer ≥ 2, got {n!r}")
+        raise FieldError("n", f"n: expected an integer ≥ 2, got {n!r}")
     if not math.isfinite(z):
-        raise ValueError(f"z: expected a finite number, got {z!r}")
+        raise FieldError("z", f"z: expected a finite number, got {z!r}")
     p = resolve_params(params)
     a1, a2 = p["a1"], p["a2"]
     half = 1.05 * (a1 + a2) if half_width is None else float(half_width)
     if not (math.isfinite(half) and half > 0):
-        raise ValueError(f"half_width: expected a positive number, got {half_width!r}")
+        raise FieldError(
+            "half_width", f"half_width: expected a positive number, got {half_width!r}"
+        )
     x = np.linspace(-half, half, n)
     y = np.linspace(-half, half, n)
     X, Y = np.meshgrid(x, y)
@@ -386,7 +389,7 @@ def workspace_boundary(
         Polylines of shape (k, 3), in m.
     """
     if isinstance(n, bool) or not isinstance(n, int) or n < 2:
-        raise ValueError(f"n: expected an integer ≥ 2, got {n!r}")
+        raise FieldError("n", f"n: expected an integer ≥ 2, got {n!r}")
     p = resolve_params(params)
     a1, a2 = p["a1"], p["a2"]
     z = float(z)

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from models.errors import FieldError
 from models.numeric import _generated_dynamics as gen
 from models.numeric.validate import matrix_n4, param_values, vector4
 
@@ -33,7 +34,7 @@ FloatArray = npt.NDArray[np.float64]
 
 def _q(value: Any) -> tuple[float, float, float, float]:
     if value is None:
-        raise ValueError("q: required, 4 numbers [θ1, θ2, d3, θ4]")
+        raise FieldError("q", "q: required, 4 numbers [θ1, θ2, d3, θ4]")
     return vector4(value, "q")
 
 

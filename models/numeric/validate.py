@@ -1,5 +1,6 @@
 """Arguments checked once, for every numeric entry point: the joint vectors, the (N, 4)
-arrays and the parameters. Each check raises ValueError naming the argument.
+arrays and the parameters. Each check raises a :class:`~models.errors.FieldError` (a
+ValueError) naming the argument.
 
 The common calls take a fast path: four Python floats in a list or tuple, a float64 numpy
 array of shape (4,), and a parameter dict already seen (a hit skips the validation, whose
@@ -10,7 +11,7 @@ cost was 4× that of the evaluation itself).
 >>> vector4([0.0, float("nan"), 0.1, 0.0], "q")
 Traceback (most recent call last):
 ...
-ValueError: q: every entry must be finite, got nan
+models.errors.FieldError: q: every entry must be finite, got nan
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from typing import Any, NoReturn
 import numpy as np
 import numpy.typing as npt
 
-from models.derivation.robot import DEFAULT_PARAMS, PARAMETERS
+from models.derivation.robot import DEFAULT_PARAMS, PARAMETERS, Parameter
+from models.errors import FieldError
 
 __all__ = [
     "PARAM_NAMES",
@@ -57,45 +59,74 @@ def vector4(value: Any, name: str) -> tuple[float, float, float, float]:
         a, b, c, d = value
     except (TypeError, ValueError):
         shape = getattr(value, "shape", None)
-        raise ValueError(
+        raise FieldError(
+            f"{name}",
             f"{name}: expected 4 numbers [θ1, θ2, d3, θ4], got "
-            f"{'shape ' + str(shape) if shape is not None else type(value).__name__}"
+            f"{'shape ' + str(shape) if shape is not None else type(value).__name__}",
         ) from None
     out = []
     for x in (a, b, c, d):
         if isinstance(x, bool) or not isinstance(x, Real):
-            raise ValueError(f"{name}: expected numbers, got {type(x).__name__}")
+            raise FieldError(name, f"{name}: expected numbers, got {type(x).__name__}")
         f = float(x)
         if not math.isfinite(f):
-            raise ValueError(f"{name}: every entry must be finite, got {f}")
+            raise FieldError(name, f"{name}: every entry must be finite, got {f}")
         out.append(f)
     return out[0], out[1], out[2], out[3]
 
 
 def check_param(name: str, value: Any) -> float:
-    """The value as a float within the parameter's bounds
-    (:class:`models.derivation.robot.Parameter`)."""
+    """Check one parameter's value against its bounds.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`models.derivation.robot.PARAMETERS`.
+    value : Any
+        Its value (SI).
+
+    Returns
+    -------
+    float
+        The value, within the bounds of its :class:`models.derivation.robot.Parameter`.
+
+    Raises
+    ------
+    FieldError
+        Naming ``params.<name>`` (``params`` for an unknown name).
+    """
     spec = PARAMETERS.get(name)
     if spec is None:
-        raise ValueError(f"params: unknown parameter {name!r}; known: {', '.join(PARAM_NAMES)}")
+        raise FieldError(
+            "params", f"params: unknown parameter {name!r}; known: {', '.join(PARAM_NAMES)}"
+        )
+    field = f"params.{name}"
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"params.{name}: expected a number, got {type(value).__name__}")
+        raise FieldError(field, f"{field}: expected a number, got {type(value).__name__}")
     f = float(value)
-    if not math.isfinite(f):
-        raise ValueError(f"params.{name}: must be finite, got {f}")
+    reason = _out_of_bounds(spec, f)
+    if reason:
+        raise FieldError(field, f"{field}: {reason}")
+    return f
+
+
+def _out_of_bounds(spec: Parameter, f: float) -> str:
+    """Why ``f`` is not a value of ``spec`` ("" when it is one)."""
     low, high, unit = spec.minimum, spec.maximum, spec.unit
+    if not math.isfinite(f):
+        return f"must be finite, got {f}"
     if spec.exclusive_minimum and f <= low:
         word = "positive" if low == 0 else f"above {low:g} {unit}"
-        raise ValueError(f"params.{name}: must be {word}, got {f:g} {unit}")
+        return f"must be {word}, got {f:g} {unit}"
     if low == -high and abs(f) > high:
-        raise ValueError(f"params.{name}: at most {high:g} {unit} in size, got {f:g}")
+        return f"at most {high:g} {unit} in size, got {f:g}"
     if f < low:
         if low == 0:
-            raise ValueError(f"params.{name}: must be zero or positive, got {f:g} {unit}")
-        raise ValueError(f"params.{name}: at least {low:g} {unit}, got {f:g}")
+            return f"must be zero or positive, got {f:g} {unit}"
+        return f"at least {low:g} {unit}, got {f:g}"
     if f > high:
-        raise ValueError(f"params.{name}: at most {high:g} {unit}, got {f:g}")
-    return f
+        return f"at most {high:g} {unit}, got {f:g}"
+    return ""
 
 
 def resolve_params(params: Mapping[str, Any] | None) -> dict[str, float]:
@@ -103,8 +134,8 @@ def resolve_params(params: Mapping[str, Any] | None) -> dict[str, float]:
     if params is None:
         return dict(DEFAULT_PARAMS)
     if not isinstance(params, Mapping):
-        raise ValueError(
-            f"params: expected a mapping of names to numbers, got {type(params).__name__}"
+        raise FieldError(
+            "params", f"params: expected a mapping of names to numbers, got {type(params).__name__}"
         )
     out = dict(DEFAULT_PARAMS)
     for name, value in params.items():
@@ -144,27 +175,27 @@ def param_values(params: Mapping[str, Any] | None) -> tuple[float, ...]:
 
 def missing(name: str) -> NoReturn:
     """ValueError: the argument ``name`` (a joint vector) is required."""
-    raise ValueError(f"{name}: required, 4 numbers [θ1, θ2, d3, θ4]")
+    raise FieldError(name, f"{name}: required, 4 numbers [θ1, θ2, d3, θ4]")
 
 
 def matrix_n4(value: Any, name: str, n: int | None) -> npt.NDArray[np.float64]:
     if value is None:
         if n is None:
-            raise ValueError(f"{name}: required, shape (N, 4)")
+            raise FieldError(name, f"{name}: required, shape (N, 4)")
         return np.zeros((n, 4))
     try:
         arr = np.asarray(value)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name}: expected an array of shape (N, 4): {exc}") from None
+        raise FieldError(name, f"{name}: expected an array of shape (N, 4): {exc}") from None
     if arr.dtype == bool or not (
         np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)
     ):
-        raise ValueError(f"{name}: expected numbers, got dtype {arr.dtype}")
+        raise FieldError(name, f"{name}: expected numbers, got dtype {arr.dtype}")
     arr = arr.astype(float, copy=False)
     if arr.ndim != 2 or arr.shape[1] != 4:
-        raise ValueError(f"{name}: expected shape (N, 4), got {arr.shape}")
+        raise FieldError(name, f"{name}: expected shape (N, 4), got {arr.shape}")
     if n is not None and arr.shape[0] != n:
-        raise ValueError(f"{name}: expected {n} rows like Q, got {arr.shape[0]}")
+        raise FieldError(name, f"{name}: expected {n} rows like Q, got {arr.shape[0]}")
     if not np.isfinite(arr).all():
-        raise ValueError(f"{name}: every entry must be finite")
+        raise FieldError(name, f"{name}: every entry must be finite")
     return arr

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from models.errors import FieldError as FieldError  # re-exported for the simulation's modules
+
 #: The scenarios, in the order the GUI offers them.
 SCENARIOS: tuple[str, ...] = ("free", "torque", "control", "statics", "resolved_rate")
 #: The controllers of the control scenario (:mod:`models.simulation.controllers`).
@@ -17,14 +19,6 @@ PROFILES: tuple[str, ...] = ("pulse", "step")
 DEFAULT_DURATION = 2.0
 #: The start pose when a request gives none: θ1, θ2 (rad), d3 (m), θ4 (rad).
 DEFAULT_Q0: tuple[float, float, float, float] = (0.3, 1.0, 0.1, 0.0)
-
-
-class FieldError(ValueError):
-    """A bad input, naming its field (dotted, as in the request: ``"control.bandwidth"``)."""
-
-    def __init__(self, field: str, message: str) -> None:
-        super().__init__(message)
-        self.field = field
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ from app.api.bodies import BoundedJSONRoute
 from app.check import dh
 from content import Lang
 from models.answers.questions import QUESTION_IDS, QuestionId
+from models.errors import FieldError
 
 router = APIRouter(prefix="/api", tags=["check"], route_class=BoundedJSONRoute)
 
@@ -217,7 +218,9 @@ async def check_answer(request: CheckRequest, http: Request) -> Any:
     client = heavy.client_of(http)
     if request.quantity == dh.QUANTITY or request.question == dh.QUESTION:
         if (request.question, request.quantity) != (dh.QUESTION, dh.QUANTITY):
-            raise ValueError('quantity: question 1a has one quantity, "dh_table"')
+            raise FieldError(
+                "quantity", f'quantity: question {dh.QUESTION} has one quantity, "{dh.QUANTITY}"'
+            )
         return await run_in_threadpool(
             dh.check_dh_table, request.answer, request.lang, request.q, client
         )

@@ -30,6 +30,7 @@ from models import evaluate, evaluate_batch
 from models.answers.printed_answers import compare_all
 from models.derivation.robot import DEFAULT_PARAMS, JOINTS, PARAMETERS
 from models.derivation.symbols import C_PAIRS
+from models.errors import FieldError
 from tests.conftest import accelerations, joint_speeds, joint_values
 
 APP = create_app()
@@ -351,15 +352,17 @@ def test_wrong_method_and_unknown_route() -> None:
 
 
 def test_value_error_from_the_model_names_its_field(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The handler for a ValueError the model raises (pydantic catches the known cases first)."""
+    """The handler for a FieldError the model raises (pydantic catches the known cases first):
+    the field comes from the error, never from its text; a plain ValueError is the body's."""
 
-    def fails(message: str):
+    def fails(error: ValueError):
         def numbers(_state: Any) -> Any:
-            raise ValueError(message)
+            raise error
 
         return numbers
 
-    monkeypatch.setattr(routers.panels, "numbers", fails("params.m1: must be positive, got 0"))
+    message = "params.m1: must be positive, got 0"
+    monkeypatch.setattr(routers.panels, "numbers", fails(FieldError("params.m1", message)))
     r = post("/api/panels", GOOD)
     assert r.status_code == 422
     assert r.json()["detail"] == [
@@ -369,9 +372,11 @@ def test_value_error_from_the_model_names_its_field(monkeypatch: pytest.MonkeyPa
             "type": "value_error",
         }
     ]
-    monkeypatch.setattr(routers.panels, "numbers", fails("no field named here"))
-    r = post("/api/panels", GOOD)
-    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body"]
+    for text in ("no field named here", message):
+        monkeypatch.setattr(routers.panels, "numbers", fails(ValueError(text)))
+        r = post("/api/panels", GOOD)
+        assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body"]
+        assert r.json()["detail"][0]["msg"] == text
 
 
 def test_an_internal_error_is_a_json_500_and_the_next_request_is_served(
