@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from typing import Any
 
 from pydantic import TypeAdapter, ValidationError
@@ -39,19 +40,26 @@ def _first_error(exc: ValidationError) -> str:
     return f"{loc}: {e.get('msg', 'invalid')}"
 
 
+def _read_json(stdin: str | bytes) -> tuple[Any, str | None]:
+    """The JSON on standard input, or None and a one-line reason why it is not JSON."""
+    try:
+        return json.loads(stdin), None
+    except RecursionError:
+        return None, "standard input is not JSON: nested too deeply"
+    except ValueError as exc:
+        # JSONDecodeError, UnicodeDecodeError (bytes not UTF-8) and the int of > 4,300 digits.
+        reason = (str(exc).splitlines() or ["unreadable"])[0].split("; use sys.")[0]
+        return None, f"standard input is not JSON: {reason}"
+
+
 def run_panels(stdin: str | bytes) -> tuple[int, str]:
     """The ``panels`` command on a given input text (or its bytes): (exit code, standard output)."""
     from app.requests import MAX_BATCH, PanelRequest
     from app.values.panels import numbers
 
-    try:
-        data: Any = json.loads(stdin)
-    except RecursionError:
-        return _fail("standard input is not JSON: nested too deeply"), ""
-    except ValueError as exc:
-        # JSONDecodeError, UnicodeDecodeError (bytes not UTF-8) and the int of > 4,300 digits.
-        reason = (str(exc).splitlines() or ["unreadable"])[0].split("; use sys.")[0]
-        return _fail(f"standard input is not JSON: {reason}"), ""
+    data, problem = _read_json(stdin)
+    if problem is not None:
+        return _fail(problem), ""
     try:
         if isinstance(data, list):
             if not data or len(data) > MAX_BATCH:
@@ -65,16 +73,6 @@ def run_panels(stdin: str | bytes) -> tuple[int, str]:
     except ValueError as exc:
         return _fail(str(exc).splitlines()[0]), ""
     return 0, json.dumps(out)
-
-
-def _read_json(stdin: str | bytes) -> tuple[Any, str | None]:
-    try:
-        return json.loads(stdin), None
-    except RecursionError:
-        return None, "standard input is not JSON: nested too deeply"
-    except ValueError as exc:
-        reason = (str(exc).splitlines() or ["unreadable"])[0].split("; use sys.")[0]
-        return None, f"standard input is not JSON: {reason}"
 
 
 def run_simulate(stdin: str | bytes) -> tuple[int, str]:
@@ -201,8 +199,8 @@ def _summary() -> int:
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="scara-lab", description=__doc__.splitlines()[0])
+def _add_serve_options(parser: argparse.ArgumentParser) -> None:
+    """The options of the app itself (``scara-lab`` and ``scara-lab serve``)."""
     parser.add_argument(
         "--host",
         default=DEFAULT_HOST,
@@ -245,7 +243,10 @@ def main(argv: list[str] | None = None) -> int:
         help="run the GUI in the server's own process (by default it has a process of its "
         "own: two cores for a class)",
     )
-    sub = parser.add_subparsers(dest="command")
+
+
+def _add_commands(sub: Any) -> None:
+    """The subcommands: serve, panels, simulate, summary and the instructor's toolkit."""
     sub.add_parser("serve", help="start the browser app and the API (the default)")
     sub.add_parser("panels", help="panel values for JSON requests on standard input")
     simulate_parser = sub.add_parser(
@@ -265,23 +266,26 @@ def main(argv: list[str] | None = None) -> int:
     )
     sub.add_parser("summary", help="compare every printed answer with the derivation")
     instructor.add_commands(sub)
-    args = parser.parse_args(argv)
-    if args.command in instructor.COMMANDS:
-        return instructor.run(args)
-    if args.command == "panels":
-        # The bytes, so that input that is not UTF-8 is an error message, not a traceback.
-        stream = getattr(sys.stdin, "buffer", sys.stdin)
-        code, out = run_panels(stream.read())
-        if out:
-            print(out)
-        return code
-    if args.command == "simulate":
-        code, out = run_simulate(getattr(sys.stdin, "buffer", sys.stdin).read())
-        if out:
-            print(out)
-        return code
-    if args.command == "summary":
-        return _summary()
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="scara-lab", description=__doc__.splitlines()[0])
+    _add_serve_options(parser)
+    _add_commands(parser.add_subparsers(dest="command"))
+    return parser
+
+
+def _on_stdin(run: Callable[[str | bytes], tuple[int, str]]) -> int:
+    """Run a command on standard input's bytes (input that is not UTF-8 is then an error
+    message, not a traceback) and print its output."""
+    code, out = run(getattr(sys.stdin, "buffer", sys.stdin).read())
+    if out:
+        print(out)
+    return code
+
+
+def _serve(args: argparse.Namespace) -> int:
+    """Start the app with the options given, once they are checked."""
     from app.server.serve import serve
 
     if (args.instructor_key is not None or args.instructor_key_file) and not args.classroom:
@@ -298,6 +302,26 @@ def main(argv: list[str] | None = None) -> int:
         allow_origins=tuple(args.allow_origin),
         one_process=args.one_process,
     )
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``scara-lab`` with ``argv`` (the command line's when None).
+
+    Returns
+    -------
+    int
+        The exit code: 0, or 2 with a one-line message on standard error.
+    """
+    args = _parser().parse_args(argv)
+    if args.command in instructor.COMMANDS:
+        return instructor.run(args)
+    if args.command == "panels":
+        return _on_stdin(run_panels)
+    if args.command == "simulate":
+        return _on_stdin(run_simulate)
+    if args.command == "summary":
+        return _summary()
+    return _serve(args)
 
 
 if __name__ == "__main__":

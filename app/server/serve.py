@@ -8,23 +8,18 @@ websocket to viser (subprotocols passed on), and serves the API under ``/api``.
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import errno
 import io
 import json
 import os
-import signal
 import socket
 import sys
-import threading
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from functools import partial
 from importlib import resources
 from pathlib import Path
 
-import uvicorn
 import viser
 from fastapi import FastAPI, Response
 from fastapi.responses import HTMLResponse, PlainTextResponse, RedirectResponse
@@ -34,12 +29,6 @@ from app.classroom import Classroom, new_key, new_token, token_matches
 from app.html.style import page_css
 from app.i18n import t
 from app.server import readiness
-from app.server.connections import (
-    KEEP_ALIVE_S,
-    GuardedH11Protocol,
-    concurrency_limit,
-    raise_open_files_limit,
-)
 from app.server.gui_process import GuiConfig, GuiProcess
 from app.server.memory import return_freed_memory_on_disconnect
 from app.server.relay import (
@@ -49,6 +38,7 @@ from app.server.relay import (
     disable_share_tunnel,
     origins_for,
 )
+from app.server.uvicorn_server import QuietServer, uvicorn_config
 from app.server.viser_server import start_viser
 from content import LANGUAGES
 
@@ -237,19 +227,8 @@ def student_urls(host: str, port: int) -> list[str]:
     return [f"http://{a}:{port}/" for a in sorted(addresses)] or [f"http://<this machine>:{port}/"]
 
 
-def serve(
-    host: str = "127.0.0.1",
-    port: int = 8080,
-    classroom: bool = False,
-    instructor_key: str | None = None,
-    instructor_key_file: str | None = None,
-    allow_origins: tuple[str, ...] = (),
-    one_process: bool = False,
-) -> int:
-    """Run SCARA Lab until Ctrl-C or SIGTERM; exit code 0 on a clean stop.
-
-    The GUI runs in a process of its own (:mod:`app.server.gui_process`: two cores for a class),
-    unless ``one_process``."""
+def _refusal(host: str, port: int) -> int | None:
+    """The exit code, after a one-line message, when the app cannot listen on host:port."""
     if not 0 < port < 65536:
         print(f"scara-lab: --port must be between 1 and 65535, got {port}", file=sys.stderr)
         return 2
@@ -264,153 +243,95 @@ def serve(
             file=sys.stderr,
         )
         return 1
+    return None
+
+
+def _announce_classroom(host: str, port: int, token: str, key: str) -> None:
+    """Print the students' addresses, the private instructor link and the passcode."""
+    shown = f"[{host}]" if ":" in host else host
+    urls = "  ".join(student_urls(host, port))
+    print(f"SCARA Lab classroom. Students open: {urls}", flush=True)
+    print(
+        f"Instructor link (private: it makes its tab the instructor): "
+        f"http://{shown}:{port}/instructor?token={token}",
+        flush=True,
+    )
+    print(f"Instructor passcode: {key}  (or type it in the app's Classroom folder)", flush=True)
+
+
+def _run(api: FastAPI, host: str, port: int, stop: Callable[[], None]) -> None:
+    """Serve ``api`` until Ctrl-C or SIGTERM, then ``stop`` what runs beside it."""
+    shown = f"[{host}]" if ":" in host else host
+    ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
+    config = uvicorn_config(api, host, port)
+    server = QuietServer(config, ready_message=ready, warm_up=readiness.current())
+    with server.capture_signals():  # also through the cleanup: a second Ctrl-C is no traceback
+        try:
+            server.run()
+        finally:
+            print(f"SCARA Lab: {api.state.relay.summary()}", flush=True)
+            stop()
+
+
+def serve(
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    classroom: bool = False,
+    instructor_key: str | None = None,
+    instructor_key_file: str | None = None,
+    allow_origins: tuple[str, ...] = (),
+    one_process: bool = False,
+) -> int:
+    """Run SCARA Lab until Ctrl-C or SIGTERM.
+
+    Parameters
+    ----------
+    host, port : str, int
+        Where people and programs reach the app.
+    classroom : bool
+        Classroom mode: an instructor can lead every student's view.
+    instructor_key, instructor_key_file : str or None
+        The instructor's key, or the file it is in (see :func:`classroom_key`).
+    allow_origins : tuple of str
+        Other origins whose pages may open the websocket (a reverse proxy's).
+    one_process : bool
+        Run the GUI in this process; by default it has a process of its own
+        (:mod:`app.server.gui_process`: two cores for a class).
+
+    Returns
+    -------
+    int
+        0 after a clean stop; 1 or 2, after a one-line message, when it cannot start.
+    """
+    refused = _refusal(host, port)
+    if refused is not None:
+        return refused
     try:
         key = classroom_key(instructor_key, instructor_key_file) if classroom else ""
     except OSError as exc:
         print(f"scara-lab: cannot read the instructor key file: {exc.strerror}", file=sys.stderr)
         return 2
     print("SCARA Lab: starting (warming up the derivation and the answer checker)…", flush=True)
-    room: Classroom | None = None
-    viser_server: viser.ViserServer | None = None
-    gui: GuiProcess | None = None
     if one_process:
         room = Classroom(key) if classroom else None
         api, viser_server = build(room, host, port, allow_origins)
         token = room.token if room is not None else ""
+
+        def stop() -> None:
+            if room is not None:
+                room.stop()
+            with contextlib.redirect_stdout(io.StringIO()):
+                viser_server.stop()
+
     else:
         try:
             api, gui, token = build_split(key if classroom else None, host, port, allow_origins)
         except RuntimeError as exc:
             print(f"scara-lab: {exc}", file=sys.stderr)
             return 1
-    shown = f"[{host}]" if ":" in host else host
+        stop = gui.stop
     if classroom:
-        urls = "  ".join(student_urls(host, port))
-        print(f"SCARA Lab classroom. Students open: {urls}", flush=True)
-        print(
-            f"Instructor link (private: it makes its tab the instructor): "
-            f"http://{shown}:{port}/instructor?token={token}",
-            flush=True,
-        )
-        print(f"Instructor passcode: {key}  (or type it in the app's Classroom folder)", flush=True)
-    ready = f"SCARA Lab is running. Open http://{shown}:{port}/  (API docs: /docs). Ctrl-C to stop."
-    concurrency = concurrency_limit(raise_open_files_limit())
-    config = uvicorn.Config(
-        api,
-        host=host,
-        port=port,
-        log_level="warning",
-        lifespan="on",
-        ws_max_size=1 << 20,  # the page's messages are small; 1 MiB is plenty
-        ws="websockets-sansio" if _has_sansio() else "auto",
-        # A stop waits this long for the open requests (the heavy ones were answered at
-        # the signal: the worker pool closed), then closes the rest.
-        timeout_graceful_shutdown=GRACEFUL_S,
-        # No client holds the sockets (app/server/connections.py).
-        http=GuardedH11Protocol,
-        timeout_keep_alive=KEEP_ALIVE_S,
-        limit_concurrency=concurrency,
-        # asyncio accepts up to a backlog's worth of connections before any of them can be
-        # refused: within the open files too.
-        backlog=min(2048, concurrency // 2),
-    )
-    server = _QuietServer(config, ready_message=ready, warm_up=readiness.current())
-    with server.capture_signals():  # also through the cleanup: a second Ctrl-C is no traceback
-        try:
-            server.run()
-        finally:
-            print(f"SCARA Lab: {api.state.relay.summary()}", flush=True)
-            if room is not None:
-                room.stop()
-            if gui is not None:
-                gui.stop()
-            if viser_server is not None:
-                with contextlib.redirect_stdout(io.StringIO()):
-                    viser_server.stop()
+        _announce_classroom(host, port, token, key)
+    _run(api, host, port, stop)
     print("SCARA Lab stopped.", flush=True)
     return 0
-
-
-#: Seconds a stop waits for open requests; a stop takes at most :data:`STOP_S` in all.
-GRACEFUL_S = 2
-STOP_S = 5.0
-
-
-def _stop_work() -> None:
-    """At the first Ctrl-C or SIGTERM: answer every heavy job now (the worker pool closes,
-    its workers are killed), and make sure the process is gone within :data:`STOP_S`,
-    whatever a thread is doing (exit code 0: the stop was asked for)."""
-    from app import check
-
-    def watchdog() -> None:
-        time.sleep(STOP_S - 0.5)
-        print("SCARA Lab stopped (work still running was abandoned).", flush=True)
-        sys.stderr.flush()
-        os._exit(0)
-
-    threading.Thread(target=watchdog, daemon=True, name="scara-stop-watchdog").start()
-    threading.Thread(target=check.pool().close, daemon=True, name="scara-stop-pool").start()
-
-
-class _QuietServer(uvicorn.Server):
-    """uvicorn's server, stopping cleanly on SIGINT/SIGTERM without re-raising them, and
-    saying it is ready only once it listens *and* ``warm_up`` is done (``/api/health`` is
-    200 from then on).
-
-    It listens at once (the app's lifespan starts the warm-up in the background), so that a
-    probe gets 503 "starting" rather than a refused connection, and a page opened early is
-    served and built as soon as the derivation is there."""
-
-    #: How often (s) the warm-up is looked at before the "running" line is printed.
-    POLL_S = 0.02
-
-    def __init__(
-        self, config: uvicorn.Config, ready_message: str, warm_up: readiness.WarmUp
-    ) -> None:
-        super().__init__(config)
-        self.ready_message = ready_message
-        self.warm_up = warm_up
-        self._announcer: asyncio.Task[None] | None = None
-        self._capturing = False
-
-    async def startup(self, sockets: list[socket.socket] | None = None) -> None:
-        await super().startup(sockets)
-        if self.started:
-            self._announcer = asyncio.get_running_loop().create_task(self._announce())
-
-    async def _announce(self) -> None:
-        while not self.warm_up.ready:
-            if self.should_exit:
-                return
-            await asyncio.sleep(self.POLL_S)
-        print(self.ready_message, flush=True)
-
-    @contextlib.contextmanager
-    def capture_signals(self) -> Iterator[None]:
-        if self._capturing:  # already (serve() holds them through its cleanup)
-            yield
-            return
-
-        def handle(signum: int, _frame: object) -> None:
-            if self.should_exit:
-                self.force_exit = True
-            else:
-                _stop_work()
-            self.should_exit = True
-
-        previous = {s: signal.signal(s, handle) for s in (signal.SIGINT, signal.SIGTERM)}
-        self._capturing = True
-        try:
-            yield
-        finally:
-            self._capturing = False
-            for s, h in previous.items():
-                signal.signal(s, h)
-
-
-def _has_sansio() -> bool:
-    try:
-        import uvicorn.protocols.websockets.websockets_sansio_impl  # noqa: F401
-    except ImportError:
-        return False
-    return True

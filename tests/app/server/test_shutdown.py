@@ -22,7 +22,7 @@ import time
 
 import pytest
 
-from app.server.serve import STOP_S
+from app.server.uvicorn_server import STOP_S
 from tests.support.classroom_client import start_server
 from tests.support.grading_sheets import class_of_sheets
 from tests.support.load import post_json
