@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING, Any
 from content import DEFAULT_LANG, LANGUAGES
 
 if TYPE_CHECKING:
-    from app.instructor.grading import SheetFile
+    from app.instructor.grading import CheckCache, SheetFile
+    from app.instructor.marking import MarkingRule
 
 COMMANDS = ("key", "grade", "urdf")
 
@@ -162,26 +163,21 @@ def _unique(folder: Path, stem: str, used: set[str]) -> Path:
     return folder / f"{name}.md"
 
 
-def run_grade(args: argparse.Namespace) -> int:
-    """Grade every sheet: one line each on standard output, a details file per student,
-    the marks in ``--csv``; a sheet that cannot be read is a line on standard error."""
-    from tqdm import tqdm
+def _read_sheets(
+    paths: list[Path], lang: str | None, rule: MarkingRule
+) -> tuple[list[SheetFile], int]:
+    """The sheets that can be read (in ``lang`` when given), and how many could not: each of
+    those is a line on standard error."""
+    from app.instructor.grading import read_sheet
+    from app.instructor.marking import mark
 
-    from app.instructor.grading import CheckCache, graded, read_sheet, sheet_checks
-    from app.instructor.marking import load_marking_rule, mark, read_marking_rule
-
-    started = time.perf_counter()
-    try:
-        rule = read_marking_rule(args.marking) if args.marking else load_marking_rule()
-    except ValueError as exc:
-        return _fail(str(exc).splitlines()[0])
     failed = 0
     sheets: list[SheetFile] = []
-    for path in args.sheets:
+    for path in paths:
         try:
             sf = read_sheet(path)
-            if args.lang:
-                sf = type(sf)(sf.path, sf.sheet.model_copy(update={"lang": args.lang}))
+            if lang:
+                sf = type(sf)(sf.path, sf.sheet.model_copy(update={"lang": lang}))
             try:
                 mark([], dict(sf.sheet.by_hand), rule)
             except ValueError as exc:
@@ -191,24 +187,26 @@ def run_grade(args: argparse.Namespace) -> int:
             failed += 1
             continue
         sheets.append(sf)
-    answers = [check for sf in sheets for check in sheet_checks(sf.sheet)]
-    cache = CheckCache()
-    if sys.stderr.isatty():
-        with tqdm(total=len(answers), unit="answer", file=sys.stderr, desc="grading") as bar:
-            cache.run(answers, on_done=lambda: bar.update(1))
-    else:  # a log, not a terminal: a line at each tenth
-        cache.run(answers, on_done=_progress_lines(len(answers)))
+    return sheets, failed
+
+
+def _mark_sheets(
+    sheets: list[SheetFile], cache: CheckCache, rule: MarkingRule, details: Path
+) -> list[dict[str, Any]]:
+    """Print one line of marks per sheet, write its details file, and return the CSV rows."""
+    from app.instructor.grading import graded
+
     questions = [q.id for q in rule.questions]
     width = max([len(sf.name) for sf in sheets] + [7])
     print(f"{'student':{width}s}  " + "  ".join(f"{q:>6s}" for q in questions) + "     total")
     rows = []
-    args.details.mkdir(parents=True, exist_ok=True)
+    details.mkdir(parents=True, exist_ok=True)
     used: set[str] = set()
     for sf in sheets:
         g = graded(sf.sheet, cache, rule)
         marks = "  ".join(f"{g['points'][q]:>6g}" for q in questions)
         print(f"{sf.name:{width}s}  {marks}  {g['total']:>6g}/{g['out_of']:g}")
-        _unique(args.details, sf.path.stem, used).write_text(_details(g, sf.name), "utf-8")
+        _unique(details, sf.path.stem, used).write_text(_details(g, sf.name), "utf-8")
         rows.append(
             {
                 "file": str(sf.path),
@@ -220,6 +218,31 @@ def run_grade(args: argparse.Namespace) -> int:
                 **g["counts"],
             }
         )
+    return rows
+
+
+def run_grade(args: argparse.Namespace) -> int:
+    """Grade every sheet: one line each on standard output, a details file per student,
+    the marks in ``--csv``; a sheet that cannot be read is a line on standard error."""
+    from tqdm import tqdm
+
+    from app.instructor.grading import CheckCache, sheet_checks
+    from app.instructor.marking import load_marking_rule, read_marking_rule
+
+    started = time.perf_counter()
+    try:
+        rule = read_marking_rule(args.marking) if args.marking else load_marking_rule()
+    except ValueError as exc:
+        return _fail(str(exc).splitlines()[0])
+    sheets, failed = _read_sheets(args.sheets, args.lang, rule)
+    answers = [check for sf in sheets for check in sheet_checks(sf.sheet)]
+    cache = CheckCache()
+    if sys.stderr.isatty():
+        with tqdm(total=len(answers), unit="answer", file=sys.stderr, desc="grading") as bar:
+            cache.run(answers, on_done=lambda: bar.update(1))
+    else:  # a log, not a terminal: a line at each tenth
+        cache.run(answers, on_done=_progress_lines(len(answers)))
+    rows = _mark_sheets(sheets, cache, rule, args.details)
     if args.csv and rows:
         with args.csv.open("w", newline="", encoding="utf-8") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))

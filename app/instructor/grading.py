@@ -29,7 +29,6 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from app.html.exercise_text import load_exercise
 from app.i18n import t
 from app.instructor.marking import MarkingRule, load_marking_rule, mark
 from content import Lang
@@ -165,6 +164,64 @@ def _checker() -> Checker:
     return check_answer
 
 
+def _unknown(answer: AnswerIn, lang: str) -> dict[str, Any]:
+    """The item of an answer to a result, or a question, that does not exist."""
+    if answer.question in QUESTION_IDS:
+        message = t("grade_unknown", lang, quantity=answer.quantity, question=answer.question)
+    else:
+        message = t(
+            "grade_unknown_question",
+            lang,
+            question=answer.question,
+            questions=", ".join(QUESTION_IDS),
+        )
+    return {
+        "verdict": "unknown",
+        "status": "unknown",
+        "message": message,
+        "hint": None,
+        "hints": [],
+        "label": answer.quantity,
+        "entries": {},
+        "consistent": False,
+    }
+
+
+def _entries(r: dict[str, Any]) -> dict[str, str]:
+    """The verdict on each entry of a matrix or vector checked whole (a cell of the vector
+    Jacobian stands for three entries of ⁰J)."""
+    entries: dict[str, str] = {}
+    for row in r.get("grid") or []:
+        for e in row:
+            entries.update(
+                e.get("parts")
+                or {str(e.get("quantity")): "right" if e.get("verdict") == "right" else "wrong"}
+            )
+    return entries
+
+
+def _item(r: dict[str, Any], answer: AnswerIn) -> dict[str, Any]:
+    """The graded item of the checker's response ``r`` to ``answer``."""
+    status = str(r.get("status"))
+    if status == "checked":
+        verdict = "right" if r.get("verdict") == "right" else "wrong"
+    elif status == "invalid":
+        verdict = "invalid"
+    else:  # over the CPU-time limit: too complex to be checked
+        verdict = "unchecked"
+    return {
+        "verdict": verdict,
+        "convention": r.get("convention") if verdict == "right" else None,
+        "status": status,
+        "message": _plain(str(r.get("message", ""))),
+        "hint": r.get("hint"),
+        "hints": [_plain(str(h.get("text", ""))) for h in r.get("hints") or []],
+        "label": str((r.get("label") or {}).get("text", answer.quantity)),
+        "entries": _entries(r),
+        "consistent": bool(r.get("consistent")),
+    }
+
+
 def check_item(
     answer: AnswerIn,
     lang: str,
@@ -173,11 +230,31 @@ def check_item(
     deadline: float | None = None,
     stopping: Callable[[], bool] = lambda: False,
 ) -> dict[str, Any]:
-    """One answer checked: ``verdict``, ``status``, ``message``, ``hint``, ``hints`` (plain
-    text), ``label``. An unknown quantity is the verdict "unknown", not an error. ``own``:
-    the sheet's own answers to the names of a τ (see :func:`own_answers`). A check the
-    server could not run now is asked again until ``deadline`` (``time.monotonic()``), then
-    :class:`Incomplete`."""
+    """Check one answer of a sheet.
+
+    Parameters
+    ----------
+    answer : AnswerIn
+        The answer.
+    lang : str
+        The language of the messages.
+    checker : Checker
+        What checks it (:func:`app.check.check_answer`, or the cache's).
+    own : Own
+        The sheet's own answers to the names of a τ (see :func:`own_answers`).
+    deadline : float or None
+        A check the server could not run now is asked again until then
+        (``time.monotonic()``), then :class:`Incomplete`.
+    stopping : callable
+        True when the server stops: :class:`Incomplete` at once.
+
+    Returns
+    -------
+    dict
+        ``verdict``, ``status``, ``message``, ``hint``, ``hints`` (plain text), ``label``,
+        ``entries`` and ``consistent``. An unknown quantity is the verdict "unknown", not
+        an error.
+    """
     kwargs = {"own": dict(own)} if own else {}
     try:
         while True:
@@ -187,53 +264,9 @@ def check_item(
             if stopping() or deadline is None or time.monotonic() > deadline:
                 raise Incomplete(f"{answer.quantity}: the checker is {r.get('status')}")
             time.sleep(RETRY_PAUSE_S)
-    except ValueError:
-        questions = [q.id for q in load_exercise(lang).questions]
-        if answer.question in questions:
-            message = t("grade_unknown", lang, quantity=answer.quantity, question=answer.question)
-        else:
-            message = t(
-                "grade_unknown_question",
-                lang,
-                question=answer.question,
-                questions=", ".join(questions),
-            )
-        return {
-            "verdict": "unknown",
-            "status": "unknown",
-            "message": message,
-            "hint": None,
-            "hints": [],
-            "label": answer.quantity,
-            "entries": {},
-            "consistent": False,
-        }
-    status = str(r.get("status"))
-    if status == "checked":
-        verdict = "right" if r.get("verdict") == "right" else "wrong"
-    elif status == "invalid":
-        verdict = "invalid"
-    else:  # over the CPU-time limit: too complex to be checked
-        verdict = "unchecked"
-    entries: dict[str, str] = {}
-    for row in r.get("grid") or []:
-        for e in row:
-            # A cell of the vector Jacobian stands for three entries of ⁰J.
-            entries.update(
-                e.get("parts")
-                or {str(e.get("quantity")): "right" if e.get("verdict") == "right" else "wrong"}
-            )
-    return {
-        "verdict": verdict,
-        "convention": r.get("convention") if verdict == "right" else None,
-        "status": status,
-        "message": _plain(str(r.get("message", ""))),
-        "hint": r.get("hint"),
-        "hints": [_plain(str(h.get("text", ""))) for h in r.get("hints") or []],
-        "label": str((r.get("label") or {}).get("text", answer.quantity)),
-        "entries": entries,
-        "consistent": bool(r.get("consistent")),
-    }
+    except ValueError:  # an unknown quantity, or question
+        return _unknown(answer, lang)
+    return _item(r, answer)
 
 
 #: A sheet's own answers given with a τ: ((name, text), …), sorted (a key of the cache).

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from content import load
+from models.errors import FieldError
 
 
 @dataclass(frozen=True)
@@ -166,31 +167,22 @@ def read_marking_rule(path: Path) -> MarkingRule:
     return parse_marking_rule(data, str(path))
 
 
-def mark(
-    items: list[dict[str, Any]], by_hand: dict[str, float], rule: MarkingRule
-) -> dict[str, Any]:
-    """Points of one sheet from its checked ``items`` (in the sheet's order).
-
-    Each item needs ``question``, ``quantity`` and ``verdict`` (and ``convention``, "other"
-    for a DH table right in another convention, which earns the result's
-    ``other_convention`` share); this sets its ``counted``
-    (False when a later answer to the same quantity supersedes it), ``marked`` (the rule
-    marks its quantity) and ``points`` (what it earned). ``by_hand`` gives the instructor's
-    points by question (each at most the question's ``by_hand``; ValueError otherwise).
-
-    Returns ``points`` (by question), ``by_hand``, ``total`` and ``out_of``.
-    """
+def _check_by_hand(by_hand: dict[str, float], rule: MarkingRule) -> None:
+    """FieldError unless each of the instructor's points is within its question's ``by_hand``."""
     for qid, value in by_hand.items():
+        field = f"by_hand.{qid}"
         try:
             allowed = rule.question(qid).by_hand
         except KeyError:
-            raise ValueError(f"by_hand.{qid}: no such question in the marking rule") from None
-        if _fraction(value, f"by_hand.{qid}") > allowed:
-            raise ValueError(f"by_hand.{qid}: at most {_number(allowed)} points, got {value}")
-    last: dict[str, int] = {}
-    for k, item in enumerate(items):
-        last[item["quantity"]] = k
-    marked = rule.marked_quantities()
+            raise FieldError(field, f"{field}: no such question in the marking rule") from None
+        if _fraction(value, field) > allowed:
+            raise FieldError(field, f"{field}: at most {_number(allowed)} points, got {value}")
+
+
+def _flag(items: list[dict[str, Any]], marked: dict[str, str]) -> None:
+    """Set each item's ``counted`` (no later answer to its quantity), ``marked`` (the rule
+    marks its quantity, or an entry of it) and ``points`` (0 until earned)."""
+    last = {item["quantity"]: k for k, item in enumerate(items)}
     for k, item in enumerate(items):
         item["counted"] = last[item["quantity"]] == k
         entries = item.get("entries") or {}
@@ -198,8 +190,16 @@ def mark(
             marked.get(x) == item["question"] for x in entries
         )
         item["points"] = 0
-    # Each counted answer's verdict on each quantity it answers: its own, and for a matrix or
-    # vector checked whole, each entry's (an entry answered on its own, later, counts last).
+
+
+def _right_answers(
+    items: list[dict[str, Any]], marked: dict[str, str], rule: MarkingRule
+) -> dict[str, tuple[int, Fraction]]:
+    """Each marked quantity answered right: the item that answered it, and the share it earns.
+
+    Each counted answer's verdict on each quantity it answers: its own, and for a matrix or
+    vector checked whole, each entry's (an entry answered on its own, later, counts last).
+    """
     right: dict[str, tuple[int, Fraction]] = {}
     for k, item in enumerate(items):
         if not (item["counted"] and item["marked"]):
@@ -215,29 +215,71 @@ def mark(
                 right[x] = (k, rule.carried_forward)
             else:
                 right.pop(x, None)
-    points: dict[str, int | float] = {}
-    total = Fraction(0)
-    for q in rule.questions:
-        earned = Fraction(str(by_hand.get(q.id, 0)))
-        for result in q.results:
-            hits = [right[x] for x in result.quantities if x in right]
-            if hits:
+    return right
 
-                def factor(hit: tuple[int, Fraction], result: MarkedResult = result) -> Fraction:
-                    k, part = hit
-                    other = items[k].get("convention") == "other"
-                    return part * (result.other_convention if other else Fraction(1))
 
-                best = max(hits, key=lambda h: (factor(h), -h[0]))
-                share = q.share(result) * factor(best)
-                earned += share
-                first = items[best[0]]
-                first["points"] = _number(Fraction(str(first["points"])) + share)
-        points[q.id] = _number(earned)
-        total += earned
+def _earned(
+    q: QuestionRule,
+    items: list[dict[str, Any]],
+    right: dict[str, tuple[int, Fraction]],
+    by_hand: float,
+) -> Fraction:
+    """The points of question ``q``; each result's share is added to the item that earned it."""
+    earned = Fraction(str(by_hand))
+    for result in q.results:
+        hits = [right[x] for x in result.quantities if x in right]
+        if not hits:
+            continue
+
+        def factor(hit: tuple[int, Fraction], result: MarkedResult = result) -> Fraction:
+            k, part = hit
+            other = items[k].get("convention") == "other"
+            return part * (result.other_convention if other else Fraction(1))
+
+        best = max(hits, key=lambda h: (factor(h), -h[0]))
+        share = q.share(result) * factor(best)
+        earned += share
+        first = items[best[0]]
+        first["points"] = _number(Fraction(str(first["points"])) + share)
+    return earned
+
+
+def mark(
+    items: list[dict[str, Any]], by_hand: dict[str, float], rule: MarkingRule
+) -> dict[str, Any]:
+    """Mark one sheet from its checked answers.
+
+    Parameters
+    ----------
+    items : list of dict
+        The checked answers, in the sheet's order. Each needs ``question``, ``quantity``
+        and ``verdict`` (and ``convention``, "other" for a DH table right in another
+        convention, which earns the result's ``other_convention`` share). This sets its
+        ``counted`` (False when a later answer to the same quantity supersedes it),
+        ``marked`` (the rule marks its quantity) and ``points`` (what it earned).
+    by_hand : dict
+        The instructor's points by question, each at most the question's ``by_hand``.
+    rule : MarkingRule
+        How each question's points are shared among its results.
+
+    Returns
+    -------
+    dict
+        ``points`` (by question), ``by_hand``, ``total`` and ``out_of``.
+
+    Raises
+    ------
+    FieldError
+        Naming ``by_hand.<question>`` for points by hand the rule does not allow.
+    """
+    _check_by_hand(by_hand, rule)
+    marked = rule.marked_quantities()
+    _flag(items, marked)
+    right = _right_answers(items, marked, rule)
+    points = {q.id: _earned(q, items, right, by_hand.get(q.id, 0)) for q in rule.questions}
     return {
-        "points": points,
+        "points": {qid: _number(p) for qid, p in points.items()},
         "by_hand": {qid: by_hand.get(qid, 0) for qid in points if rule.question(qid).by_hand},
-        "total": _number(total),
+        "total": _number(sum(points.values(), Fraction(0))),
         "out_of": rule.out_of,
     }

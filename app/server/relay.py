@@ -36,6 +36,7 @@ import msgspec
 import viser
 import websockets
 from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from websockets.asyncio.client import ClientConnection
 
 from app.gui.connection import INSTRUCTOR_HEADER, PEER_HEADER, RELAY_HEADER
 from app.viser_internals import (
@@ -199,6 +200,19 @@ class RelayPolicy:
                 flush=True,
             )
 
+    def count_refused_origin(self, origin: str | None, peer: str) -> None:
+        """Count a websocket refused for its origin; the first is logged (on standard error)."""
+        with self._lock:
+            self.refused_origins += 1
+            first = self.refused_origins == 1
+        if first:
+            print(
+                f"scara-lab: refused a websocket from a foreign page ({origin!r:.80}, "
+                f"{peer}); --allow-origin adds an origin",
+                file=sys.stderr,
+                flush=True,
+            )
+
     def summary(self) -> str:
         """One line for the log at shutdown: what was refused."""
         with self._lock:
@@ -225,11 +239,74 @@ def origins_for(hosts: Iterable[str], port: int, extra: Iterable[str] = ()) -> f
     return frozenset(out)
 
 
-def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
-    """Relay the websocket at ``/`` to viser on ``viser_port``, through ``policy``.
+def _upstream_headers(ws: WebSocket, policy: RelayPolicy, peer: str) -> dict[str, str]:
+    """What the relay tells viser of the tab: the secret, its address, an instructor's cookie."""
+    token = ws.cookies.get(INSTRUCTOR_COOKIE, "")
+    return {
+        RELAY_HEADER: policy.secret,
+        PEER_HEADER: peer,
+        INSTRUCTOR_HEADER: "1" if token and policy.instructor_token_ok(token) else "0",
+    }
 
-    ``viser_port`` may be a function: the port of the GUI process at the time a tab
-    connects (a restarted GUI process listens on a new one; 0 while none listens)."""
+
+async def _browser_to_viser(
+    ws: WebSocket, upstream: ClientConnection, policy: RelayPolicy, peer: str
+) -> None:
+    """Pass the tab's frames on, dropping (and counting) those :func:`judge` refuses."""
+    while True:
+        message = await ws.receive()
+        if message["type"] == "websocket.disconnect":
+            return
+        data = message.get("bytes")
+        if data is None:
+            data = message.get("text")
+        reason = judge(data)
+        if reason is not None or not isinstance(data, bytes):
+            policy.count_drop(reason or "text frame", peer)
+            continue
+        await upstream.send(data)
+
+
+async def _viser_to_browser(ws: WebSocket, upstream: ClientConnection) -> None:
+    async for data in upstream:
+        if isinstance(data, bytes):
+            await ws.send_bytes(data)
+        else:
+            await ws.send_text(data)
+
+
+async def _pump(ws: WebSocket, upstream: ClientConnection, policy: RelayPolicy, peer: str) -> None:
+    """Relay both ways until either side closes, then close both."""
+    tasks = [
+        asyncio.create_task(_browser_to_viser(ws, upstream, policy, peer)),
+        asyncio.create_task(_viser_to_browser(ws, upstream)),
+    ]
+    try:
+        await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+    except (WebSocketDisconnect, websockets.ConnectionClosed):
+        pass
+    finally:
+        for task in tasks:
+            task.cancel()
+        with contextlib.suppress(Exception):
+            await upstream.close()
+        with contextlib.suppress(Exception):
+            await ws.close()
+
+
+def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
+    """Relay the websocket at ``/`` to viser, through ``policy``.
+
+    Parameters
+    ----------
+    api : FastAPI
+        The application serving the public address.
+    viser_port : int or callable
+        viser's loopback port, or a function giving the GUI process's port at the time a
+        tab connects (a restarted GUI process listens on a new one; 0 while none listens).
+    policy : RelayPolicy
+        The origins accepted, the instructor's token and the counts of what was refused.
+    """
     upstream_port = viser_port if callable(viser_port) else lambda: viser_port
 
     @api.websocket("/")
@@ -237,26 +314,11 @@ def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: Rela
         peer = ws.client.host if ws.client else ""
         origin = ws.headers.get("origin")
         if not policy.origin_ok(origin):
-            with policy._lock:
-                policy.refused_origins += 1
-                first = policy.refused_origins == 1
-            if first:
-                print(
-                    f"scara-lab: refused a websocket from a foreign page ({origin!r:.80}, "
-                    f"{peer}); --allow-origin adds an origin",
-                    file=sys.stderr,
-                    flush=True,
-                )
+            policy.count_refused_origin(origin, peer)
             await ws.close(code=1008)  # before the handshake: the browser gets a 403
             return
         protocols = [p.strip() for p in ws.headers.get("sec-websocket-protocol", "").split(",")]
         protocols = [p for p in protocols if p]
-        token = ws.cookies.get(INSTRUCTOR_COOKIE, "")
-        headers = {
-            RELAY_HEADER: policy.secret,
-            PEER_HEADER: peer,
-            INSTRUCTOR_HEADER: "1" if token and policy.instructor_token_ok(token) else "0",
-        }
         port = upstream_port()
         try:
             if not port:
@@ -264,7 +326,7 @@ def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: Rela
             upstream = await websockets.connect(
                 f"ws://127.0.0.1:{port}",
                 subprotocols=protocols or None,  # type: ignore[arg-type]
-                additional_headers=headers,
+                additional_headers=_upstream_headers(ws, policy, peer),
                 proxy=None,  # loopback: never through a proxy from the environment
                 max_size=None,
                 compression=None,
@@ -273,40 +335,7 @@ def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: Rela
             await ws.close(code=1011)
             return
         await ws.accept(subprotocol=upstream.subprotocol)
-
-        async def browser_to_viser() -> None:
-            while True:
-                message = await ws.receive()
-                if message["type"] == "websocket.disconnect":
-                    return
-                data = message.get("bytes")
-                if data is None:
-                    data = message.get("text")
-                reason = judge(data)
-                if reason is not None or not isinstance(data, bytes):
-                    policy.count_drop(reason or "text frame", peer)
-                    continue
-                await upstream.send(data)
-
-        async def viser_to_browser() -> None:
-            async for data in upstream:
-                if isinstance(data, bytes):
-                    await ws.send_bytes(data)
-                else:
-                    await ws.send_text(data)
-
-        tasks = [asyncio.create_task(browser_to_viser()), asyncio.create_task(viser_to_browser())]
-        try:
-            await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
-        except (WebSocketDisconnect, websockets.ConnectionClosed):
-            pass
-        finally:
-            for task in tasks:
-                task.cancel()
-            with contextlib.suppress(Exception):
-                await upstream.close()
-            with contextlib.suppress(Exception):
-                await ws.close()
+        await _pump(ws, upstream, policy, peer)
 
 
 def disable_share_tunnel(server: viser.ViserServer) -> None:
