@@ -18,6 +18,7 @@ import viser
 from app.gui.check_panel import CheckControls
 from app.gui.guard import one_of
 from app.html import render
+from app.html.live import live_html
 from app.html.texts import answer_html, question_texts, statement_after_html, words
 from app.i18n import t
 from app.values.address import TABS
@@ -185,7 +186,7 @@ class ExercisePanel:
         if live:
             title = render.heading(words(lang)["live"])
             for qid, q in p.questions.items():
-                block = render.live_html(qid, values)
+                block = live_html(qid, values)
                 self._write(q.live, title + block if block else "")
             p.stale_live = False
         if answers:

@@ -21,8 +21,9 @@ from typing import TYPE_CHECKING, Any
 from content import DEFAULT_LANG, LANGUAGES
 
 if TYPE_CHECKING:
-    from app.instructor.grading import CheckCache, SheetFile
+    from app.instructor.grading import CheckCache
     from app.instructor.marking import MarkingRule
+    from app.instructor.sheet import SheetFile
 
 COMMANDS = ("key", "grade", "urdf")
 
@@ -168,8 +169,8 @@ def _read_sheets(
 ) -> tuple[list[SheetFile], int]:
     """The sheets that can be read (in ``lang`` when given), and how many could not: each of
     those is a line on standard error."""
-    from app.instructor.grading import read_sheet
     from app.instructor.marking import mark
+    from app.instructor.sheet import read_sheet
 
     failed = 0
     sheets: list[SheetFile] = []

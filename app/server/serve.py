@@ -295,16 +295,14 @@ def serve(
     allow_origins : tuple of str
         Other origins whose pages may open the websocket (a reverse proxy's).
     one_process : bool
-        Run the GUI in this process; by default it has a process of its own
-        (:mod:`app.server.gui_process`: two cores for a class).
+        Run the GUI in this process, not in one of its own (:mod:`app.server.gui_process`).
 
     Returns
     -------
     int
         0 after a clean stop; 1 or 2, after a one-line message, when it cannot start.
     """
-    refused = _refusal(host, port)
-    if refused is not None:
+    if (refused := _refusal(host, port)) is not None:
         return refused
     try:
         key = classroom_key(instructor_key, instructor_key_file) if classroom else ""

@@ -15,8 +15,9 @@ from starlette.concurrency import run_in_threadpool
 from app import check
 from app.api import heavy, progress
 from app.api.bodies import BoundedJSONRoute
-from app.instructor.grading import CheckCache, Incomplete, Sheet, Verdict, grade
+from app.instructor.grading import CheckCache, Incomplete, grade
 from app.instructor.marking import load_marking_rule, mark
+from app.instructor.sheet import Sheet, Verdict
 
 router = APIRouter(prefix="/api", tags=["grade"], route_class=BoundedJSONRoute)
 

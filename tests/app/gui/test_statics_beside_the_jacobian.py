@@ -7,7 +7,7 @@ import re
 
 import numpy as np
 
-from app.html.render import live_html
+from app.html.live import live_html
 from app.values.panels import panel_values
 from app.values.state import StudentState
 from models import evaluate

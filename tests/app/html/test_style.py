@@ -9,6 +9,7 @@ import re
 import pytest
 
 from app.html import render, style
+from app.html.live import live_html
 from app.i18n import t
 from app.values.panels import panel_values
 from app.values.state import StudentState
@@ -97,10 +98,10 @@ def test_every_formula_box_of_the_panels_is_named() -> None:
     for lang, at_pose in (("fr", "à la pose actuelle"), ("en", "at the current pose")):
         values = panel_values(StudentState(lang=lang))
         for question in ("1a", "1b", "2a", "2b", "2c", "3a", "3b", "3c"):
-            html = render.live_html(question, values) + render.derived_html(question, values, lang)
+            html = live_html(question, values) + render.derived_html(question, values, lang)
             boxes = re.findall(r'<div style="overflow-x:auto;overflow-y:hidden[^>]*>', html)
             assert boxes, question
             for box in boxes:
                 assert 'role="group" aria-label="' in box, (question, box)
-        live = render.live_html("1b", values)
+        live = live_html("1b", values)
         assert f'aria-label="⁰A₄ {at_pose}"' in live

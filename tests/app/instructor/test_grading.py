@@ -18,8 +18,9 @@ from app import check
 from app.api.main import create_app
 from app.cli import main
 from app.html.exercise_text import load_exercise
-from app.instructor.grading import AnswerIn, Sheet, grade, read_sheet
+from app.instructor.grading import grade
 from app.instructor.marking import load_marking_rule, mark, parse_marking_rule
+from app.instructor.sheet import AnswerIn, Sheet, read_sheet
 from models.answers.dh_table import printed_cells
 from tests.support.grading_sheets import right_answers, right_results
 
