@@ -62,7 +62,13 @@ async def _streamed(answer: Spooled) -> AsyncIterator[bytes]:
 
 
 def client_of(request: Request) -> str:
-    """``"instructor"`` (the private link's cookie) or ``"addr:<client address>"``."""
+    """Return who a request counts against.
+
+    Returns
+    -------
+    str
+        ``"instructor"`` (the private link's cookie) or ``"addr:<client address>"``.
+    """
     token = request.cookies.get(INSTRUCTOR_COOKIE, "")
     policy = getattr(request.app.state, "relay", None)
     if token and policy is not None and policy.instructor_token_ok(token):
@@ -71,7 +77,20 @@ def client_of(request: Request) -> str:
 
 
 def busy(who: str, message: str | None = None) -> JSONResponse:
-    """429 (this client's share is used) or 503 (the server is full), with ``Retry-After``."""
+    """Answer that the checker is busy, with ``Retry-After``.
+
+    Parameters
+    ----------
+    who : str
+        ``"client"``: this client's share is used (429); else the server is full (503).
+    message : str or None
+        The sentence, when not the default one.
+
+    Returns
+    -------
+    JSONResponse
+        The API's error shape, type ``busy``.
+    """
     code = 429 if who == "client" else 503
     text = message or (
         "busy: you already have work running; try again when it is done"
@@ -96,8 +115,26 @@ async def _cancel_when_gone(request: Request, ticket: Ticket) -> None:
 
 
 async def run_job(request: Request, job: str, args: tuple[Any, ...], cpu_s: float) -> Response:
-    """Run ``job`` of :mod:`app.check.jobs` for the request's client and answer with its
-    JSON, a 422 (``invalid``, a model's ValueError, or over its CPU limit), or busy."""
+    """Run a heavy job for the request's client, in the worker processes.
+
+    Parameters
+    ----------
+    request : Request
+        The request (its client, and whether it is still there: a client that leaves
+        stops its job).
+    job : str
+        A job of :mod:`app.check.jobs`.
+    args : tuple
+        Its arguments.
+    cpu_s : float
+        Its CPU-time limit (s).
+
+    Returns
+    -------
+    Response
+        The job's JSON; a 422 (``invalid``, a :class:`~models.errors.FieldError` at its
+        field, or over its CPU limit); or busy (429, 503).
+    """
     loop = asyncio.get_running_loop()
     done: asyncio.Future[tuple[str, Any]] = loop.create_future()
 

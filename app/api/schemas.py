@@ -53,9 +53,21 @@ class Health(BaseModel):
 
 
 def error_body(field: str, message: str) -> dict[str, Any]:
-    """The shape of every error the API returns: FastAPI's ``detail`` list. The message may
-    quote what the client sent: its markup characters are escaped (``<``, ``>``, ``&``; quotes
-    stay readable in a sentence)."""
+    """Build the shape of every error the API returns: FastAPI's ``detail`` list.
+
+    Parameters
+    ----------
+    field : str
+        The field, dotted (``"params.m1"``), or ``"body"``.
+    message : str
+        The sentence; it may quote what the client sent, so its markup characters are
+        escaped (``<``, ``>``, ``&``; quotes stay readable in a sentence).
+
+    Returns
+    -------
+    dict
+        ``{"detail": [{"loc": ["body", …], "msg": …, "type": "value_error"}]}``.
+    """
     loc = ["body", *field.split(".")] if field and field != "body" else ["body"]
     text = html.escape(message, quote=False)
     return {"detail": [{"loc": loc, "msg": text, "type": "value_error"}]}

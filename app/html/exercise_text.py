@@ -318,7 +318,7 @@ def load_errata() -> tuple[Erratum, ...]:
 
 
 def load_erratum(answer_id: str) -> Erratum:
-    """The explanation of the erratum of printed answer ``answer_id``; KeyError if none."""
+    """Return the explanation of the erratum of printed answer ``answer_id``; KeyError if none."""
     for e in load_errata():
         if e.id == answer_id:
             return e

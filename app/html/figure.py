@@ -39,7 +39,18 @@ def _projection() -> tuple[np.ndarray, np.ndarray]:
 
 
 def frames(q: tuple[float, float, float, float] = POSE) -> list[np.ndarray]:
-    """⁰T_i for i = 0…4 (4 × 4), composed from the model's elementary transforms."""
+    """Compose the frames of the figure from the model's elementary transforms.
+
+    Parameters
+    ----------
+    q : tuple of 4 floats
+        θ1, θ2 (rad), d3 (m), θ4 (rad).
+
+    Returns
+    -------
+    list of ndarray, shape (4, 4)
+        ⁰T_i for i = 0…4.
+    """
     A = np.asarray(evaluate(list(q))["A"], dtype=float)
     out = [np.eye(4)]
     for a in A:

@@ -21,7 +21,7 @@ _CLOSE = re.compile(r"\\right\s*(\\\}|\\rangle|[)\]|.])")
 
 
 def width(tex: str) -> float:
-    """About how many characters wide ``tex`` is once typeset."""
+    """Estimate how many characters wide ``tex`` is once typeset."""
     t = re.sub(r"\\(begin|end)\{\w+\}", "", tex)
     t = re.sub(r"\\(left|right|dot|ddot|vec|mathcal|mathrm|text|quad|underbrace)\b", "", t)
     t = re.sub(r"\\[,;!]", "", t)
@@ -66,7 +66,18 @@ def _scan(tex: str) -> list[tuple[int, int]]:
 
 
 def split_terms(tex: str) -> list[str]:
-    """The top-level terms of a sum, each but the first starting with its sign."""
+    """Split a sum into its top-level terms.
+
+    Parameters
+    ----------
+    tex : str
+        LaTeX of a sum.
+
+    Returns
+    -------
+    list of str
+        The terms, each but the first starting with its sign.
+    """
     cuts = [0]
     previous = ""
     for i, depth in _scan(tex):
@@ -142,8 +153,20 @@ def _fragments(term: str, limit: float) -> list[tuple[str, bool]]:
 
 
 def lines(tex: str, limit: float = LINE_WIDTH) -> list[str]:
-    """A sum cut into lines of at most ``limit`` characters (a term wider than that, that
-    opens no bracket, is a line of its own)."""
+    """Cut a sum into lines.
+
+    Parameters
+    ----------
+    tex : str
+        LaTeX of a sum.
+    limit : float
+        The widest line, in characters (see :func:`width`).
+
+    Returns
+    -------
+    list of str
+        The lines; a term wider than ``limit`` that opens no bracket is a line of its own.
+    """
     pieces = [p for t in split_terms(tex) for p in _fragments(t, limit)]
     out: list[str] = []
     current = ""
@@ -183,7 +206,7 @@ def _break_matrix(tex: str, limit: float) -> str:
 
 
 def break_lines(tex: str, limit: float = LINE_WIDTH) -> str:
-    """``tex`` as it is if it fits in ``limit`` characters, else broken over lines."""
+    """Return ``tex`` as it is if it fits in ``limit`` characters, else broken over lines."""
     if width(tex) <= limit or r"\begin{aligned}" in tex or r"\begin{array}" in tex:
         return tex
     sides = _split_top(tex, "=")

@@ -36,13 +36,28 @@ MATH = "overflow-x:auto;overflow-y:hidden;font-size:0.92em;margin:3px 0"
 
 
 def esc(value: object) -> str:
+    """Escape ``value``'s text for HTML, quotes included."""
     return html.escape(str(value), quote=True)
 
 
 def math_block(mathml: str, testid: str | None = None, name: str | None = None) -> str:
-    """A displayed formula in a box that scrolls sideways; ``name`` is what a screen reader
-    says of the box ("⁰A₄ at the current pose"), and the page makes it focusable when it
-    scrolls (``app/static/a11y.js``)."""
+    """Put a displayed formula in a box that scrolls sideways.
+
+    Parameters
+    ----------
+    mathml : str
+        The formula.
+    testid : str or None
+        Its ``data-testid``.
+    name : str or None
+        What a screen reader says of the box ("⁰A₄ at the current pose"); the page makes
+        it focusable when it scrolls (``app/static/a11y.js``).
+
+    Returns
+    -------
+    str
+        The box.
+    """
     attr = f' data-testid="{esc(testid)}"' if testid else ""
     if name:
         attr += f' role="group" aria-label="{esc(name)}"'
@@ -70,8 +85,11 @@ _A11Y_WORDS = ("formula", "scene", "settings", "close")
 
 
 def title_html(lang: str) -> str:
-    """The page's level-1 heading, "SCARA Lab — Adept Cobra i600", carrying the words the
-    page script says in ``lang`` (``data-scara-a11y``: JSON, escaped as an attribute)."""
+    """Return the page's level-1 heading, "SCARA Lab — Adept Cobra i600".
+
+    It carries the words the page script says in ``lang`` (``data-scara-a11y``: JSON,
+    escaped as an attribute).
+    """
     words: dict[str, Any] = {key: t(f"a11y_{key}", lang) for key in _A11Y_WORDS}
     words["lang"] = lang
     words["title"] = t("a11y_title", lang)
@@ -96,12 +114,25 @@ ROW = "display:grid;grid-template-columns:repeat(auto-fill,minmax({}em,1fr));gap
 
 
 def number_row(blocks: list[str], column_em: float) -> str:
-    """``blocks`` in a row of columns at least ``column_em`` wide (the width of a block
-    with its widest numbers), wrapped as the panel's width requires."""
+    """Lay ``blocks`` out in a row of columns at least ``column_em`` wide.
+
+    Parameters
+    ----------
+    blocks : list of str
+        The blocks.
+    column_em : float
+        The width of a block with its widest numbers (em).
+
+    Returns
+    -------
+    str
+        A grid that wraps as the panel's width requires.
+    """
     return f'<div style="{ROW.format(column_em)}">' + "".join(blocks) + "</div>"
 
 
 def heading(text: str) -> str:
+    """Return a level-5 heading of ``text`` (escaped), for the panels."""
     return (
         f'<div role="heading" aria-level="5" style="font-weight:600;margin:8px 0 2px 0">'
         f"{esc(text)}</div>"
@@ -109,9 +140,22 @@ def heading(text: str) -> str:
 
 
 def status_html(values: dict[str, Any], address: str = "", session: str = "") -> str:
-    """Readout of the pose (degrees, millimetres) and the status messages. ``address`` (the
-    page's address for this state, built by :func:`app.values.address.write`) and ``session`` go
-    in data attributes that the page's address script reads."""
+    """Write the readout of the pose (degrees, millimetres) and the status messages.
+
+    Parameters
+    ----------
+    values : dict
+        The tab's panel values.
+    address : str
+        The page's address for this state (:func:`app.values.address.write`).
+    session : str
+        The tab's session, for the page's address script.
+
+    Returns
+    -------
+    str
+        The readout, with ``address`` and ``session`` in data attributes.
+    """
     r = values["readout"]
     status = values["status"]
     colour = {"ok": GOOD, "near": WARNING, "singular": BAD}[status["singularity_level"]]
@@ -131,10 +175,20 @@ def status_html(values: dict[str, Any], address: str = "", session: str = "") ->
 
 
 def bars_html(values: dict[str, Any]) -> str:
-    """τ_i and its four terms as horizontal bars (signed), with the numbers.
+    """Draw τ_i and its four terms as horizontal bars (signed), with the numbers.
 
-    With ``numbers["tau_stop"]`` (the stops' reaction λ of a simulation), a fifth bar
-    "stop −λ", so that the bars add up to τ also where a joint rests on its stop."""
+    Parameters
+    ----------
+    values : dict
+        The panel values; with ``numbers["tau_stop"]`` (the stops' reaction λ of a
+        simulation), a fifth bar "stop −λ", so that the bars add up to τ also where a joint
+        rests on its stop.
+
+    Returns
+    -------
+    str
+        A box of four rows, one per joint.
+    """
     terms = dict(values["numbers"]["tau_terms"])
     tau = values["numbers"]["tau"]
     names: tuple[str, ...] = tuple(TAU_TERMS)
@@ -202,7 +256,7 @@ def _derived_label(key: str, k: int) -> str:
 
 
 def derived_html(question: str, values: dict[str, Any], lang: str) -> str:
-    """The app's own derivation for one question (sympy, typeset)."""
+    """Return the app's own derivation for one question (sympy, typeset), each formula named."""
     formulas = values["formulas"]
     derived = t("derived", lang)
     blocks = []
@@ -216,7 +270,22 @@ def derived_html(question: str, values: dict[str, Any], lang: str) -> str:
 
 
 def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -> str:
-    """One printed answer beside the derived result, with the verdict."""
+    """Set one printed answer beside the derived result, with the verdict.
+
+    Parameters
+    ----------
+    entry : dict
+        The comparison (:func:`app.values.panels.exercise_comparisons`).
+    lang : str
+        The language of the verdict.
+    explanation : str or None
+        The erratum's explanation, when the printed answer is wrong.
+
+    Returns
+    -------
+    str
+        The comparison.
+    """
     testid = f"verdict-{entry['id']}"
     label = entry["label"]
     if entry["matches"]:
@@ -254,8 +323,11 @@ def comparison_html(entry: dict[str, Any], lang: str, explanation: str | None) -
 
 
 def legend_html(lang: str) -> str:
-    """The scene's legend: the arrows V_E and ω, the manipulability ellipse, the
-    workspace's colours, the statics force (the colours of :mod:`app.html.style`)."""
+    """Return the scene's legend in ``lang``.
+
+    The arrows V_E and ω, the manipulability ellipse, the workspace's colours and the
+    statics force, in the colours of :mod:`app.html.style`.
+    """
     from app.html.style import ELLIPSE_RGB, FORCE_RGB, OMEGA_RGB, VELOCITY_RGB, WORKSPACE_RGB
 
     def bar(rgb: tuple[int, int, int]) -> str:

@@ -22,6 +22,7 @@ _H5 = 'role="heading" aria-level="5"'
 
 
 def words(lang: str) -> dict[str, str]:
+    """Return the panels' words in ``lang``."""
     return table(_WORDS, lang)
 
 
@@ -31,7 +32,10 @@ def _p(text: str) -> str:
 
 @lru_cache(maxsize=2)
 def question_texts(lang: str) -> dict[str, str]:
-    """HTML of each question's statement (with its part's heading before the first one)."""
+    """Return the HTML of each question's statement in ``lang``, by question id.
+
+    Each part's heading comes before its first question.
+    """
     exercise = load_exercise(lang)
     w = words(lang)
     out: dict[str, str] = {}
@@ -64,8 +68,10 @@ def question_texts(lang: str) -> dict[str, str]:
 
 
 def statement_after_html(qid: str, lang: str) -> str:
-    """HTML of the rest of ``qid``'s statement, which the exam prints inside the answer
-    (after the answer's first results), or "" when the statement is all before it."""
+    """Return the rest of ``qid``'s statement, which the exam prints inside the answer.
+
+    It comes after the answer's first results; "" when the statement is all before it.
+    """
     q = load_exercise(lang).question(qid)
     return "".join(_p(x) for x in q.statement_after_paragraphs)
 
@@ -112,8 +118,23 @@ def _explanation(answer_id: str, lang: str) -> str | None:
 
 
 def answer_html(qid: str, lang: str, values: dict[str, Any]) -> str:
-    """The printed answer of ``qid`` laid out as printed, each result with its verdict,
-    then the app's derivation and the remarks on that question."""
+    """Lay out the printed answer of ``qid`` as printed.
+
+    Parameters
+    ----------
+    qid : str
+        The question.
+    lang : str
+        The language.
+    values : dict
+        The comparisons and the derived formulas (:func:`app.values.panels.exercise_comparisons`,
+        :func:`app.values.panels.symbolic_formulas`).
+
+    Returns
+    -------
+    str
+        Each result with its verdict, then the app's derivation and the remarks on ``qid``.
+    """
     q = load_exercise(lang).question(qid)
     w = words(lang)
     entries = {e["id"]: e for e in values["exercise"]}

@@ -21,7 +21,18 @@ from models.answers.notation import course_shorthand
 
 
 def latex(obj: Any) -> str:
-    """LaTeX of a sympy expression or Matrix in the course's notation (bmatrix for matrices)."""
+    """Return the LaTeX of a sympy expression or Matrix in the course's notation.
+
+    Parameters
+    ----------
+    obj : sympy.Expr or sympy.Matrix
+        A derived result.
+
+    Returns
+    -------
+    str
+        LaTeX (``bmatrix`` for matrices), with the course's names (s1, c12, θ̇1…).
+    """
     return sp.latex(course_shorthand(obj), mat_str="bmatrix", mat_delim="")
 
 
@@ -39,12 +50,25 @@ def _aligned_as_array(match: re.Match[str]) -> str:
 
 @lru_cache(maxsize=4096)
 def mathml(tex: str, display: bool = True) -> str:
-    """MathML for trusted LaTeX (from sympy or the content files, never from a user).
+    """Convert trusted LaTeX (from sympy or the content files, never from a user) to MathML.
 
     A display formula too wide for the panel is broken over lines, by terms
     (:func:`app.html.linebreak.break_lines`). ``aligned`` blocks become tables whose cells
     are aligned on their ``&`` (MathML Core ignores ``columnalign``, so the alignment is
-    also written as a style)."""
+    also written as a style).
+
+    Parameters
+    ----------
+    tex : str
+        The LaTeX.
+    display : bool
+        A displayed formula (else inline).
+
+    Returns
+    -------
+    str
+        One ``<math>`` element.
+    """
     if display:  # a sum too wide for the panel (or the key's page): lines, by terms
         tex = break_lines(tex)
     out = convert(_ALIGNED.sub(_aligned_as_array, tex), display="block" if display else "inline")
@@ -58,7 +82,22 @@ def mathml(tex: str, display: bool = True) -> str:
 
 
 def formula(obj: Any, lhs: str | None = None, relation: str = "=") -> dict[str, str]:
-    """``{"latex", "mathml"}`` of a symbolic result, optionally as ``lhs = …``."""
+    """Typeset a symbolic result.
+
+    Parameters
+    ----------
+    obj : sympy.Expr or sympy.Matrix
+        The result.
+    lhs : str or None
+        LaTeX of its left-hand side, to write ``lhs = …``.
+    relation : str
+        The relation written after ``lhs``.
+
+    Returns
+    -------
+    dict
+        ``{"latex": …, "mathml": …}``.
+    """
     tex = latex(obj)
     if lhs:
         tex = f"{lhs} {relation} {tex}"
@@ -84,8 +123,18 @@ def _plain_name(name: str) -> str:
 
 
 def plain(obj: Any) -> str:
-    """One line of plain text in the course's notation (a terminal's, not a page's):
-    ``2 a1 s2 (m2 lG2 + m3 a2) θ̇2²``, ``m3 d3² − m3 ḋ3²``."""
+    """Write a result as one line of plain text in the course's notation (a terminal's).
+
+    Parameters
+    ----------
+    obj : sympy.Expr or sympy.Matrix
+        The result.
+
+    Returns
+    -------
+    str
+        E.g. ``2 a1 s2 (m2 lG2 + m3 a2) θ̇2²``, ``m3 d3² − m3 ḋ3²``.
+    """
     expr = course_shorthand(obj)
     names = {x: sp.Symbol(_plain_name(x.name)) for x in getattr(expr, "free_symbols", ())}
     text = sp.sstr(expr.xreplace(names) if names else expr, order="none")
@@ -95,7 +144,7 @@ def plain(obj: Any) -> str:
 
 
 def number(x: float, digits: int = 4) -> str:
-    """A number in plain LaTeX: fixed digits, no ``-0``."""
+    """Write ``x`` in plain LaTeX with ``digits`` fixed digits, never ``-0``."""
     if abs(x) < 0.5 * 10**-digits:
         x = 0.0
     return f"{x:.{digits}f}"
@@ -128,8 +177,26 @@ def _mn(x: float, digits: int) -> str:
 
 
 def numeric(values: Any, lhs: str | None = None, digits: int = 4, unit: str = "") -> str:
-    """MathML of live numbers, e.g. ``{}^0A_4 = [ … ]``, written directly (no LaTeX
-    round trip: the panels redraw these on every slider move)."""
+    """Typeset live numbers as MathML, written directly.
+
+    No LaTeX round trip: the panels redraw these on every slider move.
+
+    Parameters
+    ----------
+    values : array_like
+        A number, a vector (a column) or a matrix.
+    lhs : str or None
+        LaTeX of the left-hand side, e.g. ``{}^0A_4``.
+    digits : int
+        Digits after the point.
+    unit : str
+        A unit written after the value.
+
+    Returns
+    -------
+    str
+        One displayed ``<math>`` element.
+    """
     arr = np.asarray(values, dtype=float)
     if arr.ndim == 0:
         body = _mn(float(arr), digits)
@@ -156,12 +223,12 @@ def numeric(values: Any, lhs: str | None = None, digits: int = 4, unit: str = ""
 
 
 def text(value: str) -> str:
-    """Escape text for HTML (anything not produced by this module)."""
+    """Escape text for HTML (anything not produced by this module), quotes included."""
     return html.escape(value, quote=True)
 
 
 def rich_text(value: str) -> str:
-    """Trusted prose with ``$…$`` maths (from ``content/``): escaped text, inline MathML."""
+    """Typeset trusted prose with ``$…$`` maths (from ``content/``): escaped text, inline MathML."""
     parts = value.split("$")
     out = []
     for i, part in enumerate(parts):

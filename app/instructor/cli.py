@@ -34,7 +34,7 @@ def _fail(message: str) -> int:
 
 
 def add_commands(sub: Any) -> None:
-    """Add the toolkit's subcommands to the ``scara-lab`` subparsers ``sub``."""
+    """Add the toolkit's subcommands (key, grade, urdf) to the ``scara-lab`` subparsers ``sub``."""
     grade = sub.add_parser(
         "grade",
         help="grade answer sheets (TOML or JSON, see content/answer_sheet.example.toml)",
@@ -88,6 +88,7 @@ def _params(pairs: list[str]) -> dict[str, float]:
 
 
 def run_urdf(args: argparse.Namespace) -> int:
+    """Print the robot's URDF, with the ``--param`` overrides; a one-line message for a bad one."""
     from models.urdf import urdf
 
     try:
@@ -223,8 +224,16 @@ def _mark_sheets(
 
 
 def run_grade(args: argparse.Namespace) -> int:
-    """Grade every sheet: one line each on standard output, a details file per student,
-    the marks in ``--csv``; a sheet that cannot be read is a line on standard error."""
+    """Grade every sheet of ``args.sheets``.
+
+    One line each on standard output, a details file per student in ``args.details``, the
+    marks in ``args.csv``; a sheet that cannot be read is a line on standard error.
+
+    Returns
+    -------
+    int
+        0, or 2 when a sheet or the marking rule could not be read.
+    """
     from tqdm import tqdm
 
     from app.instructor.grading import CheckCache, sheet_checks
@@ -289,7 +298,7 @@ def _shutdown_checker() -> None:
 
 
 def run_key(args: argparse.Namespace) -> int:
-    """The corrected key, self-contained, on standard output (UTF-8)."""
+    """Print the corrected key, one self-contained HTML page, on standard output (UTF-8)."""
     from app.i18n import t
     from app.instructor.key_page import key_html, math_font_path
 
@@ -306,7 +315,7 @@ def run_key(args: argparse.Namespace) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the toolkit's subcommand ``args.command``."""
+    """Run the toolkit's subcommand ``args.command``; return its exit code."""
     if args.command == "urdf":
         return run_urdf(args)
     if args.command == "key":

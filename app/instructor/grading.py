@@ -167,11 +167,24 @@ Own = tuple[tuple[str, str], ...]
 
 
 def own_answers(sheet: Sheet, answer: AnswerIn) -> Own:
-    """For a τᵢ of ``sheet``: the sheet's own answers to the names τᵢ may use, as
-    ``(("H11", text), ("G1", text)…)`` (the last answer to each; Hⱼᵢ stands for Hᵢⱼ, H being
-    symmetric). A τ that uses H or G is then read with the sheet's own values, and its
-    expected value moves with them: an error of 3(a) or 3(b) is not counted twice. Empty
-    for any other quantity."""
+    """Return the sheet's own answers to the names a τᵢ may use.
+
+    A τ that uses H or G is then read with the sheet's own values, and its expected value
+    moves with them: an error of 3(a) or 3(b) is not counted twice.
+
+    Parameters
+    ----------
+    sheet : Sheet
+        The sheet.
+    answer : AnswerIn
+        One of its answers.
+
+    Returns
+    -------
+    Own
+        ``(("H11", text), ("G1", text)…)``: the last answer to each (Hⱼᵢ stands for Hᵢⱼ, H
+        being symmetric); empty unless ``answer`` is a τᵢ.
+    """
     # The sheet's last answer to each quantity (one too long to be read is no own answer:
     # the checker would refuse it, and the derived value is used instead).
     last = {
@@ -197,7 +210,7 @@ def own_answers(sheet: Sheet, answer: AnswerIn) -> Own:
 
 
 def sheet_checks(sheet: Sheet) -> list[tuple[AnswerIn, str, Own]]:
-    """Every check a sheet needs: each answer, its language, and its own answers (τ)."""
+    """Return every check a sheet needs: each answer, its language, and its own answers (τ)."""
     return [(a, sheet.lang, own_answers(sheet, a)) for a in sheet.answers]
 
 
@@ -275,7 +288,22 @@ class CheckCache:
 
 
 def graded(sheet: Sheet, cache: CheckCache, rule: MarkingRule | None = None) -> dict[str, Any]:
-    """The marks of a sheet whose answers ``cache`` has checked (see :func:`grade`)."""
+    """Mark a sheet whose answers ``cache`` has checked.
+
+    Parameters
+    ----------
+    sheet : Sheet
+        The sheet.
+    cache : CheckCache
+        The checks, already run.
+    rule : MarkingRule or None
+        The marking rule (``content/marking.toml`` when None).
+
+    Returns
+    -------
+    dict
+        As :func:`grade`.
+    """
     rule = rule or load_marking_rule()
     items = []
     for a in sheet.answers:
@@ -329,13 +357,32 @@ def grade(
     """Check and mark one sheet; ``on_done()`` is called after each answer is checked (one
     call per answer of the sheet: progress).
 
-    Returns ``items`` (in the sheet's order: ``question``, ``quantity``, ``label``,
-    ``answer`` (HTML-escaped), ``verdict`` (right, wrong, invalid, unknown or unchecked),
-    ``status``, ``message``, ``hint`` (code), ``hints`` (texts), ``counted``, ``marked``,
-    ``points``), ``points`` by question, ``by_hand``, ``total``, ``out_of``, ``counts`` by
-    verdict and ``marking_rule``. ValueError (naming ``by_hand.<question>``) when the
-    points given by hand exceed the rule's; :class:`Incomplete` when the sheet could not be
-    checked completely.
+    Parameters
+    ----------
+    sheet : Sheet
+        The sheet.
+    rule : MarkingRule or None
+        The marking rule (``content/marking.toml`` when None).
+    checker : Checker or None
+        What checks an answer (:func:`app.check.check_answer` when None).
+    cache : CheckCache or None
+        Checks shared with other sheets.
+
+    Returns
+    -------
+    dict
+        ``items`` (in the sheet's order: ``question``, ``quantity``, ``label``, ``answer``
+        (HTML-escaped), ``verdict`` (right, wrong, invalid, unknown or unchecked), ``status``,
+        ``message``, ``hint`` (code), ``hints`` (texts), ``counted``, ``marked``, ``points``),
+        ``points`` by question, ``by_hand``, ``total``, ``out_of``, ``counts`` by verdict and
+        ``marking_rule``.
+
+    Raises
+    ------
+    FieldError
+        Naming ``by_hand.<question>`` when the points given by hand exceed the rule's.
+    Incomplete
+        When the sheet could not be checked completely.
     """
     rule = rule or load_marking_rule()
     mark([], dict(sheet.by_hand), rule)  # refuse bad by-hand points before checking

@@ -168,7 +168,7 @@ def _dh_choices(lang: str) -> str:
 
 @lru_cache(maxsize=2)
 def key_html(lang: str) -> str:
-    """The whole corrected key in ``lang`` ("fr" or "en"), one self-contained HTML page."""
+    """Return the whole corrected key in ``lang`` ("fr" or "en"), one self-contained HTML page."""
     t("key_title", lang)  # validates the language
     exercise = load_exercise(lang)
     values = {"exercise": exercise_comparisons(), "formulas": symbolic_formulas("0")}
@@ -204,7 +204,7 @@ def key_html(lang: str) -> str:
 
 
 def key_link_html(lang: str) -> str:
-    """The "print" link of the app's Options: the key in the tab's language, in a new tab."""
+    """Return the "print" link of the app's Options: the key in ``lang``, in a new tab."""
     label = html.escape(t("key_print_link", lang))
     return (
         f'<a href="/key?lang={html.escape(lang)}" target="_blank" rel="noopener" '

@@ -128,7 +128,25 @@ def _result(item: Any, where: str) -> MarkedResult:
 
 
 def parse_marking_rule(data: dict[str, Any], source: str) -> MarkingRule:
-    """A marking rule from its TOML data; ValueError naming the place of a mistake."""
+    """Read a marking rule from its TOML data.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed TOML.
+    source : str
+        Where it comes from, for the messages.
+
+    Returns
+    -------
+    MarkingRule
+        The rule.
+
+    Raises
+    ------
+    ValueError
+        Naming ``source`` and the place of a mistake.
+    """
     questions = []
     for k, q in enumerate(data.get("question", [])):
         where = f"{source}: question[{k}]"
@@ -159,7 +177,7 @@ def load_marking_rule() -> MarkingRule:
 
 
 def read_marking_rule(path: Path) -> MarkingRule:
-    """An instructor's own marking rule; ValueError with a one-line reason."""
+    """Read an instructor's own marking rule from ``path``; ValueError with a one-line reason."""
     try:
         data = tomllib.loads(path.read_text("utf-8"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:

@@ -106,8 +106,23 @@ def _first_error(exc: ValidationError) -> str:
 
 
 def read_sheet(path: Path) -> SheetFile:
-    """A sheet file, TOML (``.toml``) or JSON (any other name); ValueError, one line, naming
-    the file and the field."""
+    """Read a sheet file, TOML (``.toml``) or JSON (any other name).
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+
+    Returns
+    -------
+    SheetFile
+        The sheet, and the name it is reported under.
+
+    Raises
+    ------
+    ValueError
+        One line, naming the file and the field.
+    """
     try:
         text = path.read_text("utf-8")
         data: Any = json.loads(text) if path.suffix.lower() != ".toml" else tomllib.loads(text)

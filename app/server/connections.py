@@ -52,7 +52,18 @@ def raise_open_files_limit() -> int:
 
 
 def concurrency_limit(open_files: int) -> int:
-    """Connections and requests at once, within ``open_files`` (two files per tab)."""
+    """Return how many connections and requests may be open at once.
+
+    Parameters
+    ----------
+    open_files : int
+        The process's limit of open files.
+
+    Returns
+    -------
+    int
+        A bound within ``open_files``: a tab holds two files (its websocket and viser's).
+    """
     return max(64, (open_files - RESERVED_FILES) // 2)
 
 

@@ -83,7 +83,18 @@ class ReturnFreedMemory:
 
 
 def return_freed_memory_on_disconnect(server: viser.ViserServer) -> ReturnFreedMemory:
-    """Give freed memory back to the system a moment after each tab of ``server`` closes."""
+    """Give freed memory back to the system a moment after each tab of ``server`` closes.
+
+    Parameters
+    ----------
+    server : viser.ViserServer
+        The server whose disconnections are watched.
+
+    Returns
+    -------
+    ReturnFreedMemory
+        The callback installed (it counts how often memory was given back).
+    """
     returner = ReturnFreedMemory()
 
     @server.on_client_disconnect

@@ -142,7 +142,18 @@ def _too_deep(data: bytes) -> bool:
 
 
 def judge(data: bytes | str | None) -> str | None:
-    """``None`` if the frame may go to viser, else why it is dropped (a counter's name)."""
+    """Judge one websocket frame from a tab.
+
+    Parameters
+    ----------
+    data : bytes, str or None
+        The frame as received (a text frame is a str).
+
+    Returns
+    -------
+    str or None
+        None if the frame may go to viser, else why it is dropped (a counter's name).
+    """
     if not isinstance(data, bytes):
         return "text frame"
     if _too_deep(data):
@@ -227,7 +238,23 @@ class RelayPolicy:
 
 
 def origins_for(hosts: Iterable[str], port: int, extra: Iterable[str] = ()) -> frozenset[str]:
-    """``http://h:port`` and ``https://h:port`` for each host name or address, plus ``extra``."""
+    """Return the origins of the app's own pages.
+
+    Parameters
+    ----------
+    hosts : iterable of str
+        The host names and addresses the app is reached by.
+    port : int
+        The port it listens on.
+    extra : iterable of str
+        Origins added with ``--allow-origin``.
+
+    Returns
+    -------
+    frozenset of str
+        ``http://h:port`` and ``https://h:port`` for each host (without the port for 80 and
+        443), and ``extra``, lower case.
+    """
     out: set[str] = set()
     for host in hosts:
         shown = f"[{host}]" if ":" in host and not host.startswith("[") else host
@@ -339,8 +366,16 @@ def attach_relay(api: FastAPI, viser_port: int | Callable[[], int], policy: Rela
 
 
 def disable_share_tunnel(server: viser.ViserServer) -> None:
-    """Make viser's share tunnel impossible: no handler for its request messages, and the
-    method that opens it refuses. (Hiding the share button only hides the button.)"""
+    """Make viser's share tunnel impossible.
+
+    No handler is left for its request messages, and the method that opens it refuses
+    (hiding the share button only hides the button).
+
+    Parameters
+    ----------
+    server : viser.ViserServer
+        The GUI's server.
+    """
     unregister_handlers(server, ("ShareUrlRequest", "ShareUrlDisconnect"))
 
     def refuse(*_args: object, **_kwargs: object) -> None:

@@ -89,7 +89,17 @@ def viser_client_html() -> str:
 
 
 def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
-    """Serve viser's page at ``/`` and relay its websocket to ``viser_port``."""
+    """Serve viser's page at ``/`` and relay its websocket.
+
+    Parameters
+    ----------
+    api : FastAPI
+        The application on the public address.
+    viser_port : int or callable
+        viser's loopback port, or a function giving it when a tab connects.
+    policy : RelayPolicy
+        What the relay accepts.
+    """
     page = viser_client_html()
 
     @api.get("/", include_in_schema=False)
@@ -100,9 +110,19 @@ def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: Rela
 
 
 def attach_instructor_link(api: FastAPI, token_ok: Callable[[str], bool]) -> None:
-    """``GET /instructor?token=…``: the private link printed at start. With the right token
-    it sets an HttpOnly cookie (this browser only, until it closes) and goes to the app,
-    whose tab is then the instructor's; with any other token it is a plain 404."""
+    """Serve ``GET /instructor?token=…``, the private link printed at start.
+
+    With the right token it sets an HttpOnly cookie (this browser only, until it closes)
+    and goes to the app, whose tab is then the instructor's; with any other token it is a
+    plain 404.
+
+    Parameters
+    ----------
+    api : FastAPI
+        The application.
+    token_ok : callable
+        True for the link's token (compared in constant time).
+    """
 
     @api.get("/instructor", include_in_schema=False)
     def instructor(token: str = "") -> Response:
@@ -116,6 +136,21 @@ def attach_instructor_link(api: FastAPI, token_ok: Callable[[str], bool]) -> Non
 
 
 def port_is_free(host: str, port: int) -> bool:
+    """Tell whether the app can listen on ``host``:``port``.
+
+    Parameters
+    ----------
+    host : str
+        An address (IPv6 without brackets).
+    port : int
+        A port.
+
+    Returns
+    -------
+    bool
+        False when it is in use or not allowed; an OSError for any other reason (an
+        address this machine does not have).
+    """
     with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
         # As uvicorn binds: connections left in TIME_WAIT by a previous run do not count.
         s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
@@ -129,7 +164,18 @@ def port_is_free(host: str, port: int) -> bool:
 
 
 def local_hosts(host: str) -> list[str]:
-    """The names and addresses by which this server is reached when listening on ``host``."""
+    """Return the names and addresses by which this server is reached.
+
+    Parameters
+    ----------
+    host : str
+        The address it listens on (all of this machine's for ``0.0.0.0`` or ``::``).
+
+    Returns
+    -------
+    list of str
+        Host names and addresses, sorted.
+    """
     hosts = {"127.0.0.1", "localhost", "::1"}
     if host in ("0.0.0.0", "::", ""):
         hosts.add(socket.gethostname())
@@ -148,10 +194,23 @@ def build(
     port: int = 8080,
     allow_origins: tuple[str, ...] = (),
 ) -> tuple[FastAPI, viser.ViserServer]:
-    """The API with the viser page attached, and the running viser server with the GUI.
+    """Build the app in one process: the API with the viser page, and the GUI.
 
-    The websocket accepts the page's own origins (``host``'s addresses on ``port``) and
-    ``allow_origins`` (e.g. a reverse proxy's ``https://lab.example.org``)."""
+    Parameters
+    ----------
+    classroom : Classroom or None
+        The class, in classroom mode.
+    host, port : str, int
+        Where the app listens: the websocket accepts the pages of ``host``'s addresses on
+        ``port``.
+    allow_origins : tuple of str
+        Other origins accepted (e.g. a reverse proxy's ``https://lab.example.org``).
+
+    Returns
+    -------
+    tuple of (FastAPI, viser.ViserServer)
+        The API, and the running viser server with the GUI.
+    """
     from app.gui.tabs import install
 
     server = start_viser()
@@ -176,9 +235,23 @@ def build_split(
     port: int = 8080,
     allow_origins: tuple[str, ...] = (),
 ) -> tuple[FastAPI, GuiProcess, str]:
-    """As :func:`build`, with the GUI (viser, the sessions, the classroom) in a process of
-    its own (:mod:`app.server.gui_process`); returns the API, the GUI process and the private
-    link's token. The API's warm-up waits for the GUI process's."""
+    """Build the app with the GUI (viser, the sessions, the classroom) in a process of its own.
+
+    Parameters
+    ----------
+    classroom_key : str or None
+        The instructor's key, in classroom mode.
+    host, port : str, int
+        Where the app listens (see :func:`build`).
+    allow_origins : tuple of str
+        Other origins accepted.
+
+    Returns
+    -------
+    tuple of (FastAPI, GuiProcess, str)
+        The API (whose warm-up waits for the GUI process's), the GUI process
+        (:mod:`app.server.gui_process`) and the private link's token.
+    """
     token = new_token()
     policy = RelayPolicy(
         origins=origins_for(local_hosts(host), port, allow_origins),
@@ -201,9 +274,24 @@ def build_split(
 
 
 def classroom_key(given: str | None, key_file: str | None = None) -> str:
-    """The instructor key: given, from ``key_file``, from $SCARA_LAB_INSTRUCTOR_KEY, or a new
-    random one. (A key given on the command line is visible to every user of the machine in
-    the process list: prefer the file or the environment variable.)"""
+    """Return the instructor key.
+
+    A key given on the command line is visible to every user of the machine in the
+    process list: prefer the file or the environment variable.
+
+    Parameters
+    ----------
+    given : str or None
+        The key given with ``--instructor-key``.
+    key_file : str or None
+        The file given with ``--instructor-key-file``.
+
+    Returns
+    -------
+    str
+        ``given``, else the file's, else $SCARA_LAB_INSTRUCTOR_KEY, else a new random key;
+        stripped of spaces.
+    """
     key = given
     if key is None and key_file is not None:
         key = Path(key_file).read_text(encoding="utf-8")
@@ -215,7 +303,18 @@ def classroom_key(given: str | None, key_file: str | None = None) -> str:
 
 
 def student_urls(host: str, port: int) -> list[str]:
-    """The addresses students can open (every local address when listening on all)."""
+    """Return the addresses students can open.
+
+    Parameters
+    ----------
+    host, port : str, int
+        Where the app listens.
+
+    Returns
+    -------
+    list of str
+        ``http://host:port/``, or every local address when listening on all.
+    """
     if host not in ("0.0.0.0", "::", ""):
         shown = f"[{host}]" if ":" in host else host
         return [f"http://{shown}:{port}/"]
