@@ -79,7 +79,17 @@ class Derivation:
 
 @lru_cache(maxsize=2)
 def derive(theta3: sp.Expr = sp.S.Zero) -> Derivation:
-    """Derive the whole exercise for the constant angle ``theta3`` (0 or π/2).
+    """Derive the whole exercise for the constant angle ``theta3``.
+
+    Parameters
+    ----------
+    theta3 : sympy.Expr
+        The constant angle of the prismatic joint: 0 as printed, or π/2 as the NB allows.
+
+    Returns
+    -------
+    Derivation
+        Every result of questions 1 to 3, frozen.
 
     Examples
     --------

@@ -90,11 +90,21 @@ LABELS: dict[str, Label] = _table()
 
 
 def entry(matrix: str, i: int, j: int = 0) -> Label:
-    """The label of one entry of a matrix or vector result, from **0-based** indices.
+    """Return the label of one entry of a matrix or vector result, from **0-based** indices.
 
-    ``A04`` (i, j), ``H``, ``B`` (i, j), ``C`` (i, k: the product q̇ₐq̇_b with (a, b) =
-    :data:`models.derivation.symbols.C_PAIRS` [k]), ``G``, ``omega_4``, ``v_E`` (component i on x₀,
-    y₀, z₀).
+    Parameters
+    ----------
+    matrix : str
+        ``A04`` (i, j), ``H``, ``B`` (i, j), ``C`` (i, k: the product q̇ₐq̇_b with (a, b) =
+        :data:`models.derivation.symbols.C_PAIRS` [k]), ``G``, ``omega_4``, ``v_E``
+        (component i on x₀, y₀, z₀).
+    i, j : int
+        The row and the column (0-based).
+
+    Returns
+    -------
+    Label
+        The course's name, 1-based, plain and LaTeX.
     """
     if matrix == "A04":
         return Label(

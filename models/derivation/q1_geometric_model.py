@@ -14,24 +14,34 @@ from models.derivation.robot import DHRow, dh_table
 
 
 def rot_z(angle: sp.Expr) -> sp.Matrix:
-    """Homogeneous rotation about z, shape (4, 4)."""
+    """Return the homogeneous rotation about z by ``angle``, Matrix shape (4, 4)."""
     c, si = sp.cos(angle), sp.sin(angle)
     return sp.Matrix([[c, -si, 0, 0], [si, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 
 
 def rot_x(angle: sp.Expr) -> sp.Matrix:
-    """Homogeneous rotation about x, shape (4, 4)."""
+    """Return the homogeneous rotation about x by ``angle``, Matrix shape (4, 4)."""
     c, si = sp.cos(angle), sp.sin(angle)
     return sp.Matrix([[1, 0, 0, 0], [0, c, -si, 0], [0, si, c, 0], [0, 0, 0, 1]])
 
 
 def trans(x: sp.Expr = 0, y: sp.Expr = 0, z: sp.Expr = 0) -> sp.Matrix:
-    """Homogeneous translation, shape (4, 4)."""
+    """Return the homogeneous translation by (x, y, z), Matrix shape (4, 4)."""
     return sp.Matrix([[1, 0, 0, x], [0, 1, 0, y], [0, 0, 1, z], [0, 0, 0, 1]])
 
 
 def dh_transform(row: DHRow) -> sp.Matrix:
-    """Standard DH: ``Rot_z(θ)·Trans_z(d)·Trans_x(a)·Rot_x(α)``, shape (4, 4).
+    """Return the standard DH transform of one row of the table.
+
+    Parameters
+    ----------
+    row : DHRow
+        α, a, θ, d of one joint.
+
+    Returns
+    -------
+    sympy.Matrix, shape (4, 4)
+        ``Rot_z(θ)·Trans_z(d)·Trans_x(a)·Rot_x(α)``.
 
     Examples
     --------
@@ -45,17 +55,39 @@ def dh_transform(row: DHRow) -> sp.Matrix:
 
 
 def simplify_angles(m: sp.Matrix) -> sp.Matrix:
-    """Simplify each entry so that products of sines and cosines become sums of angles."""
+    """Simplify each entry of ``m`` so that products of sines and cosines become sums of angles."""
     return m.applyfunc(lambda e: sp.trigsimp(sp.expand_trig(e)))
 
 
 def elementary_transforms(theta3: sp.Expr = sp.S.Zero) -> tuple[sp.Matrix, ...]:
-    """The four elementary transforms ``⁰A₁, ¹A₂, ²A₃, ³A₄``, each shape (4, 4)."""
+    """Return the four elementary transforms of the DH table.
+
+    Parameters
+    ----------
+    theta3 : sympy.Expr
+        The constant angle of the prismatic joint (see :func:`models.derivation.robot.dh_table`).
+
+    Returns
+    -------
+    tuple of 4 sympy.Matrix, shape (4, 4)
+        ``⁰A₁, ¹A₂, ²A₃, ³A₄``.
+    """
     return tuple(simplify_angles(dh_transform(row)) for row in dh_table(theta3))
 
 
 def cumulative_transforms(elementary: tuple[sp.Matrix, ...]) -> tuple[sp.Matrix, ...]:
-    """``⁰A₁, ⁰A₂, ⁰A₃, ⁰A₄`` simplified in c_ij / s_ij form, each shape (4, 4)."""
+    """Compose the elementary transforms.
+
+    Parameters
+    ----------
+    elementary : tuple of sympy.Matrix, shape (4, 4)
+        ``⁰A₁, ¹A₂, ²A₃, ³A₄``.
+
+    Returns
+    -------
+    tuple of 4 sympy.Matrix, shape (4, 4)
+        ``⁰A₁, ⁰A₂, ⁰A₃, ⁰A₄``, simplified in c_ij / s_ij form.
+    """
     products = []
     current = sp.eye(4)
     for a in elementary:

@@ -15,29 +15,66 @@ from models.derivation.robot import REDUCED_ROWS
 
 
 def angular_velocity(rotation: sp.Matrix) -> sp.Matrix:
-    """ω such that ``Ṙ Rᵀ = [ω]×``, expressed in R0, shape (3, 1)."""
+    """Return the angular velocity of a rotation of ``q``.
+
+    Parameters
+    ----------
+    rotation : sympy.Matrix, shape (3, 3)
+        ⁰R of a body.
+
+    Returns
+    -------
+    sympy.Matrix, shape (3, 1)
+        ω such that ``Ṙ Rᵀ = [ω]×``, expressed in R0.
+    """
     w = sp.simplify(s.time_derivative(rotation) * rotation.T)
     return sp.Matrix([w[2, 1], w[0, 2], w[1, 0]])
 
 
 def velocity(position: sp.Matrix) -> sp.Matrix:
-    """Time derivative of a position of ``q``, shape (3, 1)."""
+    """Return the time derivative of a ``position`` of ``q``, Matrix shape (3, 1)."""
     return sp.simplify(s.time_derivative(position))
 
 
 def jacobian_in_r0(v_e: sp.Matrix, omega: sp.Matrix) -> sp.Matrix:
-    """The Jacobian at E in R0, shape (6, 4): ``[V_E; ω] = J q̇``."""
+    """Return the Jacobian at E in R0.
+
+    Parameters
+    ----------
+    v_e : sympy.Matrix, shape (3, 1)
+        The velocity of E in R0.
+    omega : sympy.Matrix, shape (3, 1)
+        The angular velocity of body 4 in R0.
+
+    Returns
+    -------
+    sympy.Matrix, shape (6, 4)
+        J such that ``[V_E; ω] = J q̇``.
+    """
     return sp.Matrix.vstack(v_e.jacobian(s.qd), omega.jacobian(s.qd))
 
 
 def project(jacobian: sp.Matrix, rotation: sp.Matrix) -> sp.Matrix:
-    """Express a (6, n) Jacobian given in R0 in the frame of rotation ``⁰R_k``."""
+    """Express a Jacobian given in R0 in the frame of rotation ``⁰R_k``.
+
+    Parameters
+    ----------
+    jacobian : sympy.Matrix, shape (6, n)
+        Its rows: V and ω in R0.
+    rotation : sympy.Matrix, shape (3, 3)
+        ``⁰R_k``.
+
+    Returns
+    -------
+    sympy.Matrix, shape (6, n)
+        ``diag(⁰R_kᵀ, ⁰R_kᵀ) J``, simplified.
+    """
     rt = rotation.T
     return sp.simplify(sp.Matrix.vstack(rt * jacobian[:3, :], rt * jacobian[3:, :]))
 
 
 def reduced(jacobian: sp.Matrix) -> sp.Matrix:
-    """The square Jacobian of the rows vx, vy, vz, ωz, shape (4, 4)."""
+    """Return the square Jacobian of the rows vx, vy, vz, ωz, Matrix shape (4, 4)."""
     return jacobian.extract(list(REDUCED_ROWS), list(range(4)))
 
 
@@ -58,5 +95,5 @@ def reduced_determinant(jacobian: sp.Matrix) -> sp.Expr:
 
 
 def singular_set(determinant: sp.Expr) -> sp.Set:
-    """Values of θ2 in [-π, π] where the determinant vanishes."""
+    """Return the values of θ2 in [-π, π] where ``determinant`` vanishes (a sympy Set)."""
     return sp.solveset(determinant, s.theta2, sp.Interval(-sp.pi, sp.pi))

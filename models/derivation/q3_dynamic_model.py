@@ -35,11 +35,19 @@ def collect_quadratic(expr: sp.Expr) -> sp.Expr:
 
 
 def quadratic_terms(expr: sp.Expr) -> list[tuple[sp.Expr, sp.Expr]]:
-    """The terms of a quadratic form in q̇, ordered as the exercise orders them.
+    """Return the terms of a quadratic form in q̇, ordered as the exercise orders them.
 
-    Returns ``[(monomial, coefficient), …]``: first the squares q̇_1² … q̇_4², then
-    the products q̇_i q̇_j (i < j) in the order of :data:`models.derivation.symbols.C_PAIRS`.
-    Terms with a zero coefficient are left out.
+    Parameters
+    ----------
+    expr : sympy.Expr
+        A quadratic form in q̇.
+
+    Returns
+    -------
+    list of (sympy.Expr, sympy.Expr)
+        ``[(monomial, coefficient), …]``: first the squares q̇_1² … q̇_4², then the
+        products q̇_i q̇_j (i < j) in the order of :data:`models.derivation.symbols.C_PAIRS`;
+        terms with a zero coefficient are left out.
     """
     poly = sp.Poly(sp.expand(expr), *s.qd)
     monomials = [s.qd[i] ** 2 for i in range(4)]
@@ -53,7 +61,18 @@ def quadratic_terms(expr: sp.Expr) -> list[tuple[sp.Expr, sp.Expr]]:
 
 
 def centres_of_gravity(frames: tuple[sp.Matrix, ...]) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
-    """Positions of G1, G2, G3 in R0, each shape (3, 1), from ``⁰A₁ … ⁰A₄``."""
+    """Return the positions of G1, G2, G3 in R0.
+
+    Parameters
+    ----------
+    frames : tuple of sympy.Matrix, shape (4, 4)
+        ``⁰A₁ … ⁰A₄``.
+
+    Returns
+    -------
+    tuple of 3 sympy.Matrix, shape (3, 1)
+        ``O0G1, O0G2, O0G3``.
+    """
     x1 = frames[0][:3, 0]
     x2 = frames[1][:3, 0]
     o1 = frames[0][:3, 3]
@@ -64,7 +83,20 @@ def centres_of_gravity(frames: tuple[sp.Matrix, ...]) -> tuple[sp.Matrix, sp.Mat
 def twice_kinetic_energies(
     frames: tuple[sp.Matrix, ...], omega_4: sp.Matrix
 ) -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
-    """``2T_1 … 2T_4`` in R0, each a quadratic form in q̇ collected term by term."""
+    """Return twice the kinetic energy of each body.
+
+    Parameters
+    ----------
+    frames : tuple of sympy.Matrix, shape (4, 4)
+        ``⁰A₁ … ⁰A₄``.
+    omega_4 : sympy.Matrix, shape (3, 1)
+        The angular velocity of body 4 in R0.
+
+    Returns
+    -------
+    tuple of 4 sympy.Expr
+        ``2T_1 … 2T_4`` in R0, each a quadratic form in q̇ collected term by term.
+    """
     masses = (s.m1, s.m2, s.m3)
     out = []
     for m, position in zip(masses, centres_of_gravity(frames), strict=True):
@@ -76,12 +108,23 @@ def twice_kinetic_energies(
 
 
 def kinetic_energy_matrix(twice_t: sp.Expr) -> sp.Matrix:
-    """H such that ``2T = q̇ᵀ H q̇``, shape (4, 4), symmetric."""
+    """Return H such that ``2T = q̇ᵀ H q̇`` (``twice_t`` is 2T), Matrix shape (4, 4), symmetric."""
     return sp.hessian(twice_t, s.qd).applyfunc(lambda e: sp.factor_terms(_simplify(e / 2)))
 
 
 def potential(frames: tuple[sp.Matrix, ...]) -> sp.Expr:
-    """Potential of gravity ``V = -Σ m_i g⃗·O0G_i`` with ``g⃗ = -g z⃗0`` (J)."""
+    """Return the potential of gravity, ``V = -Σ m_i g⃗·O0G_i`` with ``g⃗ = -g z⃗0`` (J).
+
+    Parameters
+    ----------
+    frames : tuple of sympy.Matrix, shape (4, 4)
+        ``⁰A₁ … ⁰A₄``.
+
+    Returns
+    -------
+    sympy.Expr
+        V, a function of q.
+    """
     masses = (s.m1, s.m2, s.m3)
     return sp.simplify(
         sum(
@@ -92,12 +135,25 @@ def potential(frames: tuple[sp.Matrix, ...]) -> sp.Expr:
 
 
 def gravity_terms(v: sp.Expr) -> sp.Matrix:
-    """``G_i = ∂V/∂q_i``, shape (4, 1)."""
+    """Return ``G_i = ∂V/∂q_i`` of the potential ``v``, Matrix shape (4, 1)."""
     return sp.Matrix([sp.diff(v, qi) for qi in s.q])
 
 
 def lagrange_torques(twice_t: sp.Expr, v: sp.Expr) -> sp.Matrix:
-    """τ from Lagrange's equations with ``L = T - V``, shape (4, 1)."""
+    """Return τ from Lagrange's equations with ``L = T - V``.
+
+    Parameters
+    ----------
+    twice_t : sympy.Expr
+        2T, a quadratic form in q̇.
+    v : sympy.Expr
+        V, a function of q.
+
+    Returns
+    -------
+    sympy.Matrix, shape (4, 1)
+        ``τ_i = d/dt ∂L/∂q̇_i − ∂L/∂q_i``.
+    """
     t = twice_t / 2
     tau = []
     for qi, qdi in zip(s.q, s.qd, strict=True):
@@ -109,10 +165,22 @@ def lagrange_torques(twice_t: sp.Expr, v: sp.Expr) -> sp.Matrix:
 def velocity_coefficients(
     tau: sp.Matrix, h: sp.Matrix, g_terms: sp.Matrix
 ) -> tuple[sp.Matrix, sp.Matrix]:
-    """The course's B (4×4, centrifugal) and C (4×6, Coriolis) read off τ.
+    """Read the course's B and C off τ.
 
-    ``B[i, j]`` multiplies q̇_j² in τ_i; ``C[i, k]`` multiplies q̇_a q̇_b with
-    ``(a, b) = C_PAIRS[k]``.
+    Parameters
+    ----------
+    tau : sympy.Matrix, shape (4, 1)
+        Lagrange's τ.
+    h : sympy.Matrix, shape (4, 4)
+        The kinetic energy matrix.
+    g_terms : sympy.Matrix, shape (4, 1)
+        G.
+
+    Returns
+    -------
+    tuple of (sympy.Matrix, shape (4, 4), sympy.Matrix, shape (4, 6))
+        B (centrifugal): ``B[i, j]`` multiplies q̇_j² in τ_i; C (Coriolis): ``C[i, k]``
+        multiplies q̇_a q̇_b with ``(a, b) = C_PAIRS[k]``.
     """
     rest = (tau - h * s.qdd - g_terms).applyfunc(sp.expand)
     b = sp.zeros(4, 4)
@@ -132,10 +200,21 @@ def h_symbols() -> sp.Matrix:
 
 
 def course_form(h: sp.Matrix, b: sp.Matrix, c: sp.Matrix, g_terms: sp.Matrix) -> sp.Matrix:
-    """τ written as the course writes it: ``Σ_j H_ij q̈_j + B [q̇_j²] + C [q̇_i q̇_j] + G``,
-    with the non-zero entries of H kept as the symbols ``H_ij``, shape (4, 1).
+    """Write τ as the course writes it: ``Σ_j H_ij q̈_j + B [q̇_j²] + C [q̇_i q̇_j] + G``.
 
-    Substituting :func:`h_symbols` by H gives back Lagrange's τ.
+    Parameters
+    ----------
+    h : sympy.Matrix, shape (4, 4)
+        H; its non-zero entries are kept as the symbols ``H_ij`` (:func:`h_symbols`).
+    b, c : sympy.Matrix, shape (4, 4) and (4, 6)
+        B and C (:func:`velocity_coefficients`).
+    g_terms : sympy.Matrix, shape (4, 1)
+        G.
+
+    Returns
+    -------
+    sympy.Matrix, shape (4, 1)
+        τ; substituting :func:`h_symbols` by H gives back Lagrange's τ.
     """
     names = h_symbols()
     squares = s.qd.applyfunc(lambda x: x**2)

@@ -78,12 +78,25 @@ def _unwrap_theta4(theta4: float, previous: float) -> float:
 def cycle_waypoints(
     cycle: Cycle = ADEPT_CYCLE, params: Mapping[str, float] | None = None
 ) -> tuple[Waypoint, ...]:
-    """The seven poses of the Adept cycle and their joint values (one elbow throughout).
+    """Return the seven poses of the Adept cycle and their joint values (one elbow throughout).
 
-    P, P + lift, Q + lift, Q, Q + lift, P + lift, P (:class:`Cycle`), their joint values by
-    the inverse geometric model with ``params`` (overrides of the robot's parameters).
-    Raises ValueError, with the inverse geometric model's reason, if a pose is out of reach
-    or outside the chosen elbow's limits.
+    Parameters
+    ----------
+    cycle : Cycle
+        P, P + lift, Q + lift, Q, Q + lift, P + lift, P.
+    params : mapping or None
+        Overrides of :data:`models.derivation.robot.DEFAULT_PARAMS` (SI).
+
+    Returns
+    -------
+    tuple of 7 Waypoint
+        Each pose with its joint values by the inverse geometric model.
+
+    Raises
+    ------
+    ValueError
+        With the inverse geometric model's reason, if a pose is out of reach or outside
+        the chosen elbow's limits (a FieldError for a bad elbow, lift, across or direction).
     """
     elbow, lift, across, phi = cycle.elbow, cycle.lift, cycle.across, cycle.phi
     if elbow not in ELBOWS:

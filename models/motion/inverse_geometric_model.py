@@ -79,11 +79,22 @@ def _wrap_theta4(angle: float) -> float:
 def inverse_geometric_model(
     x: float, y: float, z: float, phi: float = 0.0, params: Mapping[str, float] | None = None
 ) -> IGMResult:
-    """Both elbow solutions reaching E = (x, y, z) (m, in R0) with gripper angle φ (rad).
+    """Return both elbow solutions reaching E = (x, y, z) with gripper angle φ.
 
-    The result lists each solution with the joints it puts outside the i600's
-    limits; ``reason`` says why no solution exists ("out of reach: …"), or why
-    none is within limits.
+    Parameters
+    ----------
+    x, y, z : float
+        The target E in R0 (m).
+    phi : float
+        The gripper's angle (rad).
+    params : mapping or None
+        Overrides of :data:`models.derivation.robot.DEFAULT_PARAMS` (SI).
+
+    Returns
+    -------
+    IGMResult
+        Each solution with the joints it puts outside the i600's limits; ``reason`` says
+        why no solution exists ("out of reach: …"), or why none is within limits.
     """
     for name, value in (("x", x), ("y", y), ("z", z), ("phi", phi)):
         if (

@@ -18,8 +18,20 @@ import numpy.typing as npt
 def planar_ellipse(
     j_r0: npt.ArrayLike,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """Semi-axes (m/rad, largest first) and their unit directions (columns) in R0's xy.
+    """Return the planar manipulability ellipse of E.
 
+    Parameters
+    ----------
+    j_r0 : array_like, shape (6, 4)
+        ⁰J at the pose.
+
+    Returns
+    -------
+    tuple of (ndarray, shape (2,), ndarray, shape (2, 2))
+        The semi-axes (m/rad, largest first) and their unit directions (columns) in R0's xy.
+
+    Examples
+    --------
     >>> axes, directions = planar_ellipse([[0, 0, 0, 0], [0.6, 0.275, 0, 0]] + [[0] * 4] * 4)
     >>> bool(axes[1] < 1e-12)
     True

@@ -261,10 +261,24 @@ class Trajectory:
 def sample_cycle(
     trajectory: Trajectory, t: npt.ArrayLike, wrap: bool = False
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The exact q, q̇, q̈ of ``trajectory`` at times ``t`` (shape S), each (*S, 4).
+    """Return the exact q, q̇, q̈ of ``trajectory`` at times ``t``.
 
-    Vectorised: each time is located in its segment by a binary search. At a
-    boundary both neighbouring segments give the same state (rest at a waypoint).
+    Each time is located in its segment by a binary search. At a boundary both
+    neighbouring segments give the same state (rest at a waypoint).
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        The planned cycle.
+    t : array_like, shape S
+        Times (s).
+    wrap : bool
+        Times beyond the cycle wrap around (else they are clipped to it).
+
+    Returns
+    -------
+    tuple of 3 ndarray, shape (*S, 4)
+        q, q̇, q̈.
     """
     tv = np.asarray(t, dtype=float)
     if not np.isfinite(tv).all():

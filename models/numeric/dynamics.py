@@ -44,10 +44,29 @@ def forward_dynamics(
     tau: Sequence[float] | npt.ArrayLike | None,
     params: Mapping[str, float] | None = None,
 ) -> FloatArray:
-    """q̈ (shape (4,), SI) under the efforts ``tau`` at the state (q, q̇).
+    """Return the joint accelerations under the efforts ``tau`` at the state (q, q̇).
 
-    ``qd`` and ``tau`` default to zero. Raises ``ValueError`` naming the argument for
-    a wrong shape, a non-number, NaN or inf, or a parameter out of its bounds.
+    Parameters
+    ----------
+    q : array_like, shape (4,)
+        θ1, θ2 (rad), d3 (m), θ4 (rad).
+    qd : array_like, shape (4,), or None
+        The joint velocities (SI); zero when None.
+    tau : array_like, shape (4,), or None
+        The efforts: N·m on the revolute joints, N on d3; zero when None.
+    params : mapping or None
+        Overrides of :data:`models.derivation.robot.DEFAULT_PARAMS` (SI).
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        q̈ = H⁻¹(τ − b) (SI).
+
+    Raises
+    ------
+    FieldError
+        Naming the argument, for a wrong shape, a non-number, NaN or inf, or a parameter
+        out of its bounds.
     """
     qv = _q(q)
     args = (*qv, *vector4(qd, "qd"), *vector4(tau, "tau"), *param_values(params))
@@ -60,7 +79,20 @@ def forward_dynamics_batch(
     Tau: npt.ArrayLike | None,
     params: Mapping[str, float] | None = None,
 ) -> FloatArray:
-    """q̈ over N states: ``Q``, ``Qd``, ``Tau`` of shape (N, 4) → (N, 4). No Python loop."""
+    """Return the joint accelerations over N states, with no Python loop.
+
+    Parameters
+    ----------
+    Q, Qd, Tau : array_like, shape (N, 4)
+        The states and efforts, as :func:`forward_dynamics` (``Qd`` and ``Tau`` zero when None).
+    params : mapping or None
+        Overrides of :data:`models.derivation.robot.DEFAULT_PARAMS` (SI).
+
+    Returns
+    -------
+    ndarray, shape (N, 4)
+        q̈ of each state.
+    """
     q_arr = matrix_n4(Q, "Q", None)
     n = q_arr.shape[0]
     qd_arr = matrix_n4(Qd, "Qd", n)
@@ -76,7 +108,20 @@ def mass_and_bias(
     qd: Sequence[float] | npt.ArrayLike | None = None,
     params: Mapping[str, float] | None = None,
 ) -> tuple[FloatArray, FloatArray]:
-    """(H (4, 4), b (4,)) with ``b = B [q̇²] + C [q̇ᵢq̇ⱼ] + G``, so that ``τ = H q̈ + b``."""
+    """Return the terms of ``τ = H q̈ + b`` at one state.
+
+    Parameters
+    ----------
+    q, qd : array_like, shape (4,)
+        The state (SI); ``qd`` zero when None.
+    params : mapping or None
+        Overrides of :data:`models.derivation.robot.DEFAULT_PARAMS` (SI).
+
+    Returns
+    -------
+    tuple of (ndarray, shape (4, 4), ndarray, shape (4,))
+        H, and ``b = B [q̇²] + C [q̇ᵢq̇ⱼ] + G``.
+    """
     flat = gen.mass_and_bias(*_q(q), *vector4(qd, "qd"), *param_values(params))
     return np.array(flat[:16]).reshape(4, 4), np.array(flat[16:])
 
@@ -84,7 +129,7 @@ def mass_and_bias(
 def mass_and_bias_batch(
     Q: npt.ArrayLike, Qd: npt.ArrayLike | None = None, params: Mapping[str, float] | None = None
 ) -> tuple[FloatArray, FloatArray]:
-    """(H (N, 4, 4), b (N, 4)) over N states. No Python loop."""
+    """Return H (N, 4, 4) and b (N, 4) over N states ``Q``, ``Qd`` (N, 4), with no Python loop."""
     q_arr = matrix_n4(Q, "Q", None)
     n = q_arr.shape[0]
     qd_arr = matrix_n4(Qd, "Qd", n)
@@ -96,10 +141,25 @@ def mass_and_bias_batch(
 def constrained_accelerations(
     h: FloatArray, b: FloatArray, tau: FloatArray, locked: Collection[int]
 ) -> tuple[FloatArray, FloatArray]:
-    """(q̈, λ) with the joints of ``locked`` held at rest by their stops.
+    """Return the accelerations with the joints of ``locked`` held at rest by their stops.
 
-    The free joints f obey ``H_ff q̈_f = (τ − b)_f`` (the locked ones have q̈ = 0);
-    ``λ = H q̈ + b − τ`` is the generalised force of the stops (zero on free joints).
+    The free joints f obey ``H_ff q̈_f = (τ − b)_f``; the locked ones have q̈ = 0.
+
+    Parameters
+    ----------
+    h : ndarray, shape (4, 4)
+        H at the state.
+    b : ndarray, shape (4,)
+        b at the state.
+    tau : ndarray, shape (4,)
+        The efforts.
+    locked : collection of int
+        The joints (0-based) resting on a stop.
+
+    Returns
+    -------
+    tuple of (ndarray, shape (4,), ndarray, shape (4,))
+        q̈, and ``λ = H q̈ + b − τ``, the generalised force of the stops (zero on free joints).
     """
     rhs = tau - b
     qdd = np.zeros(4)
@@ -112,12 +172,26 @@ def constrained_accelerations(
 
 
 def inelastic_impact(h: FloatArray, qd: FloatArray, locked: Collection[int]) -> FloatArray:
-    """q̇ just after a perfectly plastic impact that stops the joints of ``locked``.
+    """Return q̇ just after a perfectly plastic impact that stops the joints of ``locked``.
 
     The stops give an impulse ``p`` along the locked joints only, ``H Δq̇ = E p``, with
     ``q̇⁺_L = 0``: ``Δq̇ = H⁻¹E (Eᵀ H⁻¹ E)⁻¹ (−q̇⁻_L)``. The other joints keep the
     momentum the coupling (H₁₂, H₁₄…) leaves them; the kinetic energy lost is
     ``½ q̇⁻ᵀ H q̇⁻ − ½ q̇⁺ᵀ H q̇⁺ ≥ 0``.
+
+    Parameters
+    ----------
+    h : ndarray, shape (4, 4)
+        H at the impact.
+    qd : ndarray, shape (4,)
+        q̇ just before.
+    locked : collection of int
+        The joints (0-based) that hit a stop.
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        q̇⁺.
     """
     cols = sorted(locked)
     if not cols:

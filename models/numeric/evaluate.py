@@ -46,17 +46,17 @@ _NAMES: tuple[str, ...] = (
 
 
 def joints_outside_limits(q: Sequence[float]) -> list[str]:
-    """Names of the joints whose value lies outside the Cobra i600's range."""
+    """Return the names of the joints of ``q`` whose value lies outside the Cobra i600's range."""
     return [j.name for j, x in zip(JOINTS, q, strict=True) if not j.lower <= x <= j.upper]
 
 
 def joints_over_speed(qd: Sequence[float]) -> list[str]:
-    """Names of the joints whose speed exceeds the Cobra i600's maximum."""
+    """Return the names of the joints of ``qd`` whose speed exceeds the Cobra i600's maximum."""
     return [j.name for j, x in zip(JOINTS, qd, strict=True) if abs(x) > j.max_speed]
 
 
 def joint_names(mask: Sequence[bool] | npt.NDArray[np.bool_]) -> list[str]:
-    """The names of the joints flagged in one row of a (N, 4) mask of :func:`evaluate_batch`."""
+    """Return the joints flagged in one row of a (N, 4) mask of :func:`evaluate_batch`."""
     return [j.name for j, flagged in zip(JOINTS, mask, strict=True) if flagged]
 
 
@@ -167,14 +167,25 @@ def evaluate_batch(
     Qdd: npt.ArrayLike | None = None,
     params: Mapping[str, float] | None = None,
 ) -> dict[str, Any]:
-    """The fields of :func:`evaluate` over N configurations, leading axis N.
+    """Return the fields of :func:`evaluate` over N configurations, with no Python loop.
 
-    ``Q``, ``Qd``, ``Qdd`` have shape (N, 4); ``params`` is shared by all N.
-    The result's arrays have shape (N, …): ``A04`` (N, 4, 4), ``tau`` (N, 4)…;
-    ``singular`` is a bool array (N,); ``outside_limits`` and
-    ``over_speed_limits`` are bool arrays (N, 4), column j for the joint
-    ``models.derivation.symbols.JOINT_NAMES[j]`` (:func:`joint_names` turns a row into the
-    names :func:`evaluate` gives). No Python loop runs over the configurations.
+    Parameters
+    ----------
+    Q : array_like, shape (N, 4)
+        The joint values (SI).
+    Qd, Qdd : array_like, shape (N, 4), or None
+        The joint velocities and accelerations; zero when None.
+    params : mapping or None
+        Overrides of :data:`models.derivation.robot.DEFAULT_PARAMS` (SI).
+        Shared by all N.
+
+    Returns
+    -------
+    dict
+        Arrays of leading axis N: ``A04`` (N, 4, 4), ``tau`` (N, 4)…; ``singular`` a bool
+        array (N,); ``outside_limits`` and ``over_speed_limits`` bool arrays (N, 4), column
+        j for the joint ``models.derivation.symbols.JOINT_NAMES[j]`` (:func:`joint_names`
+        turns a row into the names :func:`evaluate` gives).
     """
     q_arr = matrix_n4(Q, "Q", None)
     n = q_arr.shape[0]

@@ -45,7 +45,25 @@ _FAST_SEQUENCES = (list, tuple)
 
 
 def vector4(value: Any, name: str) -> tuple[float, float, float, float]:
-    """Four finite reals (zeros for None), or ValueError naming the argument."""
+    """Check a joint vector.
+
+    Parameters
+    ----------
+    value : array_like or None
+        Four real numbers, e.g. [θ1, θ2, d3, θ4].
+    name : str
+        The argument's name, for the error.
+
+    Returns
+    -------
+    tuple of 4 floats
+        The values (zeros for None).
+
+    Raises
+    ------
+    FieldError
+        Naming ``name``, for a wrong shape, a non-number, NaN or inf.
+    """
     if value is None:
         return _ZEROS
     if type(value) is np.ndarray and value.shape == (4,) and value.dtype == np.float64:
@@ -130,7 +148,13 @@ def _out_of_bounds(spec: Parameter, f: float) -> str:
 
 
 def resolve_params(params: Mapping[str, Any] | None) -> dict[str, float]:
-    """The defaults of :data:`models.derivation.robot.DEFAULT_PARAMS` overridden by ``params``."""
+    """Return :data:`models.derivation.robot.DEFAULT_PARAMS` overridden by ``params``.
+
+    Raises
+    ------
+    FieldError
+        Naming ``params`` or ``params.<name>`` (see :func:`check_param`).
+    """
     if params is None:
         return dict(DEFAULT_PARAMS)
     if not isinstance(params, Mapping):
@@ -152,6 +176,18 @@ _VALIDATED_MAX = 512
 
 
 def param_values(params: Mapping[str, Any] | None) -> tuple[float, ...]:
+    """Return the parameters' values in :data:`PARAM_NAMES` order, as the generated code takes them.
+
+    Parameters
+    ----------
+    params : mapping or None
+        Overrides of the defaults (SI); a dict already seen is not validated again.
+
+    Returns
+    -------
+    tuple of float
+        Every parameter's value.
+    """
     if params is None:
         return _DEFAULT_PARAM_VALUES
     if type(params) is dict:
@@ -174,11 +210,32 @@ def param_values(params: Mapping[str, Any] | None) -> tuple[float, ...]:
 
 
 def missing(name: str) -> NoReturn:
-    """ValueError: the argument ``name`` (a joint vector) is required."""
+    """Raise a FieldError: the argument ``name`` (a joint vector) is required."""
     raise FieldError(name, f"{name}: required, 4 numbers [θ1, θ2, d3, θ4]")
 
 
 def matrix_n4(value: Any, name: str, n: int | None) -> npt.NDArray[np.float64]:
+    """Check an array of N joint vectors.
+
+    Parameters
+    ----------
+    value : array_like or None
+        Shape (N, 4), finite numbers.
+    name : str
+        The argument's name, for the error.
+    n : int or None
+        The number of rows required (that of ``Q``); with None, ``value`` is required.
+
+    Returns
+    -------
+    ndarray, shape (N, 4)
+        The values as floats (zeros when ``value`` is None and ``n`` is given).
+
+    Raises
+    ------
+    FieldError
+        Naming ``name``, for a wrong shape or dtype, a wrong row count, NaN or inf.
+    """
     if value is None:
         if n is None:
             raise FieldError(name, f"{name}: required, shape (N, 4)")
