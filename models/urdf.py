@@ -178,11 +178,9 @@ def _fixed(robot: ET.Element, name: str, parent: str, transform: Matrix4, commen
     ET.SubElement(joint, "child", link=name)
 
 
-def urdf_tree(params: Mapping[str, Any] | None = None, theta3: Any = 0) -> ET.Element:
-    """The ``<robot>`` element (see :func:`urdf`)."""
-    p = resolve_params(params)  # ValueError naming the parameter, as models.evaluate
-    rows = split_dh_rows(p, theta3)
-    robot = ET.Element("robot", name=ROBOT_NAME)
+def _header_comments(robot: ET.Element, p: Mapping[str, float]) -> None:
+    """What the file is, how its frames relate to the DH table, and which values are
+    illustrative, as comments at the top of ``robot``."""
     illustrative = ", ".join(
         f"{name} = {p[name]:g} {PARAMETERS[name].unit}"
         for name in PARAMETERS
@@ -205,6 +203,14 @@ def urdf_tree(params: Mapping[str, Any] | None = None, theta3: Any = 0) -> ET.El
         "not a rating. ",
     ):
         robot.append(ET.Comment(text))
+
+
+def urdf_tree(params: Mapping[str, Any] | None = None, theta3: Any = 0) -> ET.Element:
+    """Return the ``<robot>`` element (see :func:`urdf`)."""
+    p = resolve_params(params)  # FieldError naming the parameter, as models.evaluate
+    rows = split_dh_rows(p, theta3)
+    robot = ET.Element("robot", name=ROBOT_NAME)
+    _header_comments(robot, p)
     ET.SubElement(robot, "link", name="C0")
 
     lengths = {"m1": "lG1", "m2": "lG2"}

@@ -75,6 +75,36 @@ def _unwrap_theta4(theta4: float, previous: float) -> float:
     return best
 
 
+def _poses(cycle: Cycle) -> tuple[tuple[str, tuple[float, float, float]], ...]:
+    """The cycle's seven named positions of E (m), its elbow and distances checked."""
+    elbow, lift, across = cycle.elbow, cycle.lift, cycle.across
+    if elbow not in ELBOWS:
+        raise FieldError("elbow", f"elbow: expected one of {ELBOWS}, got {elbow!r}")
+    if not (math.isfinite(lift) and lift > 0):
+        raise FieldError("lift", f"lift: expected a positive distance (m), got {lift!r}")
+    if not (math.isfinite(across) and across > 0):
+        raise FieldError("across", f"across: expected a positive distance (m), got {across!r}")
+    px, py, pz = (float(v) for v in cycle.pick)
+    dx, dy = (float(v) for v in cycle.direction)
+    norm = math.hypot(dx, dy)
+    if not (math.isfinite(norm) and norm > 0):
+        raise FieldError(
+            "direction",
+            f"direction: expected a non-zero horizontal vector, got {cycle.direction!r}",
+        )
+    qx, qy = px + across * dx / norm, py + across * dy / norm
+    up = pz + lift
+    return (
+        ("pick", (px, py, pz)),
+        ("above pick", (px, py, up)),
+        ("above place", (qx, qy, up)),
+        ("place", (qx, qy, pz)),
+        ("above place", (qx, qy, up)),
+        ("above pick", (px, py, up)),
+        ("pick", (px, py, pz)),
+    )
+
+
 def cycle_waypoints(
     cycle: Cycle = ADEPT_CYCLE, params: Mapping[str, float] | None = None
 ) -> tuple[Waypoint, ...]:
@@ -98,32 +128,8 @@ def cycle_waypoints(
         With the inverse geometric model's reason, if a pose is out of reach or outside
         the chosen elbow's limits (a FieldError for a bad elbow, lift, across or direction).
     """
-    elbow, lift, across, phi = cycle.elbow, cycle.lift, cycle.across, cycle.phi
-    if elbow not in ELBOWS:
-        raise FieldError("elbow", f"elbow: expected one of {ELBOWS}, got {elbow!r}")
-    if not (math.isfinite(lift) and lift > 0):
-        raise FieldError("lift", f"lift: expected a positive distance (m), got {lift!r}")
-    if not (math.isfinite(across) and across > 0):
-        raise FieldError("across", f"across: expected a positive distance (m), got {across!r}")
-    px, py, pz = (float(v) for v in cycle.pick)
-    dx, dy = (float(v) for v in cycle.direction)
-    norm = math.hypot(dx, dy)
-    if not (math.isfinite(norm) and norm > 0):
-        raise FieldError(
-            "direction",
-            f"direction: expected a non-zero horizontal vector, got {cycle.direction!r}",
-        )
-    qx, qy = px + across * dx / norm, py + across * dy / norm
-    up = pz + lift
-    poses = (
-        ("pick", (px, py, pz)),
-        ("above pick", (px, py, up)),
-        ("above place", (qx, qy, up)),
-        ("place", (qx, qy, pz)),
-        ("above place", (qx, qy, up)),
-        ("above pick", (px, py, up)),
-        ("pick", (px, py, pz)),
-    )
+    elbow, phi = cycle.elbow, cycle.phi
+    poses = _poses(cycle)
     out: list[Waypoint] = []
     for name, pos in poses:
         result = inverse_geometric_model(*pos, phi, params)

@@ -76,6 +76,31 @@ def _wrap_theta4(angle: float) -> float:
     return math.remainder(angle, 2 * math.pi)
 
 
+def _out_of_reach(
+    target: tuple[float, float, float, float], r: float, a1: float, a2: float
+) -> IGMResult | None:
+    """The result for a target ``r`` (m) from the axis z0 that no elbow reaches, else None."""
+    outer, inner = a1 + a2, abs(a1 - a2)
+    tol = 1e-12
+    if r > outer + tol:
+        return IGMResult(
+            target,
+            reason=f"out of reach: {r * 1000:.1f} mm from the axis z0, "
+            f"beyond a1 + a2 = {outer * 1000:.1f} mm",
+            kind="beyond",
+            bound=outer,
+        )
+    if r < inner - tol:
+        return IGMResult(
+            target,
+            reason=f"out of reach: {r * 1000:.1f} mm from the axis z0, "
+            f"inside |a1 - a2| = {inner * 1000:.1f} mm",
+            kind="inside",
+            bound=inner,
+        )
+    return None
+
+
 def inverse_geometric_model(
     x: float, y: float, z: float, phi: float = 0.0, params: Mapping[str, float] | None = None
 ) -> IGMResult:
@@ -107,25 +132,9 @@ def inverse_geometric_model(
     a1, a2, d4 = p["a1"], p["a2"], p["d4"]
     target = (float(x), float(y), float(z), float(phi))
     r2 = x * x + y * y
-    r = math.sqrt(r2)
-    outer, inner = a1 + a2, abs(a1 - a2)
-    tol = 1e-12
-    if r > outer + tol:
-        return IGMResult(
-            target,
-            reason=f"out of reach: {r * 1000:.1f} mm from the axis z0, "
-            f"beyond a1 + a2 = {outer * 1000:.1f} mm",
-            kind="beyond",
-            bound=outer,
-        )
-    if r < inner - tol:
-        return IGMResult(
-            target,
-            reason=f"out of reach: {r * 1000:.1f} mm from the axis z0, "
-            f"inside |a1 - a2| = {inner * 1000:.1f} mm",
-            kind="inside",
-            bound=inner,
-        )
+    unreachable = _out_of_reach(target, math.sqrt(r2), a1, a2)
+    if unreachable is not None:
+        return unreachable
     c2 = max(-1.0, min(1.0, (r2 - a1 * a1 - a2 * a2) / (2 * a1 * a2)))
     d3 = d4 - z
     solutions = []

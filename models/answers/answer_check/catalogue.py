@@ -27,7 +27,7 @@ import sympy as sp
 
 from models.answers.questions import RESULT_QUESTIONS
 from models.derivation import symbols as s
-from models.derivation.derive import derive
+from models.derivation.derive import Derivation, derive
 from models.derivation.labels import LABELS, Label, entry
 from models.derivation.q3_dynamic_model import centres_of_gravity
 
@@ -193,6 +193,11 @@ def centre_velocities() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
 
 def _build() -> dict[str, Quantity]:
     d = derive()
+    out = [*_question_1b(d), *_questions_2a_2b(d), *_question_2c(d), *_question_3(d)]
+    return {q.id: q for q in out}
+
+
+def _question_1b(d: Derivation) -> list[Quantity]:
     out: list[Quantity] = []
     for k in range(4):
         out += _whole(f"A{k + 1}", "1b", LABELS[f"A{k + 1}"], d.A[k], f"A{k + 1}", simplest=True)
@@ -201,6 +206,11 @@ def _build() -> dict[str, Quantity]:
     out += _whole("A04", "1b", LABELS["A04"], d.A04, "A04", simplest=True)
     zero_q = {x: sp.S.Zero for x in s.q}
     out += _whole("A04_q0", "1b", LABELS["A04_at_q0"], d.A04.xreplace(zero_q), "A04_at_q0")
+    return out
+
+
+def _questions_2a_2b(d: Derivation) -> list[Quantity]:
+    out: list[Quantity] = []
     for name in ("omega_4", "v_E"):
         out += _whole(name, "2a", LABELS[name], getattr(d, name), name, simplest=True)
     out.append(
@@ -237,6 +247,11 @@ def _build() -> dict[str, Quantity]:
             confusions=(Confusion("other_shape", vector_shape, Label("J⃗", r"\vec{J}")),),
         )
     )
+    return out
+
+
+def _question_2c(d: Derivation) -> list[Quantity]:
+    out: list[Quantity] = []
     out += _whole("J_R2", "2c", LABELS["J_R2"], d.J_R2, "J_R2")
     det_r2, det_r0 = LABELS["det_J_R2"], LABELS["det_J_R0"]
     out.append(
@@ -266,6 +281,11 @@ def _build() -> dict[str, Quantity]:
             form="set",
         )
     )
+    return out
+
+
+def _question_3(d: Derivation) -> list[Quantity]:
+    out: list[Quantity] = []
     for i, velocity in enumerate(centre_velocities()):
         out += _whole(f"V_G{i + 1}", "3a", LABELS[f"V_G{i + 1}"], velocity, f"V_G{i + 1}")
     for i in range(4):
@@ -302,7 +322,7 @@ def _build() -> dict[str, Quantity]:
     names = course_names()
     for i in range(4):
         out.append(_quantity(f"tau{i + 1}", "3c", LABELS[f"tau{i + 1}"], d.tau[i], names=names))
-    return {q.id: q for q in out}
+    return out
 
 
 def quantities_by_question() -> dict[str, list[Quantity]]:
