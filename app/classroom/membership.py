@@ -110,11 +110,13 @@ class Classroom:
 
     # ---- membership ------------------------------------------------------------------------
     def join(self, member: Member) -> None:
+        """Add ``member``'s tab to the class (every tab is told)."""
         with self._lock:
             self.members[member.client_id] = member
         self._notify_all()
 
     def leave(self, client_id: int) -> None:
+        """Remove tab ``client_id``; follow-me ends when the last instructor leaves."""
         with self._lock:
             self.members.pop(client_id, None)
             was_instructor = client_id in self.instructors
@@ -125,10 +127,12 @@ class Classroom:
         self._notify_all()
 
     def student_count(self) -> int:
+        """Return how many tabs of the class are not an instructor's."""
         with self._lock:
             return sum(1 for cid in self.members if cid not in self.instructors)
 
     def is_instructor(self, member: Member) -> bool:
+        """Tell whether ``member`` leads the class."""
         with self._lock:
             return member.client_id in self.instructors
 
@@ -159,6 +163,7 @@ class Classroom:
         return result
 
     def logout(self, member: Member) -> None:
+        """``member`` is a student again; follow-me ends with the last instructor."""
         with self._lock:
             self.instructors.discard(member.client_id)
             if not self.instructors:
@@ -171,6 +176,7 @@ class Classroom:
 
     # ---- instructor actions -----------------------------------------------------------------
     def set_follow(self, member: Member, on: bool) -> None:
+        """Turn follow-me ``on`` or off (an instructor only); on, every student follows."""
         self._require(member)
         with self._lock:
             self.follow = on
@@ -193,6 +199,7 @@ class Classroom:
         self._ensure_thread()
 
     def reveal_all(self, member: Member, question: str) -> int:
+        """Reveal ``question``'s answer in every other tab (an instructor only); return how many."""
         self._require(member)
         targets = self._others(member)
         for m in targets:
@@ -200,6 +207,7 @@ class Classroom:
         return len(targets)
 
     def reset_all(self, member: Member) -> int:
+        """Reset every other tab (an instructor only); return how many."""
         self._require(member)
         targets = self._others(member)
         for m in targets:
@@ -345,6 +353,7 @@ class Classroom:
                 continue
 
     def stop(self) -> None:
+        """Stop the follow-me broadcast (the server stops)."""
         with self._wake:
             self._stopped = True
             self._wake.notify_all()
