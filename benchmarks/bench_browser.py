@@ -410,8 +410,10 @@ def server_side_compute(moves: int) -> dict[str, float]:
     if str(ROOT) not in sys.path:
         sys.path.insert(0, str(ROOT))
     from app.html import render
+    from app.html.live import live_html
     from app.values.panels import panel_values
     from app.values.state import StudentState
+    from models.answers.questions import PARTS
 
     state = StudentState()
     panel_values(state)  # the formulas and verdicts are computed once, then cached
@@ -421,8 +423,8 @@ def server_side_compute(moves: int) -> dict[str, float]:
         t0 = time.perf_counter()
         values = panel_values(state.with_(q=pose))
         render.status_html(values)
-        for qid in render.PARTS["1"]:  # the open part only, as the tab writes it
-            render.live_html(qid, values)
+        for qid in PARTS["1"]:  # the open part only, as the tab writes it
+            live_html(qid, values)
         times.append((time.perf_counter() - t0) * 1000)
     return summary(times)
 
