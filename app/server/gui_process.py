@@ -171,15 +171,7 @@ def _not_checked(status: str, lang: str) -> dict[str, Any]:
 
 
 def child_main(conn: Connection, config: GuiConfig) -> None:
-    """Run the GUI process: viser and the sessions, until told to stop or orphaned.
-
-    Parameters
-    ----------
-    conn : Connection
-        The pipe to the server's process (checks asked and answered, the stop).
-    config : GuiConfig
-        The relay's secret and the classroom's key and token.
-    """
+    """Run the GUI process (viser and the sessions) on ``conn`` until told to stop or orphaned."""
     # Ctrl-C in the terminal reaches the whole process group: the main process decides.
     # So does a service manager's SIGTERM; the main process stops this one through the pipe
     # (and if the main process is killed, the pipe closes and this one stops too).
@@ -230,18 +222,7 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
 
 # ---- the main process's side ---------------------------------------------------------------------
 def backoff(deaths_in_a_minute: int) -> float:
-    """Return the wait before the GUI process is started again.
-
-    Parameters
-    ----------
-    deaths_in_a_minute : int
-        How often it died in the last minute.
-
-    Returns
-    -------
-    float
-        Seconds to wait (0: at once), longer the more often it died.
-    """
+    """Return the wait (s) before the next restart after ``deaths_in_a_minute`` deaths."""
     over = deaths_in_a_minute - RESTARTS_PER_MINUTE
     return 0.0 if over <= 0 else min(MAX_BACKOFF_S, 2.0 ** (over - 1))
 

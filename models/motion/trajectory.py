@@ -261,24 +261,11 @@ class Trajectory:
 def sample_cycle(
     trajectory: Trajectory, t: npt.ArrayLike, wrap: bool = False
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Return the exact q, q̇, q̈ of ``trajectory`` at times ``t``.
+    """Return the exact q, q̇, q̈ of ``trajectory`` at times ``t`` (s, shape S), each (*S, 4).
 
-    Each time is located in its segment by a binary search. At a boundary both
-    neighbouring segments give the same state (rest at a waypoint).
-
-    Parameters
-    ----------
-    trajectory : Trajectory
-        The planned cycle.
-    t : array_like, shape S
-        Times (s).
-    wrap : bool
-        Times beyond the cycle wrap around (else they are clipped to it).
-
-    Returns
-    -------
-    tuple of 3 ndarray, shape (*S, 4)
-        q, q̇, q̈.
+    Each time is located in its segment by a binary search; at a boundary both neighbouring
+    segments give the same state (rest at a waypoint). With ``wrap``, times beyond the cycle
+    wrap around (else they are clipped to it).
     """
     tv = np.asarray(t, dtype=float)
     if not np.isfinite(tv).all():

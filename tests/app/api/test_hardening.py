@@ -12,8 +12,8 @@ from fastapi.testclient import TestClient
 from app.api.headers import KEY_CSP
 from app.api.main import create_app
 from app.requests import MAX_ERRORS, MAX_KEYS
+from app.server.page import attach_viser
 from app.server.relay import RelayPolicy
-from app.server.serve import attach_viser
 
 JSON = {"content-type": "application/json"}
 
