@@ -212,7 +212,7 @@ def submit_check(
 def _run_model_args(answer: Any) -> tuple[Any, Any, Any]:
     """``(tau, q, qd)`` of a run asked as a check, else ValueError naming ``answer``."""
     if not isinstance(answer, dict) or "tau" not in answer:
-        raise ValueError('answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"}')
+        raise FieldError("answer", 'answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"}')
     return answer["tau"], answer.get("q"), answer.get("qd")
 
 

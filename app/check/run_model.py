@@ -25,6 +25,7 @@ from content import require_lang
 from models.answers.notation import MAX_LENGTH
 from models.answers.notation_errors import NotationError
 from models.answers.student_model import DURATION_S
+from models.errors import FieldError
 
 #: The question and the pseudo-quantity through which the GUI process asks for a run (the
 #: same pipe as its checks).
@@ -39,13 +40,13 @@ def vector_or_error(value: Any, name: str, default: Sequence[float] | None) -> l
     if value is None:
         return None if default is None else list(default)
     if not isinstance(value, (list, tuple)) or len(value) != 4:
-        raise ValueError(f"{name}: expected 4 numbers [θ1, θ2, d3, θ4] (rad, rad, m, rad)")
+        raise FieldError(name, f"{name}: expected 4 numbers [θ1, θ2, d3, θ4] (rad, rad, m, rad)")
     out = []
     for i, x in enumerate(value):
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-            raise ValueError(f"{name}.{i}: expected a finite number")
+            raise FieldError(f"{name}.{i}", f"{name}.{i}: expected a finite number")
         if abs(x) > MAX_VALUE:
-            raise ValueError(f"{name}.{i}: at most {MAX_VALUE:g} in size")
+            raise FieldError(f"{name}.{i}", f"{name}.{i}: at most {MAX_VALUE:g} in size")
         out.append(float(x))
     return out
 
@@ -53,12 +54,12 @@ def vector_or_error(value: Any, name: str, default: Sequence[float] | None) -> l
 def texts_or_error(tau: Any) -> list[str]:
     """The four τ texts, else ValueError naming ``tau``."""
     if not isinstance(tau, (list, tuple)) or len(tau) != 4:
-        raise ValueError("tau: expected 4 texts τ1 … τ4")
+        raise FieldError("tau", "tau: expected 4 texts τ1 … τ4")
     for i, text in enumerate(tau):
         if not isinstance(text, str):
-            raise ValueError(f"tau.{i}: expected a text")
+            raise FieldError(f"tau.{i}", f"tau.{i}: expected a text")
         if len(text) > MAX_LENGTH:
-            raise ValueError(f"tau.{i}: at most {MAX_LENGTH} characters")
+            raise FieldError(f"tau.{i}", f"tau.{i}: at most {MAX_LENGTH} characters")
     return list(tau)
 
 

@@ -40,6 +40,7 @@ from models.answers.answer_check.catalogue import catalogue
 from models.answers.answer_check.exact import exact_zero
 from models.answers.notation_errors import NotationError
 from models.derivation import symbols as s
+from models.errors import FieldError
 from models.numeric.dynamics import mass_and_bias
 from models.numeric.evaluate import evaluate_batch
 from models.numeric.validate import param_values, resolve_params, vector4
@@ -120,7 +121,7 @@ def read_model(texts: Sequence[str]) -> StudentModel:
     text that is not one formula, ``not_affine`` for a τᵢ whose q̈ coefficient depends on q̈.
     """
     if len(texts) != 4:
-        raise ValueError(f"tau: expected 4 texts τ1 … τ4, got {len(texts)}")
+        raise FieldError("tau", f"tau: expected 4 texts τ1 … τ4, got {len(texts)}")
     # The names τ may use, with their derived values, from the catalogue (a check worker
     # is given it: it does not derive).
     names = catalogue()[TAUS[0]].names
