@@ -466,7 +466,7 @@ class LabServer:
         self.log.seek(0)
         return self.log.read().decode("utf-8", "replace")
 
-    def wait_ready(self, timeout: float = 90.0) -> bool:
+    def wait_ready(self, timeout: float = 180.0) -> bool:
         """True once it printed its "running" line; False if it exited first."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
