@@ -66,6 +66,27 @@ def wall(func, repeat: int = REPEAT) -> tuple[float, object]:
     return statistics.median(times), out
 
 
+def cpu_and_wall(func, repeat: int = 3) -> tuple[float, float, object]:
+    """Medians of (wall, process CPU) seconds: the CPU time is what a loaded machine changes
+    least (the wall time of a run waits for the other jobs on the shared cores)."""
+    walls, cpus, out = [], [], None
+    for _ in range(repeat):
+        start, cpu = time.perf_counter(), time.process_time()
+        out = func()
+        cpus.append(time.process_time() - cpu)
+        walls.append(time.perf_counter() - start)
+    return statistics.median(walls), statistics.median(cpus), out
+
+
+def completed(result: object) -> str:
+    """Whether the run reached its end (a budget or a divergence stops it early)."""
+    integration = result.get("integration", {}) if isinstance(result, dict) else {}
+    if integration.get("completed", True):
+        return "completed"
+    stopped = integration.get("stopped") or {}
+    return f"stopped ({stopped.get('reason', '?')}) at t = {integration.get('t_reached')}"
+
+
 def main() -> None:
     results: dict[str, object] = {}
     machine = {
@@ -164,13 +185,17 @@ def main() -> None:
             [0.0, 1.5, 0.1, 0.0], (0.0, 0.01, 0.0, 0.0), 10.0
         ),
     }
-    ten = {}
+    ten, ten_cpu = {}, {}
     for name, func in runs.items():
-        seconds, _ = wall(func, repeat=3)
-        ten[name] = seconds
+        seconds, cpu, out = cpu_and_wall(func)
+        ten[name], ten_cpu[name] = seconds, cpu
         verdict = "met" if seconds < TARGET_TEN_SECONDS else "NOT met"
-        print(f"{name:>55}: {seconds:.3f} s (target < {TARGET_TEN_SECONDS} s: {verdict})")
+        print(
+            f"{name:>55}: {seconds:.3f} s (target < {TARGET_TEN_SECONDS} s: {verdict}); "
+            f"CPU {cpu:.3f} s, {completed(out)}"
+        )
     results["ten_seconds_s"] = ten
+    results["ten_seconds_cpu_s"] = ten_cpu
     print()
     print(json.dumps(results, sort_keys=True))
 

@@ -64,23 +64,26 @@ def request(url: str, body: dict[str, Any] | None = None, timeout: float = 60.0)
         return 0, None
 
 
-def one_run(cold: bool) -> dict[str, Any]:
-    port = free_port()
-    base = f"http://127.0.0.1:{port}"
-    env = {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONPATH": str(ROOT)}
-    tmp = tempfile.TemporaryDirectory() if cold else None
-    if tmp is not None:
-        env["XDG_CACHE_HOME"] = tmp.name
-    started = time.perf_counter()
-    proc = subprocess.Popen(
+def start_app(port: int, env: dict[str, str] | None = None, output: Any = subprocess.PIPE):
+    """This checkout's ``python -m app.cli --port PORT`` (its code, whatever is installed),
+    standard error with standard output into ``output``."""
+    return subprocess.Popen(
         [sys.executable, "-m", "app.cli", "--port", str(port)],
         cwd=ROOT,
-        env=env,
-        stdout=subprocess.PIPE,
+        env={**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONPATH": str(ROOT), **(env or {})},
+        stdout=output,
         stderr=subprocess.STDOUT,
         stdin=subprocess.DEVNULL,
         text=True,
     )
+
+
+def one_run(cold: bool) -> dict[str, Any]:
+    port = free_port()
+    base = f"http://127.0.0.1:{port}"
+    tmp = tempfile.TemporaryDirectory() if cold else None
+    started = time.perf_counter()
+    proc = start_app(port, {"XDG_CACHE_HOME": tmp.name} if tmp is not None else None)
     lines: queue.Queue[tuple[float, str]] = queue.Queue()
 
     def read() -> None:
