@@ -22,6 +22,8 @@ Prints readable lines, then one JSON line. Not collected by pytest (outside its
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import math
 import os
@@ -76,7 +78,7 @@ def server_cases() -> list[tuple[str, dict[str, Any], str]]:
         ),
         (
             "6×4 J_R0, text",
-            {"question": "2c", "quantity": "J_R0", "answer": as_text(J_R0)},
+            {"question": "2b", "quantity": "J_R0", "answer": as_text(J_R0)},
             "right",
         ),
         (
@@ -129,6 +131,18 @@ def through_server(requests: int) -> dict[str, Any]:
     return out
 
 
+def timed(func: Any, n: int) -> dict[str, Any]:
+    """Wall and CPU (this thread's) time of ``n`` calls ``func(i)``, ms per call: the CPU time
+    is what a loaded machine changes least."""
+    walls, cpus = [], []
+    for i in range(n):
+        t0, c0 = time.perf_counter(), time.thread_time()
+        func(i)
+        cpus.append((time.thread_time() - c0) * 1000)
+        walls.append((time.perf_counter() - t0) * 1000)
+    return {**summary(walls), "cpu": summary(cpus)}
+
+
 def dh_in_process(moves: int) -> dict[str, Any]:
     import viser
 
@@ -138,36 +152,53 @@ def dh_in_process(moves: int) -> dict[str, Any]:
 
     cells = printed_cells()
     verdict = check(cells)  # warm-up: the conventions' product and the samples are built once
-    judged = []
-    for _ in range(24):
-        t0 = time.perf_counter()
-        verdict = check(cells)
-        judged.append((time.perf_counter() - t0) * 1000)
-    server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
+    judged = timed(lambda _i: check(cells), 24)
+    table = read_table(cells)
+
+    def pose(i: int) -> tuple[float, float, float, float]:
+        return (math.radians(0.5 * (i + 1)), 0.0, 0.05, 0.0)
+
+    frames = timed(lambda i: student_frames(table, pose(i)), moves)
+    with contextlib.redirect_stdout(io.StringIO()):  # viser's banner
+        server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
     try:
         ghosts = GhostFrames(server.scene).build()
-        table = read_table(cells)
         broken: list[str | None] = [None] * 4
         ghosts.show(list(student_frames(table, (0.0, 0.0, 0.0, 0.0))), broken)
-        per_move = []
-        for i in range(moves):
-            pose = (math.radians(0.5 * (i + 1)), 0.0, 0.05, 0.0)
-            t0 = time.perf_counter()
-            ghosts.show(list(student_frames(table, pose)), broken)
-            per_move.append((time.perf_counter() - t0) * 1000)
+        drawn = timed(lambda i: ghosts.show(list(student_frames(table, pose(i))), broken), moves)
     finally:
-        server.stop()
+        with contextlib.redirect_stdout(io.StringIO()):
+            server.stop()
     return {
         "verdict": verdict.verdict,
-        "judge": summary(judged),
-        "ghost_frames_per_move": summary(per_move),
+        "judge": judged,
+        "student_frames_per_move": frames,
+        "ghost_frames_per_move": drawn,
     }
 
 
-def panel_values_per_pose(moves: int) -> dict[str, float]:
-    from benchmarks.bench_browser import server_side_compute
+def panel_values_per_pose(moves: int) -> dict[str, Any]:
+    """The panel values of one pose and the HTML a move writes (status, the open part's
+    live blocks), as ``benchmarks.bench_browser.server_side_compute`` times them."""
+    from app.html import render
+    from app.values.panels import panel_values
+    from app.values.state import StudentState
 
-    return server_side_compute(moves)
+    state = StudentState()
+    panel_values(state)  # the formulas and verdicts are computed once, then cached
+
+    def move(i: int) -> None:
+        values = panel_values(state.with_(q=(math.radians(0.5 * (i + 1)), 0.0, 0.0, 0.0)))
+        render.status_html(values)
+        for qid in render.PARTS["1"]:
+            render.live_html(qid, values)
+
+    return {
+        "values": timed(
+            lambda i: panel_values(state.with_(q=(math.radians(0.5 * (i + 1)), 0, 0, 0))), moves
+        ),
+        "values_and_html": timed(move, moves),
+    }
 
 
 def main() -> None:
@@ -190,20 +221,19 @@ def main() -> None:
     print("\n== in this process")
     dh = dh_in_process(60)
     results["dh"] = dh
-    j, g = dh["judge"], dh["ghost_frames_per_move"]
-    print(
-        f"  DH table judged ({dh['verdict']}): median {j['median_ms']:.1f} ms, max "
-        f"{j['max_ms']:.1f} ms (n {j['n']})"
-    )
-    print(
-        f"  ghost frames per slider move: median {g['median_ms']:.2f} ms, max {g['max_ms']:.2f} ms"
-    )
     panels = panel_values_per_pose(60)
     results["panel_values_per_pose"] = panels
-    print(
-        f"  panel values of one pose (status, readout, live MathML of part 1): median "
-        f"{panels['median_ms']:.2f} ms, p95 {panels['p95_ms']:.2f} ms"
-    )
+    for name, r in (
+        (f"DH table judged ({dh['verdict']})", dh["judge"]),
+        ("student's frames R1′…R4′ at a move", dh["student_frames_per_move"]),
+        ("the same, placed in a viser scene", dh["ghost_frames_per_move"]),
+        ("panel values of a pose", panels["values"]),
+        ("the same + status and part 1's HTML", panels["values_and_html"]),
+    ):
+        print(
+            f"  {name:<38} median {r['median_ms']:6.2f} ms (CPU {r['cpu']['median_ms']:.2f}), "
+            f"max {r['max_ms']:.2f} ms, n {r['n']}"
+        )
     results["load_average_end"] = os.getloadavg()
     print(f"\nload average at the end {results['load_average_end'][0]:.1f}")
     print(json.dumps(results, sort_keys=True, default=str))
