@@ -20,10 +20,21 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from fastapi.testclient import TestClient
 
+from app import check
 from app.api.main import create_app
 from app.requests import MAX_DURATION, MAX_SAMPLES
+from app.server import readiness
 
 client = TestClient(create_app(), raise_server_exceptions=False)
+
+
+def warm_up() -> float:
+    """Seconds until the app is warm: the derivation and the worker processes that run the
+    simulations (started by the first request otherwise, whose time they would be)."""
+    start = time.perf_counter()
+    if not readiness.current().wait(check.STARTUP_TIMEOUT_S) or not check.pool().wait_ready():
+        raise RuntimeError("the app did not warm up")
+    return time.perf_counter() - start
 
 
 def corners() -> list[dict[str, Any]]:
@@ -117,6 +128,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--random", type=int, default=20, help="random bodies after the grid")
     args = parser.parse_args()
+    print(f"warm-up (derivation, worker processes): {warm_up():.1f} s", flush=True)
     rows = []
     for name, group in (("grid", corners()), ("random", random_bodies(args.random))):
         for body in group:
