@@ -187,16 +187,18 @@ def panel_values_per_pose(moves: int) -> dict[str, Any]:
     state = StudentState()
     panel_values(state)  # the formulas and verdicts are computed once, then cached
 
+    def pose(i: int, offset: float) -> tuple[float, float, float, float]:
+        # Poses never timed before: the values of a pose are cached.
+        return (math.radians(0.5 * (i + 1) + offset), 0.0, 0.0, 0.0)
+
     def move(i: int) -> None:
-        values = panel_values(state.with_(q=(math.radians(0.5 * (i + 1)), 0.0, 0.0, 0.0)))
+        values = panel_values(state.with_(q=pose(i, 0.25)))
         render.status_html(values)
         for qid in render.PARTS["1"]:
             render.live_html(qid, values)
 
     return {
-        "values": timed(
-            lambda i: panel_values(state.with_(q=(math.radians(0.5 * (i + 1)), 0, 0, 0))), moves
-        ),
+        "values": timed(lambda i: panel_values(state.with_(q=pose(i, 0.0))), moves),
         "values_and_html": timed(move, moves),
     }
 
