@@ -181,8 +181,10 @@ def panel_values_per_pose(moves: int) -> dict[str, Any]:
     """The panel values of one pose and the HTML a move writes (status, the open part's
     live blocks), as ``benchmarks.bench_browser.server_side_compute`` times them."""
     from app.html import render
+    from app.html.live import live_html
     from app.values.panels import panel_values
     from app.values.state import StudentState
+    from models.answers.questions import PARTS
 
     state = StudentState()
     panel_values(state)  # the formulas and verdicts are computed once, then cached
@@ -194,8 +196,8 @@ def panel_values_per_pose(moves: int) -> dict[str, Any]:
     def move(i: int) -> None:
         values = panel_values(state.with_(q=pose(i, 0.25)))
         render.status_html(values)
-        for qid in render.PARTS["1"]:
-            render.live_html(qid, values)
+        for qid in PARTS["1"]:
+            live_html(qid, values)
 
     return {
         "values": timed(lambda i: panel_values(state.with_(q=pose(i, 0.0))), moves),
