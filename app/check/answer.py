@@ -150,12 +150,12 @@ def check_answer(
 
     The quantity "dh_table" (question 1a) takes a table, not a formula: it is answered by
     :func:`app.check.dh.check_dh_table` (frames at q = 0). The pseudo-quantity "run_model"
-    (3c) takes ``{"tau": [4 texts], "q", "qd"}`` and is answered by
+    (3c) takes ``{"tau": [4 texts], "q", "qd"}`` (or ``"B"`` and ``"C"`` for τ) and is answered by
     :func:`app.check.run_model.run_model` (the GUI asks for a run as it asks for a check).
     """
     if quantity == run_model.QUANTITY:
-        tau, q, qd = _run_model_args(answer)
-        return run_model.run_model(tau, q, qd, lang, client)
+        tau, q, qd, coefficients = _run_model_args(answer)
+        return run_model.run_model(tau, q, qd, lang, client, coefficients)
     if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
         if question not in (None, dh.QUESTION):
             raise FieldError(
@@ -181,8 +181,8 @@ def submit_check(
     thread once it is answered ("busy" at once when the client is over its share). Raises
     ValueError at once, as :func:`check_answer` does."""
     if quantity == run_model.QUANTITY:
-        tau, q, qd = _run_model_args(answer)
-        run_model.submit_run_model(tau, q, qd, lang, client, on_done)
+        tau, q, qd, coefficients = _run_model_args(answer)
+        run_model.submit_run_model(tau, q, qd, lang, client, on_done, coefficients)
         return
     if quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
         if question not in (None, dh.QUESTION):
@@ -209,11 +209,16 @@ def submit_check(
     )
 
 
-def _run_model_args(answer: Any) -> tuple[Any, Any, Any]:
-    """``(tau, q, qd)`` of a run asked as a check, else ValueError naming ``answer``."""
-    if not isinstance(answer, dict) or "tau" not in answer:
-        raise FieldError("answer", 'answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"}')
-    return answer["tau"], answer.get("q"), answer.get("qd")
+def _run_model_args(answer: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
+    """``(tau, q, qd, {"B", "C", "H"})`` of a run asked as a check, else FieldError naming
+    ``answer``."""
+    if not isinstance(answer, dict) or not ("tau" in answer or "B" in answer):
+        raise FieldError(
+            "answer",
+            'answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"} or {"B", "C", "q", "qd"}',
+        )
+    coefficients = {k: answer[k] for k in ("B", "C") if k in answer}
+    return answer.get("tau"), answer.get("q"), answer.get("qd"), coefficients
 
 
 def _prepare(

@@ -14,7 +14,7 @@ from __future__ import annotations
 import html
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from app.check import texts
@@ -24,6 +24,7 @@ from app.i18n import table
 from content import require_lang
 from models.answers.notation import MAX_LENGTH
 from models.answers.notation_errors import NotationError
+from models.answers.notation_matrix import MAX_COLUMNS, MAX_ROWS
 from models.answers.student_model import DURATION_S
 from models.errors import FieldError
 
@@ -63,22 +64,68 @@ def texts_or_error(tau: Any) -> list[str]:
     return list(tau)
 
 
-def _prepare(tau: Any, q: Any, qd: Any, lang: str) -> tuple[list[str], list[float], Any]:
+def matrix_or_error(value: Any, name: str) -> str | list[list[str]]:
+    """One of B and C as the checker takes a whole (a text, or rows of texts), else
+    ValueError naming ``name`` (its size is the worker's to judge, with a sentence)."""
+    if isinstance(value, str):
+        if len(value) > MAX_LENGTH:
+            raise ValueError(f"{name}: at most {MAX_LENGTH} characters")
+        return value
+    if not isinstance(value, (list, tuple)) or not 0 < len(value) <= MAX_ROWS:
+        raise ValueError(f"{name}: expected a text or 1 to {MAX_ROWS} rows of texts")
+    rows = []
+    for i, row in enumerate(value):
+        if not isinstance(row, (list, tuple)) or not 0 < len(row) <= MAX_COLUMNS:
+            raise ValueError(f"{name}.{i}: expected a row of 1 to {MAX_COLUMNS} texts")
+        ok = [e for e in row if isinstance(e, str) and len(e) <= MAX_LENGTH]
+        if len(ok) != len(row):
+            raise ValueError(f"{name}.{i}: expected texts of at most {MAX_LENGTH} characters")
+        rows.append(list(row))
+    return rows
+
+
+def given_or_error(tau: Any, coefficients: Mapping[str, Any] | None) -> Any:
+    """Exactly one of the two forms: the four τ texts, or ``{"B": …, "C": …}``; else
+    ValueError naming the field."""
+    given = {k: v for k, v in (coefficients or {}).items() if v is not None}
+    if tau is not None and given:
+        raise ValueError("tau: give either tau (τ1 … τ4) or B and C, not both")
+    if tau is not None:
+        return texts_or_error(tau)
+    if not given:
+        raise ValueError("tau: give tau (τ1 … τ4), or B and C")
+    for name in ("B", "C"):
+        if name not in given:
+            raise ValueError(f"{name}: B and C go together (b = B [q̇²] + C [q̇q̇])")
+    return {name: matrix_or_error(given[name], name) for name in ("B", "C")}
+
+
+def _prepare(
+    tau: Any, q: Any, qd: Any, lang: str, coefficients: Mapping[str, Any] | None
+) -> tuple[Any, list[float], Any]:
     require_lang(lang)
+    given = given_or_error(tau, coefficients)
     q_ok = vector_or_error(q, "q", (0.0, 0.0, 0.0, 0.0))
     assert q_ok is not None
-    return texts_or_error(tau), q_ok, vector_or_error(qd, "qd", None)
+    return given, q_ok, vector_or_error(qd, "qd", None)
 
 
 def run_model(
-    tau: Any, q: Any = None, qd: Any = None, lang: str = "fr", client: str | None = None
+    tau: Any,
+    q: Any = None,
+    qd: Any = None,
+    lang: str = "fr",
+    client: str | None = None,
+    coefficients: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Run the student's τ₁…τ₄ (four texts) from (q, q̇) beside the true model, in a worker
-    for ``client``'s share; the answer as :func:`response` says. ValueError (naming the
-    field) for a request that is not 4 texts, or a q or q̇ that is not 4 finite numbers."""
-    texts_, q_, qd_ = _prepare(tau, q, qd, lang)
+    """Run the student's τ₁…τ₄ (four texts), or their B and C (``coefficients``: ``{"B": …,
+    "C": …}``, each a whole matrix's text or rows of texts, with the true H), from (q, q̇)
+    beside the true model, in a worker for ``client``'s share; the answer as
+    :func:`response` says. ValueError (naming the field) for a request that is not exactly
+    one of the two forms, or a q or q̇ that is not 4 finite numbers."""
+    given, q_, qd_ = _prepare(tau, q, qd, lang, coefficients)
     started = time.perf_counter()
-    outcome = pool().call(JOB, (texts_, q_, qd_), TIMEOUT_S, client)
+    outcome = pool().call(JOB, (given, q_, qd_), TIMEOUT_S, client)
     return response(outcome, lang, started)
 
 
@@ -89,14 +136,15 @@ def submit_run_model(
     lang: str,
     client: str | None,
     on_done: Callable[[dict[str, Any]], None],
+    coefficients: Mapping[str, Any] | None = None,
 ) -> None:
     """:func:`run_model` without waiting: ``on_done(answer)`` from a pool thread. Raises
     ValueError at once, as :func:`run_model` does."""
-    texts_, q_, qd_ = _prepare(tau, q, qd, lang)
+    given, q_, qd_ = _prepare(tau, q, qd, lang, coefficients)
     started = time.perf_counter()
     pool().submit(
         JOB,
-        (texts_, q_, qd_),
+        (given, q_, qd_),
         TIMEOUT_S,
         client,
         on_done=lambda outcome: on_done(response(outcome, lang, started)),
@@ -222,20 +270,13 @@ def _invalid(out: dict[str, Any], error: dict[str, Any], lang: str) -> dict[str,
     w = table("run_model", lang)
     kind = str(error.get("kind", "unreadable"))
     row = error.get("row")
+    matrix = error.get("matrix")
+    if matrix in ("B", "C"):
+        return _invalid_matrix(out, error, str(matrix), w, lang)
     field = "tau" if row is None else f"tau.{int(row)}"
     number = "" if row is None else str(int(row) + 1)
     if kind == "unreadable":
-        inner = error.get("notation") or {}
-        inner_kind = str(inner.get("kind", "not_text"))
-        if inner_kind not in texts.error_kinds():
-            inner_kind = "not_text"
-        data = {str(k): str(v) for k, v in (inner.get("data") or {}).items()}
-        sentence = texts.error_sentence(inner_kind, data, lang)["text"]  # escaped
-        message = _escaped(w["unreadable"].format(row=number, sentence="\0")).replace(
-            "\0", sentence
-        )
-        plain = NotationError(inner_kind, **data).message(lang)
-        api_message = w["unreadable"].format(row=number, sentence=plain)
+        message, api_message = _unreadable(error, w["unreadable"], {"row": number}, lang)
     else:
         key = kind if kind in ("not_affine", "vector", "singular", "too_complex") else "vector"
         plain = w[key].format(row=number)
@@ -244,5 +285,54 @@ def _invalid(out: dict[str, Any], error: dict[str, Any], lang: str) -> dict[str,
         status="invalid",
         message=message,
         error={"kind": kind, "field": field, "message": api_message},
+    )
+    return out
+
+
+def _unreadable(
+    error: dict[str, Any], template: str, values: dict[str, str], lang: str
+) -> tuple[str, str]:
+    """The reader's sentence inside ``template`` (its ``{sentence}``): escaped, and plain."""
+    inner = error.get("notation") or {}
+    inner_kind = str(inner.get("kind", "not_text"))
+    if inner_kind not in texts.error_kinds():
+        inner_kind = "not_text"
+    data = {str(k): str(v) for k, v in (inner.get("data") or {}).items()}
+    sentence = texts.error_sentence(inner_kind, data, lang)["text"]  # escaped
+    message = _escaped(template.format(**values, sentence="\0")).replace("\0", sentence)
+    plain = NotationError(inner_kind, **data).message(lang)
+    return message, template.format(**values, sentence=plain)
+
+
+def _invalid_matrix(
+    out: dict[str, Any], error: dict[str, Any], matrix: str, w: dict[str, str], lang: str
+) -> dict[str, Any]:
+    """A B or C that cannot make a model: the field is ``B``, or ``B.i.j`` for an entry."""
+    kind = str(error.get("kind", "unreadable"))
+    entry = error.get("entry")
+    field = matrix if entry is None else f"{matrix}.{int(entry[0])}.{int(entry[1])}"
+    label = str(error.get("label") or matrix)
+    if kind == "unreadable":
+        message, plain = _unreadable(error, w["unreadable_entry"], {"label": label}, lang)
+    elif kind == "wrong_shape":
+        rows, cols = error.get("shape") or (0, 0)
+        got_rows, lengths = error.get("got") or (0, [])
+        plain = w["wrong_shape"].format(
+            matrix=matrix,
+            rows=rows,
+            cols=cols,
+            products=w[f"products_{matrix}"],
+            got_rows=got_rows,
+            got_cols=", ".join(str(n) for n in dict.fromkeys(lengths)),
+        )
+        message = _escaped(plain)
+    else:
+        key = kind if kind in ("acceleration", "too_complex") else "entry_vector"
+        plain = w[key].format(label=label)
+        message = _escaped(plain)
+    out.update(
+        status="invalid",
+        message=message,
+        error={"kind": kind, "field": field, "message": plain},
     )
     return out

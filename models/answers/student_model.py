@@ -38,6 +38,7 @@ import sympy as sp
 from models.answers import notation
 from models.answers.answer_check.catalogue import catalogue
 from models.answers.answer_check.exact import exact_zero
+from models.answers.answer_check.whole import WholeAnswer, entry_texts
 from models.answers.notation_errors import NotationError
 from models.derivation import symbols as s
 from models.errors import FieldError
@@ -78,15 +79,36 @@ TAUS = ("tau1", "tau2", "tau3", "tau4")
 
 
 class ModelError(Exception):
-    """A τ that cannot make a model: ``kind`` (``unreadable``, ``vector``, ``not_affine``,
-    ``singular``), ``row`` (0-based: τ₁ is 0; None for the whole H) and, for ``unreadable``,
-    the reader's :class:`NotationError`."""
+    """A τ (or a B or C) that cannot make a model: ``kind`` (``unreadable``, ``vector``,
+    ``not_affine``, ``singular``; for B and C also ``wrong_shape`` and ``acceleration``),
+    ``row`` (0-based: τ₁ is 0; None for the whole H) and, for ``unreadable``, the reader's
+    :class:`NotationError`.
 
-    def __init__(self, kind: str, row: int | None, notation_error: NotationError | None = None):
-        super().__init__(f"{kind} (tau{'' if row is None else row + 1})")
+    An error of B or C names the ``matrix`` ("B" or "C"), the ``entry`` (0-based row and
+    column, None for the whole) and, for ``wrong_shape``, ``shape`` (the expected rows and
+    columns) and ``got`` (the rows given and each row's length).
+    """
+
+    def __init__(
+        self,
+        kind: str,
+        row: int | None,
+        notation_error: NotationError | None = None,
+        *,
+        matrix: str | None = None,
+        entry: tuple[int, int] | None = None,
+        shape: tuple[int, int] | None = None,
+        got: tuple[int, tuple[int, ...]] | None = None,
+    ):
+        where = matrix if matrix is not None else f"tau{'' if row is None else row + 1}"
+        super().__init__(f"{kind} ({where}{'' if entry is None else list(entry)})")
         self.kind = kind
         self.row = row
         self.notation_error = notation_error
+        self.matrix = matrix
+        self.entry = entry
+        self.shape = shape
+        self.got = got
 
 
 @dataclass(frozen=True)
@@ -137,6 +159,76 @@ def read_model(texts: Sequence[str]) -> StudentModel:
         tau.append(reading.value)
         notes |= reading.notes
     return _split(tau, frozenset(notes))
+
+
+#: The course's velocity matrices of 3(c) and their sizes: ``B`` (4×4) multiplies the squared
+#: velocities [q̇ⱼ²], ``C`` (4×6) the products [q̇ₐq̇_b] in the order of
+#: :data:`models.derivation.symbols.C_PAIRS` (12, 13, 14, 23, 24, 34).
+COEFFICIENTS: dict[str, tuple[int, int]] = {"B": (4, 4), "C": (4, len(s.C_PAIRS))}
+
+
+def velocity_products() -> dict[str, sp.Matrix]:
+    """The columns B and C multiply: [q̇ⱼ²] and [q̇ₐq̇_b]."""
+    return {
+        "B": sp.Matrix([x**2 for x in s.qd]),
+        "C": sp.Matrix([s.qd[a - 1] * s.qd[b - 1] for a, b in s.C_PAIRS]),
+    }
+
+
+def coefficient_model(b: sp.Matrix, c: sp.Matrix) -> StudentModel:
+    """The model of a student's B and C with the **true H** (3(a)'s, from the catalogue):
+    ``b = B [q̇ⱼ²] + C [q̇ₐq̇_b]`` (g = 0: no G)."""
+    h = sp.Matrix(4, 4, lambda i, j: catalogue()[f"H[{i},{j}]"].expr)
+    products = velocity_products()
+    bias = (b * products["B"] + c * products["C"]).xreplace({s.g: sp.S.Zero})
+    return StudentModel(h, sp.Matrix(bias), (), frozenset())
+
+
+def _read_coefficients(name: str, answer: WholeAnswer) -> tuple[sp.Matrix, frozenset[str]]:
+    """One of B and C (a whole text or a grid of texts) read entry by entry."""
+    rows, cols = COEFFICIENTS[name]
+    try:
+        texts = entry_texts(answer)
+    except NotationError as exc:
+        raise ModelError("unreadable", None, exc, matrix=name) from None
+    lengths = tuple(len(r) for r in texts)
+    if len(texts) != rows or set(lengths) != {cols}:
+        raise ModelError(
+            "wrong_shape", None, matrix=name, shape=(rows, cols), got=(len(texts), lengths)
+        )
+    values: list[list[sp.Expr]] = []
+    notes: set[str] = set()
+    for i, row in enumerate(texts):
+        values.append([])
+        for j, text in enumerate(row):
+            where = (i, j)
+            try:
+                reading = notation.read(text, catalogue()[f"{name}[{i},{j}]"].names)
+            except NotationError as exc:
+                raise ModelError("unreadable", None, exc, matrix=name, entry=where) from None
+            value = reading.value
+            if not isinstance(value, sp.Expr) or isinstance(value, sp.MatrixBase):
+                raise ModelError("vector", None, matrix=name, entry=where)
+            if value.has(*s.qdd):
+                raise ModelError("acceleration", None, matrix=name, entry=where)
+            values[-1].append(value)
+            notes |= reading.notes
+    return sp.Matrix(values), frozenset(notes)
+
+
+def read_coefficients(b: WholeAnswer, c: WholeAnswer) -> StudentModel:
+    """The model of a student's B (4×4, of [q̇ⱼ²]) and C (4×6, of [q̇ₐq̇_b]), each a whole
+    matrix as the checker reads one (a text: rows by ``;`` or new lines, entries by ``&``
+    or a comma and a space, or LaTeX ``bmatrix``; or a grid of texts), with the true H.
+
+    Raises :class:`ModelError` naming the matrix (and the entry): ``wrong_shape``,
+    ``unreadable``, ``vector`` (an entry that is not one formula), ``acceleration`` (an
+    entry with a q̈: B and C multiply velocities).
+    """
+    b_matrix, b_notes = _read_coefficients("B", b)
+    c_matrix, c_notes = _read_coefficients("C", c)
+    model = coefficient_model(b_matrix, c_matrix)
+    return StudentModel(model.H, model.b, model.held, b_notes | c_notes)
 
 
 def true_model() -> StudentModel:

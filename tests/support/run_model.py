@@ -29,3 +29,22 @@ def printed_tau() -> list[str]:
     """The exercise's printed τ₁…τ₄ as transcribed in content/printed_answers.toml."""
     by_quantity = {a.quantity: a.printed for a in printed_answers()}
     return [str(by_quantity[f"tau{i}"]) for i in range(1, 5)]
+
+
+#: The course's velocity term of τ₁ and τ₂, k = a₁ s₂ (m₂ l_G₂ + m₃ a₂).
+K = "a1 s2 (m2 lG2 + m3 a2)"
+#: A right B (4×4, of [q̇ⱼ²]) as one text, rows by ";" and entries by "&".
+RIGHT_B = f"0 & -{K} & 0 & 0; {K} & 0 & 0 & 0; 0 & 0 & 0 & 0; 0 & 0 & 0 & 0"
+#: A right C (4×6, of q̇1q̇2, q̇1q̇3, q̇1q̇4, q̇2q̇3, q̇2q̇4, q̇3q̇4) as a grid of texts.
+RIGHT_C = [[f"-2 {K}", "0", "0", "0", "0", "0"]] + [["0"] * 6 for _ in range(3)]
+
+
+def printed_b_and_c() -> tuple[list[list[str]], list[list[str]]]:
+    """B and C with the exercise's printed B₁₂, B₂₁ and C₁₁₂ (content/printed_answers.toml),
+    every other entry 0 as in the printed τ."""
+    by_quantity = {a.quantity: str(a.printed) for a in printed_answers()}
+    b = [["0"] * 4 for _ in range(4)]
+    b[0][1], b[1][0] = by_quantity["B12"], by_quantity["B21"]
+    c = [["0"] * 6 for _ in range(4)]
+    c[0][0] = by_quantity["C1_12"]
+    return b, c

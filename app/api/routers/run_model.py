@@ -7,6 +7,7 @@ import asyncio
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Request
+from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -21,17 +22,31 @@ from models.answers.student_model import DEFAULT_QD
 router = APIRouter(prefix="/api", tags=["check"], route_class=BoundedJSONRoute)
 
 _Text = Annotated[str, Field(strict=True, max_length=check.MAX_LENGTH)]
+_Row = Annotated[list[_Text], Field(min_length=1, max_length=check.MAX_GRID)]
+_Grid = Annotated[list[_Row], Field(min_length=1, max_length=check.MAX_GRID)]
 
 
 class RunModelRequest(BaseModel):
-    """The student's τ₁…τ₄ and the state the run starts from."""
+    """The student's τ₁…τ₄, or their B and C, and the state the run starts from."""
 
     model_config = ConfigDict(extra="forbid")
 
-    tau: Annotated[list[_Text], Field(min_length=4, max_length=4)] = Field(
+    tau: Annotated[list[_Text], Field(min_length=4, max_length=4)] | None = Field(
+        default=None,
         description="τ1 … τ4 in the course's notation (the names H11 … H44 and G1 … G4 "
         'allowed, as in "check my answer"), e.g. "H11*th1dd + H12*th2dd + H14*th4dd '
-        '- a1*s2*(m2*lG2 + m3*a2)*(th2d^2 + 2*th1d*th2d)"'
+        '- a1*s2*(m2*lG2 + m3*a2)*(th2d^2 + 2*th1d*th2d)"; or give B and C instead',
+    )
+    B: _Text | _Grid | None = Field(
+        default=None,
+        description="instead of tau, with C: the course's B (4×4, τ_i's coefficients of "
+        'θ̇1², θ̇2², ḋ3², θ̇4²), as a whole matrix is checked ("0 & -k & 0 & 0; …", '
+        "a bmatrix, or rows of texts); b = B [q̇²] + C [q̇q̇] and H is the true H of 3(a)",
+    )
+    C: _Text | _Grid | None = Field(
+        default=None,
+        description="with B: the course's C (4×6, τ_i's coefficients of θ̇1θ̇2, θ̇1ḋ3, "
+        "θ̇1θ̇4, θ̇2ḋ3, θ̇2θ̇4, ḋ3θ̇4; C[0,0] is C₁₁₂)",
     )
     q: Vector4 | None = Field(
         default=None, description="the start pose [θ1, θ2, d3, θ4] (rad, rad, m, rad; default 0)"
@@ -50,8 +65,19 @@ class RunNote(BaseModel):
 
 
 class RunError(BaseModel):
-    kind: Literal["unreadable", "vector", "not_affine", "singular", "too_complex"]
-    field: str = Field(description='the τ that cannot be read ("tau.0" is τ1), or "tau"')
+    kind: Literal[
+        "unreadable",
+        "vector",
+        "not_affine",
+        "singular",
+        "too_complex",
+        "wrong_shape",
+        "acceleration",
+    ]
+    field: str = Field(
+        description='the τ that cannot be read ("tau.0" is τ1), or "tau"; for B and C, '
+        '"B" (the whole: its size) or "C.0.0" (an entry, 0-based row and column)'
+    )
     message: str = Field(description="the reason as a sentence (plain text)")
 
 
@@ -95,8 +121,10 @@ class RunModelResponse(BaseModel):
 @router.post("/check/run-model", response_model=RunModelResponse, responses=heavy.RESPONSES)
 async def run_my_model(request: RunModelRequest, http: Request) -> Any:
     """Run the student's τ₁…τ₄ as a model, ``q̈ = H⁻¹(τ − b)`` (H: the coefficients of q̈;
-    b: the rest at q̈ = 0), in free motion with g = 0 for ``limits.duration_s`` from ``q``,
-    beside the true model; answer the energy T + V of both (with the true H) and its drift.
+    b: the rest at q̈ = 0), or their B and C (``b = B [q̇²] + C [q̇q̇]``, H the true one:
+    exactly one of ``tau`` and ``B`` with ``C``), in free motion with g = 0 for
+    ``limits.duration_s`` from ``q``, beside the true model; answer the energy T + V of both
+    (with the true H) and its drift.
 
     Limited like a check (``limits.timeout_s`` of CPU in a worker, the client's share: 429
     or 503 with ``Retry-After`` when busy). A τ that cannot make a model gives ``status``
@@ -108,8 +136,22 @@ async def run_my_model(request: RunModelRequest, http: Request) -> Any:
     def answered(response: dict[str, Any]) -> None:
         loop.call_soon_threadsafe(heavy.settle, done, response)
 
+    coefficients = {"B": request.B, "C": request.C}
+    try:
+        run_model.given_or_error(request.tau, coefficients)
+    except ValueError as exc:
+        field, _, message = str(exc).partition(": ")
+        raise RequestValidationError(
+            [{"type": "value_error", "loc": ("body", field), "msg": message, "input": None}]
+        ) from None
     run_model.submit_run_model(
-        request.tau, request.q, request.qd, request.lang, heavy.client_of(http), answered
+        request.tau,
+        request.q,
+        request.qd,
+        request.lang,
+        heavy.client_of(http),
+        answered,
+        coefficients,
     )
     body = await done
     who = body.pop("busy", None)

@@ -106,7 +106,9 @@ def _label(q: Quantity) -> Label:
     return Label(q.label, q.latex)
 
 
-def _texts(answer: WholeAnswer) -> list[list[str]]:
+def entry_texts(answer: WholeAnswer) -> list[list[str]]:
+    """The entries' texts of a whole answer, row by row (a text is cut by
+    :func:`~models.answers.notation_matrix.split_matrix`). Raises NotationError."""
     if isinstance(answer, str):
         return split_matrix(answer)
     rows = [list(r) for r in answer]
@@ -123,7 +125,7 @@ def read_whole(q: Quantity, answer: WholeAnswer) -> list[list[str]] | sp.Matrix:
         if not isinstance(value, sp.MatrixBase):
             raise NotationError("vector_expected", label=q.label)
         return sp.Matrix(value)
-    return _texts(answer)
+    return entry_texts(answer)
 
 
 def _shape_issue(q: Quantity, rows: int, cols: list[int]) -> Issue | None:
@@ -322,7 +324,7 @@ def check_vector_jacobian(q: Quantity, answer: WholeAnswer) -> WholeResult:
     """The vector Jacobian J⃗ of 2(b): 2 rows (V and ω) × 4 columns of vectors, each typed
     with the unit vectors (``a1 y1 - a2 y2``, ``z0``, ``0``), compared with ⁰J three
     components at a time."""
-    read = _texts(answer)
+    read = entry_texts(answer)
     rows, cols = q.shape or (2, 4)
     shape = _shape_issue(q, len(read), [len(r) for r in read])
     if shape is not None:

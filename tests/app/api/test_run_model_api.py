@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 
 from models.answers.student_model import DEFAULT_QD
 from tests.support.api import warm_api
-from tests.support.run_model import RIGHT, printed_tau
+from tests.support.run_model import RIGHT, RIGHT_B, RIGHT_C, printed_b_and_c, printed_tau
 
 
 @pytest.fixture(scope="module")
@@ -82,3 +82,49 @@ def test_a_bad_body_is_a_422_naming_the_field(
     r = client.post("/api/check/run-model", json=body)
     assert r.status_code == 422, r.text
     assert r.json()["detail"][0]["loc"] == field
+
+
+def test_the_printed_b_and_c_drift_and_the_right_ones_conserve(client: TestClient) -> None:
+    b, c = printed_b_and_c()
+    body = post(client, B=b, C=c, q=[0.0, 0.0, 0.1, 0.0])
+    assert body["status"] == "ran" and body["conserves"] is False
+    assert body["held"] == [] and [n["code"] for n in body["notes"]] == ["default_qd"]
+    start = body["energy"]["true"][0]
+    assert max(abs(e - start) for e in body["energy"]["true"]) < 1e-7 * start
+    assert body["drift"]["relative"] > 0.1
+    right = post(client, B=RIGHT_B, C=RIGHT_C, q=[0.3, 1.0, 0.1, 0.2], qd=[0.5, -1.0, 0.0, 2.0])
+    assert right["status"] == "ran" and right["conserves"] is True
+    assert right["drift"]["relative"] < 1e-6
+    assert set(right) == set(body)  # the same answer as a run of τ
+
+
+def test_b_or_c_of_the_wrong_size_or_unreadable_is_named(client: TestClient) -> None:
+    body = post(client, B="0 & 0; 0 & 0", C=RIGHT_C)
+    assert body["status"] == "invalid" and body["energy"] is None
+    assert body["error"]["kind"] == "wrong_shape" and body["error"]["field"] == "B"
+    assert body["error"]["message"].startswith("B is 4×4")
+    assert "you gave 2 rows of 2 entries" in body["error"]["message"]
+    c = [["0"] * 6 for _ in range(4)]
+    c[1][3] = "<b>"
+    body = post(client, B=RIGHT_B, C=c)
+    assert body["error"]["kind"] == "unreadable" and body["error"]["field"] == "C.1.3"
+    assert "<b>" not in body["message"]
+
+
+@pytest.mark.parametrize(
+    ("body", "field"),
+    [
+        ({"tau": ["0"] * 4, "B": RIGHT_B, "C": RIGHT_C}, ["body", "tau"]),
+        ({}, ["body", "tau"]),
+        ({"B": RIGHT_B}, ["body", "C"]),
+        ({"C": RIGHT_C}, ["body", "B"]),
+        ({"B": RIGHT_B, "C": [["0"] * 9]}, ["body", "C"]),  # 9 columns: more than a grid holds
+    ],
+)
+def test_not_exactly_one_form_is_a_422_naming_the_field(
+    client: TestClient, body: dict[str, Any], field: list[Any]
+) -> None:
+    r = client.post("/api/check/run-model", json=body)
+    assert r.status_code == 422, r.text
+    detail = r.json()["detail"][0]
+    assert detail["loc"][:2] == field and detail["msg"]
