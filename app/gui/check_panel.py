@@ -84,9 +84,6 @@ def grid_html(grid: list[list[dict[str, Any]]]) -> str:
     )
 
 
-#: The τ of 3(c), in order (each checked fills its field of "run my model").
-TAUS = ("tau1", "tau2", "tau3", "tau4")
-
 #: The entries shown in the result menu, besides the quantities checked whole (the other
 #: entries are checked in the whole, or one by one through the API).
 LISTED_ENTRIES_OF = ("A04", "omega_4", "v_E")
@@ -135,7 +132,7 @@ class CheckControls:
                 f"{esc(listing['notation'])}</div>"
             )
 
-        # 3(c): the τ checked here fill "run my model"'s fields.
+        # 3(c): the τ, B and C entries checked here fill "run my model"'s fields.
         runner: RunModelControls | None = None
         if question == "3c":
             runner = RunModelControls(self.session, self.client, submit)
@@ -165,9 +162,9 @@ class CheckControls:
                 if quantity in OWN_WHOLES and result.get("status") == "checked":
                     own[quantity] = text
                 links.show(quantity if result.get("status") == "checked" else None)
-                if runner is not None and quantity in TAUS and result.get("status") == "checked":
+                if runner is not None and result.get("status") == "checked":
                     with contextlib.suppress(Exception):  # the tab may have closed
-                        runner.set_tau(TAUS.index(quantity), text)
+                        runner.fill(quantity, text)
                 done(result)
 
             args = (question, quantity, text, lang, self.client())

@@ -1,5 +1,6 @@
 """ "Run my model" in question 3(c): the student's τ₁…τ₄ (each τ checked above fills its
-field), a button, the verdict on the energy and the plot of T + V of the student's model
+field), or their B and C as whole matrices (each entry ``B[i,j]``/``C[i,k]`` checked above
+fills its place), a button, the verdict on the energy and the plot of T + V of the student's model
 beside the true one.
 
 The run is the checker's (:mod:`app.check.run_model`: a worker of the pool, the check's
@@ -10,6 +11,7 @@ waited for in viser's callback thread. Its sentences are escaped there.
 from __future__ import annotations
 
 import contextlib
+import re
 import threading
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, cast
@@ -23,7 +25,12 @@ from app.gui.plots import time_plot
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, MUTED, TAU_COLOUR, WARNING
 from app.i18n import table
-from models.answers.student_model import DURATION_S
+from models.answers.notation_errors import NotationError
+from models.answers.notation_matrix import split_matrix
+from models.answers.student_model import COEFFICIENTS, DURATION_S, TAUS
+
+#: A catalogue id of an entry of B or C (0-based row and column).
+_ENTRY = re.compile(r"([BC])\[(\d),(\d)\]")
 
 if TYPE_CHECKING:
     import viser
@@ -70,6 +77,7 @@ class RunModelControls:
         self.share = client
         self.submit = submit
         self.fields: list[viser.GuiTextHandle] = []
+        self.matrices: dict[str, viser.GuiTextHandle] = {}
         self.plot: Any = None
         self.folder: Any = None
         self.out: Any = None
@@ -84,10 +92,30 @@ class RunModelControls:
                 f'<div data-testid="run-model-help" style="font-size:0.85em;color:{MUTED}">'
                 f"{esc(w['help'].format(seconds=f'{DURATION_S:g}'))}</div>"
             )
+            forms = {w["form_tau"]: "tau", w["form_coefficients"]: "coefficients"}
+            form = gui.add_dropdown(w["form"], list(forms))
             self.fields = [gui.add_text(f"τ{i + 1}", "") for i in range(4)]
+            coefficients_help = gui.add_html(
+                f'<div data-testid="run-model-help-coefficients" style="font-size:0.85em;'
+                f'color:{MUTED}">{esc(w["help_coefficients"])}</div>',
+                visible=False,
+            )
+            self.matrices = {
+                name: gui.add_text(name, "", multiline=True, visible=False) for name in COEFFICIENTS
+            }
             button = gui.add_button(w["button"])
             self.out = gui.add_html("")
         running = threading.Lock()
+
+        def switch(_: Any) -> None:
+            by_coefficients = forms.get(str(form.value)) == "coefficients"
+            for handle in self.fields:
+                handle.visible = not by_coefficients
+            coefficients_help.visible = by_coefficients
+            for handle in self.matrices.values():
+                handle.visible = by_coefficients
+
+        form.on_update(switch)
 
         def done(result: dict[str, Any]) -> None:
             running.release()
@@ -100,11 +128,11 @@ class RunModelControls:
                 return
             self.out.content = _status_html(esc(w["running"]))
             state = self.session.state
-            answer = {
-                "tau": [str(f.value) for f in self.fields],
-                "q": list(state.q),
-                "qd": list(state.qd),
-            }
+            answer: dict[str, Any] = {"q": list(state.q), "qd": list(state.qd)}
+            if forms.get(str(form.value)) == "coefficients":
+                answer.update({name: str(f.value) for name, f in self.matrices.items()})
+            else:
+                answer["tau"] = [str(f.value) for f in self.fields]
             try:
                 args = (QUESTION, QUANTITY, answer, lang, self.share())
                 self.submit(self.session.checker, args, done)
@@ -114,10 +142,40 @@ class RunModelControls:
 
         button.on_click(run)
 
+    def fill(self, quantity: str, answer: Any) -> None:
+        """Fill the field of a checked quantity: ``tau1`` … ``tau4``, or an entry of B or
+        C (``B[0,1]``) typed as one text."""
+        if not isinstance(answer, str):
+            return
+        if quantity in TAUS:
+            self.set_tau(TAUS.index(quantity), answer)
+            return
+        entry = _ENTRY.fullmatch(quantity)
+        if entry is not None:
+            self.set_entry(entry[1], int(entry[2]), int(entry[3]), answer)
+
     def set_tau(self, row: int, text: str) -> None:
         """Fill τ_{row+1}'s field with a τ the student checked."""
         if 0 <= row < len(self.fields):
             cast(Any, self.fields[row]).value = text  # viser's stub declares no setter
+
+    def set_entry(self, matrix: str, row: int, col: int, text: str) -> None:
+        """Put an entry of B or C the student checked in its place of the matrix's field
+        (the field as it is, when it is a matrix of the right size; else zeros)."""
+        field = self.matrices.get(matrix)
+        if field is None:
+            return
+        rows, cols = COEFFICIENTS[matrix]
+        if not (0 <= row < rows and 0 <= col < cols):
+            return
+        try:
+            grid = split_matrix(str(field.value))
+        except NotationError:
+            grid = []
+        if len(grid) != rows or any(len(r) != cols for r in grid):
+            grid = [["0"] * cols for _ in range(rows)]
+        grid[row][col] = text
+        cast(Any, field).value = "\n".join(" & ".join(r) for r in grid)
 
     def show(self, result: dict[str, Any], lang: str) -> None:
         """Write the verdict and draw (or redraw) the plot of T + V."""

@@ -4,7 +4,7 @@ plotted beside the true model's flat T + V."""
 from __future__ import annotations
 
 from tests.browser.conftest import ARTEFACTS, Lab
-from tests.support.run_model import printed_tau
+from tests.support.run_model import printed_b_and_c, printed_tau
 
 
 def test_run_my_model_on_the_printed_tau_plots_the_drift(lab: Lab) -> None:
@@ -33,4 +33,31 @@ def test_run_my_model_on_the_printed_tau_plots_the_drift(lab: Lab) -> None:
     ARTEFACTS.mkdir(exist_ok=True)
     plot.scroll_into_view_if_needed()
     page.screenshot(path=str(ARTEFACTS / "run_model.png"))
+    assert not lab.errors
+
+
+def test_run_my_model_on_the_printed_b_and_c_drifts(lab: Lab) -> None:
+    page = lab.page
+    lab.tab("3 · Dynamique")
+    if not page.get_by_test_id("run-model-help").is_visible():  # the tab may be shared
+        page.get_by_text("Exécuter mon modèle — 3c", exact=True).click()
+    page.locator(f"[id='{lab.slider_id('Mon modèle')}']").click()
+    page.get_by_role("option", name="B et C", exact=True).click()
+    page.get_by_test_id("run-model-help-coefficients").wait_for()
+    for name, grid in zip("BC", printed_b_and_c(), strict=True):
+        field = lab.slider_id(name)
+        box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
+        box.locator("textarea").first.fill("\n".join(" & ".join(row) for row in grid))
+    page.get_by_role("button", name="Exécuter mon modèle", exact=True).click()
+    verdict = page.locator("[data-testid=run-model-verdict]:not([data-verdict=running])")
+    verdict.wait_for(timeout=60_000)
+    assert verdict.get_attribute("data-verdict") == "drifts", verdict.inner_text()
+    drift = page.get_by_test_id("run-model-drift")
+    assert float(drift.get_attribute("data-student") or "nan") > 1.0  # J
+    assert float(drift.get_attribute("data-true") or "nan") < 1e-6
+    plot = page.locator(".uplot", has_text="T + V (J), mouvement libre, g = 0")
+    plot.wait_for()
+    ARTEFACTS.mkdir(exist_ok=True)
+    plot.scroll_into_view_if_needed()
+    page.screenshot(path=str(ARTEFACTS / "run_model_b_and_c.png"))
     assert not lab.errors
