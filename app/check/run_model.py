@@ -85,9 +85,10 @@ def matrix_or_error(value: Any, name: str) -> str | list[list[str]]:
 
 
 def given_or_error(tau: Any, coefficients: Mapping[str, Any] | None) -> Any:
-    """Exactly one of the two forms: the four τ texts, or ``{"B": …, "C": …}``; else
-    ValueError naming the field."""
-    given = {k: v for k, v in (coefficients or {}).items() if v is not None}
+    """Exactly one of the two forms: the four τ texts, or ``{"B": …, "C": …}`` (and
+    optionally ``"H"``: an empty or absent H is the true one); else ValueError naming the
+    field."""
+    given = {k: v for k, v in (coefficients or {}).items() if v is not None and v != ""}
     if tau is not None and given:
         raise ValueError("tau: give either tau (τ1 … τ4) or B and C, not both")
     if tau is not None:
@@ -97,7 +98,7 @@ def given_or_error(tau: Any, coefficients: Mapping[str, Any] | None) -> Any:
     for name in ("B", "C"):
         if name not in given:
             raise ValueError(f"{name}: B and C go together (b = B [q̇²] + C [q̇q̇])")
-    return {name: matrix_or_error(given[name], name) for name in ("B", "C")}
+    return {name: matrix_or_error(given[name], name) for name in ("B", "C", "H") if name in given}
 
 
 def _prepare(
@@ -271,7 +272,7 @@ def _invalid(out: dict[str, Any], error: dict[str, Any], lang: str) -> dict[str,
     kind = str(error.get("kind", "unreadable"))
     row = error.get("row")
     matrix = error.get("matrix")
-    if matrix in ("B", "C"):
+    if matrix in ("B", "C", "H"):
         return _invalid_matrix(out, error, str(matrix), w, lang)
     field = "tau" if row is None else f"tau.{int(row)}"
     number = "" if row is None else str(int(row) + 1)
@@ -307,7 +308,7 @@ def _unreadable(
 def _invalid_matrix(
     out: dict[str, Any], error: dict[str, Any], matrix: str, w: dict[str, str], lang: str
 ) -> dict[str, Any]:
-    """A B or C that cannot make a model: the field is ``B``, or ``B.i.j`` for an entry."""
+    """A B, C or H that cannot make a model: the field is ``B``, or ``B.i.j`` for an entry."""
     kind = str(error.get("kind", "unreadable"))
     entry = error.get("entry")
     field = matrix if entry is None else f"{matrix}.{int(entry[0])}.{int(entry[1])}"

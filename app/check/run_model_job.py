@@ -38,12 +38,12 @@ def _error(exc: ModelError) -> dict[str, Any]:
 def job_run_model(
     given: list[str] | dict[str, Any], q: list[float], qd: list[float] | None
 ) -> dict[str, Any]:
-    """Read ``given`` (τ₁…τ₄ as four texts, or ``{"B": …, "C": …}``, each a whole matrix's
-    text or grid) and run the model from (q, q̇): ``{"status": "ran", "run":
+    """Read ``given`` (τ₁…τ₄ as four texts, or ``{"B": …, "C": …}`` and optionally ``"H"``,
+    each a whole matrix's text or grid) and run the model from (q, q̇): ``{"status": "ran", "run":
     Comparison.as_dict()}`` or ``{"status": "invalid", "error": …}``."""
     try:
         if isinstance(given, dict):
-            model = student_model.read_coefficients(given["B"], given["C"])
+            model = student_model.read_coefficients(given["B"], given["C"], given.get("H"))
         else:
             model = student_model.read_model(given)
         comparison = student_model.run_beside_true(model, q, qd, cpu_seconds=RUN_CPU_S)

@@ -103,6 +103,8 @@ class RunModelControls:
             self.matrices = {
                 name: gui.add_text(name, "", multiline=True, visible=False) for name in COEFFICIENTS
             }
+            # Not filled by the checks: an H with entries left at 0 would be singular.
+            optional_h = gui.add_text(w["optional_h"], "", multiline=True, visible=False)
             button = gui.add_button(w["button"])
             self.out = gui.add_html("")
         running = threading.Lock()
@@ -112,7 +114,7 @@ class RunModelControls:
             for handle in self.fields:
                 handle.visible = not by_coefficients
             coefficients_help.visible = by_coefficients
-            for handle in self.matrices.values():
+            for handle in (*self.matrices.values(), optional_h):
                 handle.visible = by_coefficients
 
         form.on_update(switch)
@@ -131,6 +133,7 @@ class RunModelControls:
             answer: dict[str, Any] = {"q": list(state.q), "qd": list(state.qd)}
             if forms.get(str(form.value)) == "coefficients":
                 answer.update({name: str(f.value) for name, f in self.matrices.items()})
+                answer["H"] = str(optional_h.value)
             else:
                 answer["tau"] = [str(f.value) for f in self.fields]
             try:

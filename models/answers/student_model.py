@@ -131,9 +131,13 @@ def _split(tau: Sequence[sp.Expr], notes: frozenset[str] = frozenset()) -> Stude
         if any(h[i, j].has(*s.qdd) for j in range(4)):
             raise ModelError("not_affine", i)
     b = sp.Matrix([r.xreplace(_QDD_ZERO) for r in rows])
+    return StudentModel(h, b, _held(h), notes)
+
+
+def _held(h: sp.Matrix) -> tuple[int, ...]:
+    """The joints whose row and column of ``h`` are both zero (the model does not drive them)."""
     zero = [[exact_zero(h[i, j], simplify=False) is True for j in range(4)] for i in range(4)]
-    held = tuple(j for j in range(4) if all(zero[j][k] and zero[k][j] for k in range(4)))
-    return StudentModel(h, b, held, notes)
+    return tuple(j for j in range(4) if all(zero[j][k] and zero[k][j] for k in range(4)))
 
 
 def read_model(texts: Sequence[str]) -> StudentModel:
@@ -165,6 +169,8 @@ def read_model(texts: Sequence[str]) -> StudentModel:
 #: velocities [q̇ⱼ²], ``C`` (4×6) the products [q̇ₐq̇_b] in the order of
 #: :data:`models.derivation.symbols.C_PAIRS` (12, 13, 14, 23, 24, 34).
 COEFFICIENTS: dict[str, tuple[int, int]] = {"B": (4, 4), "C": (4, len(s.C_PAIRS))}
+#: The sizes of the matrices a student may give for a model: B, C and, optionally, H.
+SHAPES: dict[str, tuple[int, int]] = {**COEFFICIENTS, "H": (4, 4)}
 
 
 def velocity_products() -> dict[str, sp.Matrix]:
@@ -184,9 +190,9 @@ def coefficient_model(b: sp.Matrix, c: sp.Matrix) -> StudentModel:
     return StudentModel(h, sp.Matrix(bias), (), frozenset())
 
 
-def _read_coefficients(name: str, answer: WholeAnswer) -> tuple[sp.Matrix, frozenset[str]]:
-    """One of B and C (a whole text or a grid of texts) read entry by entry."""
-    rows, cols = COEFFICIENTS[name]
+def _read_matrix(name: str, answer: WholeAnswer) -> tuple[sp.Matrix, frozenset[str]]:
+    """One of B, C and H (a whole text or a grid of texts) read entry by entry."""
+    rows, cols = SHAPES[name]
     try:
         texts = entry_texts(answer)
     except NotationError as exc:
@@ -216,19 +222,26 @@ def _read_coefficients(name: str, answer: WholeAnswer) -> tuple[sp.Matrix, froze
     return sp.Matrix(values), frozenset(notes)
 
 
-def read_coefficients(b: WholeAnswer, c: WholeAnswer) -> StudentModel:
+def read_coefficients(b: WholeAnswer, c: WholeAnswer, h: WholeAnswer | None = None) -> StudentModel:
     """The model of a student's B (4×4, of [q̇ⱼ²]) and C (4×6, of [q̇ₐq̇_b]), each a whole
     matrix as the checker reads one (a text: rows by ``;`` or new lines, entries by ``&``
-    or a comma and a space, or LaTeX ``bmatrix``; or a grid of texts), with the true H.
+    or a comma and a space, or LaTeX ``bmatrix``; or a grid of texts), with the true H, or
+    the student's ``h`` (4×4) when given (a joint whose row and column of it are zero is
+    held, as for a τ).
 
     Raises :class:`ModelError` naming the matrix (and the entry): ``wrong_shape``,
     ``unreadable``, ``vector`` (an entry that is not one formula), ``acceleration`` (an
-    entry with a q̈: B and C multiply velocities).
+    entry with a q̈: B, C and H multiply accelerations or velocities, they hold none).
     """
-    b_matrix, b_notes = _read_coefficients("B", b)
-    c_matrix, c_notes = _read_coefficients("C", c)
+    b_matrix, b_notes = _read_matrix("B", b)
+    c_matrix, c_notes = _read_matrix("C", c)
     model = coefficient_model(b_matrix, c_matrix)
-    return StudentModel(model.H, model.b, model.held, b_notes | c_notes)
+    notes = b_notes | c_notes
+    if h is None:
+        return StudentModel(model.H, model.b, model.held, notes)
+    h_matrix, h_notes = _read_matrix("H", h)
+    h_matrix = h_matrix.xreplace({s.g: sp.S.Zero})
+    return StudentModel(h_matrix, model.b, _held(h_matrix), notes | h_notes)
 
 
 def true_model() -> StudentModel:

@@ -48,6 +48,11 @@ class RunModelRequest(BaseModel):
         description="with B: the course's C (4×6, τ_i's coefficients of θ̇1θ̇2, θ̇1ḋ3, "
         "θ̇1θ̇4, θ̇2ḋ3, θ̇2θ̇4, ḋ3θ̇4; C[0,0] is C₁₁₂)",
     )
+    H: _Text | _Grid | None = Field(
+        default=None,
+        description="optional, with B and C: the student's H (4×4, as 3(a)); absent or "
+        '"": the true H',
+    )
     q: Vector4 | None = Field(
         default=None, description="the start pose [θ1, θ2, d3, θ4] (rad, rad, m, rad; default 0)"
     )
@@ -136,7 +141,7 @@ async def run_my_model(request: RunModelRequest, http: Request) -> Any:
     def answered(response: dict[str, Any]) -> None:
         loop.call_soon_threadsafe(heavy.settle, done, response)
 
-    coefficients = {"B": request.B, "C": request.C}
+    coefficients = {"B": request.B, "C": request.C, "H": request.H}
     try:
         run_model.given_or_error(request.tau, coefficients)
     except ValueError as exc:

@@ -109,6 +109,14 @@ def test_b_or_c_of_the_wrong_size_or_unreadable_is_named(client: TestClient) -> 
     body = post(client, B=RIGHT_B, C=c)
     assert body["error"]["kind"] == "unreadable" and body["error"]["field"] == "C.1.3"
     assert "<b>" not in body["message"]
+    body = post(client, B=RIGHT_B, C=RIGHT_C, H="1 & 0; 0 & 1", lang="fr")
+    assert body["error"]["kind"] == "wrong_shape" and body["error"]["field"] == "H"
+    assert body["error"]["message"].startswith("H est 4×4")
+
+
+def test_an_empty_h_is_the_true_one(client: TestClient) -> None:
+    body = post(client, B=RIGHT_B, C=RIGHT_C, H="", q=[0.3, 1.0, 0.1, 0.2])
+    assert body["status"] == "ran" and body["conserves"] is True
 
 
 @pytest.mark.parametrize(
@@ -118,6 +126,7 @@ def test_b_or_c_of_the_wrong_size_or_unreadable_is_named(client: TestClient) -> 
         ({}, ["body", "tau"]),
         ({"B": RIGHT_B}, ["body", "C"]),
         ({"C": RIGHT_C}, ["body", "B"]),
+        ({"tau": ["0"] * 4, "H": "1"}, ["body", "tau"]),
         ({"B": RIGHT_B, "C": [["0"] * 9]}, ["body", "C"]),  # 9 columns: more than a grid holds
     ],
 )

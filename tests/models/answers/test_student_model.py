@@ -153,3 +153,21 @@ def test_b_or_c_that_cannot_make_a_model_is_refused_naming_it(
     assert (error.kind, error.matrix, error.entry) == (kind, matrix, entry)
     if kind == "wrong_shape":
         assert error.shape == sm.COEFFICIENTS[matrix]
+
+
+def test_a_student_h_given_with_b_and_c_replaces_the_true_one() -> None:
+    d = derive()
+    # The true H as text, printed from the derivation (the reader reads sympy's names).
+    true_h = [[sp.sstr(d.H[i, j]) for j in range(4)] for i in range(4)]
+    model = sm.read_coefficients(RIGHT_B, RIGHT_C, true_h)
+    assert zero(model.H - d.H) and model.held == ()
+    q0 = (0.0, 0.0, 0.1, 0.0)
+    assert sm.run_beside_true(model, q0, None, cpu_seconds=10).conserves
+    diagonal = "I4 & 0 & 0 & 0; 0 & I4 & 0 & 0; 0 & 0 & 0 & 0; 0 & 0 & 0 & I4"
+    wrong = sm.read_coefficients(RIGHT_B, RIGHT_C, diagonal)
+    assert wrong.held == (2,)  # no d̈3 in that H: held, as for a τ without it
+    run = sm.run_beside_true(wrong, q0, None, cpu_seconds=10)
+    assert not run.conserves and run.drift_student > 0.1 * run.energy_true[0]
+    with pytest.raises(sm.ModelError) as info:
+        sm.read_coefficients(RIGHT_B, RIGHT_C, "1 & 0; 0 & 1")
+    assert (info.value.kind, info.value.matrix, info.value.shape) == ("wrong_shape", "H", (4, 4))
