@@ -215,7 +215,8 @@ def _run_model_args(answer: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
     if not isinstance(answer, dict) or not ("tau" in answer or "B" in answer):
         raise FieldError(
             "answer",
-            'answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"} or {"B", "C", "q", "qd"}',
+            'answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"} '
+            'or {"B", "C", "q", "qd"}',
         )
     coefficients = {k: answer[k] for k in ("B", "C", "H") if k in answer}
     return answer.get("tau"), answer.get("q"), answer.get("qd"), coefficients

@@ -66,38 +66,39 @@ def texts_or_error(tau: Any) -> list[str]:
 
 def matrix_or_error(value: Any, name: str) -> str | list[list[str]]:
     """One of B and C as the checker takes a whole (a text, or rows of texts), else
-    ValueError naming ``name`` (its size is the worker's to judge, with a sentence)."""
+    FieldError naming ``name`` (its size is the worker's to judge, with a sentence)."""
     if isinstance(value, str):
         if len(value) > MAX_LENGTH:
-            raise ValueError(f"{name}: at most {MAX_LENGTH} characters")
+            raise FieldError(name, f"{name}: at most {MAX_LENGTH} characters")
         return value
     if not isinstance(value, (list, tuple)) or not 0 < len(value) <= MAX_ROWS:
-        raise ValueError(f"{name}: expected a text or 1 to {MAX_ROWS} rows of texts")
+        raise FieldError(name, f"{name}: expected a text or 1 to {MAX_ROWS} rows of texts")
     rows = []
     for i, row in enumerate(value):
+        where = f"{name}.{i}"
         if not isinstance(row, (list, tuple)) or not 0 < len(row) <= MAX_COLUMNS:
-            raise ValueError(f"{name}.{i}: expected a row of 1 to {MAX_COLUMNS} texts")
+            raise FieldError(where, f"{where}: expected a row of 1 to {MAX_COLUMNS} texts")
         ok = [e for e in row if isinstance(e, str) and len(e) <= MAX_LENGTH]
         if len(ok) != len(row):
-            raise ValueError(f"{name}.{i}: expected texts of at most {MAX_LENGTH} characters")
+            raise FieldError(where, f"{where}: expected texts of at most {MAX_LENGTH} characters")
         rows.append(list(row))
     return rows
 
 
 def given_or_error(tau: Any, coefficients: Mapping[str, Any] | None) -> Any:
     """Exactly one of the two forms: the four τ texts, or ``{"B": …, "C": …}`` (and
-    optionally ``"H"``: an empty or absent H is the true one); else ValueError naming the
+    optionally ``"H"``: an empty or absent H is the true one); else FieldError naming the
     field."""
     given = {k: v for k, v in (coefficients or {}).items() if v is not None and v != ""}
     if tau is not None and given:
-        raise ValueError("tau: give either tau (τ1 … τ4) or B and C, not both")
+        raise FieldError("tau", "tau: give either tau (τ1 … τ4) or B and C, not both")
     if tau is not None:
         return texts_or_error(tau)
     if not given:
-        raise ValueError("tau: give tau (τ1 … τ4), or B and C")
+        raise FieldError("tau", "tau: give tau (τ1 … τ4), or B and C")
     for name in ("B", "C"):
         if name not in given:
-            raise ValueError(f"{name}: B and C go together (b = B [q̇²] + C [q̇q̇])")
+            raise FieldError(name, f"{name}: B and C go together (b = B [q̇²] + C [q̇q̇])")
     return {name: matrix_or_error(given[name], name) for name in ("B", "C", "H") if name in given}
 
 

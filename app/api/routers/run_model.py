@@ -7,7 +7,6 @@ import asyncio
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Request
-from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -142,13 +141,6 @@ async def run_my_model(request: RunModelRequest, http: Request) -> Any:
         loop.call_soon_threadsafe(heavy.settle, done, response)
 
     coefficients = {"B": request.B, "C": request.C, "H": request.H}
-    try:
-        run_model.given_or_error(request.tau, coefficients)
-    except ValueError as exc:
-        field, _, message = str(exc).partition(": ")
-        raise RequestValidationError(
-            [{"type": "value_error", "loc": ("body", field), "msg": message, "input": None}]
-        ) from None
     run_model.submit_run_model(
         request.tau,
         request.q,
