@@ -3,8 +3,14 @@ plotted beside the true model's flat T + V."""
 
 from __future__ import annotations
 
+import re
+
+from playwright.sync_api import expect
+
+from models.answers.notation_matrix import split_matrix
 from tests.browser.conftest import ARTEFACTS, Lab
-from tests.support.run_model import printed_b_and_c, printed_tau
+from tests.browser.test_scene_links import check
+from tests.support.run_model import RIGHT_B, printed_b_and_c, printed_tau
 
 
 def test_run_my_model_on_the_printed_tau_plots_the_drift(lab: Lab) -> None:
@@ -60,4 +66,22 @@ def test_run_my_model_on_the_printed_b_and_c_drifts(lab: Lab) -> None:
     ARTEFACTS.mkdir(exist_ok=True)
     plot.scroll_into_view_if_needed()
     page.screenshot(path=str(ARTEFACTS / "run_model_b_and_c.png"))
+    assert not lab.errors
+
+
+def test_a_checked_entry_of_b_fills_its_place_in_run_my_model(lab: Lab) -> None:
+    page = lab.page
+    lab.tab("3 · Dynamique")
+    right_b12 = split_matrix(RIGHT_B)[0][1]
+    check(lab, "3c", "B₁₂", right_b12)
+    if not page.get_by_test_id("run-model-help").is_visible():
+        page.get_by_text("Exécuter mon modèle — 3c", exact=True).click()
+    page.locator(f"[id='{lab.slider_id('Mon modèle')}']").click()
+    page.get_by_role("option", name="B et C", exact=True).click()
+    field = lab.slider_id("B")
+    box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
+    textarea = box.locator("textarea").first
+    expect(textarea).to_have_value(re.compile(re.escape(right_b12)))  # filled by the check
+    grid = split_matrix(textarea.input_value())
+    assert grid[0][1] == right_b12 and len(grid) == 4 and {len(r) for r in grid} == {4}
     assert not lab.errors
