@@ -4,6 +4,7 @@ plotted beside the true model's flat T + V."""
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from playwright.sync_api import expect
 
@@ -42,18 +43,24 @@ def test_run_my_model_on_the_printed_tau_plots_the_drift(lab: Lab) -> None:
     assert not lab.errors
 
 
-def test_run_my_model_on_the_printed_b_and_c_drifts(lab: Lab) -> None:
+def matrix_field(lab: Lab, name: str) -> Any:
+    """The text area of B or C in "run my model", its form "B et C" chosen."""
     page = lab.page
-    lab.tab("3 · Dynamique")
     if not page.get_by_test_id("run-model-help").is_visible():  # the tab may be shared
         page.get_by_text("Exécuter mon modèle — 3c", exact=True).click()
     page.locator(f"[id='{lab.slider_id('Mon modèle')}']").click()
     page.get_by_role("option", name="B et C", exact=True).click()
     page.get_by_test_id("run-model-help-coefficients").wait_for()
+    field = lab.slider_id(name)
+    box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
+    return box.locator("textarea").first
+
+
+def test_run_my_model_on_the_printed_b_and_c_drifts(lab: Lab) -> None:
+    page = lab.page
+    lab.tab("3 · Dynamique")
     for name, grid in zip("BC", printed_b_and_c(), strict=True):
-        field = lab.slider_id(name)
-        box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
-        box.locator("textarea").first.fill("\n".join(" & ".join(row) for row in grid))
+        matrix_field(lab, name).fill("\n".join(" & ".join(row) for row in grid))
     page.get_by_role("button", name="Exécuter mon modèle", exact=True).click()
     verdict = page.locator("[data-testid=run-model-verdict]:not([data-verdict=running])")
     verdict.wait_for(timeout=60_000)
@@ -70,17 +77,10 @@ def test_run_my_model_on_the_printed_b_and_c_drifts(lab: Lab) -> None:
 
 
 def test_a_checked_entry_of_b_fills_its_place_in_run_my_model(lab: Lab) -> None:
-    page = lab.page
     lab.tab("3 · Dynamique")
     right_b12 = split_matrix(RIGHT_B)[0][1]
     check(lab, "3c", "B₁₂", right_b12)
-    if not page.get_by_test_id("run-model-help").is_visible():
-        page.get_by_text("Exécuter mon modèle — 3c", exact=True).click()
-    page.locator(f"[id='{lab.slider_id('Mon modèle')}']").click()
-    page.get_by_role("option", name="B et C", exact=True).click()
-    field = lab.slider_id("B")
-    box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
-    textarea = box.locator("textarea").first
+    textarea = matrix_field(lab, "B")
     expect(textarea).to_have_value(re.compile(re.escape(right_b12)))  # filled by the check
     grid = split_matrix(textarea.input_value())
     assert grid[0][1] == right_b12 and len(grid) == 4 and {len(r) for r in grid} == {4}
