@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from models.answers import student_model
+from models.answers import student_coefficients, student_model
 from models.answers.answer_check.catalogue import catalogue
 from models.answers.student_model import ModelError
 
@@ -43,7 +43,7 @@ def job_run_model(
     Comparison.as_dict()}`` or ``{"status": "invalid", "error": …}``."""
     try:
         if isinstance(given, dict):
-            model = student_model.read_coefficients(given["B"], given["C"], given.get("H"))
+            model = student_coefficients.read_coefficients(given["B"], given["C"], given.get("H"))
         else:
             model = student_model.read_model(given)
         comparison = student_model.run_beside_true(model, q, qd, cpu_seconds=RUN_CPU_S)

@@ -27,7 +27,8 @@ from app.html.style import BAD, GOOD, MUTED, TAU_COLOUR, WARNING
 from app.i18n import table
 from models.answers.notation_errors import NotationError
 from models.answers.notation_matrix import split_matrix
-from models.answers.student_model import COEFFICIENTS, DURATION_S, TAUS
+from models.answers.student_coefficients import COEFFICIENTS
+from models.answers.student_model import DURATION_S, TAUS
 
 #: A catalogue id of an entry of B or C (0-based row and column).
 _ENTRY = re.compile(r"([BC])\[(\d),(\d)\]")

@@ -15,6 +15,9 @@ mistake the energy is conserved:
   names it (the true d̈₃ is 0 too with g = 0: the quill is decoupled); a student's H singular
   otherwise is refused (``singular``).
 
+A student may give their **B and C** instead (:mod:`models.answers.student_coefficients`):
+their ``b = B [q̇ⱼ²] + C [q̇ₐq̇_b]`` with the **true H** (3(a)'s), or with their own H.
+
 The run integrates that q̈ with :mod:`models.simulation`'s integrators as the true arm under
 the efforts ``τ_s = H q̈_s + b`` (true H and b): the arm then moves exactly as the student's
 model says, and the work ``∫ τ_s·q̇ dt`` the integrator keeps is the energy the student's
@@ -38,7 +41,6 @@ import sympy as sp
 from models.answers import notation
 from models.answers.answer_check.catalogue import catalogue
 from models.answers.answer_check.exact import exact_zero
-from models.answers.answer_check.whole import WholeAnswer, entry_texts
 from models.answers.notation_errors import NotationError
 from models.derivation import symbols as s
 from models.errors import FieldError
@@ -79,12 +81,12 @@ TAUS = ("tau1", "tau2", "tau3", "tau4")
 
 
 class ModelError(Exception):
-    """A τ (or a B or C) that cannot make a model: ``kind`` (``unreadable``, ``vector``,
-    ``not_affine``, ``singular``; for B and C also ``wrong_shape`` and ``acceleration``),
+    """A τ (or a B, C or H) that cannot make a model: ``kind`` (``unreadable``, ``vector``,
+    ``not_affine``, ``singular``; for matrices also ``wrong_shape`` and ``acceleration``),
     ``row`` (0-based: τ₁ is 0; None for the whole H) and, for ``unreadable``, the reader's
     :class:`NotationError`.
 
-    An error of B or C names the ``matrix`` ("B" or "C"), the ``entry`` (0-based row and
+    An error of a matrix names it (``matrix``: "B", "C" or "H"), the ``entry`` (0-based row and
     column, None for the whole) and, for ``wrong_shape``, ``shape`` (the expected rows and
     columns) and ``got`` (the rows given and each row's length).
     """
@@ -131,10 +133,10 @@ def _split(tau: Sequence[sp.Expr], notes: frozenset[str] = frozenset()) -> Stude
         if any(h[i, j].has(*s.qdd) for j in range(4)):
             raise ModelError("not_affine", i)
     b = sp.Matrix([r.xreplace(_QDD_ZERO) for r in rows])
-    return StudentModel(h, b, _held(h), notes)
+    return StudentModel(h, b, held_joints(h), notes)
 
 
-def _held(h: sp.Matrix) -> tuple[int, ...]:
+def held_joints(h: sp.Matrix) -> tuple[int, ...]:
     """The joints whose row and column of ``h`` are both zero (the model does not drive them)."""
     zero = [[exact_zero(h[i, j], simplify=False) is True for j in range(4)] for i in range(4)]
     return tuple(j for j in range(4) if all(zero[j][k] and zero[k][j] for k in range(4)))
@@ -163,85 +165,6 @@ def read_model(texts: Sequence[str]) -> StudentModel:
         tau.append(reading.value)
         notes |= reading.notes
     return _split(tau, frozenset(notes))
-
-
-#: The course's velocity matrices of 3(c) and their sizes: ``B`` (4×4) multiplies the squared
-#: velocities [q̇ⱼ²], ``C`` (4×6) the products [q̇ₐq̇_b] in the order of
-#: :data:`models.derivation.symbols.C_PAIRS` (12, 13, 14, 23, 24, 34).
-COEFFICIENTS: dict[str, tuple[int, int]] = {"B": (4, 4), "C": (4, len(s.C_PAIRS))}
-#: The sizes of the matrices a student may give for a model: B, C and, optionally, H.
-SHAPES: dict[str, tuple[int, int]] = {**COEFFICIENTS, "H": (4, 4)}
-
-
-def velocity_products() -> dict[str, sp.Matrix]:
-    """The columns B and C multiply: [q̇ⱼ²] and [q̇ₐq̇_b]."""
-    return {
-        "B": sp.Matrix([x**2 for x in s.qd]),
-        "C": sp.Matrix([s.qd[a - 1] * s.qd[b - 1] for a, b in s.C_PAIRS]),
-    }
-
-
-def coefficient_model(b: sp.Matrix, c: sp.Matrix) -> StudentModel:
-    """The model of a student's B and C with the **true H** (3(a)'s, from the catalogue):
-    ``b = B [q̇ⱼ²] + C [q̇ₐq̇_b]`` (g = 0: no G)."""
-    h = sp.Matrix(4, 4, lambda i, j: catalogue()[f"H[{i},{j}]"].expr)
-    products = velocity_products()
-    bias = (b * products["B"] + c * products["C"]).xreplace({s.g: sp.S.Zero})
-    return StudentModel(h, sp.Matrix(bias), (), frozenset())
-
-
-def _read_matrix(name: str, answer: WholeAnswer) -> tuple[sp.Matrix, frozenset[str]]:
-    """One of B, C and H (a whole text or a grid of texts) read entry by entry."""
-    rows, cols = SHAPES[name]
-    try:
-        texts = entry_texts(answer)
-    except NotationError as exc:
-        raise ModelError("unreadable", None, exc, matrix=name) from None
-    lengths = tuple(len(r) for r in texts)
-    if len(texts) != rows or set(lengths) != {cols}:
-        raise ModelError(
-            "wrong_shape", None, matrix=name, shape=(rows, cols), got=(len(texts), lengths)
-        )
-    values: list[list[sp.Expr]] = []
-    notes: set[str] = set()
-    for i, row in enumerate(texts):
-        values.append([])
-        for j, text in enumerate(row):
-            where = (i, j)
-            try:
-                reading = notation.read(text, catalogue()[f"{name}[{i},{j}]"].names)
-            except NotationError as exc:
-                raise ModelError("unreadable", None, exc, matrix=name, entry=where) from None
-            value = reading.value
-            if not isinstance(value, sp.Expr) or isinstance(value, sp.MatrixBase):
-                raise ModelError("vector", None, matrix=name, entry=where)
-            if value.has(*s.qdd):
-                raise ModelError("acceleration", None, matrix=name, entry=where)
-            values[-1].append(value)
-            notes |= reading.notes
-    return sp.Matrix(values), frozenset(notes)
-
-
-def read_coefficients(b: WholeAnswer, c: WholeAnswer, h: WholeAnswer | None = None) -> StudentModel:
-    """The model of a student's B (4×4, of [q̇ⱼ²]) and C (4×6, of [q̇ₐq̇_b]), each a whole
-    matrix as the checker reads one (a text: rows by ``;`` or new lines, entries by ``&``
-    or a comma and a space, or LaTeX ``bmatrix``; or a grid of texts), with the true H, or
-    the student's ``h`` (4×4) when given (a joint whose row and column of it are zero is
-    held, as for a τ).
-
-    Raises :class:`ModelError` naming the matrix (and the entry): ``wrong_shape``,
-    ``unreadable``, ``vector`` (an entry that is not one formula), ``acceleration`` (an
-    entry with a q̈: B, C and H multiply accelerations or velocities, they hold none).
-    """
-    b_matrix, b_notes = _read_matrix("B", b)
-    c_matrix, c_notes = _read_matrix("C", c)
-    model = coefficient_model(b_matrix, c_matrix)
-    notes = b_notes | c_notes
-    if h is None:
-        return StudentModel(model.H, model.b, model.held, notes)
-    h_matrix, h_notes = _read_matrix("H", h)
-    h_matrix = h_matrix.xreplace({s.g: sp.S.Zero})
-    return StudentModel(h_matrix, model.b, _held(h_matrix), notes | h_notes)
 
 
 def true_model() -> StudentModel:

@@ -8,7 +8,7 @@ from typing import Any
 
 from app.gui.run_model_panel import RunModelControls
 from models.answers.notation_matrix import split_matrix
-from models.answers.student_model import COEFFICIENTS
+from models.answers.student_coefficients import COEFFICIENTS
 
 
 def controls() -> Any:
