@@ -126,14 +126,19 @@ class RunModelControls:
                 self.show(result, lang)
 
         def run(_: Any) -> None:
+            matrices = {name: str(f.value).strip() for name, f in self.matrices.items()}
+            by_coefficients = forms.get(str(form.value)) == "coefficients"
+            if by_coefficients and not all(matrices.values()):
+                self.out.content = run_html({"status": "invalid", "message": esc(w["missing"])})
+                return
             if not running.acquire(blocking=False):
                 self.out.content = _status_html(status_message("busy_client", lang, TIMEOUT_S))
                 return
             self.out.content = _status_html(esc(w["running"]))
             state = self.session.state
             answer: dict[str, Any] = {"q": list(state.q), "qd": list(state.qd)}
-            if forms.get(str(form.value)) == "coefficients":
-                answer.update({name: str(f.value) for name, f in self.matrices.items()})
+            if by_coefficients:
+                answer.update(matrices)
                 answer["H"] = str(optional_h.value)
             else:
                 answer["tau"] = [str(f.value) for f in self.fields]

@@ -59,6 +59,10 @@ def matrix_field(lab: Lab, name: str) -> Any:
 def test_run_my_model_on_the_printed_b_and_c_drifts(lab: Lab) -> None:
     page = lab.page
     lab.tab("3 · Dynamique")
+    matrix_field(lab, "B")
+    page.get_by_role("button", name="Exécuter mon modèle", exact=True).click()  # B, C empty
+    missing = page.locator("[data-testid=run-model-verdict][data-verdict=invalid]")
+    assert "Donnez B et C" in missing.inner_text()
     for name, grid in zip("BC", printed_b_and_c(), strict=True):
         matrix_field(lab, name).fill("\n".join(" & ".join(row) for row in grid))
     page.get_by_role("button", name="Exécuter mon modèle", exact=True).click()
