@@ -210,16 +210,11 @@ def submit_check(
 
 
 def _run_model_args(answer: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
-    """``(tau, q, qd, {"B", "C", "H"})`` of a run asked as a check, else FieldError naming
-    ``answer``."""
-    if not isinstance(answer, dict) or not ("tau" in answer or "B" in answer):
-        raise FieldError(
-            "answer",
-            'answer: a run of "run_model" is {"tau": [τ1 … τ4], "q", "qd"} '
-            'or {"B", "C", "q", "qd"}',
-        )
-    coefficients = {k: answer[k] for k in ("B", "C", "H") if k in answer}
-    return answer.get("tau"), answer.get("q"), answer.get("qd"), coefficients
+    """``(tau, q, qd, {"B", "C", "H"})`` of a run asked as a check (its form is judged by
+    :func:`app.check.run_model.given_or_error`), else FieldError naming ``answer``."""
+    if not isinstance(answer, dict):
+        raise FieldError("answer", 'answer: a run is {"tau" (or "B" and "C"), "q", "qd"}')
+    return answer.get("tau"), answer.get("q"), answer.get("qd"), {k: answer.get(k) for k in "BCH"}
 
 
 def _prepare(
