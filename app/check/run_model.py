@@ -157,6 +157,11 @@ def _escaped(text: str) -> str:
     return html.escape(text, quote=True)
 
 
+def _own(text: str) -> str:
+    """Escape the app's own sentence (no user text in it): its apostrophes stay as typed."""
+    return html.escape(text, quote=False)
+
+
 def _finite(values: Sequence[Any]) -> list[float | None]:
     return [float(v) if v is not None and math.isfinite(v) else None for v in values]
 
@@ -249,18 +254,20 @@ def _notes(run: dict[str, Any], w: dict[str, str]) -> list[dict[str, str]]:
     if run["default_qd"]:
         qd = run["qd0"]
         text = w["default_qd"].format(qd1=f"{qd[0]:g}", qd2=f"{qd[1]:g}")
-        notes.append({"code": "default_qd", "text": _escaped(text)})
+        notes.append({"code": "default_qd", "text": _own(text)})
     for j in run["held"]:
         text = w["held"].format(row=j + 1, acceleration=_ACCELERATIONS[j])
-        notes.append({"code": "held", "text": _escaped(text)})
+        notes.append({"code": "held", "text": _own(text)})
     if "theta3_derivative" in run["notes"]:
         notes.append({"code": "theta3", "text": _escaped(w["theta3"])})
-    stopped = (run.get("stopped") or {}).get("student")
-    if stopped:
-        reason = w.get(f"stopped_{stopped.get('reason')}", str(stopped.get("message", "")))
-        t_end = run["t"][-1] if run["t"] else 0.0
-        text = w["stopped"].format(t=f"{t_end:.3g}", reason=reason)
-        notes.append({"code": "stopped", "text": _escaped(text)})
+    # The true model is the reference: a curve of either run cut short must say so.
+    for run_name, code in (("student", "stopped"), ("true", "stopped_true")):
+        stopped = (run.get("stopped") or {}).get(run_name)
+        if stopped:
+            reason = w.get(f"stopped_{stopped.get('reason')}", str(stopped.get("message", "")))
+            t_end = run["t"][-1] if run["t"] else 0.0
+            text = w[code].format(t=f"{t_end:.3g}", reason=reason)
+            notes.append({"code": code, "text": _own(text)})
     return notes
 
 
