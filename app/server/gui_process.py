@@ -45,6 +45,7 @@ from typing import Any
 
 from app.check import Checker
 from content import LANGUAGES
+from models.answers import answer_check as ac
 
 #: Longest wait for a new GUI process to listen, in seconds.
 START_TIMEOUT_S = 120.0
@@ -199,15 +200,19 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
     with send_lock:
         conn.send(("port", server.get_port()))
     warm_panels()
-    for lang in LANGUAGES:
-        quantities(lang)  # the checkable results listed in the questions (the catalogue)
-    with send_lock:
-        conn.send(("ready",))
     try:
         while True:
             message = conn.recv()
             if message[0] == "checked":
                 checker.answered(message[1], message[2])
+            elif message[0] == "catalogue":
+                # Derived once, by the main process (seconds of sympy on the cores the
+                # main process derives it on): the questions' lists only read it.
+                ac.install(message[1])
+                for lang in LANGUAGES:
+                    quantities(lang)
+                with send_lock:
+                    conn.send(("ready",))
             elif message[0] == "stop":
                 break
     except (EOFError, OSError):
@@ -314,7 +319,23 @@ class GuiProcess:
             target=self._serve, args=(parent, process), daemon=True, name="scara-gui-pipe"
         ).start()
 
+    def _send_catalogue(self, conn: Connection) -> None:
+        """Send the checker's catalogue (derived once, here) to the GUI process, which says
+        "ready" once it has it."""
+        while not self._stopping:
+            try:
+                entries = dict(ac.catalogue())  # waits for the warm-up's derivation if it runs
+            except Exception:  # the warm-up reports it and tries again: so does this
+                time.sleep(5.0)
+                continue
+            with self._send_lock, contextlib.suppress(OSError, ValueError):
+                conn.send(("catalogue", entries))  # a GUI process gone: its successor gets one
+            return
+
     def _serve(self, conn: Connection, process: Any) -> None:
+        threading.Thread(
+            target=self._send_catalogue, args=(conn,), daemon=True, name="scara-gui-catalogue"
+        ).start()
         try:
             while True:
                 message = conn.recv()
