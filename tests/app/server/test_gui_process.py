@@ -9,6 +9,8 @@ The real server (a subprocess) and tabs over raw websockets, as a browser connec
   afterwards gets the whole GUI;
 * the pipe's protocol, in-process: a check asked by the GUI side is answered by the main
   side's checker, and a ValueError comes back as a ValueError.
+* the GUI process says it is ready once the main process sent it the checker's catalogue
+  (it does not derive it again).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from typing import Any
 
 import pytest
 
+from app.check.process import cpu_seconds
 from app.check.texts import words
 from app.server.gui_process import GuiConfig, GuiProcess, RemoteChecker
 from tests.security.test_classroom_attacks import listening_ports
@@ -213,3 +216,40 @@ def test_health_says_why_while_the_gui_process_is_down() -> None:
     main._port, main._retry_at = 1234, None
     main._ready.set()
     assert main.problem() is None
+
+
+def idle(pid: int, limit_s: float = 180.0) -> bool:
+    """Whether process ``pid`` stops using the CPU (under 0.05 s in a second) within
+    ``limit_s``."""
+    deadline = time.monotonic() + limit_s
+    before = cpu_seconds(pid)
+    while before is not None and time.monotonic() < deadline:
+        time.sleep(1.0)
+        after = cpu_seconds(pid)
+        if after is not None and after - before < 0.05:
+            return True
+        before = after
+    return False
+
+
+def test_the_gui_process_is_ready_once_it_has_the_main_process_catalogue(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The GUI process does not derive the checker's catalogue (seconds of sympy on the
+    cores the main process derives it on): it waits for the main process's."""
+    send = GuiProcess._send_catalogue
+    held: list[Any] = []
+    monkeypatch.setattr(GuiProcess, "_send_catalogue", lambda _self, conn: held.append(conn))
+    main = GuiProcess(GuiConfig(relay_secret="s"))
+    main.start()
+    try:
+        assert main.port > 0 and len(held) == 1 and main.pid is not None
+        # Listening, panels warmed, then idle (no derivation of its own): and not ready.
+        assert idle(main.pid)
+        assert not main.wait_ready(0.0)
+        assert main.problem() == "the GUI process is starting"
+        send(main, held[0])
+        assert main.wait_ready(120.0)
+        assert main.problem() is None
+    finally:
+        main.stop()
