@@ -168,12 +168,30 @@ _PHANTOM_MINUS = f'<mphantom><mo lspace="0" rspace="0">{_MINUS}</mo></mphantom>'
 def _mn(x: float, digits: int) -> str:
     """One live number in a box of fixed height and depth, its sign's place kept by an
     invisible minus when it has none (so 0.5 and −0.5 are as wide)."""
-    shown = number(x, digits)
+    return _boxed(number(x, digits))
+
+
+@lru_cache(maxsize=8192)
+def _boxed(shown: str) -> str:
+    """The box of :func:`_mn` around a number already written (cached: a pose's numbers
+    repeat, 0.0000 and 1.0000 most of all)."""
     sign = "" if shown.startswith("-") else _PHANTOM_MINUS
     return (
         f'<mpadded height="{NUMBER_HEIGHT_EM}em" depth="{NUMBER_DEPTH_EM}em">'
         f"{sign}<mn>{shown.replace('-', _MINUS)}</mn></mpadded>"
     )
+
+
+@lru_cache(maxsize=256)
+def _lhs_mathml(lhs: str) -> str:
+    """The MathML of a left-hand side and its ``=`` (cached: the panels have a few dozen)."""
+    return f"{_inner(lhs)}<mo>=</mo>"
+
+
+@lru_cache(maxsize=64)
+def _unit_mathml(unit: str) -> str:
+    """The MathML of a unit written after a value (cached)."""
+    return f'<mspace width="0.4em"/><mtext>{html.escape(unit)}</mtext>'
 
 
 def numeric(values: Any, lhs: str | None = None, digits: int = 4, unit: str = "") -> str:
@@ -203,23 +221,23 @@ def numeric(values: Any, lhs: str | None = None, digits: int = 4, unit: str = ""
     else:
         if arr.ndim == 1:
             arr = arr[:, None]
+        # tolist() gives Python floats at once (float(x) per numpy scalar costs more).
         rows = "".join(
-            "<mtr>" + "".join(f"<mtd>{_mn(float(x), digits)}</mtd>" for x in row) + "</mtr>"
-            for row in arr
+            "<mtr>" + "".join([f"<mtd>{_mn(x, digits)}</mtd>" for x in row]) + "</mtr>"
+            for row in arr.tolist()
         )
-        bracket = '<mo stretchy="true">{}</mo>'
-        body = f"<mrow>{bracket.format('[')}<mtable>{rows}</mtable>{bracket.format(']')}</mrow>"
-    parts = []
-    if lhs:
-        parts.append(f"{_inner(lhs)}<mo>=</mo>")
-    parts.append(body)
-    if unit:
-        parts.append(f'<mspace width="0.4em"/><mtext>{html.escape(unit)}</mtext>')
+        body = f"<mrow>{_OPEN}<mtable>{rows}</mtable>{_CLOSE}</mrow>"
     return (
         '<math xmlns="http://www.w3.org/1998/Math/MathML" display="block"><mrow>'
-        + "".join(parts)
+        + (_lhs_mathml(lhs) if lhs else "")
+        + body
+        + (_unit_mathml(unit) if unit else "")
         + "</mrow></math>"
     )
+
+
+_OPEN = '<mo stretchy="true">[</mo>'
+_CLOSE = '<mo stretchy="true">]</mo>'
 
 
 def text(value: str) -> str:

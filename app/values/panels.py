@@ -10,6 +10,7 @@ algebra here: numbers come from :func:`models.evaluate`, formulas from
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator, Mapping
 from functools import lru_cache
 from typing import Any
 
@@ -259,33 +260,83 @@ def _readout(result: Evaluation, q: tuple[float, ...]) -> dict[str, str]:
     return out
 
 
-def _live_mathml(result: Evaluation, theta3: str) -> dict[str, Any]:
-    """The live numbers of each panel, typeset."""
+class LiveMathML(Mapping[str, Any]):
+    """The live numbers of each panel, typeset when first read (then kept).
+
+    A slider move writes only the open part's blocks (5 of 27 for part 1), so typesetting
+    all of them at each pose was mostly wasted. Reading a key gives the same MathML as
+    typesetting it at once; the keys and their order are fixed. A pickled copy is a plain
+    dict of every key.
+    """
+
+    def __init__(self, builders: dict[str, Callable[[], Any]]) -> None:
+        self._builders = builders
+        self._done: dict[str, Any] = {}
+
+    def __getitem__(self, key: str) -> Any:
+        try:
+            return self._done[key]
+        except KeyError:
+            pass
+        value = self._builders[key]()  # KeyError for an unknown key, as a dict
+        # setdefault: two threads reading one key at once keep one (equal) value.
+        return self._done.setdefault(key, value)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._builders)
+
+    def __len__(self) -> int:
+        return len(self._builders)
+
+    def __repr__(self) -> str:
+        return f"LiveMathML({list(self._builders)})"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (dict, (dict(self.items()),))
+
+
+def _live_mathml(
+    result: Evaluation, theta3: str, q: tuple[float, ...], params: dict[str, float] | None
+) -> LiveMathML:
+    """The live numbers of each panel, typeset when read (:class:`LiveMathML`)."""
     num = typeset.numeric
-    elementary = result["A"] if theta3 == "0" else result["A_theta3_half_pi"]
     terms = result["tau_terms"]
-    return {
-        "A04": num(result["A04"], _LHS_A0[3]),
-        "A": [num(a, lhs) for a, lhs in zip(elementary, _LHS_A, strict=True)],
-        "J_R0": num(result["J_R0"], _LHS["J_R0"]),
-        "J_R2": num(result["J_R2"], _LHS["J_R2"]),
-        "det_J_R0": num(result["det_J_R0"], _LHS["det_J_R0"], digits=5, unit="m²"),
-        "det_J_R2": num(result["det_J_R2"], _LHS["det_J_R2"], digits=5, unit="m²"),
-        "v_E": num(result["v_E"], _LHS["v_E"], unit="m/s"),
-        "omega_4": num(result["omega_4"], _LHS["omega_4"], unit="rad/s"),
-        "T_bodies": [
-            num(2 * x, _LHS[f"2T{i + 1}"], digits=4, unit="J")
-            for i, x in enumerate(result["T_bodies"])
-        ],
-        "T": num(2 * result["T"], _LHS["2T"], digits=4, unit="J"),
-        "H": num(result["H"], _LHS["H"]),
-        "V": num(result["V"], _LHS["V"], unit="J"),
-        "G": num(result["G"], _LHS["G"]),
-        "B": num(result["B"], _LHS["B"]),
-        "C": num(result["C"], _LHS["C"]),
-        "tau": num(result["tau"], _LHS["tau"]),
-        "tau_terms": {name: num(v, TERM_SYMBOLS[name]) for name, v in terms.items()},
-    }
+
+    def elementary() -> list[str]:
+        matrices = result["A"] if theta3 == "0" else result["A_theta3_half_pi"]
+        return [num(a, lhs) for a, lhs in zip(matrices, _LHS_A, strict=True)]
+
+    def tau_radial() -> str:
+        # Statics beside question 2's Jacobian: τ = ⁰Jᵀ F for a 1 N radial force at E (zero
+        # at θ2 = 0, where E cannot move radially).
+        radial = statics(q, params=params)["tau_radial"]
+        return num(radial, r"{}^{0}J^{T}\,F_{\rho}")
+
+    return LiveMathML(
+        {
+            "A04": lambda: num(result["A04"], _LHS_A0[3]),
+            "A": elementary,
+            "J_R0": lambda: num(result["J_R0"], _LHS["J_R0"]),
+            "J_R2": lambda: num(result["J_R2"], _LHS["J_R2"]),
+            "det_J_R0": lambda: num(result["det_J_R0"], _LHS["det_J_R0"], digits=5, unit="m²"),
+            "det_J_R2": lambda: num(result["det_J_R2"], _LHS["det_J_R2"], digits=5, unit="m²"),
+            "v_E": lambda: num(result["v_E"], _LHS["v_E"], unit="m/s"),
+            "omega_4": lambda: num(result["omega_4"], _LHS["omega_4"], unit="rad/s"),
+            "T_bodies": lambda: [
+                num(2 * x, _LHS[f"2T{i + 1}"], digits=4, unit="J")
+                for i, x in enumerate(result["T_bodies"])
+            ],
+            "T": lambda: num(2 * result["T"], _LHS["2T"], digits=4, unit="J"),
+            "H": lambda: num(result["H"], _LHS["H"]),
+            "V": lambda: num(result["V"], _LHS["V"], unit="J"),
+            "G": lambda: num(result["G"], _LHS["G"]),
+            "B": lambda: num(result["B"], _LHS["B"]),
+            "C": lambda: num(result["C"], _LHS["C"]),
+            "tau": lambda: num(result["tau"], _LHS["tau"]),
+            "tau_terms": lambda: {name: num(v, TERM_SYMBOLS[name]) for name, v in terms.items()},
+            "tau_radial": tau_radial,
+        }
+    )
 
 
 def panel_values(state: StudentState) -> dict[str, Any]:
@@ -307,9 +358,10 @@ def compute_panel_values(state: StudentState) -> dict[str, Any]:
 
     Keys: ``numbers`` (the JSON API's fields), ``status`` (singularity, limits,
     localized messages), ``readout`` (degrees and millimetres), ``live`` (the
-    numbers typeset as MathML), ``formulas`` (the derivation typeset, for the
-    state's θ3), ``exercise`` (printed vs derived, with verdicts), ``lang``,
-    ``theta3``, ``illustrative`` (the notice and the parameter names it covers).
+    numbers typeset as MathML when first read, :class:`LiveMathML`), ``formulas`` (the
+    derivation typeset, for the state's θ3), ``exercise`` (printed vs derived, with
+    verdicts), ``lang``, ``theta3``, ``illustrative`` (the notice and the parameter
+    names it covers).
 
     Raises ValueError (naming the field) for a bad state.
     """
@@ -317,12 +369,7 @@ def compute_panel_values(state: StudentState) -> dict[str, Any]:
     _theta3_value(state.theta3)
     params = state.overrides()
     result = evaluate(state.q, state.qd, state.qdd, params)
-    live = _live_mathml(result, state.theta3)
-    # Statics beside question 2's Jacobian: τ = ⁰Jᵀ F for a 1 N radial force at E (zero
-    # at θ2 = 0, where E cannot move radially).
-    live["tau_radial"] = typeset.numeric(
-        statics(state.q, params=params)["tau_radial"], r"{}^{0}J^{T}\,F_{\rho}"
-    )
+    live = _live_mathml(result, state.theta3, state.q, params)
     return {
         "numbers": numbers_of(result),
         "status": _status(result, state.lang),
