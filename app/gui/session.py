@@ -67,6 +67,9 @@ from app.values.state import Joints, StudentState
 from app.values.units import to_display, to_si
 from models.numeric.validate import resolve_params
 
+#: When a rebuilt exercise panel is sized again (s after the rebuild).
+PANEL_RESIZE_DELAYS_S = (0.5, 1.5, 3.0)
+
 
 class Session:
     """The SCARA Lab of one browser tab."""
@@ -464,14 +467,17 @@ class Session:
             show_frames(self.arm, self.frames_visible)
         self.refresh(static=True)
         # The browser docks the new panel in the removed one's place and keeps that
-        # column's width: size it again once the browser has docked it.
+        # column's width: size it again once the browser has docked it. A tab that opens
+        # at an address in the other language rebuilds while the page is still mounting,
+        # and docks later than half a second: size it again then too.
         panel = self.controls.panel
         if panel is not None and self.wide:
-            timer = threading.Timer(
-                0.5, lambda: None if self.closed else panel.set_width(EXERCISE_PANEL_WIDTH)
-            )
-            timer.daemon = True
-            timer.start()
+            for delay in PANEL_RESIZE_DELAYS_S:
+                timer = threading.Timer(
+                    delay, lambda: None if self.closed else panel.set_width(EXERCISE_PANEL_WIDTH)
+                )
+                timer.daemon = True
+                timer.start()
 
     # ---- the one place the panels are written -------------------------------------------
     def _write_status(self, values: dict[str, Any]) -> None:

@@ -58,6 +58,11 @@ def test_a_matrix_typed_one_field_per_entry_marks_the_wrong_entry(lab: Lab) -> N
             field = lab.slider_id(f"({i + 1}, {j + 1})")
             box = page.locator(f"label[for='{field}']").locator("xpath=ancestor::div[2]")
             box.locator("input").first.fill(text)
+            # viser 1.1.1's page sends every input's updates through one sender throttled
+            # to 50 ms with a single pending slot: a field changed within 50 ms of another
+            # replaces the other's pending update, which never reaches the server. A person
+            # takes longer than that between two fields; so does this test.
+            page.wait_for_timeout(120)
     # The one-field text is left as it was: a filled grid is the answer.
     page.get_by_role("button", name="Vérifier", exact=True).click()
     page.locator(

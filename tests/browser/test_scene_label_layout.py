@@ -6,10 +6,12 @@ in tests/artefacts/ to look at."""
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import pytest
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from app.gui.scene_labels import CAMERA
 
@@ -32,6 +34,13 @@ def test_the_canvas_is_the_one_the_labels_are_laid_out_for(
         lab.page.goto(f"{lab_url}?q={q}&lang={lang}")
         lab.page.get_by_test_id("readout-q").wait_for()
         lab.page.wait_for_function("() => document.querySelector('canvas[data-engine]')")
+        # The canvas takes its width once both panels are laid out, a moment after the
+        # readout: wait for that (a canvas that never gets it fails below).
+        with contextlib.suppress(PlaywrightTimeout):
+            lab.page.wait_for_function(
+                f"() => ({_CANVAS})().join() === '{CAMERA.width},{CAMERA.height}'",
+                timeout=10_000,
+            )
         assert tuple(lab.page.evaluate(_CANVAS)) == (CAMERA.width, CAMERA.height)
         lab.close_notification(timeout_ms=3_000)
         lab.page.wait_for_timeout(1_500)  # the scene's first frames
