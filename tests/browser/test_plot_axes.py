@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
 from app.values.motion import cycle_state
 from tests.browser.test_app_in_browser import readout_parts
 
@@ -37,15 +39,24 @@ _VISIBLE_LABEL_FOR = """(text) => {
 }"""
 
 
+_DRAWN = """() => {
+  const charts = Object.values(window.__viserTestpoints?.uplots ?? {});
+  return charts.length >= 9 && charts.every(({chart}) => (chart.axes[1]._values ?? []).length > 0);
+}"""
+
+
 def charts(lab: Lab) -> list[dict[str, Any]]:
     return list(lab.page.evaluate(_CHARTS))
 
 
 def test_the_cycle_plots_axes_are_readable(lab: Lab) -> None:
     lab.tab("Cycle")
-    lab.page.wait_for_function(
-        "() => Object.keys(window.__viserTestpoints?.uplots ?? {}).length >= 9"
-    )
+    # uPlot draws a chart's axes in an animation frame after the chart exists: wait for
+    # every chart's first draw (a chart never drawn fails below, with its values).
+    try:
+        lab.page.wait_for_function(_DRAWN, timeout=30_000)
+    except PlaywrightTimeout:
+        pass
     shown = charts(lab)
     assert len(shown) == 9, [c["title"] for c in shown]
     for chart in shown:
