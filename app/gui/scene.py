@@ -21,7 +21,6 @@ from app.gui.scene_labels import (
     FRAME_LABELS,
     FRAME_NAMES,
     SINGULAR_LABEL,
-    SINGULAR_LIFT,
     LabelSpec,
     PlacedLabel,
     leader_segments,
@@ -53,7 +52,8 @@ class ArmScene:
     link2: viser.BoxHandle
     #: Every label by its node name (the frames', the links', d3's and the singular cue).
     labels: dict[str, viser.LabelHandle]
-    leaders: viser.LineSegmentsHandle
+    #: The leader lines of each frame R0…R4's labels, in that frame.
+    leaders: list[viser.LineSegmentsHandle]
     velocity: viser.ArrowsHandle
     omega: viser.ArrowsHandle
     ellipse: viser.LineSegmentsHandle
@@ -62,13 +62,7 @@ class ArmScene:
 
     def world_nodes(self) -> tuple[Any, ...]:
         """The moving nodes that are not under R0 (removing R0 removes the others)."""
-        return (
-            self.velocity,
-            self.omega,
-            self.ellipse,
-            self.labels[SINGULAR_LABEL.name],
-            self.leaders,
-        )
+        return (self.velocity, self.omega, self.ellipse)
 
 
 def _cyl_z(
@@ -214,14 +208,17 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
         "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=ELLIPSE_RGB, thickness=0.003
     )
     singular_label = _add_label(scene, SINGULAR_LABEL, visible=False)
-    leaders = scene.add_line_segments(
-        "/label_leaders",
-        points=np.zeros((1, 2, 3), np.float32),
-        colors=LEADER_RGB,
-        thickness=1.0,
-        thickness_units="screen",
-        visible=False,
-    )
+    leaders = [
+        scene.add_line_segments(
+            f"{name}/label_leaders",
+            points=np.zeros((1, 2, 3), np.float32),
+            colors=LEADER_RGB,
+            thickness=1.0,
+            thickness_units="screen",
+            visible=False,
+        )
+        for name in FRAME_NAMES
+    ]
     by_name = {h.name: h for h in (a1_label, a2_label, d3_label, singular_label)}
     by_name |= {
         spec.name: h
@@ -251,9 +248,10 @@ class SceneGeometry:
     link2_colour: tuple[int, int, int]
     ellipse_colour: np.ndarray
     singular_text: str | None
-    singular_position: np.ndarray
     labels: tuple[PlacedLabel, ...]  # every label shown, placed so that none overlap
-    leaders: np.ndarray  # (n, 2, 3): a line from each moved label back to its point
+    #: For each frame R0…R4, (n, 2, 3) in that frame: a line from each of its moved labels
+    #: back to its point.
+    leaders: tuple[np.ndarray, ...]
 
 
 def scene_geometry(
@@ -282,8 +280,7 @@ def scene_geometry(
     if status["singularity_level"] != "ok":
         singular = status["singular"]
         singular_text = t("singular_label", lang) if singular else f"|sin θ2| = {index:.3f}"
-    cue = None if singular_text is None else (singular_text, e + SINGULAR_LIFT)
-    labels = scene_labels(tuple(frames), q[2], theta3, cue)
+    labels = scene_labels(tuple(frames), q[2], theta3, singular_text)
     return SceneGeometry(
         frames=tuple(frames),
         velocity=np.array([[e, e + VELOCITY_SCALE * v]], np.float32) if moving else None,
@@ -292,7 +289,6 @@ def scene_geometry(
         link2_colour=_blend(LINK_GREY, WARN, danger),
         ellipse_colour=np.array(_blend(ELLIPSE_RGB, WARN, danger), np.uint8),
         singular_text=singular_text,
-        singular_position=e + SINGULAR_LIFT,
         labels=labels,
         leaders=leader_segments(labels),
     )
@@ -302,6 +298,9 @@ def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
     if a is None or b is None:
         return a is b
     return a.shape == b.shape and bool(np.array_equal(a, b))
+
+
+_LABEL_FIELDS = ("text", "position", "anchor")
 
 
 def _drawn(g: SceneGeometry | None) -> dict[str, tuple[str, tuple[float, float, float], str]]:
@@ -336,16 +335,21 @@ def apply_scene(arm: ArmScene, g: SceneGeometry) -> None:
         arm.ellipse.colors = g.ellipse_colour
     before, now = _drawn(old), _drawn(g)
     for name, drawn in now.items():
-        if before.get(name) != drawn:
+        was = before.get(name)
+        if was != drawn:  # each property is a message to every tab: only those that changed
             handle: Any = arm.labels[name]
-            handle.text, handle.position, handle.anchor = drawn
+            for field, value, last in zip(_LABEL_FIELDS, drawn, was or (None,) * 3, strict=True):
+                if value != last:
+                    setattr(handle, field, value)
     singular = SINGULAR_LABEL.name
     if old is None or (singular in before) != (singular in now):
         arm.labels[singular].visible = singular in now
-    if old is None or not _same(old.leaders, g.leaders):
-        arm.leaders.visible = len(g.leaders) > 0
-        if len(g.leaders):
-            arm.leaders.points = g.leaders
+    for k, (handle, segments) in enumerate(zip(arm.leaders, g.leaders, strict=True)):
+        if old is None or not _same(old.leaders[k], segments):
+            if old is None or (len(old.leaders[k]) > 0) != (len(segments) > 0):
+                handle.visible = len(segments) > 0
+            if len(segments):
+                handle.points = segments
     arm.shown = g
 
 

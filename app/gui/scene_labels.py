@@ -76,6 +76,16 @@ class Camera:
         y = self.height / 2 * (1 - float(d @ up) / (depth * t))
         return x, y, depth
 
+    def project_many(self, points: np.ndarray) -> np.ndarray:
+        """Canvas pixels (n × 2, x right, y down) of n world points (n × 3)."""
+        forward, right, up = self.basis()
+        d = np.asarray(points, dtype=float) - np.asarray(self.position)
+        depth = d @ forward
+        t = math.tan(self.fov_y / 2)
+        x = self.width / 2 * (1 + (d @ right) / (depth * t * self.width / self.height))
+        y = self.height / 2 * (1 - (d @ up) / (depth * t))
+        return np.column_stack([x, y])
+
     def metres_per_px(self, depth: float) -> float:
         """World length of one canvas pixel at ``depth`` in front of the camera."""
         return 2 * depth * math.tan(self.fov_y / 2) / self.height
@@ -148,9 +158,17 @@ A2_LABEL = LabelSpec(
 D3_LABEL = LabelSpec(
     "/R0/R1/R2/R3/d3_label", 3, "d3 = 0 mm", (-0.02, 0.0, 0.0), "center-right", 0.75
 )
-#: Above E (shown near a singularity).
-SINGULAR_LABEL = LabelSpec("/singular_label", None, "", (0.0, 0.0, 0.0), "bottom-center", 1.0)
 SINGULAR_LIFT = np.array([0.0, 0.0, 0.16])  # m above E
+#: Above E (shown near a singularity), hung in R4 so that it moves with E by nesting
+#: (R4's z points down: the lift is along -z4 at every pose).
+SINGULAR_LABEL = LabelSpec(
+    "/R0/R1/R2/R3/R4/singular_label",
+    4,
+    "",
+    (0.0, 0.0, -float(SINGULAR_LIFT[2])),
+    "bottom-center",
+    1.0,
+)
 
 #: The order in which labels take their places: the frames' names first, then the links'
 #: parameters, then the axes' names (short, easiest to move), the singularity cue last.
@@ -194,6 +212,9 @@ _ADVANCES = {
 ADVANCE: dict[str, float] = {c: w for chars, w in _ADVANCES.items() for c in chars}
 #: Two boxes are kept at least this far apart (CSS px), and this far inside the canvas.
 GAP_PX = 3.0
+#: The grid (m, in the label's frame) a label moved away from its point is snapped to:
+#: about 5 px here, less than the smallest step away (:data:`STEPS_PX`).
+SNAP_M = 0.01
 #: How far a label may be moved from its point (CSS px), in steps, and in which directions
 #: of the screen (right, then round).
 STEPS_PX = (12.0, 24.0, 38.0, 54.0, 72.0)
@@ -325,20 +346,29 @@ def layout(
             and own[2] <= camera.width - GAP_PX
             and own[3] <= camera.height - GAP_PX
         )
+        # To the millimetre (0.6 px here): a small move of the arm rewrites no label that
+        # stays in its own place.
+        local = np.round(np.asarray(spec.position, dtype=float), 3)
         if _free(own, placed) and (inside or not on_canvas):
-            anchor, (dx, dy), box = spec.anchor, (0.0, 0.0), own  # most labels: their own place
+            anchor, box = spec.anchor, own  # most labels: their own place
         else:
             anchors, offsets, boxes = _candidates(spec, x, y)
+            # A place away from the point is snapped to a grid of the label's frame, and its
+            # box drawn where the snapped point projects: the arm's small moves then leave
+            # the label where it was (one message less to every tab), and no box overlaps.
+            steps = camera.metres_per_px(depth) * (
+                offsets[:, :1] * right[None, :] - offsets[:, 1:] * up[None, :]
+            )
+            shifts = np.round((steps @ rotation) / SNAP_M) * SNAP_M
+            projected = camera.project_many((shifts + local) @ rotation.T + origin)
+            boxes = boxes + np.tile(projected - (np.array([x, y]) + offsets), 2)
             cost = _overlaps(boxes, np.array(placed).reshape(-1, 4))
             if on_canvas:
                 cost = cost + 1e3 * _outside(boxes, camera)
             free = np.flatnonzero(cost == 0.0)
             k = int(free[0]) if free.size else int(np.argmin(cost))
-            anchor, (dx, dy), box = anchors[k], offsets[k], boxes[k]
-        moved = point + camera.metres_per_px(depth) * (dx * right - dy * up)
-        # To the millimetre (0.6 px here): a small move of the arm rewrites no label that
-        # stays in the same place.
-        local = np.round(rotation.T @ (moved - origin), 3)
+            anchor, box = anchors[k], boxes[k]
+            local = local + shifts[k]
         drawn = rotation @ local + origin
         placed.append((float(box[0]), float(box[1]), float(box[2]), float(box[3])))
         out.append(
@@ -367,10 +397,10 @@ def scene_labels(
     frames: tuple[tuple[np.ndarray, np.ndarray], ...],
     d3: float,
     theta3: str,
-    singular: tuple[str, np.ndarray] | None,
+    singular: str | None,
 ) -> tuple[PlacedLabel, ...]:
-    """Every label shown for one state (d3 in m; ``singular``: the cue's text and point, or
-    None), placed by :func:`layout`."""
+    """Every label shown for one state (d3 in m; ``singular``: the cue's text, or None),
+    placed by :func:`layout`."""
     poses = frame_poses(frames)
     texts = {
         FRAME_LABELS[3][0].name: f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})",
@@ -388,14 +418,16 @@ def scene_labels(
     ]
     labels = [(spec, poses[spec.frame if spec.frame is not None else 0]) for spec in specs]
     if singular is not None:
-        text, point = singular
-        x, y, z = (float(v) for v in point)
-        spec = replace(SINGULAR_LABEL, text=text, position=(x, y, z))
-        labels.append((spec, np.eye(4)))
+        labels.append((replace(SINGULAR_LABEL, text=singular), poses[4]))
     return tuple(layout(labels))
 
 
-def leader_segments(placed: tuple[PlacedLabel, ...]) -> np.ndarray:
-    """(n, 2, 3) segments from each moved label's point to where it is drawn."""
-    moved = [(p.point, p.drawn) for p in placed if float(np.linalg.norm(p.drawn - p.point)) > 1e-6]
-    return np.array(moved, dtype=np.float32).reshape(-1, 2, 3)
+def leader_segments(placed: tuple[PlacedLabel, ...]) -> tuple[np.ndarray, ...]:
+    """For each frame R0…R4, (n, 2, 3) segments in that frame from each of its moved
+    labels' point to where it is drawn: a leader moves with its frame, and is written again
+    only when its label moves in the frame."""
+    moved: list[list[tuple[tuple[float, ...], tuple[float, ...]]]] = [[] for _ in FRAME_NAMES]
+    for p in placed:
+        if float(np.linalg.norm(p.drawn - p.point)) > 1e-6:
+            moved[p.spec.frame or 0].append((p.spec.position, p.position))
+    return tuple(np.array(m, dtype=np.float32).reshape(-1, 2, 3) for m in moved)
