@@ -11,19 +11,12 @@ Prints readable lines, then one JSON line. Measures, in one run:
 * **a 10 s simulation** through ``models.simulation.scenarios`` at the default settings (free motion
   with stops, DOP853; the cycle tracked by computed torque, RK4 at 1 kHz with its error
   estimate from reruns at 2 ms and 4 ms), wall time against the target < 1 s.
-
-Not collected by pytest (outside its ``testpaths``).
 """
 
 from __future__ import annotations
 
 import json
-import os
-import platform
-import statistics
 import sys
-import time
-import timeit
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -35,7 +28,8 @@ import pinocchio as pin  # noqa: E402
 import scipy  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from benchmarks.machine import cpu_model, usable_cores  # noqa: E402
+from benchmarks.machine import describe_machine, print_machine  # noqa: E402
+from benchmarks.timing import cpu_and_wall, per_call, wall  # noqa: E402
 from models.numeric import _generated_dynamics as gen  # noqa: E402
 from models.numeric.dynamics import forward_dynamics  # noqa: E402
 from models.numeric.validate import param_values  # noqa: E402
@@ -46,36 +40,8 @@ from tests.support.pinocchio_model import build_model  # noqa: E402
 
 TARGET_LOOP_VS_PIN = 3.0
 TARGET_TEN_SECONDS = 1.0
-REPEAT = 7
 Q0 = [0.3, 1.0, 0.1, 0.0]
 QD0 = [0.6, -1.0, 0.05, 2.0]
-
-
-def per_call(func, repeat: int = REPEAT) -> float:
-    timer = timeit.Timer(func)
-    number, _ = timer.autorange()
-    return statistics.median(t / number for t in timer.repeat(repeat=repeat, number=number))
-
-
-def wall(func, repeat: int = REPEAT) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), out
-
-
-def cpu_and_wall(func, repeat: int = 3) -> tuple[float, float, object]:
-    """Medians of (wall, process CPU) seconds: the CPU time is what a loaded machine changes
-    least (the wall time of a run waits for the other jobs on the shared cores)."""
-    walls, cpus, out = [], [], None
-    for _ in range(repeat):
-        start, cpu = time.perf_counter(), time.process_time()
-        out = func()
-        cpus.append(time.process_time() - cpu)
-        walls.append(time.perf_counter() - start)
-    return statistics.median(walls), statistics.median(cpus), out
 
 
 def completed(result: object) -> str:
@@ -89,19 +55,10 @@ def completed(result: object) -> str:
 
 def main() -> None:
     results: dict[str, object] = {}
-    machine = {
-        "cpu": cpu_model(),
-        "cores_usable": usable_cores(),
-        "cores_logical": os.cpu_count(),
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "scipy": scipy.__version__,
-        "pinocchio": pin.__version__,
-    }
-    print("== machine")
-    for k, v in machine.items():
-        print(f"{k:>14}: {v}")
-    results["machine"] = machine
+    results["machine"] = described = describe_machine(
+        {"numpy": np.__version__, "scipy": scipy.__version__, "pinocchio": pin.__version__}
+    )
+    print_machine(described)
 
     p = param_values(None)
     model, _ = build_model()
@@ -128,7 +85,7 @@ def main() -> None:
     }
     one = {}
     for name, func in calls.items():
-        one[name] = per_call(func)
+        one[name] = per_call(func)["median_s"]
         print(f"{name:>42}: {one[name] * 1e6:.2f} µs")
     results["one_call_s"] = one
 

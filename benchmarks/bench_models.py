@@ -14,20 +14,15 @@ Prints readable lines, then one JSON line with every number. Measures, from one 
   without and with params;
 * a fresh process up to a ready ``evaluate`` (minus the bare interpreter start), and a fresh
   symbolic ``models.derive()``.
-
-Not collected by pytest (outside its ``testpaths``).
 """
 
 from __future__ import annotations
 
 import json
-import os
-import platform
 import statistics
 import subprocess
 import sys
 import time
-import timeit
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,22 +34,14 @@ import pinocchio as pin  # noqa: E402
 import sympy  # noqa: E402
 
 import models  # noqa: E402
-from benchmarks.machine import cpu_model, usable_cores  # noqa: E402
+from benchmarks.machine import describe_machine, print_machine  # noqa: E402
+from benchmarks.timing import REPEAT, per_call  # noqa: E402
 from models.derivation.robot import DEFAULT_PARAMS, JOINTS  # noqa: E402
 from tests.support.pinocchio_model import build_model  # noqa: E402
 
 TARGET_EVALUATE_VS_PIN = 3.0
 TARGET_BATCH_VS_PIN = 0.25
 BATCH_N = 100_000
-REPEAT = 7
-
-
-def per_call(func, repeat: int = REPEAT) -> dict[str, float]:
-    """Median over ``repeat`` runs of one call's time (s); loop size from autorange (≥ 0.2 s)."""
-    timer = timeit.Timer(func)
-    number, _ = timer.autorange()
-    times = [t / number for t in timer.repeat(repeat=repeat, number=number)]
-    return {"median_s": statistics.median(times), "min_s": min(times), "number": number}
 
 
 def fresh_process(code: str, runs: int) -> list[float]:
@@ -86,23 +73,10 @@ def fresh_derive(runs: int) -> tuple[list[float], list[float]]:
 
 def main() -> None:
     results: dict[str, object] = {}
-    print("== machine")
-    machine = {
-        "cpu": cpu_model(),
-        "cores_logical": os.cpu_count(),
-        "cores_usable": usable_cores(),
-        "python": platform.python_version(),
-        "implementation": platform.python_implementation(),
-        "numpy": np.__version__,
-        "sympy": sympy.__version__,
-        "pinocchio": pin.__version__,
-        "platform": platform.platform(),
-    }
-    if "OPENBLAS_CORETYPE" in os.environ:
-        machine["OPENBLAS_CORETYPE"] = os.environ["OPENBLAS_CORETYPE"]
-    for key, value in machine.items():
-        print(f"{key:>18}: {value}")
-    results["machine"] = machine
+    results["machine"] = described = describe_machine(
+        {"numpy": np.__version__, "sympy": sympy.__version__, "pinocchio": pin.__version__}
+    )
+    print_machine(described)
 
     rng = np.random.default_rng(2024)
     q = [float(rng.uniform(j.lower, j.upper)) for j in JOINTS]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import platform
+from collections.abc import Mapping
 from pathlib import Path
 
 
@@ -24,3 +25,27 @@ def usable_cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:
         return os.cpu_count() or 1
+
+
+def describe_machine(libraries: Mapping[str, str]) -> dict[str, object]:
+    """The machine and the versions a benchmark ran with (``libraries``: name to version),
+    and OPENBLAS_CORETYPE when it is set."""
+    out: dict[str, object] = {
+        "cpu": cpu_model(),
+        "cores_logical": os.cpu_count(),
+        "cores_usable": usable_cores(),
+        "python": platform.python_version(),
+        "implementation": platform.python_implementation(),
+        **libraries,
+        "platform": platform.platform(),
+    }
+    if "OPENBLAS_CORETYPE" in os.environ:
+        out["OPENBLAS_CORETYPE"] = os.environ["OPENBLAS_CORETYPE"]
+    return out
+
+
+def print_machine(described: Mapping[str, object]) -> None:
+    """Print :func:`describe_machine`'s description, one line a key."""
+    print("== machine")
+    for key, value in described.items():
+        print(f"{key:>18}: {value}")
