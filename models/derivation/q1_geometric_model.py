@@ -7,10 +7,16 @@ simplified so that sums of angles appear as ``c_{12}``, ``s_{124}``…
 
 from __future__ import annotations
 
+from typing import TypeAlias
+
 import sympy as sp
 
 from models.derivation import symbols as s  # noqa: F401  (used by the doctests)
 from models.derivation.robot import DHRow, dh_table
+
+#: The arm's frames in R0, ``⁰A₁, ⁰A₂, ⁰A₃, ⁰A₄``, each Matrix shape (4, 4): what
+#: :func:`cumulative_transforms` returns, and what questions 2 and 3 read the bodies from.
+Frames: TypeAlias = tuple[sp.Matrix, ...]
 
 
 def rot_z(angle: sp.Expr) -> sp.Matrix:
@@ -75,7 +81,7 @@ def elementary_transforms(theta3: sp.Expr = sp.S.Zero) -> tuple[sp.Matrix, ...]:
     return tuple(simplify_angles(dh_transform(row)) for row in dh_table(theta3))
 
 
-def cumulative_transforms(elementary: tuple[sp.Matrix, ...]) -> tuple[sp.Matrix, ...]:
+def cumulative_transforms(elementary: tuple[sp.Matrix, ...]) -> Frames:
     """Compose the elementary transforms.
 
     Parameters
@@ -85,7 +91,7 @@ def cumulative_transforms(elementary: tuple[sp.Matrix, ...]) -> tuple[sp.Matrix,
 
     Returns
     -------
-    tuple of 4 sympy.Matrix, shape (4, 4)
+    Frames
         ``⁰A₁, ⁰A₂, ⁰A₃, ⁰A₄``, simplified in c_ij / s_ij form.
     """
     products = []

@@ -22,6 +22,7 @@ from __future__ import annotations
 import sympy as sp
 
 from models.derivation import symbols as s
+from models.derivation.q1_geometric_model import Frames
 
 
 def _simplify(e: sp.Expr) -> sp.Expr:
@@ -60,13 +61,12 @@ def quadratic_terms(expr: sp.Expr) -> list[tuple[sp.Expr, sp.Expr]]:
     return out
 
 
-def centres_of_gravity(frames: tuple[sp.Matrix, ...]) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+def centres_of_gravity(frames: Frames) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
     """Return the positions of G1, G2, G3 in R0.
 
     Parameters
     ----------
-    frames : tuple of sympy.Matrix, shape (4, 4)
-        ``⁰A₁ … ⁰A₄``.
+    frames : Frames
 
     Returns
     -------
@@ -81,14 +81,13 @@ def centres_of_gravity(frames: tuple[sp.Matrix, ...]) -> tuple[sp.Matrix, sp.Mat
 
 
 def twice_kinetic_energies(
-    frames: tuple[sp.Matrix, ...], omega_4: sp.Matrix
+    frames: Frames, omega_4: sp.Matrix
 ) -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
     """Return twice the kinetic energy of each body.
 
     Parameters
     ----------
-    frames : tuple of sympy.Matrix, shape (4, 4)
-        ``⁰A₁ … ⁰A₄``.
+    frames : Frames
     omega_4 : sympy.Matrix, shape (3, 1)
         The angular velocity of body 4 in R0.
 
@@ -112,13 +111,12 @@ def kinetic_energy_matrix(twice_t: sp.Expr) -> sp.Matrix:
     return sp.hessian(twice_t, s.qd).applyfunc(lambda e: sp.factor_terms(_simplify(e / 2)))
 
 
-def potential(frames: tuple[sp.Matrix, ...]) -> sp.Expr:
+def potential(frames: Frames) -> sp.Expr:
     """Return the potential of gravity, ``V = -Σ m_i g⃗·O0G_i`` with ``g⃗ = -g z⃗0`` (J).
 
     Parameters
     ----------
-    frames : tuple of sympy.Matrix, shape (4, 4)
-        ``⁰A₁ … ⁰A₄``.
+    frames : Frames
 
     Returns
     -------
