@@ -69,17 +69,8 @@ def viser_client_html() -> str:
 
 
 def attach_viser(api: FastAPI, viser_port: int | Callable[[], int], policy: RelayPolicy) -> None:
-    """Serve viser's page at ``/`` and relay its websocket.
-
-    Parameters
-    ----------
-    api : FastAPI
-        The application on the public address.
-    viser_port : int or callable
-        viser's loopback port, or a function giving it when a tab connects.
-    policy : RelayPolicy
-        What the relay accepts.
-    """
+    """Serve viser's page at ``/``, and relay its websocket there: the parameters are those
+    of :func:`~app.server.relay.attach_relay`, which this calls."""
     page = viser_client_html()
 
     @api.get("/", include_in_schema=False)
