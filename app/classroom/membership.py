@@ -25,6 +25,7 @@ from app.classroom.plan import (
     next_slowdown,
     round_plan,
 )
+from app.threads import start_daemon
 from app.values.state import Joints
 
 __all__ = ["Classroom", "Member", "Stage"]
@@ -271,10 +272,7 @@ class Classroom:
     def _ensure_thread(self) -> None:
         with self._lock:
             if self._thread is None or not self._thread.is_alive():
-                self._thread = threading.Thread(
-                    target=self._broadcast_loop, daemon=True, name="scara-lab-follow-me"
-                )
-                self._thread.start()
+                self._thread = start_daemon(self._broadcast_loop, "scara-lab-follow-me")
 
     def _broadcast_loop(self) -> None:
         last_source: int | None = None

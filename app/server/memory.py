@@ -22,6 +22,8 @@ from collections.abc import Callable
 
 import viser
 
+from app.threads import start_daemon
+
 #: Seconds between a tab closing and the trim (later closes in that time share the trim).
 DELAY_S = 2.0
 
@@ -60,10 +62,7 @@ class ReturnFreedMemory:
         """A tab went: give memory back soon."""
         with self._lock:
             if self._thread is None and not self._stopped.is_set():
-                self._thread = threading.Thread(
-                    target=self._loop, daemon=True, name="scara-free-memory"
-                )
-                self._thread.start()
+                self._thread = start_daemon(self._loop, "scara-free-memory")
         self._poked.set()
 
     def _loop(self) -> None:

@@ -19,6 +19,8 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 
+from app.threads import start_daemon
+
 
 def warm_panels() -> None:
     """The derivation, typeset, for both θ3 choices, and the panels of the default state."""
@@ -84,10 +86,7 @@ class WarmUp:
         with self._cond:
             if self._ready or self._thread is not None:
                 return
-            self._thread = threading.Thread(
-                target=self._run, args=(self._generation,), daemon=True, name="scara-warm-up"
-            )
-            self._thread.start()
+            self._thread = start_daemon(self._run, "scara-warm-up", self._generation)
 
     def wait(self, timeout: float | None = None) -> bool:
         """Start if needed and wait until warm; False if ``timeout`` (s) passed first."""
