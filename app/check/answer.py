@@ -10,15 +10,16 @@ that derives from the student's text is HTML-escaped.
 from __future__ import annotations
 
 import html
-import threading
 import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
 from app.check import dh, run_model, texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
+from app.check.request import Answer, CheckRequest
 from app.check.worker import CHECK_JOB
 from app.html import typeset
+from app.threads import start_daemon
 from content import require_lang
 from models.answers import answer_check as ac
 from models.answers import notation
@@ -57,11 +58,6 @@ def _limits() -> dict[str, Any]:
     return {"max_length": MAX_LENGTH, "timeout_s": TIMEOUT_S, "per_client": CLIENT_LIMIT}
 
 
-#: What answers "check my answer": :func:`check_answer`, or its stand-in in the GUI process
-#: (:class:`app.server.gui_process.RemoteChecker`), with the same arguments and result.
-Checker = Callable[..., dict[str, Any]]
-
-
 #: Most τ names a check may be given a sheet's own answers for (H11 … H44, G1 … G4).
 MAX_OWN_NAMES = 20
 
@@ -74,9 +70,6 @@ FACTORS: dict[str, tuple[str, ...]] = {
 }
 #: Most rows or columns of a matrix answer given as a grid.
 MAX_GRID = 8
-
-#: An answer: a formula, or a whole matrix or vector as a grid of entries.
-Answer = str | list[list[str]]
 
 
 def answer_length(answer: Any, where: str = "answer") -> int:
@@ -129,12 +122,8 @@ def check_answer(
     client: str | None = None,
     own: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``.
-
-    ``client`` names who asks, for a fair share of the workers (a student's address, or
-    "instructor"; None, for trusted callers such as the CLI's grading, has no limit).
-    ``own``: for a τ, a sheet's own answers to the names it may use (``{"H11": text}``),
-    read in the worker (see :func:`models.answers.answer_check.with_own_names`).
+    """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``
+    (the arguments are the fields of a :class:`~app.check.request.CheckRequest`).
 
     Returns ``status`` ("checked", "invalid", "timeout", "busy" or "error"),
     ``verdict`` ("right"/"wrong", or None unless checked), ``message`` (the verdict
@@ -157,10 +146,7 @@ def check_answer(
         tau, q, qd, coefficients = _run_model_args(answer)
         return run_model.run_model(tau, q, qd, lang, client, coefficients)
     if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
-        if question not in (None, dh.QUESTION):
-            raise FieldError(
-                "question", f"question: {quantity} belongs to question 1a, not {question!r:.20}"
-            )
+        _dh_question_or_error(question)
         return dh.check_dh_table(answer, lang, None, client)
     entry, args, refused = _prepare(question, quantity, answer, lang, own)
     started = time.perf_counter()
@@ -168,45 +154,41 @@ def check_answer(
     return _response(entry, answer, lang, outcome, started)
 
 
-def submit_check(
-    question: str,
-    quantity: str,
-    answer: Answer,
-    lang: str,
-    client: str | None,
-    on_done: Callable[[dict[str, Any]], None],
-    own: Mapping[str, Any] | None = None,
-) -> None:
+def submit_check(request: CheckRequest, on_done: Callable[[dict[str, Any]], None]) -> None:
     """:func:`check_answer` without waiting: ``on_done(response)`` is called from a pool
-    thread once it is answered ("busy" at once when the client is over its share). Raises
-    ValueError at once, as :func:`check_answer` does."""
-    if quantity == run_model.QUANTITY:
-        tau, q, qd, coefficients = _run_model_args(answer)
-        run_model.submit_run_model(tau, q, qd, lang, client, on_done, coefficients)
+    thread once ``request`` is answered ("busy" at once when the client is over its share).
+    Raises ValueError at once, as :func:`check_answer` does."""
+    r = request
+    if r.quantity == run_model.QUANTITY:
+        tau, q, qd, coefficients = _run_model_args(r.answer)
+        run_model.submit_run_model(tau, q, qd, r.lang, r.client, on_done, coefficients)
         return
-    if quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
-        if question not in (None, dh.QUESTION):
-            raise FieldError(
-                "question", f"question: {quantity} belongs to question 1a, not {question!r:.20}"
-            )
-        threading.Thread(
-            target=lambda: on_done(dh.check_dh_table(answer, lang, None, client)),
-            daemon=True,
-            name="scara-check-dh",
-        ).start()
+    if r.quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
+        _dh_question_or_error(r.question)
+        start_daemon(
+            lambda: on_done(dh.check_dh_table(r.answer, r.lang, None, r.client)), "scara-check-dh"
+        )
         return
-    entry, args, refused = _prepare(question, quantity, answer, lang, own)
+    entry, args, refused = _prepare(r.question, r.quantity, r.answer, r.lang, r.own)
     started = time.perf_counter()
     if refused is not None:
-        on_done(_response(entry, answer, lang, refused, started))
+        on_done(_response(entry, r.answer, r.lang, refused, started))
         return
     pool().submit(
         CHECK_JOB,
         args,
         TIMEOUT_S,
-        client,
-        on_done=lambda outcome: on_done(_response(entry, answer, lang, outcome, started)),
+        r.client,
+        on_done=lambda outcome: on_done(_response(entry, r.answer, r.lang, outcome, started)),
     )
+
+
+def _dh_question_or_error(question: str | None) -> None:
+    """FieldError unless ``question`` is the DH table's (or None)."""
+    if question not in (None, dh.QUESTION):
+        raise FieldError(
+            "question", f"question: {dh.QUANTITY} belongs to question 1a, not {question!r:.20}"
+        )
 
 
 def _run_model_args(answer: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
@@ -218,7 +200,7 @@ def _run_model_args(answer: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
 
 
 def _prepare(
-    question: str, quantity: str, answer: Answer, lang: str, own: Mapping[str, Any] | None
+    question: str | None, quantity: str, answer: Answer, lang: str, own: Mapping[str, Any] | None
 ) -> tuple[ac.Quantity, tuple[Any, ...], tuple[str, Any] | None]:
     """The catalogue entry, the worker's arguments, and the outcome when the answer is
     refused before any worker."""

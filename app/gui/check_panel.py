@@ -20,7 +20,14 @@ import threading
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from app.check import TIMEOUT_S, Checker, check_answer, quantities, submit_check
+from app.check import (
+    TIMEOUT_S,
+    Checker,
+    CheckRequest,
+    check_answer,
+    quantities,
+    submit_check,
+)
 from app.check.answer import FACTORS, OWN_WHOLES
 from app.check.texts import status_message, words
 from app.gui.entry_grid import EntryGrid
@@ -28,6 +35,7 @@ from app.gui.run_model_panel import RunModelControls
 from app.gui.scene_links import SceneLinks
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, MUTED, WARNING
+from app.threads import start_daemon
 
 if TYPE_CHECKING:
     import viser
@@ -167,9 +175,10 @@ class CheckControls:
                         runner.fill(quantity, text)
                 done(result)
 
-            args = (question, quantity, text, lang, self.client())
+            # given: the tab's own answers to the product's factors (the carried-forward hint)
+            request = CheckRequest(question, quantity, text, lang, self.client(), given or None)
             try:
-                submit(self.session.checker, args, checked, given or None)
+                submit(self.session.checker, request, checked)
             except Exception:
                 running.release()
                 raise
@@ -190,26 +199,14 @@ def _status(key: str, lang: str) -> dict[str, Any]:
     return {"status": key, "verdict": None, "message": status_message(key, lang, TIMEOUT_S)}
 
 
-def submit(
-    checker: Checker,
-    args: tuple[Any, ...],
-    done: Callable[[dict[str, Any]], None],
-    own: dict[str, str] | None = None,
-) -> None:
+def submit(checker: Checker, request: CheckRequest, done: Callable[[dict[str, Any]], None]) -> None:
     """Ask ``checker`` without waiting: its ``submit`` when it has one (the GUI process's
-    :class:`~app.server.gui_process.RemoteChecker`), else in a thread of its own. ``own``:
-    the tab's own answers to the factors of a product (the carried-forward hint)."""
-    question, quantity, answer, lang, client = args
+    :class:`~app.server.gui_process.RemoteChecker`), else in a thread of its own."""
     asynchronous = getattr(checker, "submit", None)
     if asynchronous is not None:
-        asynchronous(question, quantity, answer, lang, client, done, own=own)
+        asynchronous(request, done)
         return
     if checker is check_answer:
-        submit_check(question, quantity, answer, lang, client, done, own=own)
+        submit_check(request, done)
         return
-
-    def work() -> None:
-        kwargs = {"own": own} if own else {}
-        done(checker(question, quantity, answer, lang, client=client, **kwargs))
-
-    threading.Thread(target=work, daemon=True, name="scara-lab-check").start()
+    start_daemon(lambda: done(request.ask(checker)), "scara-lab-check")

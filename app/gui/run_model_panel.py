@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from app.check import TIMEOUT_S
+from app.check import TIMEOUT_S, CheckRequest
 from app.check.run_model import QUANTITY, QUESTION
 from app.check.texts import status_message
 from app.gui.plots import time_plot
@@ -71,7 +71,7 @@ class RunModelControls:
     def __init__(
         self, session: Tab, client: Callable[[], str], submit: Callable[..., None]
     ) -> None:
-        """``client()``: whose share a run uses (as a check's); ``submit(checker, args,
+        """``client()``: whose share a run uses (as a check's); ``submit(checker, request,
         done)``: how the tab asks its checker without waiting
         (:func:`app.gui.check_panel.submit`)."""
         self.session = session
@@ -143,8 +143,8 @@ class RunModelControls:
             else:
                 answer["tau"] = [str(f.value) for f in self.fields]
             try:
-                args = (QUESTION, QUANTITY, answer, lang, self.share())
-                self.submit(self.session.checker, args, done)
+                request = CheckRequest(QUESTION, QUANTITY, answer, lang, self.share())
+                self.submit(self.session.checker, request, done)
             except Exception:
                 running.release()
                 raise

@@ -10,7 +10,8 @@ The two talk over one :func:`multiprocessing.Pipe`:
 
 * the child says ``("port", n)`` once viser listens on its private loopback port, and
   ``("ready",)`` once the panels' derivation and the list of checkable results are warm;
-* "check my answer" in a tab is sent to the main process, ``("check", id, args)``, and
+* "check my answer" in a tab is sent to the main process, ``("check", id, request)`` (a
+  :class:`~app.check.request.CheckRequest`), and
   answered ``("checked", id, outcome)``: one pool of worker processes, with one fair
   share per student, serves the GUI and the API alike. Neither side waits for it in a
   thread: the tab's callback returns at once (:meth:`RemoteChecker.submit`) and the main
@@ -43,7 +44,7 @@ from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from typing import Any
 
-from app.check import Checker
+from app.check import Checker, CheckRequest
 from content import LANGUAGES
 from models.answers import answer_check as ac
 
@@ -79,23 +80,11 @@ class RemoteChecker:
         self.waiting: dict[int, Future[Any]] = {}
         self.lock = threading.Lock()
 
-    def submit(
-        self,
-        question: str,
-        quantity: str,
-        answer: str,
-        lang: str,
-        client: str | None,
-        on_done: Callable[[dict[str, Any]], None],
-        own: dict[str, Any] | None = None,
-    ) -> None:
+    def submit(self, request: CheckRequest, on_done: Callable[[dict[str, Any]], None]) -> None:
         """Ask without waiting: ``on_done(result)`` is called from the pipe's thread (or
         "busy" after :data:`CHECK_REPLY_TIMEOUT_S`). An unknown quantity's ValueError is
         shown as an error."""
-        future: Future[Any] = Future()
-        with self.lock:
-            job = next(self.ids)
-            self.waiting[job] = future
+        job, future = self._new_job()
 
         def answered(f: Future[Any]) -> None:
             timer.cancel()
@@ -105,7 +94,7 @@ class RemoteChecker:
             if kind == "ok":
                 on_done(value)
             else:
-                on_done(_not_checked("error" if kind != "timeout" else "busy", lang))
+                on_done(_not_checked("error" if kind != "timeout" else "busy", request.lang))
 
         def expire() -> None:
             if not future.done():
@@ -115,32 +104,22 @@ class RemoteChecker:
         timer.daemon = True
         future.add_done_callback(answered)
         try:
-            with self.send_lock:
-                self.conn.send(("check", job, (question, quantity, answer, lang, client, own)))
+            self._send(job, request)
         except (OSError, ValueError):
             future.set_result(("timeout", None))
             return
         timer.start()
 
-    def __call__(
-        self,
-        question: str,
-        quantity: str,
-        answer: Any,
-        lang: str = "fr",
-        client: str | None = None,
-        own: dict[str, Any] | None = None,
-    ) -> dict[str, Any]:
-        future: Future[Any] = Future()
-        with self.lock:
-            job = next(self.ids)
-            self.waiting[job] = future
+    def __call__(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
+        """Check and wait: called as :func:`app.check.check_answer` is, with the fields of a
+        :class:`~app.check.request.CheckRequest`."""
+        request = CheckRequest(*args, **kwargs)
+        job, future = self._new_job()
         try:
-            with self.send_lock:
-                self.conn.send(("check", job, (question, quantity, answer, lang, client, own)))
+            self._send(job, request)
             kind, value = future.result(timeout=CHECK_REPLY_TIMEOUT_S)
         except (TimeoutError, OSError, ValueError):  # no answer: the tab says "busy, retry"
-            return _not_checked("busy", lang)
+            return _not_checked("busy", request.lang)
         finally:
             with self.lock:
                 self.waiting.pop(job, None)
@@ -150,6 +129,18 @@ class RemoteChecker:
             raise RuntimeError(value)
         result: dict[str, Any] = value
         return result
+
+    def _new_job(self) -> tuple[int, Future[Any]]:
+        """A new job's number, and the future its answer will settle."""
+        future: Future[Any] = Future()
+        with self.lock:
+            job = next(self.ids)
+            self.waiting[job] = future
+        return job, future
+
+    def _send(self, job: int, request: CheckRequest) -> None:
+        with self.send_lock:
+            self.conn.send(("check", job, request))
 
     def answered(self, job: int, outcome: tuple[str, Any]) -> None:
         with self.lock:
@@ -374,11 +365,11 @@ class GuiProcess:
         self.restarts += 1
         self._spawn()
 
-    def _submit(self, conn: Connection, job: int, args: tuple[Any, ...]) -> None:
+    def _submit(self, conn: Connection, job: int, request: CheckRequest) -> None:
         """A tab's check: to the worker pool without waiting (the pool's share is the
         student's), or to the given checker in a thread (tests)."""
         if self._checker is not None:
-            self._checks.submit(self._check, conn, job, args)
+            self._checks.submit(self._check, conn, job, request)
             return
         from app.check import submit_check
 
@@ -387,32 +378,20 @@ class GuiProcess:
                 conn.send(("checked", job, outcome))
 
         try:
-            question, quantity, answer, lang, client, *rest = args
-            own = rest[0] if rest else None
-            submit_check(
-                question,
-                quantity,
-                answer,
-                lang,
-                client,
-                lambda result: reply(("ok", result)),
-                own=own,
-            )
+            submit_check(request, lambda result: reply(("ok", result)))
         except ValueError as exc:
             reply(("value_error", str(exc)))
         except Exception as exc:  # the tab shows an error; the server stays up
             reply(("error", f"{type(exc).__name__}: {exc}"))
 
-    def _check(self, conn: Connection, job: int, args: tuple[Any, ...]) -> None:
+    def _check(self, conn: Connection, job: int, request: CheckRequest) -> None:
         if self._checker is None:
             from app.check import check_answer
 
             self._checker = check_answer
         outcome: tuple[str, Any]
         try:
-            question, quantity, answer, lang, client, *rest = args
-            kwargs = {"own": rest[0]} if rest and rest[0] else {}
-            outcome = ("ok", self._checker(question, quantity, answer, lang, client, **kwargs))
+            outcome = ("ok", request.ask(self._checker))
         except ValueError as exc:
             outcome = ("value_error", str(exc))
         except Exception as exc:  # the tab shows an error; the server stays up

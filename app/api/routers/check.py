@@ -230,15 +230,11 @@ async def check_answer(request: CheckRequest, http: Request) -> Any:
     def answered(response: dict[str, Any]) -> None:
         loop.call_soon_threadsafe(heavy.settle, done, response)
 
-    check.submit_check(
-        request.question,
-        request.quantity,
-        request.answer,
-        request.lang,
-        client,
-        answered,
-        **({"own": request.own} if request.own else {}),
+    # The body as the check layer's value (the same fields, and who asks).
+    asked = check.CheckRequest(
+        request.question, request.quantity, request.answer, request.lang, client, request.own
     )
+    check.submit_check(asked, answered)
     body = await done
     who = body.pop("busy", None)
     if who is not None:  # the same body, with the status and Retry-After of app.api.heavy

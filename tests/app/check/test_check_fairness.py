@@ -11,6 +11,7 @@ other: the fair waits are shorter than the unfair ones).
 
 from __future__ import annotations
 
+import dataclasses
 import statistics
 import threading
 import time
@@ -148,9 +149,9 @@ def test_a_client_over_its_share_is_busy_at_once(small_pool: WorkerPool) -> None
 def test_the_api_keys_clients_by_address(monkeypatch: pytest.MonkeyPatch) -> None:
     seen: list[str | None] = []
 
-    def fake(question, quantity, answer, lang, client, on_done):  # type: ignore[no-untyped-def]
-        seen.append(client)
-        return real(question, quantity, "1", lang, "unit-test", on_done)
+    def fake(request, on_done):  # type: ignore[no-untyped-def]
+        seen.append(request.client)
+        return real(dataclasses.replace(request, answer="1", client="unit-test"), on_done)
 
     real = check.submit_check
     with TestClient(create_app()) as c:
