@@ -60,6 +60,7 @@ import subprocess
 import sys
 import threading
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -296,34 +297,29 @@ def stop(proc: Any) -> int:
 
 
 # ---- measuring ------------------------------------------------------------------------------
+@dataclass(eq=False)
 class Target:
-    def __init__(
-        self,
-        name: str,
-        url: str,
-        slider_label: str,
-        ready_testid: str,
-        other_label: str = "",
-        init_script: str = "",
-    ) -> None:
-        self.name = name
-        #: A script run in the page before its own (Playwright's init script), if any.
-        self.init_script = init_script
-        self.other_label = other_label
-        self.url = url
-        self.slider_label = slider_label
-        self.ready_testid = ready_testid
-        self.dom_ms: list[float] = []
-        self.last_ms: list[float] = []
-        self.frame_ms: list[float] = []
-        self.python_ms: list[float] = []
-        self.lost = 0
-        #: Which change of the page came last, per move (counted), and how many mutations.
-        self.last_what: dict[str, int] = {}
-        self.mutations: list[float] = []
-        #: Intervals between animation frames during a move (the cost of a frame drawn).
-        self.frame_gaps: list[float] = []
-        self.load_s: list[float] = []
+    """A page to measure (its slider, and the element that says it is ready), and what was
+    measured on it."""
+
+    name: str
+    url: str
+    slider_label: str
+    ready_testid: str
+    other_label: str = ""
+    #: A script run in the page before its own (Playwright's init script), if any.
+    init_script: str = ""
+    dom_ms: list[float] = field(default_factory=list)
+    last_ms: list[float] = field(default_factory=list)
+    frame_ms: list[float] = field(default_factory=list)
+    python_ms: list[float] = field(default_factory=list)
+    lost: int = 0
+    #: Which change of the page came last, per move (counted), and how many mutations.
+    last_what: dict[str, int] = field(default_factory=dict)
+    mutations: list[float] = field(default_factory=list)
+    #: Intervals between animation frames during a move (the cost of a frame drawn).
+    frame_gaps: list[float] = field(default_factory=list)
+    load_s: list[float] = field(default_factory=list)
 
 
 def open_page(browser: Any, target: Target) -> tuple[Any, Any]:

@@ -9,52 +9,50 @@ player's writes: they are made inside ``quiet()``.
 
 from __future__ import annotations
 
-import threading
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any
 
 import viser
 
 from app.gui.guard import clamp
 from app.gui.quiet import Quiet
+from app.threads import start_daemon
 
 #: Frames shown per second while playing.
 FPS = 30.0
 
 
+@dataclass(eq=False)
 class Player:
-    """Play, pause and seek one timeline (see the module's docstring)."""
+    """Play, pause and seek one timeline (see the module's docstring).
 
-    def __init__(
-        self,
-        name: str,
-        duration: Callable[[], float | None],
-        show: Callable[[float], None],
-        write_time: Callable[[float], None],
-        speed: Callable[[], float],
-        loop: bool,
-        quiet: Quiet,
-    ) -> None:
-        self.name = name
-        self._duration = duration
-        self._show = show
-        self._write_time = write_time
-        self._speed = speed
-        self.loop = loop
-        self.quiet = quiet
-        self.t = 0.0
-        self.playing = False
+    ``name`` names its thread; ``duration()`` is the timeline's length (s; None: nothing to
+    play); ``show(t)`` shows a time and ``write_time(t)`` writes it into the time slider;
+    ``speed()`` is the seconds of motion per second; ``loop``: start again at the end.
+    """
+
+    name: str
+    duration: Callable[[], float | None]
+    show: Callable[[float], None]
+    write_time: Callable[[float], None]
+    speed: Callable[[], float]
+    loop: bool
+    quiet: Quiet
+    #: The time shown (s), and whether the thread is playing.
+    t: float = field(default=0.0, init=False)
+    playing: bool = field(default=False, init=False)
 
     def play(self) -> None:
         """Start playing (from the beginning if the time is at the end); no-op if playing."""
-        end = self._duration()
+        end = self.duration()
         if self.playing or end is None:
             return
         if not self.loop and self.t >= end:
             self.t = 0.0
         self.playing = True
-        threading.Thread(target=self._run, daemon=True, name=f"scara-lab-{self.name}").start()
+        start_daemon(self._run, f"scara-lab-{self.name}")
 
     def pause(self) -> None:
         self.playing = False
@@ -62,9 +60,9 @@ class Player:
     def seek(self, t: float) -> None:
         """Show the time ``t`` (s), and write it into the time slider."""
         self.t = t
-        self._show(t)
+        self.show(t)
         with self.quiet():
-            self._write_time(t)
+            self.write_time(t)
 
     def scrubbed(self, handle: Any, end: float) -> float:
         """The time a time slider (``handle``) was moved to, checked: the browser's word is
@@ -82,10 +80,10 @@ class Player:
         last = time.monotonic()
         while self.playing:
             now = time.monotonic()
-            end = self._duration()
+            end = self.duration()
             if end is None or end <= 0:
                 break
-            t = self.t + (now - last) * self._speed()
+            t = self.t + (now - last) * self.speed()
             last = now
             at_end = not self.loop and t >= end
             t = t % end if self.loop else min(t, end)
