@@ -297,28 +297,19 @@ def _question_3(d: Derivation) -> list[Quantity]:
     for i in range(4):
         out.append(_quantity(f"G[{i}]", "3b", entry("G", i), d.G[i], sign_code="gravity_sign"))
     out.append(_quantity("V", "3b", LABELS["V"], d.V, up_to_constant=True))
-    for i in range(4):
-        for j in range(4):
-            out.append(
-                _quantity(
-                    f"B[{i},{j}]",
-                    "3c",
-                    entry("B", i, j),
-                    d.B[i, j],
-                    velocity_product=s.qd[j] ** 2,
+    # B and C entry by entry, each with the velocity product its column multiplies.
+    for name, matrix, products in (("B", d.B, d.qd_squared), ("C", d.C, d.qd_products)):
+        for i in range(4):
+            for k, product in enumerate(products):
+                out.append(
+                    _quantity(
+                        f"{name}[{i},{k}]",
+                        "3c",
+                        entry(name, i, k),
+                        matrix[i, k],
+                        velocity_product=product,
+                    )
                 )
-            )
-    for i in range(4):
-        for k, (a, b) in enumerate(s.C_PAIRS):
-            out.append(
-                _quantity(
-                    f"C[{i},{k}]",
-                    "3c",
-                    entry("C", i, k),
-                    d.C[i, k],
-                    velocity_product=s.qd[a - 1] * s.qd[b - 1],
-                )
-            )
     names = course_names()
     for i in range(4):
         out.append(_quantity(f"tau{i + 1}", "3c", LABELS[f"tau{i + 1}"], d.tau[i], names=names))
