@@ -143,8 +143,7 @@ def check_answer(
     :func:`app.check.run_model.run_model` (the GUI asks for a run as it asks for a check).
     """
     if quantity == run_model.QUANTITY:
-        tau, q, qd, coefficients = _run_model_args(answer)
-        return run_model.run_model(tau, q, qd, lang, client, coefficients)
+        return run_model.run_model(CheckRequest(question, quantity, answer, lang, client))
     if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
         _dh_question_or_error(question)
         return dh.check_dh_table(answer, lang, None, client)
@@ -160,8 +159,7 @@ def submit_check(request: CheckRequest, on_done: Callable[[dict[str, Any]], None
     Raises ValueError at once, as :func:`check_answer` does."""
     r = request
     if r.quantity == run_model.QUANTITY:
-        tau, q, qd, coefficients = _run_model_args(r.answer)
-        run_model.submit_run_model(tau, q, qd, r.lang, r.client, on_done, coefficients)
+        run_model.submit_run_model(r, on_done)
         return
     if r.quantity == dh.QUANTITY:  # the table's check waits for its worker: in a thread
         _dh_question_or_error(r.question)
@@ -189,14 +187,6 @@ def _dh_question_or_error(question: str | None) -> None:
         raise FieldError(
             "question", f"question: {dh.QUANTITY} belongs to question 1a, not {question!r:.20}"
         )
-
-
-def _run_model_args(answer: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
-    """``(tau, q, qd, {"B", "C", "H"})`` of a run asked as a check (its form is judged by
-    :func:`app.check.run_model.given_or_error`), else FieldError naming ``answer``."""
-    if not isinstance(answer, dict):
-        raise FieldError("answer", 'answer: a run is {"tau" (or "B" and "C"), "q", "qd"}')
-    return answer.get("tau"), answer.get("q"), answer.get("qd"), {k: answer.get(k) for k in "BCH"}
 
 
 def _prepare(

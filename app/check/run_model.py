@@ -1,8 +1,9 @@
 """ "Run my model" (3c): a student's τ₁…τ₄ become a forward model, run in free motion with
 g = 0 beside the true model; the answer is the energy T + V of both (true H) and its drift.
 
-:func:`run_model` (``POST /api/check/run-model``) and :func:`submit_run_model` (the GUI,
-without waiting) send the job to the checker's pool (:mod:`app.check.pool`): one worker
+:func:`run_model` and :func:`submit_run_model` (``POST /api/check/run-model`` and the GUI,
+without waiting), each given a :class:`~app.check.request.CheckRequest` for
+:data:`QUANTITY`, send the job to the checker's pool (:mod:`app.check.pool`): one worker
 process, the check's CPU limit (:data:`app.check.pool.TIMEOUT_S`) and the student's fair
 share. The model is built and run by :mod:`models.answers.student_model`; this module only
 words its answer. Every sentence is HTML-escaped (a reader fragment may come from the
@@ -19,6 +20,7 @@ from typing import Any
 
 from app.check import texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
+from app.check.request import CheckRequest
 from app.check.run_model_job import JOB
 from app.i18n import table
 from content import require_lang
@@ -102,54 +104,42 @@ def given_or_error(tau: Any, coefficients: Mapping[str, Any] | None) -> Any:
     return {name: matrix_or_error(given[name], name) for name in ("B", "C", "H") if name in given}
 
 
-def _prepare(
-    tau: Any, q: Any, qd: Any, lang: str, coefficients: Mapping[str, Any] | None
-) -> tuple[Any, list[float], Any]:
-    require_lang(lang)
-    given = given_or_error(tau, coefficients)
-    q_ok = vector_or_error(q, "q", (0.0, 0.0, 0.0, 0.0))
+def _prepare(request: CheckRequest) -> tuple[Any, list[float], Any]:
+    """The run's model texts, q and q̇ from ``request``'s answer (``{"tau": [4 texts], "q",
+    "qd"}``, or ``"B"`` and ``"C"`` (and ``"H"``) for τ), else FieldError naming the field."""
+    run = request.answer
+    if not isinstance(run, Mapping):
+        raise FieldError("answer", 'answer: a run is {"tau" (or "B" and "C"), "q", "qd"}')
+    require_lang(request.lang)
+    given = given_or_error(run.get("tau"), {k: run.get(k) for k in "BCH"})
+    q_ok = vector_or_error(run.get("q"), "q", (0.0, 0.0, 0.0, 0.0))
     assert q_ok is not None
-    return given, q_ok, vector_or_error(qd, "qd", None)
+    return given, q_ok, vector_or_error(run.get("qd"), "qd", None)
 
 
-def run_model(
-    tau: Any,
-    q: Any = None,
-    qd: Any = None,
-    lang: str = "fr",
-    client: str | None = None,
-    coefficients: Mapping[str, Any] | None = None,
-) -> dict[str, Any]:
-    """Run the student's τ₁…τ₄ (four texts), or their B and C (``coefficients``: ``{"B": …,
-    "C": …}``, each a whole matrix's text or rows of texts, with the true H), from (q, q̇)
-    beside the true model, in a worker for ``client``'s share; the answer as
-    :func:`response` says. ValueError (naming the field) for a request that is not exactly
-    one of the two forms, or a q or q̇ that is not 4 finite numbers."""
-    given, q_, qd_ = _prepare(tau, q, qd, lang, coefficients)
+def run_model(request: CheckRequest) -> dict[str, Any]:
+    """Run the student's τ₁…τ₄ (four texts), or their B and C (each a whole matrix's text or
+    rows of texts, with the true H), from (q, q̇) beside the true model, in a worker for
+    the request's client's share; the answer as :func:`response` says. ValueError (naming
+    the field) for a request that is not exactly one of the two forms, or a q or q̇ that is
+    not 4 finite numbers."""
+    given, q_, qd_ = _prepare(request)
     started = time.perf_counter()
-    outcome = pool().call(JOB, (given, q_, qd_), TIMEOUT_S, client)
-    return response(outcome, lang, started)
+    outcome = pool().call(JOB, (given, q_, qd_), TIMEOUT_S, request.client)
+    return response(outcome, request.lang, started)
 
 
-def submit_run_model(
-    tau: Any,
-    q: Any,
-    qd: Any,
-    lang: str,
-    client: str | None,
-    on_done: Callable[[dict[str, Any]], None],
-    coefficients: Mapping[str, Any] | None = None,
-) -> None:
+def submit_run_model(request: CheckRequest, on_done: Callable[[dict[str, Any]], None]) -> None:
     """:func:`run_model` without waiting: ``on_done(answer)`` from a pool thread. Raises
     ValueError at once, as :func:`run_model` does."""
-    given, q_, qd_ = _prepare(tau, q, qd, lang, coefficients)
+    given, q_, qd_ = _prepare(request)
     started = time.perf_counter()
     pool().submit(
         JOB,
         (given, q_, qd_),
         TIMEOUT_S,
-        client,
-        on_done=lambda outcome: on_done(response(outcome, lang, started)),
+        request.client,
+        on_done=lambda outcome: on_done(response(outcome, request.lang, started)),
     )
 
 

@@ -140,16 +140,11 @@ async def run_my_model(request: RunModelRequest, http: Request) -> Any:
     def answered(response: dict[str, Any]) -> None:
         loop.call_soon_threadsafe(heavy.settle, done, response)
 
-    coefficients = {"B": request.B, "C": request.C, "H": request.H}
-    run_model.submit_run_model(
-        request.tau,
-        request.q,
-        request.qd,
-        request.lang,
-        heavy.client_of(http),
-        answered,
-        coefficients,
+    run = request.model_dump(exclude={"lang"})  # the model (tau, or B and C) and q, q̇
+    asked = check.CheckRequest(
+        run_model.QUESTION, run_model.QUANTITY, run, request.lang, heavy.client_of(http)
     )
+    run_model.submit_run_model(asked, answered)
     body = await done
     who = body.pop("busy", None)
     if who is not None:
