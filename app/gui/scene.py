@@ -23,6 +23,7 @@ from app.gui.scene_labels import (
     SINGULAR_LABEL,
     LabelSpec,
     PlacedLabel,
+    frame_poses,
     leader_segments,
     scene_labels,
 )
@@ -263,10 +264,13 @@ def scene_geometry(
     lang: str = "fr",
 ) -> SceneGeometry:
     """The poses of R1…R4 (from the elementary A_i), V_E and ω at E, the ellipse, the cue."""
-    elementary = numbers["A"] if theta3 == "0" else numbers["A_theta3_half_pi"]
+    elementary = [
+        np.asarray(a, dtype=float)
+        for a in (numbers["A"] if theta3 == "0" else numbers["A_theta3_half_pi"])
+    ]
     frames = []
     for a in elementary:
-        pose = vtf.SE3.from_matrix(np.asarray(a, dtype=float))
+        pose = vtf.SE3.from_matrix(a)
         frames.append((pose.rotation().wxyz, pose.translation()))
     e = np.asarray(numbers["A04"], dtype=float)[:3, 3]
     v = np.asarray(numbers["v_E"], dtype=float)
@@ -280,7 +284,7 @@ def scene_geometry(
     if status["singularity_level"] != "ok":
         singular = status["singular"]
         singular_text = t("singular_label", lang) if singular else f"|sin θ2| = {index:.3f}"
-    labels = scene_labels(tuple(frames), q[2], theta3, singular_text)
+    labels = scene_labels(frame_poses(elementary), q[2], theta3, singular_text)
     return SceneGeometry(
         frames=tuple(frames),
         velocity=np.array([[e, e + VELOCITY_SCALE * v]], np.float32) if moving else None,

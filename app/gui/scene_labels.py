@@ -23,7 +23,6 @@ from functools import cached_property, lru_cache
 from typing import Literal
 
 import numpy as np
-import viser.transforms as vtf
 
 from models.derivation.robot import DEFAULT_PARAMS
 
@@ -77,14 +76,14 @@ class Camera:
         return x, y, depth
 
     def project_many(self, points: np.ndarray) -> np.ndarray:
-        """Canvas pixels (n × 2, x right, y down) of n world points (n × 3)."""
+        """:meth:`project` for n world points (n × 3): n rows of (x, y, depth)."""
         forward, right, up = self.basis()
         d = np.asarray(points, dtype=float) - np.asarray(self.position)
         depth = d @ forward
         t = math.tan(self.fov_y / 2)
         x = self.width / 2 * (1 + (d @ right) / (depth * t * self.width / self.height))
         y = self.height / 2 * (1 - (d @ up) / (depth * t))
-        return np.column_stack([x, y])
+        return np.column_stack([x, y, depth])
 
     def metres_per_px(self, depth: float) -> float:
         """World length of one canvas pixel at ``depth`` in front of the camera."""
@@ -330,28 +329,38 @@ def layout(
 ) -> list[PlacedLabel]:
     """Each label placed (see the module's docstring); ``labels`` in priority order, each
     with the pose in R0 (a 4 × 4 matrix) of the frame it hangs in."""
+    specs = [spec for spec, _ in labels]
+    poses = np.array([pose for _, pose in labels], dtype=float)
+    rotations, origins = poses[:, :3, :3], poses[:, :3, 3]
+    positions = np.array([spec.position for spec in specs], dtype=float)
+    points = np.einsum("nij,nj->ni", rotations, positions) + origins
+    # To the millimetre (0.6 px here): a small move of the arm rewrites no label that stays
+    # in its own place.
+    own_locals = np.round(positions, 3)
+    own_drawn = np.einsum("nij,nj->ni", rotations, own_locals) + origins
+    pixels = camera.project_many(points)
+    size = np.array([box_size(spec) for spec in specs])
+    shift = np.array([_ANCHOR_SHIFT[spec.anchor] for spec in specs])
+    corner = pixels[:, :2] - shift * size
+    own_boxes = np.hstack([corner, corner + size]).tolist()
     placed: list[tuple[float, float, float, float]] = []
     out = []
     _, right, up = camera.basis()
-    for spec, pose in labels:
-        rotation, origin = pose[:3, :3], pose[:3, 3]
-        point = rotation @ np.asarray(spec.position, dtype=float) + origin
-        x, y, depth = camera.project(point)
+    for i, (spec, (x, y, depth), own) in enumerate(
+        zip(specs, pixels.tolist(), own_boxes, strict=True)
+    ):
         # A point off the canvas keeps its label off it too (not pinned to the edge, where
         # it would name nothing), but out of the others' way.
         on_canvas = 0 <= x <= camera.width and 0 <= y <= camera.height
-        own = box_at(spec, x, y, spec.anchor)
         inside = (
             min(own[0], own[1]) >= GAP_PX
             and own[2] <= camera.width - GAP_PX
             and own[3] <= camera.height - GAP_PX
         )
-        # To the millimetre (0.6 px here): a small move of the arm rewrites no label that
-        # stays in its own place.
-        local = np.round(np.asarray(spec.position, dtype=float), 3)
         if _free(own, placed) and (inside or not on_canvas):
-            anchor, box = spec.anchor, own  # most labels: their own place
-        else:
+            anchor, box, local, drawn = spec.anchor, own, own_locals[i], own_drawn[i]
+        else:  # a label in the way of one placed before, or cut by the canvas's edge
+            rotation, origin = rotations[i], origins[i]
             anchors, offsets, boxes = _candidates(spec, x, y)
             # A place away from the point is snapped to a grid of the label's frame, and its
             # box drawn where the snapped point projects: the arm's small moves then leave
@@ -360,48 +369,44 @@ def layout(
                 offsets[:, :1] * right[None, :] - offsets[:, 1:] * up[None, :]
             )
             shifts = np.round((steps @ rotation) / SNAP_M) * SNAP_M
-            projected = camera.project_many((shifts + local) @ rotation.T + origin)
-            boxes = boxes + np.tile(projected - (np.array([x, y]) + offsets), 2)
+            projected = camera.project_many((shifts + own_locals[i]) @ rotation.T + origin)
+            boxes = boxes + np.tile(projected[:, :2] - (np.array([x, y]) + offsets), 2)
             cost = _overlaps(boxes, np.array(placed).reshape(-1, 4))
             if on_canvas:
                 cost = cost + 1e3 * _outside(boxes, camera)
             free = np.flatnonzero(cost == 0.0)
             k = int(free[0]) if free.size else int(np.argmin(cost))
-            anchor, box = anchors[k], boxes[k]
-            local = local + shifts[k]
-        drawn = rotation @ local + origin
-        placed.append((float(box[0]), float(box[1]), float(box[2]), float(box[3])))
+            anchor, box = anchors[k], boxes[k].tolist()
+            local = own_locals[i] + shifts[k]
+            drawn = rotation @ local + origin
+        placed.append((box[0], box[1], box[2], box[3]))
         out.append(
             PlacedLabel(
-                replace(spec, anchor=anchor),
+                spec if anchor == spec.anchor else replace(spec, anchor=anchor),
                 (float(local[0]), float(local[1]), float(local[2])),
-                point,
+                points[i],
                 drawn,
             )
         )
     return out
 
 
-def frame_poses(frames: tuple[tuple[np.ndarray, np.ndarray], ...]) -> list[np.ndarray]:
-    """The poses in R0 (4 × 4) of R0…R4, from each frame's (wxyz, position) in its parent."""
+def frame_poses(elementary: list[np.ndarray]) -> list[np.ndarray]:
+    """The poses in R0 (4 × 4) of R0…R4, from the elementary ⁱ⁻¹Aᵢ."""
     poses = [np.eye(4)]
-    for wxyz, position in frames:
-        local = np.eye(4)
-        local[:3, :3] = vtf.SO3(np.asarray(wxyz, dtype=float)).as_matrix()
-        local[:3, 3] = position
-        poses.append(poses[-1] @ local)
+    for a in elementary:
+        poses.append(poses[-1] @ a)
     return poses
 
 
 def scene_labels(
-    frames: tuple[tuple[np.ndarray, np.ndarray], ...],
+    poses: list[np.ndarray],
     d3: float,
     theta3: str,
     singular: str | None,
 ) -> tuple[PlacedLabel, ...]:
-    """Every label shown for one state (d3 in m; ``singular``: the cue's text, or None),
-    placed by :func:`layout`."""
-    poses = frame_poses(frames)
+    """Every label shown for one state (``poses``: R0…R4's in R0, :func:`frame_poses`; d3
+    in m; ``singular``: the cue's text, or None), placed by :func:`layout`."""
     texts = {
         FRAME_LABELS[3][0].name: f"R3 · O3  (α3 = π, θ3 = {'π/2' if theta3 != '0' else '0'})",
         D3_LABEL.name: f"d3 = {d3 * 1000:.0f} mm",
@@ -414,6 +419,8 @@ def scene_labels(
             text=texts.get(spec.name, spec.text),
             position=positions.get(spec.name, spec.position),
         )
+        if spec.name in texts
+        else spec
         for spec in PRIORITY
     ]
     labels = [(spec, poses[spec.frame if spec.frame is not None else 0]) for spec in specs]

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from app.gui.scene import ArmScene, apply_scene, scene_geometry
-from app.gui.scene_labels import SINGULAR_LABEL, SINGULAR_LIFT, frame_poses
+from app.gui.scene_labels import SINGULAR_LABEL, SINGULAR_LIFT
 from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.values.state import StudentState
 
@@ -99,8 +99,9 @@ def test_the_singularity_label_moves_with_e_by_nesting() -> None:
     of its properties (it was one message to every tab at every step)."""
     before, after = geometry(10.0, 0.0), geometry(10.5, 0.0)
     assert before.singular_text is not None  # θ2 = 0: the label is shown
-    for g in (before, after):
-        e = frame_poses(g.frames)[4][:3, 3]
+    for theta1, g in ((10.0, before), (10.5, after)):
+        state = StudentState(q=(math.radians(theta1), 0.0, 0.1, 0.0))
+        e = np.asarray(panel_values(state)["numbers"]["A04"], dtype=float)[:3, 3]
         cue = next(p for p in g.labels if p.spec.name == SINGULAR_LABEL.name)
         np.testing.assert_allclose(cue.point, e + SINGULAR_LIFT, atol=1e-12)
     written = written_by_step(before, after)
