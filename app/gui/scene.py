@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 import viser
-import viser.transforms as vtf
+from scipy.spatial.transform import Rotation
 
 from app.gui.scene_labels import (
     A1_LABEL,
@@ -268,10 +268,11 @@ def scene_geometry(
         np.asarray(a, dtype=float)
         for a in (numbers["A"] if theta3 == "0" else numbers["A_theta3_half_pi"])
     ]
-    frames = []
-    for a in elementary:
-        pose = vtf.SE3.from_matrix(a)
-        frames.append((pose.rotation().wxyz, pose.translation()))
+    # wxyz with w ≥ 0 (scipy orders them xyzw), for the four frames at once.
+    quaternions = Rotation.from_matrix([a[:3, :3] for a in elementary]).as_quat(canonical=True)
+    frames = [
+        (wxyz, a[:3, 3]) for wxyz, a in zip(quaternions[:, [3, 0, 1, 2]], elementary, strict=True)
+    ]
     e = np.asarray(numbers["A04"], dtype=float)[:3, 3]
     v = np.asarray(numbers["v_E"], dtype=float)
     w = np.asarray(numbers["omega_4"], dtype=float)

@@ -278,18 +278,25 @@ _ANCHOR_SHIFT = {
 }
 
 
-def _candidates(spec: LabelSpec, x: float, y: float) -> tuple[list[Anchor], np.ndarray, np.ndarray]:
-    """The anchor, the offset (px) of the anchor point from (x, y) and the (left, top,
-    right, bottom) box of each place tried, nearest first: the label's own place, its box
-    turned around the point, then further and further along eight directions."""
-    around = [spec.anchor, *(a for a in _ANCHORS if a != spec.anchor)]
-    anchors = around + list(_STEP_ANCHORS)
+@lru_cache(maxsize=16)
+def _places(anchor: Anchor) -> tuple[tuple[Anchor, ...], np.ndarray, np.ndarray]:
+    """The anchors, the offsets (px) and the anchors' box shifts of the places tried for a
+    label of this ``anchor``, nearest first: its own place, its box turned around the
+    point, then further and further along eight directions."""
+    around = (anchor, *(a for a in _ANCHORS if a != anchor))
+    anchors = around + _STEP_ANCHORS
     offsets = np.vstack([np.zeros((len(around), 2)), _STEP_OFFSETS])
-    w, h = box_size(spec)
-    shift = np.array([_ANCHOR_SHIFT[a] for a in anchors])
-    left = x + offsets[:, 0] - shift[:, 0] * w
-    top = y + offsets[:, 1] - shift[:, 1] * h
-    return anchors, offsets, np.column_stack([left, top, left + w, top + h])
+    return anchors, offsets, np.array([_ANCHOR_SHIFT[a] for a in anchors])
+
+
+def _candidates(
+    spec: LabelSpec, x: float, y: float
+) -> tuple[tuple[Anchor, ...], np.ndarray, np.ndarray]:
+    """The anchor, the offset (px) of the anchor point from (x, y) and the (left, top,
+    right, bottom) box of each place tried (:func:`_places`)."""
+    anchors, offsets, shift = _places(spec.anchor)
+    corner = np.array([x, y]) + offsets - shift * np.array(box_size(spec))
+    return anchors, offsets, np.hstack([corner, corner + np.array(box_size(spec))])
 
 
 def _overlaps(boxes: np.ndarray, placed: np.ndarray) -> np.ndarray:
