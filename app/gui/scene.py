@@ -14,6 +14,7 @@ import numpy as np
 import viser
 from scipy.spatial.transform import Rotation
 
+from app.gui.label_layout import LabelSpec, PlacedLabel
 from app.gui.scene_labels import (
     A1_LABEL,
     A2_LABEL,
@@ -21,8 +22,6 @@ from app.gui.scene_labels import (
     FRAME_LABELS,
     FRAME_NAMES,
     SINGULAR_LABEL,
-    LabelSpec,
-    PlacedLabel,
     frame_poses,
     leader_segments,
     scene_labels,
@@ -160,6 +159,18 @@ def _add_label(scene: viser.SceneApi, spec: LabelSpec, visible: bool = True) -> 
     )
 
 
+def _leaders(scene: viser.SceneApi, frame: str) -> viser.LineSegmentsHandle:
+    """The (hidden) leader lines of a frame's labels, drawn in that frame."""
+    return scene.add_line_segments(
+        f"{frame}/label_leaders",
+        points=np.zeros((1, 2, 3), np.float32),
+        colors=LEADER_RGB,
+        thickness=1.0,
+        thickness_units="screen",
+        visible=False,
+    )
+
+
 def build_scene(scene: viser.SceneApi) -> ArmScene:
     """Draw the arm at q = 0 and return the handles that move."""
     a1, a2, d4 = DEFAULT_PARAMS["a1"], DEFAULT_PARAMS["a2"], DEFAULT_PARAMS["d4"]
@@ -209,17 +220,7 @@ def build_scene(scene: viser.SceneApi) -> ArmScene:
         "/ellipse", points=np.zeros((64, 2, 3), np.float32), colors=ELLIPSE_RGB, thickness=0.003
     )
     singular_label = _add_label(scene, SINGULAR_LABEL, visible=False)
-    leaders = [
-        scene.add_line_segments(
-            f"{name}/label_leaders",
-            points=np.zeros((1, 2, 3), np.float32),
-            colors=LEADER_RGB,
-            thickness=1.0,
-            thickness_units="screen",
-            visible=False,
-        )
-        for name in FRAME_NAMES
-    ]
+    leaders = [_leaders(scene, name) for name in FRAME_NAMES]
     by_name = {h.name: h for h in (a1_label, a2_label, d3_label, singular_label)}
     by_name |= {
         spec.name: h

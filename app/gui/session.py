@@ -44,6 +44,7 @@ from app.gui.dh_table_panel import DHTablePanel
 from app.gui.exercise_panel import ExercisePanel
 from app.gui.follow_me import FollowMe
 from app.gui.guard import clamp
+from app.gui.label_layout import CAMERA
 from app.gui.motion_panel import MotionControls
 from app.gui.moves import MoveCoalescer
 from app.gui.panels_first import panels_then_scene
@@ -56,7 +57,6 @@ from app.gui.scene import (
     show_frames,
 )
 from app.gui.scene_cache import scene_of
-from app.gui.scene_labels import CAMERA
 from app.gui.simulation_panel import SimulationControls
 from app.gui.stage import Stage
 from app.html import render
@@ -124,7 +124,7 @@ class Session:
         self.simulation = SimulationControls(self)
         self.dh_table = DHTablePanel(self)
         self.exercise = self._new_exercise_panel()
-        # The camera the labels are laid out for (app.gui.scene_labels.CAMERA). A phone's
+        # The camera the labels are laid out for (app.gui.label_layout.CAMERA). A phone's
         # scene is a short strip (the top 40 % of the screen): closer, the arm fills it as
         # it fills a desktop's tall column.
         look_at = CAMERA.look_at

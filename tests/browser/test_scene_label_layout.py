@@ -1,5 +1,5 @@
 """The scene's labels are laid out in Python for the tab's camera and the 1440 × 900
-canvas (``app.gui.scene_labels.CAMERA``; tests/app/gui/test_scene_labels.py checks the
+canvas (``app.gui.label_layout.CAMERA``; tests/app/gui/test_scene_labels.py checks the
 layout at random poses): the canvas in the browser must be that one, and the camera the
 one the tab is given. Screenshots at the poses of the report, in both languages, are kept
 in tests/artefacts/ to look at."""
@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import pytest
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from app.gui.scene_labels import CAMERA
+from app.gui.label_layout import CAMERA
 
 if TYPE_CHECKING:
     from tests.browser.conftest import Lab

@@ -4,7 +4,7 @@ at random poses across the workspace (seeded), in both languages.
 viser 1.1.1 draws labels on the GPU (signed-distance-field glyphs, no DOM), so their boxes
 are estimated here the way its client lays them out (``viser/client/src/label``):
 
-* a label's anchor point is projected with the tab's camera (``app.gui.scene_labels.CAMERA``:
+* a label's anchor point is projected with the tab's camera (``app.gui.label_layout.CAMERA``:
   the position, look-at and up that ``Session`` gives it, viser's default vertical field of
   view of 75°) onto the canvas, which at 1440 × 900 is the viewport minus the two docked
   panels;
@@ -28,8 +28,8 @@ import pytest
 from PIL import ImageFont
 
 from app.gui.controls import CONTROL_PANEL_WIDTH, EXERCISE_PANEL_WIDTH, PRESETS
+from app.gui.label_layout import CAMERA, Camera, LabelSpec, box_size
 from app.gui.scene import placed_labels, scene_geometry
-from app.gui.scene_labels import CAMERA, Camera, LabelSpec, box_size
 from app.values.panels import NEAR_SINGULAR_INDEX, panel_values
 from app.values.state import THETA3_CHOICES, StudentState
 
