@@ -217,8 +217,9 @@ def _candidates(
     """The anchor, the offset (px) of the anchor point from (x, y) and the (left, top,
     right, bottom) box of each place tried (:func:`_places`)."""
     anchors, offsets, shift = _places(spec.anchor)
-    corner = np.array([x, y]) + offsets - shift * np.array(box_size(spec))
-    return anchors, offsets, np.hstack([corner, corner + np.array(box_size(spec))])
+    size = np.array(box_size(spec))
+    corner = np.array([x, y]) + offsets - shift * size
+    return anchors, offsets, np.hstack([corner, corner + size])
 
 
 def _overlaps(boxes: np.ndarray, placed: np.ndarray) -> np.ndarray:
