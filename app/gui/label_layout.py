@@ -80,8 +80,8 @@ class Camera:
         y = self.height / 2 * (1 - (d @ up) / (depth * t))
         return np.column_stack([x, y, depth])
 
-    def metres_per_px(self, depth: float) -> float:
-        """World length of one canvas pixel at ``depth`` in front of the camera."""
+    def metres_per_px(self, depth: np.ndarray) -> np.ndarray:
+        """World length of one canvas pixel at each ``depth`` in front of the camera."""
         return 2 * depth * math.tan(self.fov_y / 2) / self.height
 
 
@@ -211,17 +211,6 @@ def _places(anchor: Anchor) -> tuple[tuple[Anchor, ...], np.ndarray, np.ndarray]
     return anchors, offsets, np.array([_ANCHOR_SHIFT[a] for a in anchors])
 
 
-def _candidates(
-    spec: LabelSpec, x: float, y: float
-) -> tuple[tuple[Anchor, ...], np.ndarray, np.ndarray]:
-    """The anchor, the offset (px) of the anchor point from (x, y) and the (left, top,
-    right, bottom) box of each place tried (:func:`_places`)."""
-    anchors, offsets, shift = _places(spec.anchor)
-    size = np.array(box_size(spec))
-    corner = np.array([x, y]) + offsets - shift * size
-    return anchors, offsets, np.hstack([corner, corner + size])
-
-
 def _overlaps(boxes: np.ndarray, placed: np.ndarray) -> np.ndarray:
     """Total overlap area of each of ``boxes`` (grown by the gap) with ``placed``."""
     if placed.size == 0:
@@ -254,36 +243,84 @@ def _outside(boxes: np.ndarray, camera: Camera) -> np.ndarray:
     )
 
 
-def _moved(
-    spec: LabelSpec,
-    pixel: tuple[float, float, float],
-    frame: tuple[np.ndarray, np.ndarray, np.ndarray],
-    placed: list[tuple[float, float, float, float]],
-    on_canvas: bool,
+@dataclass(frozen=True)
+class _Places:
+    """Every place tried for each of n labels moved away from its point (:func:`_places`),
+    in rows: the anchor, the label's position in its frame (snapped to :data:`SNAP_M`) and
+    the (left, top, right, bottom) box drawn where that position projects. The places of
+    label i are the rows ``starts[i]:starts[i + 1]``."""
+
+    anchors: tuple[Anchor, ...]
+    locals: np.ndarray
+    boxes: np.ndarray
+    outside: np.ndarray
+    starts: np.ndarray
+
+
+@lru_cache(maxsize=16)
+def _stacked_places(
+    anchors: tuple[Anchor, ...],
+) -> tuple[tuple[Anchor, ...], np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The places of :func:`_places` for labels of these ``anchors``, stacked: each row's
+    anchor, offset and box shift, the label it is a place of, and where each label's rows
+    start (the same for every pose of the scene)."""
+    places = [_places(anchor) for anchor in anchors]
+    counts = np.array([len(tried) for tried, _, _ in places])
+    return (
+        tuple(a for tried, _, _ in places for a in tried),
+        np.vstack([offsets for _, offsets, _ in places]),
+        np.vstack([shift for _, _, shift in places]),
+        np.repeat(np.arange(len(anchors)), counts),
+        np.concatenate([[0], np.cumsum(counts)]),
+    )
+
+
+def _all_places(
+    specs: list[LabelSpec],
+    pixels: np.ndarray,
+    rotations: np.ndarray,
+    origins: np.ndarray,
+    own: np.ndarray,
+    sizes: np.ndarray,
     camera: Camera,
-) -> tuple[Anchor, list[float], np.ndarray]:
-    """The anchor, the box and the position in its frame of a label moved away from its
-    point (``pixel``: x, y, depth; ``frame``: its rotation and origin in R0, and the label's
-    own position in it): the first free place of :func:`_candidates`, or the least
-    overlapping one. A place is snapped to a grid of the label's frame, and its box drawn
-    where the snapped point projects: the arm's small moves then leave the label where it
-    was (one message less to every tab), and no box overlaps."""
-    x, y, depth = pixel
-    rotation, origin, own = frame
+) -> _Places:
+    """The places of :class:`_Places` for every label at once (a few array operations for
+    the whole scene, rather than a few for each label moved). A place is snapped to a grid
+    of the label's frame, and its box drawn where the snapped point projects: the arm's
+    small moves then leave the label where it was (one message less to every tab), and no
+    box overlaps."""
+    anchors, offsets, shifts, label, starts = _stacked_places(tuple(s.anchor for s in specs))
+    xy = pixels[label, :2]
+    corner = xy + offsets - shifts * sizes[label]
     _, right, up = camera.basis()
-    anchors, offsets, boxes = _candidates(spec, x, y)
-    steps = camera.metres_per_px(depth) * (
+    # Each place's step on the screen, in metres at the label's depth, then in its frame.
+    steps = camera.metres_per_px(pixels[label, 2])[:, None] * (
         offsets[:, :1] * right[None, :] - offsets[:, 1:] * up[None, :]
     )
-    shifts = np.round((steps @ rotation) / SNAP_M) * SNAP_M
-    projected = camera.project_many((shifts + own) @ rotation.T + origin)
-    boxes = boxes + np.tile(projected[:, :2] - (np.array([x, y]) + offsets), 2)
+    rotation = rotations[label]
+    snapped = np.round(np.einsum("kj,kji->ki", steps, rotation) / SNAP_M) * SNAP_M
+    positions = own[label] + snapped
+    drawn = np.einsum("kij,kj->ki", rotation, positions) + origins[label]
+    projected = camera.project_many(drawn)[:, :2]
+    corner = corner + projected - (xy + offsets)
+    boxes = np.hstack([corner, corner + sizes[label]])
+    return _Places(anchors, positions, boxes, _outside(boxes, camera), starts)
+
+
+def _moved(
+    places: _Places, i: int, placed: list[tuple[float, float, float, float]], on_canvas: bool
+) -> tuple[Anchor, list[float], np.ndarray]:
+    """The anchor, the box and the position in its frame of label i moved away from its
+    point: the first of its places (:func:`_all_places`) that is free, or the least
+    overlapping one."""
+    rows = slice(int(places.starts[i]), int(places.starts[i + 1]))
+    boxes = places.boxes[rows]
     cost = _overlaps(boxes, np.array(placed).reshape(-1, 4))
     if on_canvas:
-        cost = cost + 1e3 * _outside(boxes, camera)
+        cost = cost + 1e3 * places.outside[rows]
     free = np.flatnonzero(cost == 0.0)
     k = int(free[0]) if free.size else int(np.argmin(cost))
-    return anchors[k], boxes[k].tolist(), own + shifts[k]
+    return places.anchors[rows.start + k], boxes[k].tolist(), places.locals[rows.start + k]
 
 
 def layout(
@@ -305,9 +342,10 @@ def layout(
     shift = np.array([_ANCHOR_SHIFT[spec.anchor] for spec in specs])
     corner = pixels[:, :2] - shift * size
     own_boxes = np.hstack([corner, corner + size]).tolist()
+    places: _Places | None = None
     placed: list[tuple[float, float, float, float]] = []
     out = []
-    for i, (spec, (x, y, depth), own) in enumerate(
+    for i, (spec, (x, y, _depth), own) in enumerate(
         zip(specs, pixels.tolist(), own_boxes, strict=True)
     ):
         # A point off the canvas keeps its label off it too (not pinned to the edge, where
@@ -321,14 +359,9 @@ def layout(
         if _free(own, placed) and (inside or not on_canvas):
             anchor, box, local, drawn = spec.anchor, own, own_locals[i], own_drawn[i]
         else:  # a label in the way of one placed before, or cut by the canvas's edge
-            anchor, box, local = _moved(
-                spec,
-                (x, y, depth),
-                (rotations[i], origins[i], own_locals[i]),
-                placed,
-                on_canvas,
-                camera,
-            )
+            if places is None:  # once for the scene, the first time a label is moved
+                places = _all_places(specs, pixels, rotations, origins, own_locals, size, camera)
+            anchor, box, local = _moved(places, i, placed, on_canvas)
             drawn = rotations[i] @ local + origins[i]
         placed.append((box[0], box[1], box[2], box[3]))
         out.append(
