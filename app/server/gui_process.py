@@ -187,7 +187,7 @@ def child_main(conn: Connection, config: GuiConfig) -> None:
     server = start_viser()
     disable_share_tunnel(server)
     install(server, room, relay_secret=config.relay_secret, checker=checker)
-    return_freed_memory_on_disconnect(server)
+    return_freed_memory_on_disconnect(server, freeze_open_tabs=True)
     with send_lock:
         conn.send(("port", server.get_port()))
     warm_panels()
