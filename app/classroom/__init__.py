@@ -23,6 +23,7 @@ from app.classroom.plan import (
     FLUSH_AFTER_S,
     LAG_HIGH_S,
     LAG_LOW_S,
+    LAG_ROUNDS,
     LIVE_HZ,
     MAX_SLOWDOWN,
     READOUT_BUDGET,
@@ -31,6 +32,7 @@ from app.classroom.plan import (
     RoundPlan,
     next_slowdown,
     round_plan,
+    sustained_lag,
 )
 
 __all__ = [
@@ -39,6 +41,7 @@ __all__ = [
     "FLUSH_AFTER_S",
     "LAG_HIGH_S",
     "LAG_LOW_S",
+    "LAG_ROUNDS",
     "LIVE_HZ",
     "MAX_KEY_LENGTH",
     "MAX_LOCKOUT_S",
@@ -57,5 +60,6 @@ __all__ = [
     "new_token",
     "next_slowdown",
     "round_plan",
+    "sustained_lag",
     "token_matches",
 ]

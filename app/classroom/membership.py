@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import threading
 import time
+from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -20,10 +21,12 @@ from typing import Protocol
 from app.classroom.access import KeyGuard, Login, NotInstructor, new_token, token_matches
 from app.classroom.plan import (
     FLUSH_AFTER_S,
+    LAG_ROUNDS,
     YIELD_PER_ROUND_S,
     RoundPlan,
     next_slowdown,
     round_plan,
+    sustained_lag,
 )
 from app.threads import start_daemon
 from app.values.state import Joints
@@ -279,6 +282,7 @@ class Classroom:
         rounds = 0
         last_round = 0.0
         slowdown = 1.0
+        lags: deque[float] = deque(maxlen=LAG_ROUNDS)
         while not self._stopped:
             with self._wake:
                 if self._pending is None:
@@ -312,7 +316,8 @@ class Classroom:
             rounds += 1
             if self.stage is not None:
                 try:
-                    slowdown = next_slowdown(slowdown, self.stage.lag())
+                    lags.append(self.stage.lag())
+                    slowdown = next_slowdown(slowdown, sustained_lag(lags))
                 except Exception:  # no loop to ask (stopping): keep the plan
                     pass
             self.slowdown = slowdown

@@ -9,6 +9,7 @@ the GUI's event loop (which sends every tab's messages) falls behind.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 __all__ = [
@@ -16,6 +17,7 @@ __all__ = [
     "FLUSH_AFTER_S",
     "LAG_HIGH_S",
     "LAG_LOW_S",
+    "LAG_ROUNDS",
     "LIVE_HZ",
     "MAX_SLOWDOWN",
     "READOUT_BUDGET",
@@ -24,6 +26,7 @@ __all__ = [
     "RoundPlan",
     "next_slowdown",
     "round_plan",
+    "sustained_lag",
 ]
 
 BROADCAST_HZ = 30.0
@@ -41,6 +44,10 @@ LIVE_HZ = 1.0
 #: the plan adapts to the machine (a round's messages are sent by that loop).
 LAG_HIGH_S = 0.04
 LAG_LOW_S = 0.012
+#: The lag the plan follows is the least of the last this many rounds': one late callback
+#: (a garbage collection holding the GIL) does not slow the class, which would then take
+#: five rounds to recover; a loop that stays behind for this many rounds does.
+LAG_ROUNDS = 3
 #: The slowest the plan goes: this many times fewer rounds and readouts than the budget.
 MAX_SLOWDOWN = 8.0
 #: Longest a round of the broadcast waits, in all, for students' own moves being refreshed
@@ -103,6 +110,18 @@ def round_plan(tabs: int, followers: int, slowdown: float = 1.0) -> RoundPlan:
     )
 
 
+def sustained_lag(lags: Iterable[float]) -> float:
+    """The lag (s) the plan follows: the least of the last :data:`LAG_ROUNDS` rounds'.
+
+    Examples
+    --------
+    >>> sustained_lag([0.002, 0.45, 0.003])  # a garbage collection in the middle round
+    0.002
+    """
+    recent = list(lags)[-LAG_ROUNDS:]
+    return min(recent) if recent else 0.0
+
+
 def next_slowdown(slowdown: float, lag: float) -> float:
     """Return the plan's next slowdown from the event loop's lag after a round.
 
@@ -111,7 +130,8 @@ def next_slowdown(slowdown: float, lag: float) -> float:
     slowdown : float
         The slowdown of the round just served, in [1, :data:`MAX_SLOWDOWN`].
     lag : float
-        How late (s) the GUI's event loop runs a callback now.
+        How late (s) the GUI's event loop runs a callback, sustained
+        (:func:`sustained_lag`).
 
     Returns
     -------

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections import deque
 from dataclasses import dataclass, field
 
 import pytest
@@ -14,6 +15,7 @@ from app.classroom import (
     BROADCAST_HZ,
     LAG_HIGH_S,
     LAG_LOW_S,
+    LAG_ROUNDS,
     LIVE_HZ,
     MAX_KEY_LENGTH,
     MAX_SLOWDOWN,
@@ -24,6 +26,7 @@ from app.classroom import (
     new_key,
     next_slowdown,
     round_plan,
+    sustained_lag,
 )
 
 
@@ -333,6 +336,50 @@ def test_a_lagging_loop_slows_the_class_and_a_free_one_brings_it_back():
     for _ in range(200):  # then keeping up
         slowdown = next_slowdown(slowdown, 0.001)
     assert slowdown == 1.0
+
+
+@given(st.lists(st.floats(min_value=0.0, max_value=5.0), min_size=1, max_size=10))
+def test_the_plan_follows_the_least_lag_of_the_last_rounds(lags):
+    assert sustained_lag(lags) == min(lags[-LAG_ROUNDS:])
+    assert sustained_lag(deque(lags, maxlen=LAG_ROUNDS)) == min(lags[-LAG_ROUNDS:])
+
+
+class ScriptedStage:
+    """The shared arm's stand-in: the event loop's lag after each round, as scripted; it
+    notes the plan's slowdown as each round begins (the last round's has been set)."""
+
+    def __init__(self, room, lags):
+        self.room, self.lags = room, iter(lags)
+        self.slowdowns = []
+
+    def show(self, q, qd, qdd):
+        self.slowdowns.append(self.room.slowdown)
+
+    def lag(self):
+        return next(self.lags, 0.001)
+
+
+def _slowdowns_after(lags):
+    """Run one round per lag of ``lags`` and return the room's slowdown after each."""
+    room, _, teacher, _ = room_with(3)
+    stage = room.stage = ScriptedStage(room, lags)  # type: ignore[assignment]
+    room.login(teacher, "k3y-for-test")
+    room.set_follow(teacher, True)
+    for k in range(len(lags) + 1):  # one more round, to note the last lag's slowdown
+        room.instructor_moved(teacher, (0.01 * k, 0, 0, 0), (0,) * 4, (0,) * 4)
+        assert wait_for(lambda n=k + 1: len(stage.slowdowns) == n)
+    room.stop()
+    return stage.slowdowns[1:]
+
+
+def test_one_late_round_does_not_slow_the_class_but_a_loop_that_stays_behind_does():
+    # A garbage collection holding the GIL for 450 ms, once: the class keeps its pace.
+    assert _slowdowns_after([0.001, 0.001, 0.45, 0.001, 0.001]) == [1.0] * 5
+    # Behind round after round (every round so far): slower after each.
+    behind = _slowdowns_after([0.2] * 5)
+    assert 1.0 < behind[0] < behind[1] < behind[2] < behind[3] < behind[4] <= MAX_SLOWDOWN
+    # Behind three rounds running: slowed, and only starting to recover a round later.
+    assert _slowdowns_after([0.001, 0.2, 0.2, 0.2, 0.001])[-1] > 1.0
 
 
 def test_in_a_large_class_followers_are_written_in_turn_and_all_after_a_pause():
