@@ -13,13 +13,14 @@ cycles through its callbacks) then one trim, at most once per :data:`DELAY_S`, i
 background thread. Where there is no glibc (macOS, musl) it does nothing.
 
 In the GUI's own process it also keeps the open tabs' objects out of the garbage
-collector's scans (:func:`freeze_open_tabs`). A class of 200 tabs holds about 600,000
-objects that live as long as their tab; CPython's full collections walked them all every
-6-12 s under load, each time finding nothing to free, and held the GIL 400-700 ms while
-doing it: every tab's messages waited. ``gc.freeze()`` moves the objects alive at that
-moment out of the collector's generations (they are still freed by reference counting);
-it runs a moment after tabs open. When a tab closes, ``gc.unfreeze()`` gives its cycles
-back to the full collection that frees them, and the survivors are frozen again.
+collector's scans (``freeze_open_tabs`` of :func:`return_freed_memory_on_disconnect`). A
+class of 200 tabs holds about 600,000 objects that live as long as their tab; CPython's full
+collections walked them all every 6-12 s under load, each time finding nothing to free, and
+held the GIL 400-700 ms while doing it: every tab's messages waited. ``gc.freeze()`` moves
+the objects alive at that moment out of the collector's generations (they are still freed
+by reference counting); it runs a moment after tabs open. When a tab closes,
+``gc.unfreeze()`` gives its cycles back to the full collection that frees them, and the
+survivors are frozen again.
 """
 
 from __future__ import annotations
