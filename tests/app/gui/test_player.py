@@ -4,21 +4,13 @@
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
 
 from app.gui.player import Player
 from app.gui.quiet import Quiet
+from tests.support.waiting import wait_until
 
 END_S = 0.5
 WAIT_S = 10.0
-
-
-def _wait_until(condition: Callable[[], bool]) -> bool:
-    for _ in range(int(WAIT_S / 0.01)):
-        if condition():
-            return True
-        threading.Event().wait(0.01)
-    return condition()
 
 
 def _player(loop: bool) -> tuple[Player, list[float], list[tuple[float, bool]], threading.Event]:
@@ -48,7 +40,7 @@ def test_a_player_that_does_not_loop_stops_at_the_end_and_plays_again_from_the_s
     player, shown, written, stopped = _player(loop=False)
     player.play()
     assert stopped.wait(WAIT_S)
-    assert _wait_until(lambda: not player.playing)  # the thread sets it last
+    assert wait_until(lambda: not player.playing)  # the thread sets it last
     assert shown[0] < END_S / 2 and player.t == END_S and shown[-1] == END_S
     assert all(q for _, q in written)  # every write of the slider is the server's own
     before = len(shown)
@@ -68,6 +60,6 @@ def test_seek_shows_the_time_and_writes_the_slider_quietly() -> None:
 def test_a_looping_player_keeps_its_time_within_the_timeline() -> None:
     player, shown, _, _ = _player(loop=True)
     player.play()
-    assert _wait_until(lambda: len(shown) >= 5)
+    assert wait_until(lambda: len(shown) >= 5)
     player.pause()
     assert all(0.0 <= t < END_S for t in shown)

@@ -20,6 +20,7 @@ import pytest
 from app.classroom import Classroom
 from app.server.memory import ReturnFreedMemory
 from tests.support.classroom_client import in_process_server, open_tab, run_in_thread
+from tests.support.waiting import wait_until
 
 CYCLES = 50
 
@@ -32,15 +33,6 @@ def classroom_server() -> Iterator[tuple[str, Classroom, Any]]:
 
 def _run(scenario: Callable[[], Awaitable[None]], limit: float = 240.0) -> None:
     run_in_thread(scenario, limit, name="tab-lifetime-scenario")
-
-
-def _wait_until(predicate: Any, timeout: float = 20.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return bool(predicate())
 
 
 def test_closed_tabs_leave_no_session_behind(
@@ -58,7 +50,7 @@ def test_closed_tabs_leave_no_session_behind(
     _run(cycles)
     assert len(sessions_built) == CYCLES
     # viser runs the disconnect callbacks as jobs of its own: wait for them.
-    assert _wait_until(lambda: not viser_server.get_clients() and not room.members)
+    assert wait_until(lambda: not viser_server.get_clients() and not room.members, 20.0)
 
     def alive() -> list[weakref.ref[Any]]:
         gc.collect()
@@ -67,7 +59,7 @@ def test_closed_tabs_leave_no_session_behind(
     # A callback still running when the last tab left (the class telling its members, a
     # GUI job of a tab that just closed) holds its Session until it returns: wait for the
     # jobs to end. A Session that something keeps is still there after the wait.
-    if not _wait_until(lambda: not alive(), 20.0):
+    if not wait_until(lambda: not alive(), 20.0):
         kept = [r() for r in alive()]
         holders = sorted({type(h).__name__ for x in kept for h in gc.get_referrers(x)})
         pytest.fail(

@@ -7,18 +7,9 @@ import gc
 import threading
 import time
 import weakref
-from typing import Any
 
 from app.server.memory import ReturnFreedMemory
-
-
-def _wait_until(predicate: Any, timeout: float = 10.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.02)
-    return bool(predicate())
+from tests.support.waiting import wait_until
 
 
 def test_a_tab_that_opens_is_frozen_and_one_that_closes_is_collected_first() -> None:
@@ -78,13 +69,13 @@ def test_frozen_objects_are_skipped_by_collections_and_freed_once_their_tab_clos
         ref = weakref.ref(cycle)
         before = gc.get_freeze_count()
         returner.joined()
-        assert _wait_until(lambda: gc.get_freeze_count() > before)
+        assert wait_until(lambda: gc.get_freeze_count() > before)
         del cycle  # the tab closed: its objects are cyclic garbage, frozen
         gc.collect()
         assert ref() is not None
         returner.poke()
-        assert _wait_until(lambda: ref() is None)
-        assert _wait_until(lambda: returner.runs == 1 and gc.get_freeze_count() > 0)
+        assert wait_until(lambda: ref() is None)
+        assert wait_until(lambda: returner.runs == 1 and gc.get_freeze_count() > 0)
     finally:
         returner.stop()
         gc.unfreeze()
