@@ -149,29 +149,49 @@ def _echoed(part: Any) -> Any:
     return html.escape(part[:100], quote=True) if isinstance(part, str) else part
 
 
+def _common_start(a: list[Any], b: list[Any]) -> list[Any]:
+    """The longest start that the places ``a`` and ``b`` share (``[]`` for none)."""
+    n = 0
+    while n < min(len(a), len(b)) and a[n] == b[n]:
+        n += 1
+    return a[:n]
+
+
 def bounded_errors(
     errors: Iterable[Mapping[str, Any]], prefix: tuple[str, ...] = (), limit: int = MAX_ERRORS
 ) -> list[dict[str, Any]]:
     """The first ``limit`` validation errors as the API's ``detail`` items (``loc``, ``msg``,
     ``type``; never the input), and one more item counting the rest: a body with 400,000
-    wrong keys gets a short answer, not one line per key."""
+    wrong keys gets a short answer, not one line per key.
+
+    The count's ``loc`` is where the errors it counts are: the start of a place that they
+    all share (``["body"]`` for 400,000 wrong keys of the body, ``["body", "params"]`` when
+    all are in ``params``), or, when they share none, the first one's part of the request
+    (``"body"`` or ``"query"``). So every item names a field, as the API's 422s promise."""
     out: list[dict[str, Any]] = []
     more = 0
+    first: list[Any] = []  # the first counted error's loc
+    shared: list[Any] = []  # the start that every counted error's loc shares
     for e in errors:
+        loc = [*prefix, *(_echoed(x) for x in e.get("loc", ()))]
         if len(out) >= limit:
             more += 1
+            if more == 1:
+                first = shared = loc
+            else:
+                shared = _common_start(shared, loc)
             continue
         out.append(
             {
-                "loc": [*prefix, *(_echoed(x) for x in e.get("loc", ()))],
+                "loc": loc,
                 "msg": str(e.get("msg", "invalid"))[:300],
                 "type": str(e.get("type", "value_error"))[:60],
             }
         )
     if more:
-        out.append(
-            {"loc": list(prefix), "msg": f"and {more:,} more errors", "type": "too_many_errors"}
-        )
+        where = shared or first[:1]
+        what = "error" if more == 1 else "errors"
+        out.append({"loc": where, "msg": f"and {more:,} more {what}", "type": "too_many_errors"})
     return out
 
 

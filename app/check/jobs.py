@@ -36,7 +36,7 @@ def job_simulate(request: dict[str, Any], stopping: bool = False) -> tuple[str, 
         should_stop = (lambda: True) if stopping else None
         return "ok", to_json(simulate(SimulateRequest.model_validate(request), should_stop))
     except ValidationError as exc:
-        return "invalid", bounded_errors(exc.errors(include_input=False))
+        return "invalid", bounded_errors(exc.errors(include_input=False), prefix=("body",))
     except FieldError as exc:
         return "field_error", (exc.field, str(exc))
     except ValueError as exc:

@@ -91,7 +91,7 @@ def test_many_errors_are_the_first_few_and_a_count(client: TestClient) -> None:
     detail = r.json()["detail"]
     assert len(detail) == MAX_ERRORS + 1
     assert detail[-1] == {
-        "loc": [],
+        "loc": ["body"],
         "msg": f"and {MAX_KEYS - 1 - MAX_ERRORS:,} more errors",
         "type": "too_many_errors",
     }
@@ -104,6 +104,26 @@ def test_a_batch_with_many_errors_is_answered_the_same_way(client: TestClient) -
     detail = r.json()["detail"]
     assert len(detail) == MAX_ERRORS + 1 and detail[0]["loc"] == ["body", 0, "q"]
     assert detail[-1]["msg"] == f"and {500 - MAX_ERRORS:,} more errors"
+    # The batch's later states are wrong in the same field of each: the count names the body.
+    assert detail[-1]["loc"] == ["body"]
+
+
+def test_the_count_of_more_errors_names_where_they_are(client: TestClient) -> None:
+    """Schemathesis found it (CI, stop 28): 11 errors, and the count's ``loc`` was empty."""
+    body = {
+        "params": {"0": None, "1": None, "2": None, "00": None, "000": None, "": None},
+        "q": [-1001.0, -1001.0, -1001.0, -1001.0],
+        "qd": False,
+    }
+    r = client.post("/api/panels", content=json.dumps(body), headers=JSON)
+    assert r.status_code == 422
+    detail = r.json()["detail"]
+    assert len(detail) == MAX_ERRORS + 1
+    assert all(e["loc"] and e["loc"][0] == "body" for e in detail), detail
+    assert detail[-1]["type"] == "too_many_errors"
+    # One error is counted, and the count is at its place: a field of the body.
+    assert detail[-1]["msg"] == "and 1 more error"
+    assert len(detail[-1]["loc"]) >= 2, detail[-1]
 
 
 def test_a_graded_sheet_escapes_the_student_as_each_answer(client: TestClient) -> None:

@@ -107,6 +107,7 @@ def test_a_step_beyond_stability_is_told_whether_or_not_it_diverged_yet(duration
     assert report["completed"] or report["stopped"]["reason"] == "diverged"
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")  # overflow on the way is not warned of
 def test_an_overflowing_rk4_run_is_a_diverged_result() -> None:
     body = {
         "scenario": "torque",
@@ -285,6 +286,7 @@ def _shape(body: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")  # a diverging run overflows silently
 @settings(
     max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
 )
