@@ -19,6 +19,8 @@ from typing import Any
 from fastapi import Request
 from fastapi.responses import StreamingResponse
 
+from app.threads import start_daemon
+
 #: The media type of a progress stream.
 NDJSON = "application/x-ndjson"
 
@@ -72,7 +74,7 @@ def progress_response(work: Work, total: int, gone: threading.Event) -> Streamin
             final = {"error": {"status": 500, "detail": [{"msg": type(exc).__name__}]}}
         post(final)
 
-    threading.Thread(target=run, daemon=True, name="scara-progress").start()
+    start_daemon(run, "scara-progress")
     return StreamingResponse(
         _lines(events, total, gone), media_type=NDJSON, headers={"Cache-Control": "no-store"}
     )

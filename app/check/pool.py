@@ -34,6 +34,7 @@ from app.check.process import WALL_FACTOR as WALL_FACTOR
 from app.check.process import WALL_GRACE_S as WALL_GRACE_S
 from app.check.process import cpu_seconds as cpu_seconds
 from app.check.worker import CHECK_JOB
+from app.threads import start_daemon
 from models.answers import answer_check as ac
 
 #: CPU-time limit of one check (parse, compare, typeset), in seconds of the worker's CPU.
@@ -126,12 +127,10 @@ class WorkerPool:
     def _start_locked(self) -> None:
         while self._runners < self.size:
             self._runners += 1
-            threading.Thread(
-                target=self._runner, args=(self._generation,), daemon=True, name="scara-check-run"
-            ).start()
+            start_daemon(self._runner, "scara-check-run", self._generation)
         if not self._sweeper:
             self._sweeper = True
-            threading.Thread(target=self._sweep, daemon=True, name="scara-check-sweep").start()
+            start_daemon(self._sweep, "scara-check-sweep")
 
     def _new_worker(self, generation: int) -> Worker | None:
         while True:

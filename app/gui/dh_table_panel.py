@@ -24,6 +24,7 @@ from app.gui.ghost_frames import GhostFrames, broken_axes
 from app.html.render import BOX, esc
 from app.html.style import BAD, GOOD, MUTED, WARNING
 from app.i18n import t
+from app.threads import start_daemon
 from models.answers import dh_texts
 from models.answers.dh_cells import COLUMNS, MAX_CELL_LENGTH, DHCellError, StudentTable, read_table
 from models.answers.dh_table import student_frames
@@ -213,7 +214,7 @@ class DHTablePanel:
             if self._judging:
                 return
             self._judging = True
-        threading.Thread(target=self._judge_loop, daemon=True, name="scara-dh-judge").start()
+        start_daemon(self._judge_loop, "scara-dh-judge")
 
     def _judge_loop(self) -> None:
         while True:

@@ -45,6 +45,7 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from app.check import Checker, CheckRequest
+from app.threads import start_daemon
 from content import LANGUAGES
 from models.answers import answer_check as ac
 
@@ -306,9 +307,7 @@ class GuiProcess:
         child.close()
         with self._lock:
             self._conn, self._process = parent, process
-        threading.Thread(
-            target=self._serve, args=(parent, process), daemon=True, name="scara-gui-pipe"
-        ).start()
+        start_daemon(self._serve, "scara-gui-pipe", parent, process)
 
     def _send_catalogue(self, conn: Connection) -> None:
         """Send the checker's catalogue (derived once, here) to the GUI process, which says
@@ -324,9 +323,7 @@ class GuiProcess:
             return
 
     def _serve(self, conn: Connection, process: Any) -> None:
-        threading.Thread(
-            target=self._send_catalogue, args=(conn,), daemon=True, name="scara-gui-catalogue"
-        ).start()
+        start_daemon(self._send_catalogue, "scara-gui-catalogue", conn)
         try:
             while True:
                 message = conn.recv()

@@ -13,7 +13,6 @@ import os
 import signal
 import socket
 import sys
-import threading
 import time
 from collections.abc import Iterator
 
@@ -27,6 +26,7 @@ from app.server.connections import (
     concurrency_limit,
     raise_open_files_limit,
 )
+from app.threads import start_daemon
 
 __all__ = ["GRACEFUL_S", "STOP_S", "QuietServer", "uvicorn_config"]
 
@@ -47,8 +47,8 @@ def stop_work() -> None:
         sys.stderr.flush()
         os._exit(0)
 
-    threading.Thread(target=watchdog, daemon=True, name="scara-stop-watchdog").start()
-    threading.Thread(target=check.pool().close, daemon=True, name="scara-stop-pool").start()
+    start_daemon(watchdog, "scara-stop-watchdog")
+    start_daemon(check.pool().close, "scara-stop-pool")
 
 
 class QuietServer(uvicorn.Server):
