@@ -3,7 +3,7 @@ and shared fairly.
 
 * :mod:`~app.check.answer`: :func:`check_answer` (``POST /api/check``, the GUI) and
   :func:`quantities`;
-* :mod:`~app.check.request`: :class:`CheckRequest`, what a check is asked;
+* :mod:`~app.check.request`: :class:`AnswerToCheck`, what a check is asked;
 * :mod:`~app.check.pool`: the worker processes (checks, and the API's heavy jobs of
   :mod:`~app.check.jobs`), their CPU-time limits, a fair share per student;
 * :mod:`~app.check.worker`: what a worker runs;
@@ -33,7 +33,7 @@ from app.check.pool import (
     warm_up_now,
 )
 from app.check.render import plain
-from app.check.request import Checker, CheckRequest
+from app.check.request import AnswerToCheck, Checker
 from app.check.texts import hint_texts
 from app.check.worker import CHECK_JOB
 
@@ -48,7 +48,7 @@ __all__ = [
     "RETRY_AFTER_S",
     "STARTUP_TIMEOUT_S",
     "TIMEOUT_S",
-    "CheckRequest",
+    "AnswerToCheck",
     "Checker",
     "WorkerPool",
     "check_answer",

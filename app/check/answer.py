@@ -16,7 +16,7 @@ from typing import Any
 
 from app.check import dh, run_model, texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
-from app.check.request import Answer, CheckRequest
+from app.check.request import Answer, AnswerToCheck
 from app.check.worker import CHECK_JOB
 from app.html import typeset
 from app.threads import start_daemon
@@ -123,7 +123,7 @@ def check_answer(
     own: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Check ``answer`` (the course's notation) against ``quantity`` of ``question``, in ``lang``
-    (the arguments are the fields of a :class:`~app.check.request.CheckRequest`).
+    (the arguments are the fields of a :class:`~app.check.request.AnswerToCheck`).
 
     Returns ``status`` ("checked", "invalid", "timeout", "busy" or "error"),
     ``verdict`` ("right"/"wrong", or None unless checked), ``message`` (the verdict
@@ -143,7 +143,7 @@ def check_answer(
     :func:`app.check.run_model.run_model` (the GUI asks for a run as it asks for a check).
     """
     if quantity == run_model.QUANTITY:
-        return run_model.run_model(CheckRequest(question, quantity, answer, lang, client))
+        return run_model.run_model(AnswerToCheck(question, quantity, answer, lang, client))
     if quantity == dh.QUANTITY:  # a table, not a formula (question 1a)
         _dh_question_or_error(question)
         return dh.check_dh_table(answer, lang, None, client)
@@ -153,7 +153,7 @@ def check_answer(
     return _response(entry, answer, lang, outcome, started)
 
 
-def submit_check(request: CheckRequest, on_done: Callable[[dict[str, Any]], None]) -> None:
+def submit_check(request: AnswerToCheck, on_done: Callable[[dict[str, Any]], None]) -> None:
     """:func:`check_answer` without waiting: ``on_done(response)`` is called from a pool
     thread once ``request`` is answered ("busy" at once when the client is over its share).
     Raises ValueError at once, as :func:`check_answer` does."""

@@ -1,4 +1,4 @@
-"""What a check is asked: :class:`CheckRequest`, one value for every caller of the check and
+"""What a check is asked: :class:`AnswerToCheck`, one value for every caller of the check and
 for the GUI process's pipe, and :data:`Checker`, what answers one."""
 
 from __future__ import annotations
@@ -12,12 +12,12 @@ Answer = str | list[list[str]]
 
 #: What answers "check my answer": :func:`app.check.check_answer`, or its stand-in in the GUI
 #: process (:class:`app.server.gui_process.RemoteChecker`), called with the fields of a
-#: :class:`CheckRequest` (``question, quantity, answer, lang, client``, and ``own`` by keyword).
+#: :class:`AnswerToCheck` (``question, quantity, answer, lang, client``, and ``own`` by keyword).
 Checker = Callable[..., dict[str, Any]]
 
 
 @dataclass(frozen=True)
-class CheckRequest:
+class AnswerToCheck:
     """One answer to check (pickled through the GUI process's pipe).
 
     Attributes

@@ -2,7 +2,7 @@
 g = 0 beside the true model; the answer is the energy T + V of both (true H) and its drift.
 
 :func:`run_model` and :func:`submit_run_model` (``POST /api/check/run-model`` and the GUI,
-without waiting), each given a :class:`~app.check.request.CheckRequest` for
+without waiting), each given a :class:`~app.check.request.AnswerToCheck` for
 :data:`QUANTITY`, send the job to the checker's pool (:mod:`app.check.pool`): one worker
 process, the check's CPU limit (:data:`app.check.pool.TIMEOUT_S`) and the student's fair
 share. The model is built and run by :mod:`models.answers.student_model`; this module only
@@ -20,7 +20,7 @@ from typing import Any
 
 from app.check import texts
 from app.check.pool import CLIENT_LIMIT, TIMEOUT_S, pool
-from app.check.request import CheckRequest
+from app.check.request import AnswerToCheck
 from app.check.run_model_job import JOB
 from app.i18n import table
 from content import require_lang
@@ -104,7 +104,7 @@ def given_or_error(tau: Any, coefficients: Mapping[str, Any] | None) -> Any:
     return {name: matrix_or_error(given[name], name) for name in ("B", "C", "H") if name in given}
 
 
-def _prepare(request: CheckRequest) -> tuple[Any, list[float], Any]:
+def _prepare(request: AnswerToCheck) -> tuple[Any, list[float], Any]:
     """The run's model texts, q and q̇ from ``request``'s answer (``{"tau": [4 texts], "q",
     "qd"}``, or ``"B"`` and ``"C"`` (and ``"H"``) for τ), else FieldError naming the field."""
     run = request.answer
@@ -117,7 +117,7 @@ def _prepare(request: CheckRequest) -> tuple[Any, list[float], Any]:
     return given, q_ok, vector_or_error(run.get("qd"), "qd", None)
 
 
-def run_model(request: CheckRequest) -> dict[str, Any]:
+def run_model(request: AnswerToCheck) -> dict[str, Any]:
     """Run the student's τ₁…τ₄ (four texts), or their B and C (each a whole matrix's text or
     rows of texts, with the true H), from (q, q̇) beside the true model, in a worker for
     the request's client's share; the answer as :func:`response` says. ValueError (naming
@@ -129,7 +129,7 @@ def run_model(request: CheckRequest) -> dict[str, Any]:
     return response(outcome, request.lang, started)
 
 
-def submit_run_model(request: CheckRequest, on_done: Callable[[dict[str, Any]], None]) -> None:
+def submit_run_model(request: AnswerToCheck, on_done: Callable[[dict[str, Any]], None]) -> None:
     """:func:`run_model` without waiting: ``on_done(answer)`` from a pool thread. Raises
     ValueError at once, as :func:`run_model` does."""
     given, q_, qd_ = _prepare(request)

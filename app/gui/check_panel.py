@@ -22,8 +22,8 @@ from typing import TYPE_CHECKING, Any
 
 from app.check import (
     TIMEOUT_S,
+    AnswerToCheck,
     Checker,
-    CheckRequest,
     check_answer,
     quantities,
     submit_check,
@@ -176,7 +176,7 @@ class CheckControls:
                 done(result)
 
             # given: the tab's own answers to the product's factors (the carried-forward hint)
-            request = CheckRequest(question, quantity, text, lang, self.client(), given or None)
+            request = AnswerToCheck(question, quantity, text, lang, self.client(), given or None)
             try:
                 submit(self.session.checker, request, checked)
             except Exception:
@@ -199,7 +199,9 @@ def _status(key: str, lang: str) -> dict[str, Any]:
     return {"status": key, "verdict": None, "message": status_message(key, lang, TIMEOUT_S)}
 
 
-def submit(checker: Checker, request: CheckRequest, done: Callable[[dict[str, Any]], None]) -> None:
+def submit(
+    checker: Checker, request: AnswerToCheck, done: Callable[[dict[str, Any]], None]
+) -> None:
     """Ask ``checker`` without waiting: its ``submit`` when it has one (the GUI process's
     :class:`~app.server.gui_process.RemoteChecker`), else in a thread of its own."""
     asynchronous = getattr(checker, "submit", None)

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from app.check import TIMEOUT_S, CheckRequest
+from app.check import TIMEOUT_S, AnswerToCheck
 from app.check.run_model import QUANTITY, QUESTION
 from app.check.texts import status_message
 from app.gui.plots import time_plot
@@ -143,7 +143,7 @@ class RunModelControls:
             else:
                 answer["tau"] = [str(f.value) for f in self.fields]
             try:
-                request = CheckRequest(QUESTION, QUANTITY, answer, lang, self.share())
+                request = AnswerToCheck(QUESTION, QUANTITY, answer, lang, self.share())
                 self.submit(self.session.checker, request, done)
             except Exception:
                 running.release()

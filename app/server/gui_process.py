@@ -11,7 +11,7 @@ The two talk over one :func:`multiprocessing.Pipe`:
 * the child says ``("port", n)`` once viser listens on its private loopback port, and
   ``("ready",)`` once the panels' derivation and the list of checkable results are warm;
 * "check my answer" in a tab is sent to the main process, ``("check", id, request)`` (a
-  :class:`~app.check.request.CheckRequest`), and
+  :class:`~app.check.request.AnswerToCheck`), and
   answered ``("checked", id, outcome)``: one pool of worker processes, with one fair
   share per student, serves the GUI and the API alike. Neither side waits for it in a
   thread: the tab's callback returns at once (:meth:`RemoteChecker.submit`) and the main
@@ -44,7 +44,7 @@ from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from typing import Any
 
-from app.check import Checker, CheckRequest
+from app.check import AnswerToCheck, Checker
 from app.threads import start_daemon
 from content import LANGUAGES
 from models.answers import answer_check as ac
@@ -81,7 +81,7 @@ class RemoteChecker:
         self.waiting: dict[int, Future[Any]] = {}
         self.lock = threading.Lock()
 
-    def submit(self, request: CheckRequest, on_done: Callable[[dict[str, Any]], None]) -> None:
+    def submit(self, request: AnswerToCheck, on_done: Callable[[dict[str, Any]], None]) -> None:
         """Ask without waiting: ``on_done(result)`` is called from the pipe's thread (or
         "busy" after :data:`CHECK_REPLY_TIMEOUT_S`). An unknown quantity's ValueError is
         shown as an error."""
@@ -113,8 +113,8 @@ class RemoteChecker:
 
     def __call__(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
         """Check and wait: called as :func:`app.check.check_answer` is, with the fields of a
-        :class:`~app.check.request.CheckRequest`."""
-        request = CheckRequest(*args, **kwargs)
+        :class:`~app.check.request.AnswerToCheck`."""
+        request = AnswerToCheck(*args, **kwargs)
         job, future = self._new_job()
         try:
             self._send(job, request)
@@ -139,7 +139,7 @@ class RemoteChecker:
             self.waiting[job] = future
         return job, future
 
-    def _send(self, job: int, request: CheckRequest) -> None:
+    def _send(self, job: int, request: AnswerToCheck) -> None:
         with self.send_lock:
             self.conn.send(("check", job, request))
 
@@ -362,7 +362,7 @@ class GuiProcess:
         self.restarts += 1
         self._spawn()
 
-    def _submit(self, conn: Connection, job: int, request: CheckRequest) -> None:
+    def _submit(self, conn: Connection, job: int, request: AnswerToCheck) -> None:
         """A tab's check: to the worker pool without waiting (the pool's share is the
         student's), or to the given checker in a thread (tests)."""
         if self._checker is not None:
@@ -381,7 +381,7 @@ class GuiProcess:
         except Exception as exc:  # the tab shows an error; the server stays up
             reply(("error", f"{type(exc).__name__}: {exc}"))
 
-    def _check(self, conn: Connection, job: int, request: CheckRequest) -> None:
+    def _check(self, conn: Connection, job: int, request: AnswerToCheck) -> None:
         if self._checker is None:
             from app.check import check_answer
 

@@ -231,7 +231,7 @@ async def check_answer(request: CheckRequest, http: Request) -> Any:
         loop.call_soon_threadsafe(heavy.settle, done, response)
 
     # The body as the check layer's value (the same fields, and who asks).
-    asked = check.CheckRequest(
+    asked = check.AnswerToCheck(
         request.question, request.quantity, request.answer, request.lang, client, request.own
     )
     check.submit_check(asked, answered)

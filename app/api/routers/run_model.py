@@ -141,7 +141,7 @@ async def run_my_model(request: RunModelRequest, http: Request) -> Any:
         loop.call_soon_threadsafe(heavy.settle, done, response)
 
     run = request.model_dump(exclude={"lang"})  # the model (tau, or B and C) and q, q̇
-    asked = check.CheckRequest(
+    asked = check.AnswerToCheck(
         run_model.QUESTION, run_model.QUANTITY, run, request.lang, heavy.client_of(http)
     )
     run_model.submit_run_model(asked, answered)
