@@ -55,15 +55,14 @@ def adaptive(
     cuts = sorted(b for b in breakpoints if 0 < b < duration)
     t = 0.0
     try:
-        with np.errstate(all="ignore"):  # a diverging state is caught as non-finite
-            while t < duration - TIME_TOLERANCE:
-                end = next((b for b in cuts if b > t + TIME_TOLERANCE), duration)
-                t, y, lost_now = _segment(
-                    solver_class, plant, report, recorder, t, y, end, rtol, atol, lost_total
-                )
-                lost_total += lost_now
-                if len(report.contacts) >= MAX_CONTACTS:
-                    plant.stops = False
+        while t < duration - TIME_TOLERANCE:
+            end = next((b for b in cuts if b > t + TIME_TOLERANCE), duration)
+            t, y, lost_now = _segment(
+                solver_class, plant, report, recorder, t, y, end, rtol, atol, lost_total
+            )
+            lost_total += lost_now
+            if len(report.contacts) >= MAX_CONTACTS:
+                plant.stops = False
         report.t_reached = duration
     except Stopped as exc:
         stopped(report, exc, max(t, plant.reached))

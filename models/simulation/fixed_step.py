@@ -41,42 +41,40 @@ def rk4(
     plant = Plant(torque, params, stops, budget)
     report = IntegrationReport(method="rk4", step=step, stops=stops)
     recorder = Recorder(grid)
-    # A diverging state overflows on the way: caught below as non-finite, not warned of.
-    with np.errstate(all="ignore"):
-        y, lost_total = start(plant, q0, qd0, report)
-        duration = float(grid[-1])
-        n_steps, h = step_count(duration, step)
-        report.step = h
-        recorder.record(y[None, :], plant.locked, lost_total)
-        f = plant.rhs
-        yl = y.tolist()
-        t = 0.0
-        try:
-            for i in range(n_steps):
-                t = i * h
-                t_next = (i + 1) * h
-                y_next = rk4_step(f, t, yl, h)
-                if stops and _crosses(plant, y_next):
-                    y_next, lost_now = _contact_step(plant, report, f, t, yl, y_next, h)
-                    lost_total += lost_now
-                elif plant.locked:
-                    arr, _ = plant.handle(t_next, np.array(y_next), report)  # releases only
-                    y_next = arr.tolist()
-                if not math.isfinite(math.fsum(y_next)):
-                    raise diverged(t_next)
-                # Samples inside (t, t_next]: the grid is finer or coarser than the step.
-                pending = recorder.pending(t_next)
-                if len(pending):
-                    states = [
-                        y_next if s >= t_next - TIME_TOLERANCE else rk4_step(f, t, yl, s - t)
-                        for s in pending.tolist()
-                    ]
-                    recorder.record(np.array(states), plant.locked, lost_total)
-                yl = y_next
-            report.t_reached = duration
-        except Stopped as exc:
-            stopped(report, exc, t)
-        return recorder.run(plant, report)
+    y, lost_total = start(plant, q0, qd0, report)
+    duration = float(grid[-1])
+    n_steps, h = step_count(duration, step)
+    report.step = h
+    recorder.record(y[None, :], plant.locked, lost_total)
+    f = plant.rhs
+    yl = y.tolist()
+    t = 0.0
+    try:
+        for i in range(n_steps):
+            t = i * h
+            t_next = (i + 1) * h
+            y_next = rk4_step(f, t, yl, h)
+            if stops and _crosses(plant, y_next):
+                y_next, lost_now = _contact_step(plant, report, f, t, yl, y_next, h)
+                lost_total += lost_now
+            elif plant.locked:
+                arr, _ = plant.handle(t_next, np.array(y_next), report)  # releases only
+                y_next = arr.tolist()
+            if not math.isfinite(math.fsum(y_next)):
+                raise diverged(t_next)
+            # Samples inside (t, t_next]: the grid is finer or coarser than the step.
+            pending = recorder.pending(t_next)
+            if len(pending):
+                states = [
+                    y_next if s >= t_next - TIME_TOLERANCE else rk4_step(f, t, yl, s - t)
+                    for s in pending.tolist()
+                ]
+                recorder.record(np.array(states), plant.locked, lost_total)
+            yl = y_next
+        report.t_reached = duration
+    except Stopped as exc:
+        stopped(report, exc, t)
+    return recorder.run(plant, report)
 
 
 def _contact_step(

@@ -122,26 +122,29 @@ def integrate(
     assert budget is not None
     grid = np.linspace(0.0, duration, samples)
     stops = options.stops
-    if method == "rk4":
-        start = budget.spent()
-        run = rk4(torque, q0, qd0, grid, params, options.step, stops, budget)
-        run.report.stable_step = stable_step
-        if options.estimate_error:
-            estimate_error_of(run, torque, q0, qd0, grid, params, stops, budget, start)
-        return run
-    return adaptive(
-        torque,
-        q0,
-        qd0,
-        grid,
-        params,
-        method,
-        options.rtol,
-        options.atol,
-        stops,
-        breakpoints,
-        budget,
-    )
+    # A diverging state overflows on the way: each integrator catches it as non-finite and
+    # answers "diverged", so numpy's warnings would only fill a server's log.
+    with np.errstate(all="ignore"):
+        if method == "rk4":
+            start = budget.spent()
+            run = rk4(torque, q0, qd0, grid, params, options.step, stops, budget)
+            run.report.stable_step = stable_step
+            if options.estimate_error:
+                estimate_error_of(run, torque, q0, qd0, grid, params, stops, budget, start)
+            return run
+        return adaptive(
+            torque,
+            q0,
+            qd0,
+            grid,
+            params,
+            method,
+            options.rtol,
+            options.atol,
+            stops,
+            breakpoints,
+            budget,
+        )
 
 
 __all__ = [
